@@ -4,9 +4,9 @@
 use grainflow::engine::cells::CellGrid;
 use grainflow::engine::pair::PairRule;
 use grainflow::engine::random::{gauss, rng_from_seed};
-use grainflow::engine::streaming::Free;
-use grainflow::engine::walls::NoWalls;
-use grainflow::engine::{Sim, Vect};
+use grainflow::engine::streaming::{Free, Gravity};
+use grainflow::engine::walls::{ChannelWalls, NoWalls};
+use grainflow::engine::{Observer, Sim, Vect};
 use grainflow::observe::stats::ks_normal;
 use grainflow::scenes::placement::{place, velocities, Region};
 use grainflow::scenes::{
@@ -331,4 +331,82 @@ fn inelastic_collapse_is_detected_and_tc_rule_prevents_it() {
     let r = run(&cfg, 2, &|_| {}).expect("TC-rule run completes");
     assert!(r.counters.tc_activations > 0);
     assert_eq!(r.counters.overlaps, 0);
+}
+
+/// Records the time of every pair collision.
+struct PairTimes(Vec<f64>);
+
+impl<const D: usize> Observer<D> for PairTimes {
+    fn pair(&mut self, t: f64, _: usize, _: usize, _: &Vect<D>, _: &Vect<D>, _: &Vect<D>, _: f64) {
+        self.0.push(t);
+    }
+}
+
+/// Two disks that collide head-on in a periodic box of side 10 exchange velocities, part,
+/// and meet again through the periodic image after closing the remaining 8 diameters at
+/// relative speed 2: second contact at t = 0.5 + 4 = 4.5 exactly (to round-off). A last-partner
+/// shortcut that skipped pairs which collided last with each other missed the second contact,
+/// and with three cells per period so did the minimum-image prediction.
+#[test]
+fn a_parted_pair_meets_again_through_the_periodic_image() {
+    let len = Vect::<2>::repeat(10.0);
+    let cells = CellGrid::new(Vect::<2>::zeros(), len, [true; 2], 1.0, 1.0, 2);
+    let r = vec![Vect::<2>::new(4.0, 5.0), Vect::<2>::new(6.0, 5.0)];
+    let v = vec![Vect::<2>::new(1.0, 0.0), Vect::<2>::new(-1.0, 0.0)];
+    let rule = PairRule {
+        e_n: 1.0,
+        tc: 0.0,
+        dr_tol: None,
+    };
+    let mut sim = Sim::new(r, v, cells, Free, NoWalls, rule, rng_from_seed(0));
+    let mut times = PairTimes(Vec::new());
+    sim.run_until(5.0, u64::MAX, &mut times);
+    assert_eq!(times.0.len(), 2, "collision times {:?}", times.0);
+    assert!((times.0[0] - 0.5).abs() < 1e-14 && (times.0[1] - 4.5).abs() < 1e-13);
+}
+
+/// A dilute periodic channel (W = 100, L = 50, N = 64, nu_av ~ 0.01) under gravity, elastic
+/// and at e_n = 0.2 without the TC-rule: the mean free path exceeds the period, so parted
+/// pairs often meet again through the image. Checked after every collision, no pair may ever
+/// be closer than d (1 - 1e-9): before the fix every one of 20 seeds showed a missed
+/// collision within 150 collisions.
+#[test]
+fn dilute_periodic_channel_never_overlaps() {
+    let (width, length, n) = (100.0, 50.0, 64);
+    let yc = 0.5 * width - 0.5;
+    let lo = Vect::<2>::new(0.0, -yc);
+    let len = Vect::<2>::new(length, 2.0 * yc);
+    for (seed, e_n) in [(0, 1.0), (1, 1.0), (2, 0.2), (3, 0.2)] {
+        let mut rng = rng_from_seed(seed);
+        let region = Region {
+            lo,
+            len,
+            periodic: [true, false],
+            inside: &|_| true,
+        };
+        let r = place(n, 0.01, Init::Random, &region, &mut rng).expect("placement");
+        let v = velocities::<2>(n, width, false, &mut rng);
+        let walls = ChannelWalls {
+            y_contact: yc,
+            beta_w: 0.0,
+            e_w: 1.0,
+        };
+        let cells = CellGrid::new(lo, len, [true, false], 13.0, 1.0, n);
+        let rule = PairRule {
+            e_n,
+            tc: 0.0,
+            dr_tol: None,
+        };
+        let mut sim = Sim::new(r, v, cells, Gravity { g: 1.0 }, walls, rule, rng);
+        for k in 1..=1500 {
+            sim.run_until(f64::INFINITY, k, &mut ());
+            let t = sim.time();
+            sim.sync(t);
+            assert_eq!(
+                sim.count_overlaps(),
+                0,
+                "seed {seed} e_n {e_n} after {k} collisions"
+            );
+        }
+    }
 }

@@ -52,7 +52,7 @@ fn out_of_range_fields_name_field_and_range() {
         (
             GOOD.replace("length: 500.0", "length: -500.0"),
             "length",
-            "> 2",
+            ">= 5",
         ),
         (GOOD.replace("n: 100", "n: 100000"), "nu_av", "below 0.85"),
         (annulus(50.0, 40.0), "r_out", "> r_in + 1"),

@@ -7,6 +7,13 @@ use super::Vect;
 
 const NONE: u32 = u32::MAX;
 
+/// Fewest cells along a periodic axis. Pair events are predicted with the minimum image of
+/// the separation, which is the image through which two particles in neighbouring cells
+/// (less than two cell widths apart) can meet only if two widths are less than half the
+/// period. With three cells an approaching pair met through the other image unseen; with
+/// four, two particles on opposite faces sit exactly half a period apart, a tie.
+pub const MIN_PERIODIC_CELLS: usize = 5;
+
 #[derive(Clone, Debug)]
 pub struct CellGrid<const D: usize> {
     pub lo: Vect<D>,
@@ -31,7 +38,7 @@ pub struct CellGrid<const D: usize> {
 
 impl<const D: usize> CellGrid<D> {
     /// Grid over [lo, lo + len) with cells of width at least `min_width` (one diameter) and
-    /// about `target` wide. Periodic axes need three cells or more for minimum images.
+    /// about `target` wide. A periodic axis gets at least [`MIN_PERIODIC_CELLS`] cells.
     pub fn new(
         lo: Vect<D>,
         len: Vect<D>,
@@ -58,10 +65,15 @@ impl<const D: usize> CellGrid<D> {
             let w = target[a].max(min_width);
             let mut k = ((len[a] / w).floor() as usize).max(1);
             if periodic[a] {
-                k = k.max(3);
+                k = k.max(MIN_PERIODIC_CELLS);
             }
             dims[a] = k;
             width[a] = len[a] / k as f64;
+            assert!(
+                !periodic[a] || width[a] >= min_width,
+                "periodic axis {a} of length {} is shorter than {MIN_PERIODIC_CELLS} cells of width {min_width}",
+                len[a]
+            );
         }
         let mut stride = [1usize; D];
         for a in 1..D {
@@ -88,6 +100,16 @@ impl<const D: usize> CellGrid<D> {
         };
         grid.build_tables();
         grid
+    }
+
+    /// Heap memory of the lists and tables, in bytes.
+    pub fn heap_bytes(&self) -> usize {
+        4 * (self.head.capacity()
+            + self.next.capacity()
+            + self.prev.capacity()
+            + self.neighbours.capacity()
+            + self.slabs.capacity())
+            + self.coord.capacity() * std::mem::size_of::<[i32; D]>()
     }
 
     pub fn cell_count(&self) -> usize {
@@ -297,19 +319,19 @@ mod tests {
     use super::*;
     use nalgebra::vector;
 
-    /// A periodic 3 x 3 grid: every cell has 9 distinct neighbours, and the slab entered by a
+    /// A periodic 5 x 5 grid: every cell has 9 distinct neighbours, and the slab entered by a
     /// step up in x holds the 3 cells one column further.
     #[test]
     fn periodic_tables() {
         let g = CellGrid::<2>::new(
             vector![0.0, 0.0],
-            vector![3.0, 3.0],
+            vector![5.0, 5.0],
             [true, true],
             1.0,
             1.0,
             0,
         );
-        for cell in 0..9 {
+        for cell in 0..25 {
             let mut n: Vec<u32> = g.neighbours(cell).to_vec();
             n.sort();
             n.dedup();
@@ -321,19 +343,34 @@ mod tests {
         }
     }
 
+    /// A period of 50 with a requested width of 13 would give three cells; it gets five, the
+    /// fewest for which the minimum image is the image the neighbour cells pair up.
+    #[test]
+    fn short_periodic_axes_get_five_cells() {
+        let g = CellGrid::<2>::new(
+            vector![0.0, 0.0],
+            vector![50.0, 99.0],
+            [true, false],
+            13.0,
+            1.0,
+            0,
+        );
+        assert_eq!(g.dims, [5, 7]);
+    }
+
     /// Stepping off the end of a periodic axis wraps the cell and reports the position shift.
     #[test]
     fn wrap_shift() {
         let mut g = CellGrid::<2>::new(
             vector![0.0, 0.0],
-            vector![4.0, 4.0],
+            vector![5.0, 4.0],
             [true, false],
             1.0,
             1.0,
             1,
         );
-        g.insert(0, [3, 0]);
-        assert_eq!(g.step(0, 0, true), -4.0);
+        g.insert(0, [4, 0]);
+        assert_eq!(g.step(0, 0, true), -5.0);
         assert_eq!(g.coord[0], [0, 0]);
         assert!(g.is_outer_face(0, 1, false));
     }

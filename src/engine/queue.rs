@@ -47,6 +47,11 @@ impl EventTree {
         }
     }
 
+    /// Heap memory of the nodes, in bytes.
+    pub fn heap_bytes(&self) -> usize {
+        self.nodes.capacity() * std::mem::size_of::<(f64, u32)>()
+    }
+
     /// Set particle `i`'s pending event time.
     #[inline]
     pub fn set(&mut self, i: usize, time: f64) {

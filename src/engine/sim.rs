@@ -16,6 +16,12 @@ use super::Vect;
 const NONE: u32 = u32::MAX;
 const NO_WALL: u8 = u8::MAX;
 
+/// A pair that collided last with each other and is still within this distance of contact
+/// (r^2 - d^2) is receding in the image it collided through, whatever round-off says of the
+/// sign of r.v, and is skipped. Farther apart it is predicted like any pair: it may meet
+/// again through another periodic image.
+const REPEAT_CONTACT: f64 = 1e-9;
+
 /// Collisions whose interval since the particle's previous collision is below this count as
 /// signs of inelastic collapse when the TC-rule is off.
 pub const COLLAPSE_INTERVAL: f64 = 1e-12;
@@ -92,8 +98,8 @@ impl<const D: usize> Observer<D> for () {}
 
 /// One particle's hot state, packed so a pair check touches one cache line (64 bytes in 3D):
 /// position and velocity at the particle's own clock `t`, its collision counter (stale-event
-/// detection) and its last pair partner (a receding pair that has not collided since cannot
-/// collide again, so it is skipped without arithmetic).
+/// detection) and its last pair partner (a pair that has just collided with each other and is
+/// still in contact is receding, see [`REPEAT_CONTACT`]).
 #[derive(Clone, Copy, Debug)]
 pub struct Particle<const D: usize> {
     pub r: Vect<D>,
@@ -331,7 +337,13 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
         self.p[i].count = self.p[i].count.wrapping_add(1);
         self.p[i].partner = NONE;
         self.last_coll[i] = self.t;
-        obs.wall(self.epoch + self.t, self.id[i] as usize, wall, &before, &self.p[i].v);
+        obs.wall(
+            self.epoch + self.t,
+            self.id[i] as usize,
+            wall,
+            &before,
+            &self.p[i].v,
+        );
         self.predict(i);
     }
 
@@ -367,7 +379,7 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
         while j != END {
             let ju = j as usize;
             let pj = &self.p[ju];
-            if ju != i && !(pi.partner == j && pj.partner == i as u32) {
+            if ju != i {
                 let mut rj = pj.r;
                 let mut vj = pj.v;
                 let dt = t - pj.t;
@@ -380,7 +392,9 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
                 if b < 0.0 {
                     let r2 = d.norm_squared();
                     let c = r2 - 1.0;
-                    if c > 0.0 || self.rule.admits(r2) {
+                    let just_parted =
+                        c < REPEAT_CONTACT && pi.partner == j && pj.partner == i as u32;
+                    if !just_parted && (c > 0.0 || self.rule.admits(r2)) {
                         if let Some(tc) = pair_contact_time(b, dv.norm_squared(), c) {
                             if t + tc < best.time {
                                 *best = Pending {
@@ -450,7 +464,10 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
             inverse[old as usize] = new as u32;
         }
         let remap = |k: u32| if k == NONE { NONE } else { inverse[k as usize] };
-        let coords: Vec<[i32; D]> = order.iter().map(|&o| self.cells.coord[o as usize]).collect();
+        let coords: Vec<[i32; D]> = order
+            .iter()
+            .map(|&o| self.cells.coord[o as usize])
+            .collect();
         self.p = order.iter().map(|&o| self.p[o as usize]).collect();
         self.best = order.iter().map(|&o| self.best[o as usize]).collect();
         self.cross = order.iter().map(|&o| self.cross[o as usize]).collect();
@@ -464,7 +481,9 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
         for i in (0..n).rev() {
             self.cells.insert(i, coords[i]);
         }
-        let times: Vec<f64> = (0..n).map(|i| self.best[i].time.min(self.cross[i].time)).collect();
+        let times: Vec<f64> = (0..n)
+            .map(|i| self.best[i].time.min(self.cross[i].time))
+            .collect();
         self.tree = EventTree::from_times(&times);
         self.sorted_at = self.counters.collisions;
     }
@@ -508,6 +527,21 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
     /// Kinetic energy per particle, (2.15).
     pub fn energy_per_particle(&self) -> f64 {
         self.p.iter().map(|p| p.v.norm_squared()).sum::<f64>() / (2.0 * self.n() as f64)
+    }
+
+    /// Heap memory the engine holds (particles, events, cells, tree), in bytes: the
+    /// deterministic part of a run's footprint, the same on every machine.
+    pub fn heap_bytes(&self) -> usize {
+        fn bytes<T>(v: &Vec<T>) -> usize {
+            v.capacity() * std::mem::size_of::<T>()
+        }
+        bytes(&self.p)
+            + bytes(&self.last_coll)
+            + bytes(&self.best)
+            + bytes(&self.cross)
+            + bytes(&self.id)
+            + self.cells.heap_bytes()
+            + self.tree.heap_bytes()
     }
 
     /// Number of pairs closer than d (1 - 1e-9) now (call after [`Sim::sync`]).

@@ -6,7 +6,7 @@ use serde::{Deserialize, Serialize};
 
 /// Bump when the meaning or layout of a result changes, or the engine changes the physics of
 /// a run (the driver, placement, initial state); part of every run's cache key.
-pub const RESULT_FORMAT_VERSION: u32 = 2;
+pub const RESULT_FORMAT_VERSION: u32 = 3;
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct RunResult {
@@ -43,6 +43,9 @@ pub struct Counters {
     pub sim_time: f64,
     pub cpu_seconds: f64,
     pub collisions_per_second: f64,
+    /// Heap bytes the engine held at the end of the run (particles, events, cells, tree);
+    /// deterministic, unlike the process's resident set.
+    pub engine_bytes: u64,
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

@@ -263,7 +263,12 @@ impl SceneConfig {
                 ..
             } => {
                 check(width > 1.0, "width", width, "> 1 (one diameter)")?;
-                check(length > 2.0, "length", length, "> 2")?;
+                check(
+                    length >= 5.0,
+                    "length",
+                    length,
+                    ">= 5 (a periodic axis needs five cells of one diameter)",
+                )?;
                 check((-1.0..=1.0).contains(&beta_w), "beta_w", beta_w, "[-1, 1]")?;
                 check(e_w > 0.0 && e_w <= 1.0, "e_w", e_w, "(0, 1]")?;
                 check(g >= 0.0, "g", g, ">= 0")?;
@@ -286,11 +291,13 @@ impl SceneConfig {
                 length,
                 omega_in,
                 t_wall,
+                ends,
                 ..
             } => {
                 check(r_in > 0.0, "r_in", r_in, "> 0")?;
                 check(r_out > r_in + 1.0, "r_out", r_out, "> r_in + 1")?;
-                check(length > 2.0, "length", length, "> 2")?;
+                let min = if ends == Ends::Periodic { 5.0 } else { 2.0 };
+                check(length >= min, "length", length, ">= 5 with periodic ends (five cells of one diameter), >= 2 with reflecting ends")?;
                 check(omega_in.abs() < 1e6, "omega_in", omega_in, "finite")?;
                 check(t_wall > 0.0, "t_wall", t_wall, "> 0")?;
             }

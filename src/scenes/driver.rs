@@ -219,6 +219,7 @@ impl Driver<'_> {
                 sim_time: sim.time(),
                 cpu_seconds: cpu,
                 collisions_per_second: (c.collisions - c_sample0) as f64 / cpu_loop.max(1e-9),
+                engine_bytes: sim.heap_bytes() as u64,
             },
             transient,
             temperature: t_sum / snapshots as f64,

@@ -253,11 +253,11 @@ fn build_box<const D: usize>(
 ) -> Result<Sim<D, Free, NoWalls>, SimError> {
     let v1 = if D == 2 { PI / 4.0 } else { PI / 6.0 };
     let side = (n as f64 * v1 / nu).powf(1.0 / D as f64);
-    if side < 3.0 {
+    if side < 5.0 {
         return Err(SimError::invalid(
             "n",
             n,
-            "enough particles for a box side of 3 diameters or more",
+            "enough particles for a box side of 5 diameters or more (five cells per period)",
         ));
     }
     let lo = Vect::<D>::zeros();

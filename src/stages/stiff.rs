@@ -9,11 +9,10 @@
 //! * hand-placed pairs (grazing and touching-after-round-off) and the fast thermal wall, built
 //!   with the engine API as `tests/engine_validation.rs` does, because they inspect particle
 //!   positions at every step, which no observable records;
-//! * the memory footprint of the largest system, which is a property of the process, measured
-//!   as the growth of the resident set while its engine state is built.
 //!
-//! All of these are small and deterministic except the memory and speed numbers, which are
-//! reported in the verdict details only.
+//! All of these are small and deterministic except the speed numbers, which are reported in
+//! the verdict details only. Memory (S16) is the engine's heap footprint recorded in the
+//! cached run (deterministic).
 
 use std::f64::consts::PI;
 
@@ -33,8 +32,8 @@ use crate::pipeline::{Profile, Run};
 use crate::report::plot::{Figure, Panel, Series};
 use crate::scenes::placement::{place, velocities, Region};
 use crate::scenes::{
-    self, cell_occupancy, CollisionModel, Ends, Init, ObserveConfig, OuterWall, RunConfig,
-    RunLength, SceneConfig, SimError,
+    self, CollisionModel, Ends, Init, ObserveConfig, OuterWall, RunConfig, RunLength, SceneConfig,
+    SimError,
 };
 
 /// Relative energy drift allowed in elastic closed systems: each collision conserves energy
@@ -498,67 +497,6 @@ fn radial_checks<const D: usize, S: Streaming<D>, W: Walls<D>>(
     (overlaps, outside, t_max)
 }
 
-/// Resident set size of this process in bytes (Linux /proc/self/statm), `None` elsewhere.
-fn resident_bytes() -> Option<f64> {
-    let text = std::fs::read_to_string("/proc/self/statm").ok()?;
-    let pages: f64 = text.split_whitespace().nth(1)?.parse().ok()?;
-    // SAFETY: sysconf has no side effects.
-    let page = unsafe { libc::sysconf(libc::_SC_PAGESIZE) } as f64;
-    Some(pages * page)
-}
-
-/// Growth of the resident set while the largest system's engine state is built and run for
-/// 0.2 collisions per particle, in bytes per particle, and its particle count.
-fn big_footprint(length: f64) -> Result<(f64, usize)> {
-    let SceneConfig::Cylinder3d { n, r_in, r_out, .. } = big_scene(length) else {
-        bail!("big_scene is a cylinder");
-    };
-    let before = resident_bytes().unwrap_or(f64::NAN);
-    let (a, b) = (r_in + 0.5, r_out - 0.5);
-    let lo = Vect::<3>::new(-b, -b, 0.0);
-    let len = Vect::<3>::new(2.0 * b, 2.0 * b, length);
-    let inside = move |p: &Vect<3>| (a * a..=b * b).contains(&(p[0] * p[0] + p[1] * p[1]));
-    let region = Region {
-        lo,
-        len,
-        periodic: [false, false, true],
-        inside: &inside,
-    };
-    let mut rng = rng_from_seed(3);
-    let volume = PI * (b * b - a * a) * length;
-    let nu = n as f64 * PI / 6.0 / volume;
-    let r = place(n, nu, Init::Random, &region, &mut rng)?;
-    let v = velocities::<3>(n, 1.0, false, &mut rng);
-    let target = (cell_occupancy(nu) * volume / n as f64).cbrt();
-    let cells = CellGrid::new(lo, len, [false, false, true], target, 1.0, n);
-    let walls = RadialWalls {
-        r_in,
-        r_out,
-        a,
-        b,
-        omega_in: 0.1,
-        t_wall: 1.0,
-        outer: OuterRule::Thermal,
-        ends: None,
-    };
-    let mut sim = Sim::new(
-        r,
-        v,
-        cells,
-        Free,
-        walls,
-        PairRule {
-            e_n: 1.0,
-            tc: 0.0,
-            dr_tol: None,
-        },
-        rng,
-    );
-    sim.run_until(f64::INFINITY, (0.2 * n as f64) as u64, &mut ());
-    let after = resident_bytes().unwrap_or(f64::NAN);
-    Ok(((after - before) / n as f64, n))
-}
-
 impl Stage for Stiff {
     type Params = Params;
 
@@ -828,15 +766,15 @@ impl Stage for Stiff {
 
         // S16: the largest system.
         let big = counters(runs[14]);
-        let (bytes, n_big) = big_footprint(p.big_length)?;
-        let mem_ok = bytes.is_nan() || bytes * BIG_N <= BIG_MEMORY_LIMIT;
-        // The resident-set number changes from one analysis to the next, so it decides the
-        // verdict but is not printed (REPORT.md must be reproducible from the cache).
+        let n_big = big.n;
+        let per_particle = big.engine_bytes as f64 / n_big as f64;
+        let mem_ok = per_particle * BIG_N <= BIG_MEMORY_LIMIT;
         push("S16", big.overlaps == 0 && mem_ok, "collisions per CPU second (sampling)", big.collisions_per_second,
-            "completes with zero overlaps; resident growth per particle x 365748 below 2 GiB (the thesis-size system fits in memory)",
-            format!("N = {n_big}: {} collisions in {:.1} CPU s, {} overlaps; memory within the limit: {mem_ok}",
-                big.collisions, big.cpu_seconds, big.overlaps),
-            serde_json::json!({"n": n_big, "overlaps": big.overlaps, "memory_ok": mem_ok}));
+            "completes with zero overlaps; engine heap per particle x 365748 below 2 GiB (the thesis-size system fits in memory)",
+            format!("N = {n_big}: {} collisions in {:.1} CPU s, {} overlaps; engine heap {:.1} MiB ({:.0} B per particle, {:.2} GiB at N = 365748)",
+                big.collisions, big.cpu_seconds, big.overlaps, big.engine_bytes as f64 / 1048576.0, per_particle,
+                per_particle * BIG_N / 1073741824.0),
+            serde_json::json!({"n": n_big, "overlaps": big.overlaps, "engine_bytes_per_particle": per_particle.round(), "memory_ok": mem_ok}));
 
         let failed: Vec<&str> = cases
             .iter()
@@ -864,8 +802,8 @@ impl Stage for Stiff {
         }
         Ok(out
             .figure(Figure::new(vec![Panel::new("stiff cases S1..S16", "case", "pass").with(bars)]))
-            .assume("Runs expected to end in SimError::Collapse (S1-S4 without TC), the hand-placed pairs (S14), the fast-wall annulus (S15) and the memory footprint (S16) run inside the analysis on fixed seeds: the pipeline records a failed run as a stage failure and does not cache it, and positions and process memory are not in any RunResult.")
+            .assume("Runs expected to end in SimError::Collapse (S1-S4 without TC), the hand-placed pairs (S14) and the fast-wall annulus (S15) run inside the analysis on fixed seeds: the pipeline records a failed run as a stage failure and does not cache it, and positions are not in any RunResult.")
             .assume("Overlaps are pairs closer than d (1 - 1e-9) at synchronised snapshots; a transient overlap between snapshots would not be seen.")
-            .assume("Memory (S16) is the growth of the resident set while the largest system is built and run for 0.2 collisions per particle; allocator reuse of freed memory can make it an underestimate. It decides the verdict but is not printed, being different at every analysis; measured once at ci: ~1.8 kB per particle (63.5 MiB for N = 36575). Speeds come from the cached run."))
+            .assume("Memory (S16) is the heap the engine holds (particles, pending events, cell lists and neighbour tables, event tree), recorded in the run; the process's peak resident set adds the observables' buffers and the allocator's slack (`grainflow bench` prints it for the cylinder3d system). Speeds come from the cached run."))
     }
 }
