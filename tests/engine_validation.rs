@@ -410,3 +410,146 @@ fn dilute_periodic_channel_never_overlaps() {
         }
     }
 }
+
+/// A free quadrant grid (x, y >= 0, side 20, periodic z of 10) with no walls, for seam tests.
+fn quadrant_sim(r: Vec<Vect<3>>, v: Vec<Vect<3>>) -> Sim<3, Free, NoWalls> {
+    let len = Vect::<3>::new(20.0, 20.0, 10.0);
+    let n = r.len();
+    let cells =
+        CellGrid::new(Vect::<3>::zeros(), len, [false, false, true], 2.0, 1.0, n).into_quadrant();
+    let rule = PairRule {
+        e_n: 1.0,
+        tc: 0.0,
+        dr_tol: None,
+    };
+    Sim::new(r, v, cells, Free, NoWalls, rule, rng_from_seed(0))
+}
+
+fn close(a: Vect<3>, b: Vect<3>) -> bool {
+    (a - b).norm() < 1e-12
+}
+
+/// Quadrant seams (Hirshfeld & Rapaport 1998): a particle leaving through x = 0 at height y
+/// re-enters through y = 0 at x = y, turned by -90 degrees (position and velocity
+/// components interchanged, signs adjusted); exact to round-off.
+#[test]
+fn quadrant_seam_turns_a_leaving_particle() {
+    let mut sim = quadrant_sim(
+        vec![Vect::<3>::new(0.6, 10.0, 5.0)],
+        vec![Vect::<3>::new(-1.0, 0.0, 0.0)],
+    );
+    sim.run_until(1.0, u64::MAX, &mut ());
+    sim.sync(1.0);
+    let (mut r, mut v) = (Vec::new(), Vec::new());
+    sim.state_into(&mut r, &mut v);
+    assert!(
+        close(r[0], Vect::<3>::new(10.0, 0.4, 5.0)),
+        "r = {:?}",
+        r[0]
+    );
+    assert!(close(v[0], Vect::<3>::new(0.0, 1.0, 0.0)), "v = {:?}", v[0]);
+}
+
+/// Two particles approaching the two seams meet through the rotated image: A at x = 1
+/// moving to -x sees B's +90-degree image at x = -1 moving to +x, contact at t = 0.5, a
+/// head-on elastic exchange; afterwards both move back into the quadrant.
+#[test]
+fn quadrant_pairs_collide_through_the_seam() {
+    let mut sim = quadrant_sim(
+        vec![
+            Vect::<3>::new(1.0, 10.0, 5.0),
+            Vect::<3>::new(10.0, 1.0, 5.0),
+        ],
+        vec![
+            Vect::<3>::new(-1.0, 0.0, 0.0),
+            Vect::<3>::new(0.0, -1.0, 0.0),
+        ],
+    );
+    let mut times = PairTimes(Vec::new());
+    sim.run_until(1.0, u64::MAX, &mut times);
+    assert_eq!(times.0.len(), 1);
+    assert!((times.0[0] - 0.5).abs() < 1e-14);
+    sim.sync(1.0);
+    let (mut r, mut v) = (Vec::new(), Vec::new());
+    sim.state_into(&mut r, &mut v);
+    assert!(
+        close(r[0], Vect::<3>::new(1.0, 10.0, 5.0)) && close(v[0], Vect::<3>::new(1.0, 0.0, 0.0))
+    );
+    assert!(
+        close(r[1], Vect::<3>::new(10.0, 1.0, 5.0)) && close(v[1], Vect::<3>::new(0.0, 1.0, 0.0))
+    );
+}
+
+/// Per radial bin over all batches: number density relative to the mean, and mean V_theta.
+fn radial_profile(r: &grainflow::observe::result::RunResult) -> (Vec<f64>, Vec<f64>) {
+    let s = r.radial.as_ref().expect("radial sums");
+    let bins = s.bins;
+    let mut count = vec![0.0; bins];
+    let mut vt = vec![0.0; bins];
+    for b in &s.batches {
+        for k in 0..bins {
+            count[k] += b.count[k];
+            vt[k] += b.vt[k];
+        }
+    }
+    let dr = (s.r_out - s.r_in) / bins as f64;
+    let area: Vec<f64> = (0..bins)
+        .map(|k| {
+            let (a, b) = (s.r_in + k as f64 * dr, s.r_in + (k + 1) as f64 * dr);
+            s.sector * PI * (b * b - a * a)
+        })
+        .collect();
+    let total: f64 = count.iter().sum::<f64>() / area.iter().sum::<f64>();
+    let density = (0..bins).map(|k| count[k] / area[k] / total).collect();
+    let mean_vt = (0..bins).map(|k| vt[k] / count[k]).collect();
+    (density, mean_vt)
+}
+
+/// The quadrant is valid for azimuthally homogeneous flow (thesis section 3.5): an elastic
+/// gas sheared by the rotating inner cylinder must show the same radial density and
+/// azimuthal-velocity profiles in a quadrant of N/4 particles as in the full annulus.
+/// Tolerances: 0.02 in relative density and 0.08 in V_theta (wall speed omega R_i = 5), about
+/// 3 standard deviations of the difference as measured over seeds 11-13 (seed spread 0.004
+/// and 0.02 per run); a missing seam or a wrong rotation changes the profiles by far more
+/// (particles pile up at the seams, or the azimuthal flow is reversed on re-entry).
+#[test]
+fn quadrant_reproduces_the_full_annulus() {
+    let scene = |n, quadrant| SceneConfig::Cylinder3d {
+        n,
+        r_in: 10.0,
+        r_out: 20.0,
+        length: 10.0,
+        omega_in: 0.5,
+        t_wall: 1.0,
+        ends: grainflow::scenes::Ends::Periodic,
+        quadrant,
+    };
+    let observe = ObserveConfig {
+        radial_bins: Some(5),
+        ..ObserveConfig::default()
+    };
+    let full_n = 3600;
+    let mut profiles = Vec::new();
+    for (n, quadrant) in [(full_n, false), (full_n / 4, true)] {
+        let cfg = RunConfig {
+            scene: scene(n, quadrant),
+            model: elastic(Init::Random),
+            length: length(100.0, 400.0, 1.0),
+            observe: observe.clone(),
+        };
+        let r = run(&cfg, 11, &|_| {}).expect("run");
+        assert_eq!(r.counters.overlaps, 0);
+        profiles.push(radial_profile(&r));
+    }
+    let ((d_full, v_full), (d_q, v_q)) = (&profiles[0], &profiles[1]);
+    for k in 0..d_full.len() {
+        assert!(
+            (d_full[k] - d_q[k]).abs() < 0.02,
+            "density bin {k}: {d_full:?} vs {d_q:?}"
+        );
+        assert!(
+            (v_full[k] - v_q[k]).abs() < 0.08,
+            "V_theta bin {k}: {v_full:?} vs {v_q:?}"
+        );
+    }
+}

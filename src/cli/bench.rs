@@ -155,6 +155,7 @@ fn systems(scale: f64) -> Vec<System> {
                     omega_in: 0.1,
                     t_wall: 1.0,
                     ends: Ends::Reflecting,
+                    quadrant: false,
                 },
                 0.9,
                 Init::Random,

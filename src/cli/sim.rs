@@ -1,9 +1,10 @@
 //! `grainflow sim <scene>`: one simulation from command-line options, one JSON object out.
 
+use crate::pipeline::UserError;
 use crate::scenes::{
     self, CollisionModel, Ends, Init, ObserveConfig, OuterWall, RunConfig, RunLength, SceneConfig,
 };
-use anyhow::{bail, Result};
+use anyhow::Result;
 use clap::{Args, ValueEnum};
 use serde_json::json;
 use std::f64::consts::PI;
@@ -114,28 +115,36 @@ pub struct SimArgs {
     /// cylinder3d: axial ends.
     #[arg(long, value_enum, default_value_t = EndsKind::Periodic)]
     pub ends: EndsKind,
-    /// cylinder3d: a quarter annulus with rotating periodic seams (not implemented yet).
+    /// cylinder3d: simulate one quarter of the annulus (x, y >= 0) with 90-degree rotating
+    /// periodic seams; --n counts the quarter's particles, --nu is unchanged.
     #[arg(long)]
     pub quadrant: bool,
+}
+
+/// A bad option: reported on one line, exit code 2.
+macro_rules! bad {
+    ($($arg:tt)*) => {
+        return Err(UserError::new(format!($($arg)*)).into())
+    };
 }
 
 fn count(n: Option<usize>, nu: Option<f64>, per_unit_nu: f64, scene: &str) -> Result<usize> {
     match (n, nu) {
         (Some(n), _) => Ok(n),
         (None, Some(nu)) if nu > 0.0 && nu.is_finite() => Ok((nu * per_unit_nu).round() as usize),
-        (None, Some(nu)) => bail!("invalid --nu {nu}: allowed (0, 0.85)"),
-        (None, None) => bail!("missing --n or --nu: {scene} needs one of them"),
+        (None, Some(nu)) => bad!("invalid --nu {nu}: allowed (0, 0.85)"),
+        (None, None) => bad!("missing --n or --nu: {scene} needs one of them"),
     }
 }
 
 impl SimArgs {
     /// The run configuration these options describe.
     pub fn config(&self) -> Result<RunConfig> {
-        if self.quadrant {
-            bail!("invalid --quadrant: the rotating-seam quadrant domain is not implemented; run the full annulus");
+        if self.quadrant && !matches!(self.scene, SceneKind::Cylinder3d) {
+            bad!("invalid --quadrant: only cylinder3d has the quadrant domain");
         }
         if !(self.cpp > 0.0 && self.cpp.is_finite()) {
-            bail!(
+            bad!(
                 "invalid --collisions-per-particle {}: allowed > 0",
                 self.cpp
             );
@@ -176,7 +185,8 @@ impl SimArgs {
             }
             SceneKind::Cylinder3d => {
                 let length = self.length.unwrap_or(100.0);
-                let volume = (self.r_out * self.r_out - self.r_in * self.r_in) * length;
+                let sector = if self.quadrant { 0.25 } else { 1.0 };
+                let volume = sector * (self.r_out * self.r_out - self.r_in * self.r_in) * length;
                 let n = count(self.n, self.nu, 6.0 * volume, "cylinder3d")?;
                 let ends = match self.ends {
                     EndsKind::Periodic => Ends::Periodic,
@@ -190,6 +200,7 @@ impl SimArgs {
                     omega_in: self.omega_in,
                     t_wall: self.t_wall,
                     ends,
+                    quadrant: self.quadrant,
                 }
             }
         };

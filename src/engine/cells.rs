@@ -1,7 +1,11 @@
 //! The cell grid: a box [lo, lo + len) split into cells no narrower than one diameter, each
 //! with a doubly linked list of the particles whose centres lie inside. Neighbour cells and the
 //! slabs of new neighbours entered at a crossing are precomputed per cell, so the hot path only
-//! walks index arrays. Periodic axes wrap; the others end at the walls.
+//! walks index arrays. Periodic axes wrap; the others end at the walls, except in the quadrant
+//! domain, where the faces x = 0 and y = 0 are rotating seams: the cells beyond a seam are
+//! the real cells along the other seam seen through a 90-degree rotation about the z axis
+//! (Hirshfeld & Rapaport 1998), and a neighbour-table entry carries that rotation in its top
+//! two bits.
 
 use super::Vect;
 
@@ -13,6 +17,68 @@ const NONE: u32 = u32::MAX;
 /// period. With three cells an approaching pair met through the other image unseen; with
 /// four, two particles on opposite faces sit exactly half a period apart, a tie.
 pub const MIN_PERIODIC_CELLS: usize = 5;
+
+/// Top two bits of a neighbour-table entry: the rotation about the z axis under which the
+/// cell's particles are seen (quadrant seams), see [`Rotation`].
+const ROT_SHIFT: u32 = 30;
+const CELL_MASK: u32 = (1 << ROT_SHIFT) - 1;
+
+/// A rotation about the z axis by a multiple of 90 degrees, acting on axes 0 and 1.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Rotation {
+    Identity = 0,
+    /// +90 degrees: (x, y) -> (-y, x).
+    Plus = 1,
+    /// -90 degrees: (x, y) -> (y, -x).
+    Minus = 2,
+    /// 180 degrees: (x, y) -> (-x, -y).
+    Half = 3,
+}
+
+impl Rotation {
+    pub const ALL: [Rotation; 4] = [
+        Rotation::Identity,
+        Rotation::Plus,
+        Rotation::Minus,
+        Rotation::Half,
+    ];
+
+    fn from_bits(bits: u32) -> Rotation {
+        Rotation::ALL[bits as usize & 3]
+    }
+
+    /// The rotation that undoes this one.
+    #[inline(always)]
+    pub fn inverse(self) -> Rotation {
+        match self {
+            Rotation::Plus => Rotation::Minus,
+            Rotation::Minus => Rotation::Plus,
+            r => r,
+        }
+    }
+
+    /// Rotate a position or velocity.
+    #[inline(always)]
+    pub fn apply<const D: usize>(self, mut v: Vect<D>) -> Vect<D> {
+        let (x, y) = (v[0], v[1]);
+        match self {
+            Rotation::Identity => {}
+            Rotation::Plus => {
+                v[0] = -y;
+                v[1] = x;
+            }
+            Rotation::Minus => {
+                v[0] = y;
+                v[1] = -x;
+            }
+            Rotation::Half => {
+                v[0] = -x;
+                v[1] = -y;
+            }
+        }
+        v
+    }
+}
 
 #[derive(Clone, Debug)]
 pub struct CellGrid<const D: usize> {
@@ -34,6 +100,8 @@ pub struct CellGrid<const D: usize> {
     slabs: Vec<u32>,
     n_neigh: usize,
     n_slab: usize,
+    /// Quadrant domain: the lower faces of axes 0 and 1 are rotating seams.
+    pub quadrant: bool,
 }
 
 impl<const D: usize> CellGrid<D> {
@@ -97,9 +165,46 @@ impl<const D: usize> CellGrid<D> {
             slabs: vec![NONE; cells * 2 * D * n_slab],
             n_neigh,
             n_slab,
+            quadrant: false,
         };
         grid.build_tables();
         grid
+    }
+
+    /// The same grid as the quadrant x >= 0, y >= 0 of a domain symmetric under 90-degree
+    /// rotations about the z axis: the faces x = 0 and y = 0 become rotating seams. The grid
+    /// must start at x = y = 0 and be square in (x, y); cells are made square in (x, y) (the
+    /// larger of the two widths) so that the rotation maps cells onto cells.
+    pub fn into_quadrant(mut self) -> Self {
+        assert!(D >= 2, "the quadrant needs two rotating axes");
+        assert!(
+            self.lo[0] == 0.0 && self.lo[1] == 0.0 && self.len[0] == self.len[1],
+            "the quadrant grid starts at the z axis and is square in (x, y)"
+        );
+        assert!(
+            !self.periodic[0] && !self.periodic[1],
+            "the seams replace periodicity"
+        );
+        let k = self.dims[0].min(self.dims[1]);
+        self.dims[0] = k;
+        self.dims[1] = k;
+        self.width[0] = self.len[0] / k as f64;
+        self.width[1] = self.width[0];
+        self.stride = [1usize; D];
+        for a in 1..D {
+            self.stride[a] = self.stride[a - 1] * self.dims[a - 1];
+        }
+        let cells: usize = self.dims.iter().product();
+        assert!(
+            cells <= CELL_MASK as usize,
+            "too many cells for tagged entries"
+        );
+        self.head = vec![NONE; cells];
+        self.neighbours = vec![NONE; cells * self.n_neigh];
+        self.slabs = vec![NONE; cells * 2 * D * self.n_slab];
+        self.quadrant = true;
+        self.build_tables();
+        self
     }
 
     /// Heap memory of the lists and tables, in bytes.
@@ -131,25 +236,35 @@ impl<const D: usize> CellGrid<D> {
         (0..D).map(|a| c[a] as usize * self.stride[a]).sum()
     }
 
-    fn coords_of(&self, mut idx: usize) -> [i32; D] {
-        let mut c = [0i32; D];
-        for a in 0..D {
-            c[a] = (idx % self.dims[a]) as i32;
-            idx /= self.dims[a];
-        }
-        c
+    fn coords_of(&self, idx: usize) -> [i32; D] {
+        std::array::from_fn(|a| ((idx / self.stride[a]) % self.dims[a]) as i32)
     }
 
-    /// The cell at `base + offset`, wrapped, or NONE outside a non-periodic grid.
+    /// The cell at `base + offset`, wrapped, or NONE outside a non-periodic grid. In the
+    /// quadrant, a cell beyond a seam is the real cell it is the rotated image of, tagged
+    /// with the rotation that carries that cell's particles there.
     fn offset_cell(&self, base: &[i32; D], off: &[i32; D]) -> u32 {
-        let mut c = [0i32; D];
-        for a in 0..D {
-            match self.wrap(a, base[a] + off[a]) {
-                Some(w) => c[a] = w,
+        let mut c: [i32; D] = std::array::from_fn(|a| base[a] + off[a]);
+        let mut rot = Rotation::Identity;
+        if self.quadrant {
+            // Beyond x = 0 (column -1, row y): real cell (row y, column 0) turned by +90
+            // degrees; beyond y = 0: real cell (column 0, row x) turned by -90; beyond both:
+            // cell (0, 0) turned by 180.
+            let (x, y) = (c[0], c[1]);
+            (c[0], c[1], rot) = match (x < 0, y < 0) {
+                (false, false) => (x, y, Rotation::Identity),
+                (true, false) => (y, -1 - x, Rotation::Plus),
+                (false, true) => (-1 - y, x, Rotation::Minus),
+                (true, true) => (-1 - x, -1 - y, Rotation::Half),
+            };
+        }
+        for (a, ca) in c.iter_mut().enumerate() {
+            match self.wrap(a, *ca) {
+                Some(w) => *ca = w,
                 None => return NONE,
             }
         }
-        self.index_of(&c) as u32
+        self.index_of(&c) as u32 | (rot as u32) << ROT_SHIFT
     }
 
     fn build_tables(&mut self) {
@@ -172,10 +287,8 @@ impl<const D: usize> CellGrid<D> {
             for a in 0..D {
                 for (dir, s) in [(0usize, -1i32), (1, 1)] {
                     let slot = (cell * 2 * D + 2 * a + dir) * self.n_slab;
-                    let mut m = 0;
-                    for off in offsets.iter().filter(|o| o[a] == s) {
+                    for (m, off) in offsets.iter().filter(|o| o[a] == s).enumerate() {
                         self.slabs[slot + m] = self.offset_cell(&base, off);
-                        m += 1;
                     }
                 }
             }
@@ -230,7 +343,7 @@ impl<const D: usize> CellGrid<D> {
     }
 
     /// Whether leaving the cell through this face leaves a non-periodic grid (never happens:
-    /// a wall comes first).
+    /// a wall comes first). The quadrant's seams are not outer faces.
     #[inline(always)]
     pub fn is_outer_face(&self, i: usize, axis: usize, up: bool) -> bool {
         let c = self.coord[i][axis];
@@ -238,8 +351,35 @@ impl<const D: usize> CellGrid<D> {
             && if up {
                 c + 1 >= self.dims[axis] as i32
             } else {
-                c == 0
+                c == 0 && !(self.quadrant && axis < 2)
             }
+    }
+
+    /// Whether leaving the cell through this face crosses a quadrant seam.
+    #[inline(always)]
+    pub fn is_seam(&self, i: usize, axis: usize, up: bool) -> bool {
+        self.quadrant && axis < 2 && !up && self.coord[i][axis] == 0
+    }
+
+    /// Carry particle `i` across the seam it is leaving through (axis 0: x = 0, axis 1:
+    /// y = 0) into the rotated image of its cell along the other seam; returns the rotation
+    /// to apply to its position and velocity.
+    pub fn cross_seam(&mut self, i: usize, axis: usize) -> Rotation {
+        self.remove(i);
+        let mut c = self.coord[i];
+        let rot = if axis == 0 {
+            // (0, y) -> (y, 0): turned by -90 degrees.
+            c[0] = c[1];
+            c[1] = 0;
+            Rotation::Minus
+        } else {
+            // (x, 0) -> (0, x): turned by +90 degrees.
+            c[1] = c[0];
+            c[0] = 0;
+            Rotation::Plus
+        };
+        self.insert(i, c);
+        rot
     }
 
     /// Move particle `i` one cell along `axis`; returns the periodic shift to apply to its
@@ -279,14 +419,20 @@ impl<const D: usize> CellGrid<D> {
         &self.slabs[slot..slot + self.n_slab]
     }
 
-    /// Walk the particles of `cell` (NONE-terminated list).
+    /// Walk the particles of a neighbour-table entry (NONE-terminated list).
     #[inline(always)]
-    pub fn first(&self, cell: u32) -> u32 {
-        if cell == NONE {
+    pub fn first(&self, entry: u32) -> u32 {
+        if entry == NONE {
             NONE
         } else {
-            self.head[cell as usize]
+            self.head[(entry & CELL_MASK) as usize]
         }
+    }
+
+    /// The rotation under which a neighbour-table entry's particles are seen.
+    #[inline(always)]
+    pub fn rotation(entry: u32) -> Rotation {
+        Rotation::from_bits(entry >> ROT_SHIFT)
     }
 
     #[inline(always)]

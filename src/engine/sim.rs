@@ -4,7 +4,7 @@
 //! made stale by the partner's later collision is recognised when it surfaces and re-predicted,
 //! never searched for and deleted.
 
-use super::cells::{CellGrid, END};
+use super::cells::{CellGrid, Rotation, END};
 use super::pair::PairRule;
 use super::queue::EventTree;
 use super::random::EngineRng;
@@ -270,6 +270,16 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
     fn cross_cell(&mut self, i: usize, axis: usize, up: bool) {
         self.counters.cell_crossings += 1;
         self.drift(i);
+        if self.cells.is_seam(i, axis, up) {
+            // Quadrant seam: re-enter through the other seam, turned by 90 degrees; the
+            // whole neighbourhood changes, so predict afresh.
+            let rot = self.cells.cross_seam(i, axis);
+            let p = &mut self.p[i];
+            p.r = rot.apply(p.r);
+            p.v = rot.apply(p.v);
+            self.predict(i);
+            return;
+        }
         let shift = self.cells.step(i, axis, up);
         self.p[i].r[axis] += shift;
         self.cross[i] = self.next_crossing(i);
@@ -287,7 +297,8 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
         self.drift(i);
         self.drift(j);
         let t = self.t;
-        let rij = self.cells.min_image(self.p[j].r - self.p[i].r);
+        let rot = self.image_of(i, j);
+        let rij = self.cells.min_image(rot.apply(self.p[j].r) - self.p[i].r);
         let interval = (t - self.last_coll[i]).min(t - self.last_coll[j]);
         if interval < self.counters.min_interval {
             self.counters.min_interval = interval;
@@ -300,14 +311,9 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
             e = 1.0;
             self.counters.tc_activations += 1;
         }
-        let (vi, vj) = if i < j {
-            let (a, b) = self.p.split_at_mut(j);
-            (&mut a[i].v, &mut b[0].v)
-        } else {
-            let (a, b) = self.p.split_at_mut(i);
-            (&mut b[0].v, &mut a[j].v)
-        };
-        let dv = PairRule::collide(e, &rij, vi, vj);
+        let mut vj = rot.apply(self.p[j].v);
+        let dv = PairRule::collide(e, &rij, &mut self.p[i].v, &mut vj);
+        self.p[j].v = rot.inverse().apply(vj);
         self.counters.collisions += 1;
         self.p[i].count = self.p[i].count.wrapping_add(1);
         self.p[j].count = self.p[j].count.wrapping_add(1);
@@ -347,6 +353,21 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
         self.predict(i);
     }
 
+    /// The rotation under which `j` is seen from `i` at contact: the identity except across
+    /// a quadrant seam, where it is the image closest to `i`.
+    #[inline(always)]
+    fn image_of(&self, i: usize, j: usize) -> Rotation {
+        if !self.cells.quadrant {
+            return Rotation::Identity;
+        }
+        let (ri, rj) = (self.p[i].r, self.p[j].r);
+        let dist = |rot: Rotation| self.cells.min_image(rot.apply(rj) - ri).norm_squared();
+        Rotation::ALL
+            .into_iter()
+            .min_by(|&a, &b| dist(a).total_cmp(&dist(b)))
+            .unwrap_or(Rotation::Identity)
+    }
+
     fn next_crossing(&self, i: usize) -> Crossing {
         let mut best = Crossing {
             time: f64::INFINITY,
@@ -369,13 +390,15 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
         best
     }
 
-    /// Earliest collision of `i` (at the current time) with the particles of `cell`, folded
-    /// into `best`.
+    /// Earliest collision of `i` (at the current time) with the particles of a neighbour
+    /// table entry (a cell, seen through a rotation across a quadrant seam), folded into
+    /// `best`.
     #[inline(always)]
-    fn scan_cell(&self, i: usize, cell: u32, best: &mut Pending) {
+    fn scan_cell(&self, i: usize, entry: u32, best: &mut Pending) {
         let t = self.t;
         let pi = self.p[i];
-        let mut j = self.cells.first(cell);
+        let rot = CellGrid::<D>::rotation(entry);
+        let mut j = self.cells.first(entry);
         while j != END {
             let ju = j as usize;
             let pj = &self.p[ju];
@@ -385,6 +408,10 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
                 let dt = t - pj.t;
                 if dt != 0.0 {
                     self.stream.drift(&mut rj, &mut vj, dt);
+                }
+                if rot != Rotation::Identity {
+                    rj = rot.apply(rj);
+                    vj = rot.apply(vj);
                 }
                 let d = self.cells.min_image(rj - pi.r);
                 let dv = vj - pi.v;
@@ -551,10 +578,12 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
         for i in 0..self.n() {
             let cell = self.cells.cell_index(i);
             for &nc in self.cells.neighbours(cell) {
+                let rot = CellGrid::<D>::rotation(nc);
                 let mut j = self.cells.first(nc);
                 while j != END {
                     if (j as usize) > i {
-                        let d = self.cells.min_image(self.p[j as usize].r - self.p[i].r);
+                        let rj = rot.apply(self.p[j as usize].r);
+                        let d = self.cells.min_image(rj - self.p[i].r);
                         if d.norm_squared() < limit {
                             n += 1;
                         }

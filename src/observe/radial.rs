@@ -4,6 +4,7 @@
 
 use super::probe::Probe;
 use super::result::{RadialBatch, RadialSums, RunResult};
+use crate::engine::cells::Rotation;
 use crate::engine::{Observer, Vect};
 
 pub struct RadialProbe<const D: usize> {
@@ -12,6 +13,7 @@ pub struct RadialProbe<const D: usize> {
     bins: usize,
     axial: usize,
     length: f64,
+    sector: f64,
     batch: Option<usize>,
     batches: Vec<RadialBatch>,
     last_pos: Vec<Vect<D>>,
@@ -48,11 +50,20 @@ impl<const D: usize> RadialProbe<D> {
             bins,
             axial,
             length,
+            sector: 1.0,
             batch: None,
             batches: vec![batch; batches],
             last_pos: vec![Vect::<D>::zeros(); n],
             seen: vec![false; n],
         }
+    }
+
+    /// Record that the system is the fraction `sector` of the annulus (0.25: the quadrant,
+    /// whose particles re-enter turned by 90 degrees, so a flight is measured to the nearest
+    /// rotated image of its start).
+    pub fn with_sector(mut self, sector: f64) -> Self {
+        self.sector = sector;
+        self
     }
 
     #[inline(always)]
@@ -70,13 +81,25 @@ impl<const D: usize> RadialProbe<D> {
 
     fn flight(&mut self, k: usize, r: Vect<D>) {
         if let (Some(b), true) = (self.batch, self.seen[k]) {
-            let mut d = r - self.last_pos[k];
-            if D == 3 {
-                d[2] -= self.length * (d[2] / self.length).round();
-            }
+            let start = self.last_pos[k];
+            let length = |rot: Rotation| {
+                let mut d = r - rot.apply(start);
+                if D == 3 {
+                    d[2] -= self.length * (d[2] / self.length).round();
+                }
+                d.norm()
+            };
+            let flight = if self.sector < 1.0 {
+                Rotation::ALL
+                    .into_iter()
+                    .map(length)
+                    .fold(f64::INFINITY, f64::min)
+            } else {
+                length(Rotation::Identity)
+            };
             let bin = self.bin(&r);
             self.batches[b].flights[bin] += 1.0;
-            self.batches[b].flight_len[bin] += d.norm();
+            self.batches[b].flight_len[bin] += flight;
         }
         self.last_pos[k] = r;
         self.seen[k] = true;
@@ -134,6 +157,7 @@ impl<const D: usize> Probe<D> for RadialProbe<D> {
             bins: self.bins,
             axial_bins: self.axial,
             length: self.length,
+            sector: self.sector,
             batches: self.batches,
         });
     }

@@ -123,6 +123,9 @@ pub struct RadialSums {
     /// 1 for 2D and for radial-only 3D profiles.
     pub axial_bins: usize,
     pub length: f64,
+    /// Fraction of the full annulus simulated: 1, or 0.25 for the quadrant domain. A bin's
+    /// volume is `sector` times its full-annulus volume.
+    pub sector: f64,
     pub batches: Vec<RadialBatch>,
 }
 

@@ -40,7 +40,9 @@ pub enum SceneConfig {
         t_wall: f64,
         outer: OuterWall,
     },
-    /// Chapters 3, 5: coaxial cylinders of length `length`, thermal radial walls.
+    /// Chapters 3, 5: coaxial cylinders of length `length`, thermal radial walls; with
+    /// `quadrant`, one quarter of the annulus (x, y >= 0) with 90-degree rotating periodic
+    /// seams (Hirshfeld & Rapaport 1998), `n` counting the quarter's particles.
     Cylinder3d {
         n: usize,
         r_in: f64,
@@ -49,6 +51,8 @@ pub enum SceneConfig {
         omega_in: f64,
         t_wall: f64,
         ends: Ends,
+        #[serde(default)]
+        quadrant: bool,
     },
 }
 
@@ -241,14 +245,18 @@ impl SceneConfig {
                 r_in,
                 r_out,
                 length,
+                quadrant,
                 ..
-            } => n as f64 / (6.0 * (r_out * r_out - r_in * r_in) * length),
+            } => {
+                let sector = if quadrant { 0.25 } else { 1.0 };
+                n as f64 / (6.0 * sector * (r_out * r_out - r_in * r_in) * length)
+            }
         }
     }
 
     fn validate(&self) -> Result<(), SimError> {
         let n = self.n();
-        check(n >= 1 && n <= 50_000_000, "n", n as f64, "1 to 5e7")?;
+        check((1..=50_000_000).contains(&n), "n", n as f64, "1 to 5e7")?;
         match *self {
             SceneConfig::Box { dim, nu, .. } => {
                 check(dim == 2 || dim == 3, "dim", dim as f64, "2 or 3")?;

@@ -156,6 +156,7 @@ pub fn run(
             omega_in,
             t_wall,
             ends,
+            quadrant,
         } => {
             let reflecting = ends == Ends::Reflecting;
             let ends_planes = reflecting.then_some((0.5, length - 0.5));
@@ -173,10 +174,21 @@ pub fn run(
             } else {
                 (0.0, length)
             };
-            let lo = SVector::<f64, 3>::new(-b, -b, z0);
-            let len = SVector::<f64, 3>::new(2.0 * b, 2.0 * b, lz);
+            // The quadrant's centres start half a diameter from both seams, so no particle
+            // overlaps another's rotated image.
+            let (xy0, side, sector, margin) = if quadrant {
+                (0.0, b, 0.25, 0.5)
+            } else {
+                (-b, 2.0 * b, 1.0, f64::NEG_INFINITY)
+            };
+            let lo = SVector::<f64, 3>::new(xy0, xy0, z0);
+            let len = SVector::<f64, 3>::new(side, side, lz);
             let periodic = [false, false, !reflecting];
-            let inside = move |p: &Vect<3>| (a * a..=b * b).contains(&(p[0] * p[0] + p[1] * p[1]));
+            let inside = move |p: &Vect<3>| {
+                p[0] >= margin
+                    && p[1] >= margin
+                    && (a * a..=b * b).contains(&(p[0] * p[0] + p[1] * p[1]))
+            };
             let region = Region {
                 lo,
                 len,
@@ -185,7 +197,10 @@ pub fn run(
             };
             let r = place(n, nu, cfg.model.init, &region, &mut rng)?;
             let v = velocities::<3>(n, t_wall, false, &mut rng);
-            let cells = grid(lo, len, periodic, n, PI * (b * b - a * a) * lz);
+            let mut cells = grid(lo, len, periodic, n, sector * PI * (b * b - a * a) * lz);
+            if quadrant {
+                cells = cells.into_quadrant();
+            }
             let radial = cfg.observe.radial_bins.map(|bins| {
                 RadialProbe::<3>::new(
                     n,
@@ -196,6 +211,7 @@ pub fn run(
                     length,
                     nb,
                 )
+                .with_sector(sector)
             });
             driver.run(
                 Sim::new(r, v, cells, Free, walls, rule, rng),

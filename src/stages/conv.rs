@@ -229,6 +229,7 @@ fn cylinder_run(c: &Ch5, tc: f64, length: RunLength) -> RunConfig {
             omega_in: c.omega_in,
             t_wall: 1.0,
             ends: Ends::Periodic,
+            quadrant: false,
         },
         model: CollisionModel {
             e_n: c.e_n,

@@ -157,6 +157,7 @@ fn big_scene(length: f64) -> SceneConfig {
         omega_in: 0.1,
         t_wall: 1.0,
         ends: Ends::Periodic,
+        quadrant: false,
     }
 }
 

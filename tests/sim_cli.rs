@@ -1,0 +1,138 @@
+//! The `grainflow sim` command-line contract (issue 2): one JSON object with the agreed keys
+//! for every scene, the quadrant domain, and a one-line exit-2 error naming the option for
+//! bad arguments or impossible states.
+
+use std::process::{Command, Output};
+
+fn sim(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_grainflow"))
+        .arg("sim")
+        .args(args)
+        .output()
+        .expect("the binary runs")
+}
+
+fn json(args: &[&str]) -> serde_json::Value {
+    let out = sim(args);
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("one JSON object on stdout")
+}
+
+const KEYS: [&str; 13] = [
+    "collisions",
+    "events",
+    "wall_collisions",
+    "cpu_seconds",
+    "collisions_per_second",
+    "temperature",
+    "temperature_final",
+    "pressure_z",
+    "overlaps",
+    "energy_drift",
+    "min_collision_interval",
+    "tc_activations",
+    "n",
+];
+
+/// Every scene answers with every contract key; the elastic box reports an energy drift at
+/// round-off and a compressibility factor, the others null where the quantity is undefined.
+#[test]
+fn every_scene_prints_the_contract_keys() {
+    let runs: [&[&str]; 4] = [
+        &["box", "--dim", "2", "--n", "400", "--nu", "0.3", "--series"],
+        &[
+            "channel2d",
+            "--width",
+            "20",
+            "--length",
+            "40",
+            "--n",
+            "100",
+            "--beta-w",
+            "-0.9",
+        ],
+        &[
+            "annulus2d",
+            "--r-in",
+            "10",
+            "--r-out",
+            "20",
+            "--nu",
+            "0.2",
+            "--omega-in",
+            "0.5",
+        ],
+        &[
+            "cylinder3d",
+            "--r-in",
+            "10",
+            "--r-out",
+            "15",
+            "--length",
+            "10",
+            "--nu",
+            "0.2",
+            "--quadrant",
+        ],
+    ];
+    for args in runs {
+        let mut all = args.to_vec();
+        all.extend(["--collisions-per-particle", "20", "--seed", "3", "--json"]);
+        let v = json(&all);
+        for k in KEYS {
+            assert!(v.get(k).is_some(), "{args:?}: no `{k}` in {v}");
+        }
+        assert_eq!(v["overlaps"], 0, "{args:?}");
+        assert!(v["collisions"].as_u64().unwrap() > 0, "{args:?}");
+    }
+    let b = json(&[
+        "box",
+        "--dim",
+        "2",
+        "--n",
+        "400",
+        "--nu",
+        "0.3",
+        "--series",
+        "--collisions-per-particle",
+        "20",
+        "--json",
+    ]);
+    assert!(b["energy_drift"].as_f64().unwrap() < 1e-10);
+    assert!(b["pressure_z"].as_f64().unwrap() > 1.0);
+    assert!(
+        b["series"]["t"].as_array().unwrap().len()
+            == b["series"]["temperature"].as_array().unwrap().len()
+    );
+}
+
+/// Bad arguments and impossible states: exit 2, one line, the option named.
+#[test]
+fn bad_arguments_name_the_option() {
+    let cases: [(&[&str], &str); 5] = [
+        (&["box", "--quadrant"], "--quadrant"),
+        (&["channel2d", "--n", "10", "--beta-w", "-3"], "beta_w"),
+        (&["channel2d", "--n", "10", "--length", "3"], "length"),
+        (&["box", "--e-n", "1.5"], "e_n"),
+        (&["box", "--dim", "3", "--n", "1000", "--nu", "0.7"], "nu"),
+    ];
+    for (args, needle) in cases {
+        let out = sim(args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(
+            err.contains(needle),
+            "{args:?}: expected `{needle}` in {err}"
+        );
+        assert_eq!(
+            err.lines().filter(|l| !l.trim().is_empty()).count(),
+            1,
+            "{err}"
+        );
+        assert!(!err.contains("panicked"));
+    }
+}
