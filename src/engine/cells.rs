@@ -93,10 +93,18 @@ pub struct CellGrid<const D: usize> {
     prev: Vec<u32>,
     /// Cell coordinates of each particle.
     pub coord: Vec<[i32; D]>,
-    /// Per cell, 3^D neighbour cells (itself included), NONE where the grid ends.
+    /// Index offsets of the 3^D neighbours of an interior cell (itself included), and of the
+    /// 3^(D-1) cells that become neighbours on entering it along (axis, direction).
+    offsets: Vec<i64>,
+    slab_offsets: Vec<i64>,
+    /// Boundary cells only (a face on a wrap, a wall or a seam): the row of each cell in the
+    /// tables below, NONE for interior cells. Interior neighbours are computed from the
+    /// offsets, so the tables stay small enough to stay in cache.
+    row: Vec<u32>,
+    /// Per boundary cell, its 3^D neighbour entries, NONE where the grid ends.
     neighbours: Vec<u32>,
-    /// Per cell and (axis, direction), the 3^(D-1) cells that become neighbours when a
-    /// particle enters this cell moving along `axis` in `direction`.
+    /// Per boundary cell and (axis, direction), the 3^(D-1) entries that become neighbours
+    /// when a particle enters the cell moving along `axis` in `direction`.
     slabs: Vec<u32>,
     n_neigh: usize,
     n_slab: usize,
@@ -161,8 +169,11 @@ impl<const D: usize> CellGrid<D> {
             next: vec![NONE; n],
             prev: vec![NONE; n],
             coord: vec![[0; D]; n],
-            neighbours: vec![NONE; cells * n_neigh],
-            slabs: vec![NONE; cells * 2 * D * n_slab],
+            offsets: Vec::new(),
+            slab_offsets: Vec::new(),
+            row: vec![NONE; cells],
+            neighbours: Vec::new(),
+            slabs: Vec::new(),
             n_neigh,
             n_slab,
             quadrant: false,
@@ -200,8 +211,7 @@ impl<const D: usize> CellGrid<D> {
             "too many cells for tagged entries"
         );
         self.head = vec![NONE; cells];
-        self.neighbours = vec![NONE; cells * self.n_neigh];
-        self.slabs = vec![NONE; cells * 2 * D * self.n_slab];
+        self.row = vec![NONE; cells];
         self.quadrant = true;
         self.build_tables();
         self
@@ -212,8 +222,10 @@ impl<const D: usize> CellGrid<D> {
         4 * (self.head.capacity()
             + self.next.capacity()
             + self.prev.capacity()
+            + self.row.capacity()
             + self.neighbours.capacity()
             + self.slabs.capacity())
+            + 8 * (self.offsets.capacity() + self.slab_offsets.capacity())
             + self.coord.capacity() * std::mem::size_of::<[i32; D]>()
     }
 
@@ -279,20 +291,47 @@ impl<const D: usize> CellGrid<D> {
                 o
             })
             .collect();
+        let linear =
+            |o: &[i32; D]| -> i64 { (0..D).map(|a| o[a] as i64 * self.stride[a] as i64).sum() };
+        self.offsets = offsets.iter().map(linear).collect();
+        self.slab_offsets.clear();
+        for a in 0..D {
+            for s in [-1i32, 1] {
+                let slab = offsets.iter().filter(|o| o[a] == s).map(linear);
+                self.slab_offsets.extend(slab);
+            }
+        }
+        self.neighbours.clear();
+        self.slabs.clear();
+        let mut rows = 0u32;
         for cell in 0..cells {
             let base = self.coords_of(cell);
-            for (k, off) in offsets.iter().enumerate() {
-                self.neighbours[cell * self.n_neigh + k] = self.offset_cell(&base, off);
+            if self.is_interior(&base) {
+                self.row[cell] = NONE;
+                continue;
+            }
+            self.row[cell] = rows;
+            rows += 1;
+            for off in &offsets {
+                self.neighbours.push(self.offset_cell(&base, off));
             }
             for a in 0..D {
-                for (dir, s) in [(0usize, -1i32), (1, 1)] {
-                    let slot = (cell * 2 * D + 2 * a + dir) * self.n_slab;
-                    for (m, off) in offsets.iter().filter(|o| o[a] == s).enumerate() {
-                        self.slabs[slot + m] = self.offset_cell(&base, off);
+                for s in [-1i32, 1] {
+                    for off in offsets.iter().filter(|o| o[a] == s) {
+                        self.slabs.push(self.offset_cell(&base, off));
                     }
                 }
             }
         }
+        self.neighbours.shrink_to_fit();
+        self.slabs.shrink_to_fit();
+    }
+
+    /// Whether every neighbour of the cell at `c` is the plain translate (no wrap, wall or
+    /// seam in reach).
+    #[inline(always)]
+    fn is_interior(&self, c: &[i32; D]) -> bool {
+        (0..D).all(|a| c[a] >= 1 && c[a] + 2 <= self.dims[a] as i32)
     }
 
     /// Cell coordinates of a position, clamped into the grid.
@@ -406,17 +445,36 @@ impl<const D: usize> CellGrid<D> {
         self.index_of(&self.coord[i])
     }
 
-    /// The 3^D cells around `cell`.
+    /// The 3^D neighbour entries of the cell at coordinates `c` (itself included).
     #[inline(always)]
-    pub fn neighbours(&self, cell: usize) -> &[u32] {
-        &self.neighbours[cell * self.n_neigh..(cell + 1) * self.n_neigh]
+    pub fn neighbours(&self, c: &[i32; D]) -> Entries<'_> {
+        let cell = self.index_of(c);
+        if self.is_interior(c) {
+            Entries::Offsets {
+                base: cell as i64,
+                offsets: self.offsets.iter(),
+            }
+        } else {
+            let row = self.row[cell] as usize * self.n_neigh;
+            Entries::Table(self.neighbours[row..row + self.n_neigh].iter())
+        }
     }
 
-    /// The cells that became neighbours after entering `cell` along `axis`, direction `up`.
+    /// The entries that became neighbours after entering the cell at `c` along `axis`,
+    /// direction `up`.
     #[inline(always)]
-    pub fn slab(&self, cell: usize, axis: usize, up: bool) -> &[u32] {
-        let slot = (cell * 2 * D + 2 * axis + up as usize) * self.n_slab;
-        &self.slabs[slot..slot + self.n_slab]
+    pub fn slab(&self, c: &[i32; D], axis: usize, up: bool) -> Entries<'_> {
+        let cell = self.index_of(c);
+        let k = (2 * axis + up as usize) * self.n_slab;
+        if self.is_interior(c) {
+            Entries::Offsets {
+                base: cell as i64,
+                offsets: self.slab_offsets[k..k + self.n_slab].iter(),
+            }
+        } else {
+            let row = self.row[cell] as usize * 2 * D * self.n_slab + k;
+            Entries::Table(self.slabs[row..row + self.n_slab].iter())
+        }
     }
 
     /// Walk the particles of a neighbour-table entry (NONE-terminated list).
@@ -457,6 +515,27 @@ impl<const D: usize> CellGrid<D> {
     }
 }
 
+/// Neighbour entries of one cell: translates of an interior cell, or a boundary cell's row.
+pub enum Entries<'a> {
+    Offsets {
+        base: i64,
+        offsets: std::slice::Iter<'a, i64>,
+    },
+    Table(std::slice::Iter<'a, u32>),
+}
+
+impl Iterator for Entries<'_> {
+    type Item = u32;
+
+    #[inline(always)]
+    fn next(&mut self) -> Option<u32> {
+        match self {
+            Entries::Offsets { base, offsets } => offsets.next().map(|&o| (*base + o) as u32),
+            Entries::Table(t) => t.next().copied(),
+        }
+    }
+}
+
 /// End-of-list marker for [`CellGrid::first`] / [`CellGrid::after`].
 pub const END: u32 = NONE;
 
@@ -478,13 +557,12 @@ mod tests {
             0,
         );
         for cell in 0..25 {
-            let mut n: Vec<u32> = g.neighbours(cell).to_vec();
+            let mut n: Vec<u32> = g.neighbours(&g.coords_of(cell)).collect();
             n.sort();
             n.dedup();
             assert_eq!(n.len(), 9);
         }
-        let slab = g.slab(0, 0, true);
-        for &c in slab {
+        for c in g.slab(&g.coords_of(0), 0, true) {
             assert_eq!(g.coords_of(c as usize)[0], 1);
         }
     }

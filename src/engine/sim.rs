@@ -134,6 +134,18 @@ pub struct Sim<const D: usize, S: Streaming<D>, W: Walls<D>> {
     sorted_at: u64,
 }
 
+/// Z-order (Morton) key of cell coordinates: cells close in every direction get close keys,
+/// so particles stored in this order keep a neighbourhood in few cache lines.
+fn morton<const D: usize>(c: &[i32; D]) -> u64 {
+    let mut key = 0u64;
+    for bit in 0..(64 / D as u32).min(21) {
+        for (a, &x) in c.iter().enumerate() {
+            key |= (((x as u64) >> bit) & 1) << (bit as usize * D + a);
+        }
+    }
+    key
+}
+
 impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
     /// Assemble a system from positions (non-overlapping, inside the walls) and velocities.
     pub fn new(
@@ -283,10 +295,9 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
         let shift = self.cells.step(i, axis, up);
         self.p[i].r[axis] += shift;
         self.cross[i] = self.next_crossing(i);
-        let cell = self.cells.cell_index(i);
+        let c = self.cells.coord[i];
         let mut best = self.best[i];
-        for k in 0..self.cells.slab(cell, axis, up).len() {
-            let nc = self.cells.slab(cell, axis, up)[k];
+        for nc in self.cells.slab(&c, axis, up) {
             self.scan_cell(i, nc, &mut best);
         }
         self.best[i] = best;
@@ -448,9 +459,8 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
             partner_count: 0,
             wall,
         };
-        let cell = self.cells.cell_index(i);
-        for k in 0..self.cells.neighbours(cell).len() {
-            let nc = self.cells.neighbours(cell)[k];
+        let c = self.cells.coord[i];
+        for nc in self.cells.neighbours(&c) {
             self.scan_cell(i, nc, &mut best);
         }
         self.best[i] = best;
@@ -485,7 +495,7 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
     fn sort_by_cell(&mut self) {
         let n = self.n();
         let mut order: Vec<u32> = (0..n as u32).collect();
-        order.sort_by_key(|&i| (self.cells.cell_index(i as usize), i));
+        order.sort_by_key(|&i| (morton(&self.cells.coord[i as usize]), i));
         let mut inverse = vec![0u32; n];
         for (new, &old) in order.iter().enumerate() {
             inverse[old as usize] = new as u32;
@@ -576,8 +586,7 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
         let limit = (1.0 - 1e-9f64).powi(2);
         let mut n = 0;
         for i in 0..self.n() {
-            let cell = self.cells.cell_index(i);
-            for &nc in self.cells.neighbours(cell) {
+            for nc in self.cells.neighbours(&self.cells.coord[i]) {
                 let rot = CellGrid::<D>::rotation(nc);
                 let mut j = self.cells.first(nc);
                 while j != END {

@@ -64,9 +64,7 @@ fn random_insertion<const D: usize>(
             continue;
         }
         let c = grid.locate(&r);
-        grid.coord[pos.len()] = c;
-        let cell = grid.cell_index(pos.len());
-        let clear = grid.neighbours(cell).iter().all(|&nc| {
+        let clear = grid.neighbours(&c).all(|nc| {
             let mut j = grid.first(nc);
             while j != END {
                 if grid.min_image(pos[j as usize] - r).norm_squared() < MIN_GAP * MIN_GAP {
