@@ -1,10 +1,10 @@
-//! REPORT.md layout from fake-runner results: summary rows, counts, per-stage sections, and a
-//! failed stage reported as not judged.
+//! REPORT.md layout from fake-runner results: summary rows, counts, per-stage sections, the
+//! pipeline and per-claim cost tables, and a failed stage reported as not judged.
 
 mod common;
 
 use grainflow::pipeline::{self, Options, Profile, SourceState};
-use grainflow::stages;
+use grainflow::stages::{self, fmt_sig, Needs, Outcome};
 
 use common::{fake_run, scratch};
 
@@ -48,4 +48,63 @@ fn report_rows_counts_and_sections() {
         "{md}"
     );
     assert!(md.contains("**2 not judged (stage failed)**"), "{md}");
+}
+
+#[test]
+fn report_costs_the_pipeline_and_each_inconclusive_claim() {
+    let stage = stages::find("box_eos").unwrap();
+    let plan = pipeline::plan(&[stage], &Profile::resolve("ci").unwrap(), 1).unwrap();
+    let opts = Options {
+        results_dir: scratch("report-cost"),
+        jobs: 1,
+        progress: false,
+    };
+    let done = pipeline::execute(&plan, &fake_run, &opts).unwrap();
+    let source = SourceState::current();
+    let mut r = pipeline::analyse(&plan, &done, &plan.stages[0], &source).unwrap();
+    let md = grainflow::report::markdown("ci", 1, &source, &[(stage, &Ok(r.clone()))]);
+    // Pipeline totals: measured at the report's profile, estimated at every built-in one.
+    let measured = format!(
+        "| `ci` (this report) | 7 | {} |",
+        fmt_sig(r.cost.collisions as f64, 3)
+    );
+    assert!(md.contains("## Cost") && md.contains(&measured), "{md}");
+    for p in ["ci", "quick", "paper"] {
+        assert!(md.contains(&format!("| `{p}` | ")), "{p} estimate in {md}");
+    }
+    assert!(
+        md.contains("to decide 0 error-limited inconclusive claims"),
+        "{md}"
+    );
+    assert!(!md.contains("**To decide**"), "no inconclusive claim: {md}");
+
+    // V1 error-limited (error 0.2, decided at 0.1: cost x 4), V2 not error-limited.
+    r.verdicts[0].verdict = Outcome::Inconclusive;
+    r.verdicts[0].needs = Some(Needs::Error {
+        error: 0.2,
+        decisive_error: 0.1,
+    });
+    r.verdicts[1].verdict = Outcome::Inconclusive;
+    r.verdicts[1].needs = Some(Needs::Other("a wider density range".into()));
+    let md = grainflow::report::markdown("ci", 1, &source, &[(stage, &Ok(r.clone()))]);
+    let collisions = fmt_sig(r.cost.collisions as f64 * 4.0, 3);
+    let cpu = fmt_sig(r.cost.cpu_seconds * 4.0, 3);
+    assert!(md.contains("**To decide**"), "{md}");
+    assert!(
+        md.contains(&format!(
+            "| V1 | 0.20 | 0.10 | 4.00 | {collisions} | {cpu} |"
+        )),
+        "{md}"
+    );
+    assert!(
+        md.contains("| V2 | not error-limited: needs a wider density range |"),
+        "{md}"
+    );
+    assert!(
+        md.contains(&format!(
+            "| `ci`, to decide 1 error-limited inconclusive claims |  | {collisions} | {cpu} |"
+        )),
+        "{md}"
+    );
+    assert!(md.contains("1 are not error-limited and for 0 the deciding estimate is unknown"));
 }

@@ -90,6 +90,7 @@ fn report_snapshots_rerun_jobs_and_show() {
         "{md}"
     );
     assert!(md.contains("![box_eos](figures/box_eos.svg)"));
+    assert!(md.contains("## Cost") && md.contains("| `ci` (this report) |"));
     for f in ["figures/box_eos.svg", "figures/box_eos.png"] {
         assert!(a.join(f).metadata().unwrap().len() > 1000, "{f}");
     }

@@ -197,6 +197,10 @@ pub struct RunProvenance {
     pub seed: u64,
     /// Commit and dirty flag when computed.
     pub computed_at: String,
+    /// Pair collisions of the run.
+    pub collisions: u64,
+    /// Engine CPU seconds of the run.
+    pub cpu_seconds: f64,
 }
 
 /// Where a stage's numbers came from.
@@ -301,6 +305,8 @@ pub fn analyse(
                 hash: r.hash.clone(),
                 seed: r.seed,
                 computed_at: r.source.describe(),
+                collisions: r.result.counters.collisions,
+                cpu_seconds: r.cpu_seconds,
             })
             .collect(),
     };

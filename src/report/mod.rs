@@ -1,5 +1,6 @@
 //! Output: figures (`figures/<stage>.svg` and `.png`) and `REPORT.md`, both written
-//! atomically and byte-identical for identical inputs.
+//! atomically and byte-identical for identical inputs (the cost tables of [`cost`] include
+//! measured CPU seconds, which vary between machines).
 
 pub mod plot;
 
@@ -11,6 +12,8 @@ use anyhow::Result;
 use crate::pipeline::fsutil::write_atomic;
 use crate::pipeline::{SourceState, StageReport};
 use crate::stages::{fmt_sig, AnyStage, Estimate, Outcome};
+
+mod cost;
 
 /// Render a stage's figure to `<out>/figures/<id>.svg` and `.png`; returns whether there was
 /// a figure.
@@ -102,6 +105,7 @@ pub fn markdown(
     let _ = writeln!(md, "| claim | stage | verdict | measured | thesis |");
     let _ = writeln!(md, "|---|---|---|---|---|");
     md.push_str(&rows);
+    cost::pipeline_section(&mut md, profile, stages);
 
     for (stage, result) in stages {
         let _ = writeln!(md, "\n## {}: {}\n", stage.id(), stage.title());
@@ -149,6 +153,7 @@ fn stage_section(md: &mut String, r: &StageReport) {
             let _ = writeln!(md, "- {}: {}.", v.claim, parts.join(". "));
         }
     }
+    cost::stage_section(md, r);
     if !r.assumptions.is_empty() {
         let _ = writeln!(md, "\n**Assumptions** (where the thesis is silent)\n");
         for a in &r.assumptions {

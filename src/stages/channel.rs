@@ -20,7 +20,7 @@ use std::f64::consts::PI;
 use anyhow::{bail, Context, Result};
 use serde::{Deserialize, Serialize};
 
-use super::{round_sig, Estimate, Outcome};
+use super::{round_sig, Estimate, Outcome, Part};
 use crate::observe::result::ChannelBatch;
 use crate::observe::stats::{batch_means, MeanErr};
 use crate::pipeline::{Profile, Run};
@@ -188,6 +188,32 @@ impl ChannelCommon {
             .into_iter()
             .map(|(w, n)| channel_run(self, w, n, beta_w, e_n))
             .collect())
+    }
+
+    /// One [`ChannelCommon::table_sweep`] per (beta_w, e_n), concatenated in order.
+    pub fn table_sweeps(
+        &self,
+        cells: impl IntoIterator<Item = (f64, f64)>,
+    ) -> Result<Vec<RunConfig>> {
+        let mut runs = Vec::new();
+        for (beta_w, e_n) in cells {
+            runs.extend(self.table_sweep(beta_w, e_n)?);
+        }
+        Ok(runs)
+    }
+
+    /// For each beta_w in turn, one [`channel_run`] per width of `widths` (Table 2.1 widths,
+    /// with their N), at `e_n`.
+    pub fn width_runs(&self, beta_w: &[f64], widths: &[f64], e_n: f64) -> Result<Vec<RunConfig>> {
+        let mut runs = Vec::new();
+        for &b in beta_w {
+            for &w in widths {
+                let r = table_row(w)
+                    .with_context(|| format!("widths: {w} is not a width of Table 2.1"))?;
+                runs.push(channel_run(self, w, r.n, b, e_n));
+            }
+        }
+        Ok(runs)
     }
 }
 
@@ -639,6 +665,23 @@ pub fn steady_gate(outcome: Outcome, stats: &[&ChannelStats]) -> Outcome {
         outcome
     } else {
         Outcome::Inconclusive
+    }
+}
+
+/// [`steady_gate`] for a claim [`Part`]: with runs short of the E(t) plateau the claim is
+/// inconclusive and not error-limited (its runs need longer transients, not more samples).
+pub fn steady_gate_part(part: Part, stats: &[&ChannelStats]) -> Part {
+    let missed = stats.iter().filter(|s| !s.plateau_reached).count();
+    if missed == 0 {
+        part
+    } else {
+        Part::not_error_limited(
+            Outcome::Inconclusive,
+            format!(
+                "longer transients ({missed} of {} runs short of the E(t) plateau)",
+                stats.len()
+            ),
+        )
     }
 }
 

@@ -4,10 +4,12 @@
 use anyhow::{Context, Result};
 use serde::{Deserialize, Serialize};
 
-use super::channel::{self, table_row, Ch2};
-use super::{round_sig, ClaimSpec, Estimate, Outcome, Scene, Stage, StageOutput, Verdict};
+use super::channel::{self, Ch2};
+use super::chapter2::{Chapter2, K_SIGMA};
+use super::sweep::panel_tag;
+use super::{round_sig, ClaimSpec, Estimate, Outcome, Part, StageOutput, Verdict};
 use crate::observe::stats::blocked_mean;
-use crate::pipeline::{Profile, Run};
+use crate::pipeline::Run;
 use crate::report::plot::{Figure, Panel, Series};
 use crate::scenes::RunConfig;
 
@@ -15,8 +17,6 @@ use crate::scenes::RunConfig;
 const EARLY_CPP: f64 = 300.0;
 /// Relative agreement of that early mean with the sampling-window mean.
 const TOLERANCE: f64 = 0.05;
-/// Standard errors for the interval.
-const K_SIGMA: f64 = 2.0;
 
 /// The `fig2_04` stage.
 pub struct Fig2_04;
@@ -48,48 +48,30 @@ struct Metrics {
     cases: Vec<Case>,
 }
 
-const CLAIMS: &[ClaimSpec] = &[ClaimSpec {
-    id: "C2.2",
-    statement:
-        "E(t) reaches a statistical steady state after a few hundred collisions per particle",
-}];
+impl Chapter2 for Fig2_04 {
+    type Own = Own;
+    const ID: &'static str = "fig2_04";
+    const TITLE: &'static str = "Fig. 2.4: E(t) per particle, smooth and rough walls";
+    const CLAIMS: &'static [ClaimSpec] = &[ClaimSpec {
+        id: "C2.2",
+        statement:
+            "E(t) reaches a statistical steady state after a few hundred collisions per particle",
+    }];
 
-impl Stage for Fig2_04 {
-    type Params = Ch2<Own>;
-    fn id(&self) -> &'static str {
-        "fig2_04"
+    fn runs(&self, p: &Ch2<Own>) -> Result<Vec<RunConfig>> {
+        p.common()
+            .width_runs(&p.own.beta_w, &p.own.widths, p.own.e_n)
     }
-    fn title(&self) -> &'static str {
-        "Fig. 2.4: E(t) per particle, smooth and rough walls"
-    }
-    fn scene(&self) -> Scene {
-        Scene::Channel2d
-    }
-    fn claims(&self) -> &'static [ClaimSpec] {
-        CLAIMS
-    }
-    fn with_shared(&self, p: Self::Params, profile: &Profile) -> Result<Self::Params> {
-        p.load(profile)
-    }
-    fn runs(&self, p: &Self::Params) -> Result<Vec<RunConfig>> {
-        let mut runs = Vec::new();
-        for &b in &p.own.beta_w {
-            for &w in &p.own.widths {
-                let r = table_row(w).with_context(|| format!("fig2_04: {w} not in Table 2.1"))?;
-                runs.push(channel::channel_run(p.common(), w, r.n, b, p.own.e_n));
-            }
-        }
-        Ok(runs)
-    }
-    fn analyse(&self, p: &Self::Params, runs: &[&Run]) -> Result<StageOutput> {
+    fn analyse(&self, p: &Ch2<Own>, runs: &[&Run]) -> Result<StageOutput> {
         let mut cases = Vec::new();
         let mut panels = Vec::new();
         let mut details = Vec::new();
+        let mut parts = Vec::new();
         let mut worst = Estimate::new(f64::NAN, f64::NAN);
         for (k, chunk) in runs.chunks(p.own.widths.len()).enumerate() {
             let b = p.own.beta_w[k];
             let mut panel = Panel::new(
-                format!("({}) beta_w = {b}", (b'a' + k as u8) as char),
+                format!("({}) beta_w = {b}", panel_tag(k)),
                 "collisions per particle",
                 "E(t) / (g W)",
             );
@@ -116,11 +98,16 @@ impl Stage for Fig2_04 {
                 let early = est(window(EARLY_CPP, 2.0 * EARLY_CPP));
                 let late = est(window(s.transient_cpp, f64::INFINITY));
                 let gap = early.minus(late).scale(1.0 / late.value);
-                let verdict = if !s.plateau_reached {
-                    Outcome::Inconclusive
+                let part = if !s.plateau_reached {
+                    Part::not_error_limited(
+                        Outcome::Inconclusive,
+                        "a longer transient (no E(t) plateau)",
+                    )
                 } else {
-                    gap.match_test(0.0, TOLERANCE, K_SIGMA)
+                    gap.match_part(0.0, TOLERANCE, K_SIGMA)
                 };
+                let verdict = part.outcome;
+                parts.push(part);
                 if worst.value.is_nan() || gap.value.abs() > worst.value.abs() {
                     worst = gap;
                 }
@@ -147,10 +134,10 @@ impl Stage for Fig2_04 {
             }
             panels.push(panel);
         }
-        let outcome = Outcome::all_of(cases.iter().map(|c| c.verdict));
+        let outcome = Part::all_of(parts);
         Ok(StageOutput::new(&Metrics { cases })?
             .verdict(
-                Verdict::new("C2.2", outcome, "largest relative gap of E over 300-600 cpp from the sampling mean", worst)
+                Verdict::of_part("C2.2", outcome, "largest relative gap of E over 300-600 cpp from the sampling mean", worst)
                     .thesis("steady after a few hundred collisions per particle")
                     .criterion(format!(
                         "every run: the E(t) plateau test passed (else inconclusive), and the mean E over {EARLY_CPP}-{} cpp agrees with the sampling-window mean within {}% with its {K_SIGMA}-sigma interval (blocking errors)",

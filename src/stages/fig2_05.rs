@@ -2,17 +2,16 @@
 //! (b) beta_w = 0.95 at several widths (e_n = 0.9999), (c) one channel at beta_w = -0.9 for
 //! several e_n (the thesis: W/d = 549.77, N = 3500; e_n = 0.8, 0.99, 1).
 
-use anyhow::{Context, Result};
+use anyhow::Result;
 use serde::{Deserialize, Serialize};
 
-use super::channel::{self, table_row, Ch2, ChannelStats, Dir, Pt};
-use super::{ClaimSpec, Estimate, Outcome, Scene, Stage, StageOutput, Verdict};
-use crate::pipeline::{Profile, Run};
+use super::channel::{self, Ch2, Dir, Pt};
+use super::chapter2::{Chapter2, K_SIGMA};
+use super::sweep::{panel_tag, refs, with_profiles};
+use super::{ClaimSpec, Estimate, Outcome, Part, StageOutput, Verdict};
+use crate::pipeline::Run;
 use crate::report::plot::{Figure, Panel};
 use crate::scenes::RunConfig;
-
-/// Standard errors a difference must exceed to count.
-const K_SIGMA: f64 = 2.0;
 
 /// The `fig2_05` stage.
 pub struct Fig2_05;
@@ -60,39 +59,19 @@ struct Metrics {
     verdict_parts: Vec<(String, Outcome)>,
 }
 
-const CLAIMS: &[ClaimSpec] = &[ClaimSpec {
-    id: "C2.3",
-    statement: "Kn(y) varies modestly across the channel; its modulation grows as e_n falls",
-}];
+impl Chapter2 for Fig2_05 {
+    type Own = Own;
+    const ID: &'static str = "fig2_05";
+    const TITLE: &'static str =
+        "Fig. 2.5: Kn(y) profiles, smooth and rough walls; e_n dependence at beta_w = -0.9";
+    const CLAIMS: &'static [ClaimSpec] = &[ClaimSpec {
+        id: "C2.3",
+        statement: "Kn(y) varies modestly across the channel; its modulation grows as e_n falls",
+    }];
 
-impl Stage for Fig2_05 {
-    type Params = Ch2<Own>;
-
-    fn id(&self) -> &'static str {
-        "fig2_05"
-    }
-    fn title(&self) -> &'static str {
-        "Fig. 2.5: Kn(y) profiles, smooth and rough walls; e_n dependence at beta_w = -0.9"
-    }
-    fn scene(&self) -> Scene {
-        Scene::Channel2d
-    }
-    fn claims(&self) -> &'static [ClaimSpec] {
-        CLAIMS
-    }
-    fn with_shared(&self, p: Self::Params, profile: &Profile) -> Result<Self::Params> {
-        p.load(profile)
-    }
-
-    fn runs(&self, p: &Self::Params) -> Result<Vec<RunConfig>> {
+    fn runs(&self, p: &Ch2<Own>) -> Result<Vec<RunConfig>> {
         let c = p.common();
-        let mut runs = Vec::new();
-        for &b in &p.own.beta_w {
-            for &w in &p.own.widths {
-                let r = table_row(w).with_context(|| format!("fig2_05: {w} not in Table 2.1"))?;
-                runs.push(channel::channel_run(c, w, r.n, b, p.own.e_n));
-            }
-        }
+        let mut runs = c.width_runs(&p.own.beta_w, &p.own.widths, p.own.e_n)?;
         let i = &p.own.inelastic;
         for &e in &i.e_n {
             runs.push(channel::channel_run(c, i.width, i.n, i.beta_w, e));
@@ -100,7 +79,7 @@ impl Stage for Fig2_05 {
         Ok(runs)
     }
 
-    fn analyse(&self, p: &Self::Params, runs: &[&Run]) -> Result<StageOutput> {
+    fn analyse(&self, p: &Ch2<Own>, runs: &[&Run]) -> Result<StageOutput> {
         let stats = channel::stats_of(runs)?;
         let nw = p.own.widths.len();
         let n_ab = p.own.beta_w.len() * nw;
@@ -109,43 +88,27 @@ impl Stage for Fig2_05 {
         let mut panels = Vec::new();
         for (k, g) in ab.chunks(nw.max(1)).enumerate() {
             let b = p.own.beta_w[k];
-            let mut panel = Panel::new(
-                format!(
-                    "({}) beta_w = {b}, e_n = {}",
-                    (b'a' + k as u8) as char,
-                    p.own.e_n
-                ),
-                "y / W",
-                "Kn(y)",
-            );
-            for s in g {
-                panel = panel.with(channel::profile_series(
-                    format!("W/d = {} (Kn = {:.3})", s.width, s.kn().value),
-                    &s.profiles.y,
-                    s.kn_profile(),
-                ));
-            }
-            panels.push(panel);
-        }
-        let i = &p.own.inelastic;
-        let mut panel_c = Panel::new(
-            format!(
-                "({}) W/d = {}, beta_w = {}",
-                (b'a' + p.own.beta_w.len() as u8) as char,
-                i.width,
-                i.beta_w
-            ),
-            "y / W",
-            "Kn(y)",
-        );
-        for s in inel {
-            panel_c = panel_c.with(channel::profile_series(
-                format!("e_n = {} (Kn = {:.3})", s.e_n, s.kn().value),
-                &s.profiles.y,
-                s.kn_profile(),
+            let title = format!("({}) beta_w = {b}, e_n = {}", panel_tag(k), p.own.e_n);
+            panels.push(with_profiles(
+                Panel::new(title, "y / W", "Kn(y)"),
+                g,
+                |s| format!("W/d = {} (Kn = {:.3})", s.width, s.kn().value),
+                |s| s.kn_profile(),
             ));
         }
-        panels.push(panel_c);
+        let i = &p.own.inelastic;
+        let title = format!(
+            "({}) W/d = {}, beta_w = {}",
+            panel_tag(p.own.beta_w.len()),
+            i.width,
+            i.beta_w
+        );
+        panels.push(with_profiles(
+            Panel::new(title, "y / W", "Kn(y)"),
+            inel,
+            |s| format!("e_n = {} (Kn = {:.3})", s.e_n, s.kn().value),
+            |s| s.kn_profile(),
+        ));
 
         // Modulation of Kn(y) (Kn(0) - Kn(wall))/<Kn>, oriented by its sign at the lowest e_n.
         let lowest = inel
@@ -160,13 +123,11 @@ impl Stage for Fig2_05 {
             .collect();
         let grows = channel::monotonic(&contrast, Dir::Decreasing, K_SIGMA);
         let parts = vec![("|Kn(y) modulation| grows as e_n falls".to_string(), grows)];
-        let inel_refs: Vec<&ChannelStats> = inel.iter().collect();
-        let outcome = channel::steady_gate(grows, &inel_refs);
+        let outcome = channel::steady_gate_part(Part::new(grows), &refs(inel));
         let headline = inel
             .iter()
             .min_by(|a, b| a.e_n.total_cmp(&b.e_n))
             .map_or(Estimate::new(f64::NAN, f64::NAN), |s| s.kn_contrast.into());
-        let all: Vec<&ChannelStats> = stats.iter().collect();
         let detail = stats
             .iter()
             .map(|s| {
@@ -191,7 +152,7 @@ impl Stage for Fig2_05 {
             .collect();
         Ok(StageOutput::new(&Metrics { cases, verdict_parts: parts })?
             .verdict(
-                Verdict::new("C2.3", outcome, "Kn(y) contrast (Kn(0) - Kn(wall))/<Kn> at the lowest e_n of panel (c)", headline)
+                Verdict::of_part("C2.3", outcome, "Kn(y) contrast (Kn(0) - Kn(wall))/<Kn> at the lowest e_n of panel (c)", headline)
                     .thesis("Kn(y) varies modestly; its modulation increases with decreasing e_n")
                     .criterion(format!(
                         "panel (c) runs at the E(t) plateau (else inconclusive); the contrast (Kn(0) - Kn(wall))/<Kn(y)>, signed as at the lowest e_n, falls with e_n: no step reversed beyond {K_SIGMA} sigma and a net change resolved beyond {K_SIGMA} sigma. 'Modest' is not judged (the thesis gives no scale); contrasts are listed in the detail"
@@ -206,6 +167,6 @@ impl Stage for Fig2_05 {
                 i.n,
                 p.common().length
             ))
-            .assume(channel::steady_state_note(&all)))
+            .assume(channel::steady_state_note(&refs(&stats))))
     }
 }

@@ -5,13 +5,12 @@ use anyhow::Result;
 use serde::{Deserialize, Serialize};
 
 use super::channel::{self, Ch2, ChannelStats, Dir, Pt};
-use super::{ClaimSpec, Estimate, Outcome, Scene, Stage, StageOutput, Verdict};
-use crate::pipeline::{Profile, Run};
+use super::chapter2::{Chapter2, K_SIGMA};
+use super::sweep::{fmt_diffs, fmt_parts, gate_parts, refs};
+use super::{ClaimSpec, Estimate, Outcome, StageOutput, Verdict};
+use crate::pipeline::Run;
 use crate::report::plot::{Figure, Panel};
 use crate::scenes::RunConfig;
-
-/// Standard errors a difference must exceed to count.
-const K_SIGMA: f64 = 2.0;
 
 /// The `fig2_06` stage.
 pub struct Fig2_06;
@@ -43,42 +42,27 @@ struct Metrics {
     verdict_parts: Vec<(String, Outcome)>,
 }
 
-const CLAIMS: &[ClaimSpec] = &[ClaimSpec {
-    id: "C2.4",
-    statement: "large slip for smooth walls, growing with Kn; small slip for rough walls, where U_0 falls with Kn",
-}];
-
 fn slip_ratio(s: &ChannelStats) -> Estimate {
     Estimate::from(s.u_slip).ratio(s.u0.into())
 }
 
-impl Stage for Fig2_06 {
-    type Params = Ch2<Own>;
+impl Chapter2 for Fig2_06 {
+    type Own = Own;
+    const ID: &'static str = "fig2_06";
+    const TITLE: &'static str = "Fig. 2.6: U(y) and nu(y) for smooth and rough walls at several Kn";
+    const CLAIMS: &'static [ClaimSpec] = &[ClaimSpec {
+        id: "C2.4",
+        statement: "large slip for smooth walls, growing with Kn; small slip for rough walls, where U_0 falls with Kn",
+    }];
 
-    fn id(&self) -> &'static str {
-        "fig2_06"
-    }
-    fn title(&self) -> &'static str {
-        "Fig. 2.6: U(y) and nu(y) for smooth and rough walls at several Kn"
-    }
-    fn scene(&self) -> Scene {
-        Scene::Channel2d
-    }
-    fn claims(&self) -> &'static [ClaimSpec] {
-        CLAIMS
-    }
-    fn with_shared(&self, p: Self::Params, profile: &Profile) -> Result<Self::Params> {
-        p.load(profile)
+    fn runs(&self, p: &Ch2<Own>) -> Result<Vec<RunConfig>> {
+        p.common().table_sweeps([
+            (p.own.smooth_beta_w, p.own.e_n),
+            (p.own.rough_beta_w, p.own.e_n),
+        ])
     }
 
-    fn runs(&self, p: &Self::Params) -> Result<Vec<RunConfig>> {
-        let c = p.common();
-        let mut runs = c.table_sweep(p.own.smooth_beta_w, p.own.e_n)?;
-        runs.extend(c.table_sweep(p.own.rough_beta_w, p.own.e_n)?);
-        Ok(runs)
-    }
-
-    fn analyse(&self, p: &Self::Params, runs: &[&Run]) -> Result<StageOutput> {
+    fn analyse(&self, p: &Ch2<Own>, runs: &[&Run]) -> Result<StageOutput> {
         let stats = channel::stats_of(runs)?;
         let m = p.common().table_widths.len().max(1);
         let (smooth, rough) = stats.split_at(m.min(stats.len()));
@@ -101,8 +85,8 @@ impl Stage for Fig2_06 {
             ("smooth slip ratio grows with Kn".to_string(), grows),
             ("rough U_0 falls with Kn".to_string(), u0_falls),
         ];
-        let all: Vec<&ChannelStats> = stats.iter().collect();
-        let outcome = channel::steady_gate(Outcome::all_of(parts.iter().map(|p| p.1)), &all);
+        let all = refs(&stats);
+        let outcome = gate_parts(&parts, &all);
         let headline = diffs
             .iter()
             .min_by(|a, b| a.0.total_cmp(&b.0))
@@ -160,20 +144,12 @@ impl Stage for Fig2_06 {
             channel::fmt_curve(&rs),
             channel::fmt_curve(&rr),
             channel::fmt_curve(&channel::kn_curve(rough, |s| s.u0)),
-            diffs
-                .iter()
-                .map(|(x, e)| format!("{x:.3}: {e}"))
-                .collect::<Vec<_>>()
-                .join(", ")
+            fmt_diffs(&diffs)
         );
-        let fmt_parts = parts
-            .iter()
-            .map(|(n, o)| format!("{n}: {o}"))
-            .collect::<Vec<_>>()
-            .join("; ");
+        let fmt_parts = fmt_parts(&parts);
         Ok(StageOutput::new(&Metrics { rows, verdict_parts: parts.clone() })?
             .verdict(
-                Verdict::new("C2.4", outcome, "U_slip/U_0 smooth minus rough at the smallest common Kn", headline)
+                Verdict::of_part("C2.4", outcome, "U_slip/U_0 smooth minus rough at the smallest common Kn", headline)
                     .thesis("large slip at smooth walls, increasing with Kn; small slip at rough walls, U_0 decreasing with Kn")
                     .criterion(format!(
                         "all runs at the E(t) plateau (else inconclusive) and all parts beyond {K_SIGMA} sigma: smooth U_slip/U_0 above rough at every common Kn (log-Kn interpolation); smooth U_slip/U_0 increasing in Kn and rough U_0 decreasing in Kn (no resolved reversal, resolved net change). {fmt_parts}"

@@ -6,13 +6,13 @@ use anyhow::Result;
 use serde::{Deserialize, Serialize};
 
 use super::channel::{self, Ch2, ChannelStats, Dir, Pt, Turn};
-use super::{ClaimSpec, Estimate, Outcome, Scene, Stage, StageOutput, Verdict};
-use crate::pipeline::{Profile, Run};
+use super::chapter2::{Chapter2, K_SIGMA};
+use super::sweep::{falls_as_key_rises, fmt_parts, gate_parts, kn_values, refs, Keyed};
+use super::{fmt_sig, ClaimSpec, Estimate, Outcome, Part, StageOutput, Verdict};
+use crate::pipeline::Run;
 use crate::report::plot::{Figure, Panel};
 use crate::scenes::RunConfig;
 
-/// Standard errors a difference must exceed to count.
-const K_SIGMA: f64 = 2.0;
 /// An extremum is "near" the thesis's Kn within this factor (the Kn grid is ~3x per step).
 const NEAR: f64 = 3.0;
 /// Relative agreement of Q at two channel lengths for "shape independent of L".
@@ -50,17 +50,6 @@ struct Metrics {
     verdicts: Vec<(String, Outcome)>,
 }
 
-const CLAIMS: &[ClaimSpec] = &[
-    ClaimSpec {
-        id: "C2.5",
-        statement: "Q(Kn) non-monotonic for beta_w = -0.95, -0.9, -0.8 (min near Kn ~ 0.01, max near Kn ~ 2.5 for -0.95), monotonic for beta_w > -0.6; Q falls as beta_w rises at fixed Kn; shape independent of L",
-    },
-    ClaimSpec {
-        id: "C2.6",
-        statement: "U_slip peaks near Kn ~ 2 for beta_w = -0.95; U_0 follows Q",
-    },
-];
-
 /// Whether two curves sampled at the same runs change in the same direction wherever both
 /// changes are resolved: reproduced when at least one step is resolved in both and all such
 /// steps agree, not reproduced when one disagrees, otherwise inconclusive.
@@ -81,31 +70,25 @@ fn steps_agree(a: &[Pt], b: &[Pt], k: f64) -> Outcome {
     Outcome::all_of(parts)
 }
 
-impl Stage for Fig2_07 {
-    type Params = Ch2<Own>;
+impl Chapter2 for Fig2_07 {
+    type Own = Own;
+    const ID: &'static str = "fig2_07";
+    const TITLE: &'static str =
+        "Fig. 2.7: Knudsen paradox, Q(Kn) for several beta_w; U_slip and U_0 at beta_w = -0.95";
+    const CLAIMS: &'static [ClaimSpec] = &[
+        ClaimSpec {
+            id: "C2.5",
+            statement: "Q(Kn) non-monotonic for beta_w = -0.95, -0.9, -0.8 (min near Kn ~ 0.01, max near Kn ~ 2.5 for -0.95), monotonic for beta_w > -0.6; Q falls as beta_w rises at fixed Kn; shape independent of L",
+        },
+        ClaimSpec {
+            id: "C2.6",
+            statement: "U_slip peaks near Kn ~ 2 for beta_w = -0.95; U_0 follows Q",
+        },
+    ];
 
-    fn id(&self) -> &'static str {
-        "fig2_07"
-    }
-    fn title(&self) -> &'static str {
-        "Fig. 2.7: Knudsen paradox, Q(Kn) for several beta_w; U_slip and U_0 at beta_w = -0.95"
-    }
-    fn scene(&self) -> Scene {
-        Scene::Channel2d
-    }
-    fn claims(&self) -> &'static [ClaimSpec] {
-        CLAIMS
-    }
-    fn with_shared(&self, p: Self::Params, profile: &Profile) -> Result<Self::Params> {
-        p.load(profile)
-    }
-
-    fn runs(&self, p: &Self::Params) -> Result<Vec<RunConfig>> {
+    fn runs(&self, p: &Ch2<Own>) -> Result<Vec<RunConfig>> {
         let c = p.common();
-        let mut runs = Vec::new();
-        for &b in &p.own.beta_w {
-            runs.extend(c.table_sweep(b, p.own.e_n)?);
-        }
+        let mut runs = c.table_sweeps(p.own.beta_w.iter().map(|&b| (b, p.own.e_n)))?;
         for &l in &p.own.elastic_lengths {
             for (w, n) in c.table_pairs()? {
                 runs.push(channel::channel_run_scaled(
@@ -121,14 +104,15 @@ impl Stage for Fig2_07 {
         Ok(runs)
     }
 
-    fn analyse(&self, p: &Self::Params, runs: &[&Run]) -> Result<StageOutput> {
+    fn analyse(&self, p: &Ch2<Own>, runs: &[&Run]) -> Result<StageOutput> {
         let c = p.common();
         let stats = channel::stats_of(runs)?;
         let m = c.table_widths.len();
         let groups: Vec<&[ChannelStats]> = stats.chunks(m).collect();
         let n_beta = p.own.beta_w.len();
         let q = |g: &[ChannelStats]| channel::kn_curve(g, |s| s.q);
-        let by_beta = |b: f64| p.own.beta_w.iter().position(|&x| x == b).map(|i| groups[i]);
+        let sweeps = Keyed::new(&p.own.beta_w, &stats, m);
+        let by_beta = |b: f64| sweeps.get(b);
 
         let mut parts: Vec<(String, Outcome)> = Vec::new();
         let mut details = Vec::new();
@@ -158,6 +142,7 @@ impl Stage for Fig2_07 {
             ));
         }
         let smooth = by_beta(-0.95).map(q);
+        let min_part = parts.len();
         if let Some(sm) = &smooth {
             let min = channel::extremum(sm, Turn::Min, K_SIGMA);
             let max = channel::extremum(sm, Turn::Max, K_SIGMA);
@@ -172,27 +157,7 @@ impl Stage for Fig2_07 {
             details.push(format!("beta_w -0.95 min {min:?}, max {max:?}"));
         }
         // Q falls as beta_w rises at fixed Kn: consecutive roughnesses, interpolated in log Kn.
-        let mut sorted_beta: Vec<(f64, &[ChannelStats])> = p
-            .own
-            .beta_w
-            .iter()
-            .copied()
-            .zip(groups.iter().copied())
-            .collect();
-        sorted_beta.sort_by(|a, b| a.0.total_cmp(&b.0));
-        let falls = Outcome::all_of(sorted_beta.windows(2).map(|w| {
-            let (o, d) = channel::above_at_same_x(&q(w[0].1), &q(w[1].1), K_SIGMA);
-            details.push(format!(
-                "Q(beta {}) - Q(beta {}) at Kn: {}",
-                w[0].0,
-                w[1].0,
-                d.iter()
-                    .map(|(x, e)| format!("{x:.3}: {e}"))
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            ));
-            o
-        }));
+        let falls = falls_as_key_rises(&sweeps, q, "Q", "beta", &mut details);
         parts.push(("Q falls as beta_w rises".into(), falls));
         // Shape independent of L: Q at the same (W/d, nu_av) for each pair of lengths.
         let elastic = &groups[n_beta..];
@@ -208,8 +173,24 @@ impl Stage for Fig2_07 {
             }
         }
         parts.push(("Q independent of L".into(), Outcome::all_of(l_parts)));
-        let all: Vec<&ChannelStats> = stats.iter().collect();
-        let c25 = channel::steady_gate(Outcome::all_of(parts.iter().map(|p| p.1)), &all);
+        let all = refs(&stats);
+        // The minimum near Kn ~ 0.01 needs sampled Kn below it (wider channels), not more
+        // samples, when the sweep starts above 0.01.
+        let smallest_kn = smooth
+            .as_ref()
+            .and_then(|c| c.iter().map(|p| p.x).reduce(f64::min))
+            .filter(|&k| k >= 0.01);
+        let c25_parts = parts.iter().enumerate().map(|(i, (_, o))| match smallest_kn {
+            Some(k) if i == min_part => Part::not_error_limited(
+                *o,
+                format!(
+                    "wider channels (Kn below 0.01 at beta_w = -0.95; the smallest run here has Kn = {})",
+                    fmt_sig(k, 3)
+                ),
+            ),
+            _ => Part::new(*o),
+        });
+        let c25 = channel::steady_gate_part(Part::all_of(c25_parts), &all);
 
         // C2.6.
         let mut parts6 = Vec::new();
@@ -235,14 +216,7 @@ impl Stage for Fig2_07 {
                 channel::fmt_curve(&u0)
             ));
         }
-        let smooth_runs: Vec<&ChannelStats> = by_beta(-0.95).unwrap_or_default().iter().collect();
-        let c26 = channel::steady_gate(Outcome::all_of(parts6.iter().map(|p| p.1)), &smooth_runs);
-        let fmt_parts = |v: &[(String, Outcome)]| {
-            v.iter()
-                .map(|(n, o)| format!("{n}: {o}"))
-                .collect::<Vec<_>>()
-                .join("; ")
-        };
+        let c26 = gate_parts(&parts6, &refs(by_beta(-0.95).unwrap_or_default()));
 
         let mut panel_a = Panel::new("(a) Q vs Kn", "Kn", "Q").log_x();
         let mut curves = Vec::new();
@@ -263,10 +237,7 @@ impl Stage for Fig2_07 {
                 beta_w: g[0].beta_w,
                 e_n: g[0].e_n,
                 length: g[0].length,
-                kn: g
-                    .iter()
-                    .map(|s| super::round_sig(s.kn().value, 2))
-                    .collect(),
+                kn: kn_values(g),
                 q: g.iter().map(|s| super::round_sig(s.q.mean, 2)).collect(),
             });
         }
@@ -287,7 +258,7 @@ impl Stage for Fig2_07 {
         verdicts.extend(parts6.clone());
         Ok(StageOutput::new(&Metrics { curves, verdicts })?
             .verdict(
-                Verdict::new("C2.5", c25, "parts reproduced (of all parts)", Estimate::new(
+                Verdict::of_part("C2.5", c25, "parts reproduced (of all parts)", Estimate::new(
                     parts.iter().filter(|p| p.1 == Outcome::Reproduced).count() as f64,
                     0.0,
                 ))
@@ -300,7 +271,7 @@ impl Stage for Fig2_07 {
                 .detail(details.join("; ")),
             )
             .verdict(
-                Verdict::new("C2.6", c26, "Kn of the resolved U_slip maximum (beta_w = -0.95)", headline)
+                Verdict::of_part("C2.6", c26, "Kn of the resolved U_slip maximum (beta_w = -0.95)", headline)
                     .thesis("U_slip maximum at Kn ~ 2; U_0 non-monotonic like Q")
                     .criterion(format!(
                         "runs at the E(t) plateau (else inconclusive); U_slip interior maximum resolved beyond {K_SIGMA} sigma within a factor {NEAR} of Kn = 2; U_0 and Q change in the same direction at every step where both changes are resolved. {}",

@@ -3,16 +3,16 @@
 //! length).
 
 use anyhow::Result;
-use serde::{Deserialize, Serialize};
+use serde::Serialize;
 
 use super::channel::{self, Ch2, ChannelStats, Dir, Pt};
-use super::{ClaimSpec, Estimate, Outcome, Scene, Stage, StageOutput, Verdict};
-use crate::pipeline::{Profile, Run};
+use super::chapter2::{Chapter2, ENSweeps, K_SIGMA};
+use super::sweep::{falls_as_key_rises, fmt_parts, gate_parts, kn_values, refs, Keyed};
+use super::{ClaimSpec, Estimate, Outcome, StageOutput, Verdict};
+use crate::pipeline::Run;
 use crate::report::plot::{Figure, Panel};
 use crate::scenes::RunConfig;
 
-/// Standard errors a difference must exceed to count.
-const K_SIGMA: f64 = 2.0;
 /// "Plateau": the relative change of Q over the step nearest Kn = 1 is below this.
 const PLATEAU_TOLERANCE: f64 = 0.1;
 /// The plateau's Kn.
@@ -20,16 +20,6 @@ const PLATEAU_KN: f64 = 1.0;
 
 /// The `fig2_08` stage.
 pub struct Fig2_08;
-
-/// Own block of `fig2_08`.
-#[derive(Clone, Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Own {
-    /// Wall roughness (-0.9).
-    pub beta_w: f64,
-    /// Restitution coefficients (1, 0.99, 0.8).
-    pub e_n: Vec<f64>,
-}
 
 #[derive(Serialize)]
 struct Curve {
@@ -43,11 +33,6 @@ struct Metrics {
     curves: Vec<Curve>,
     verdict_parts: Vec<(String, Outcome)>,
 }
-
-const CLAIMS: &[ClaimSpec] = &[ClaimSpec {
-    id: "C2.7",
-    statement: "e_n = 0.99: plateau of Q(Kn) near Kn ~ 1; e_n = 0.8: Q(Kn) monotonic; Q rises as e_n falls at fixed Kn",
-}];
 
 /// Relative change of Q over the sampled step whose log-midpoint is nearest `kn`.
 fn step_near(pts: &[Pt], kn: f64) -> Option<(f64, f64, Estimate)> {
@@ -68,40 +53,24 @@ fn step_near(pts: &[Pt], kn: f64) -> Option<(f64, f64, Estimate)> {
         })
 }
 
-impl Stage for Fig2_08 {
-    type Params = Ch2<Own>;
+impl Chapter2 for Fig2_08 {
+    type Own = ENSweeps;
+    const ID: &'static str = "fig2_08";
+    const TITLE: &'static str = "Fig. 2.8: Q(Kn) at beta_w = -0.9 for e_n = 1, 0.99, 0.8";
+    const CLAIMS: &'static [ClaimSpec] = &[ClaimSpec {
+        id: "C2.7",
+        statement: "e_n = 0.99: plateau of Q(Kn) near Kn ~ 1; e_n = 0.8: Q(Kn) monotonic; Q rises as e_n falls at fixed Kn",
+    }];
 
-    fn id(&self) -> &'static str {
-        "fig2_08"
-    }
-    fn title(&self) -> &'static str {
-        "Fig. 2.8: Q(Kn) at beta_w = -0.9 for e_n = 1, 0.99, 0.8"
-    }
-    fn scene(&self) -> Scene {
-        Scene::Channel2d
-    }
-    fn claims(&self) -> &'static [ClaimSpec] {
-        CLAIMS
-    }
-    fn with_shared(&self, p: Self::Params, profile: &Profile) -> Result<Self::Params> {
-        p.load(profile)
+    fn runs(&self, p: &Ch2<ENSweeps>) -> Result<Vec<RunConfig>> {
+        p.own.runs(p.common())
     }
 
-    fn runs(&self, p: &Self::Params) -> Result<Vec<RunConfig>> {
-        let c = p.common();
-        let mut runs = Vec::new();
-        for &e in &p.own.e_n {
-            runs.extend(c.table_sweep(p.own.beta_w, e)?);
-        }
-        Ok(runs)
-    }
-
-    fn analyse(&self, p: &Self::Params, runs: &[&Run]) -> Result<StageOutput> {
+    fn analyse(&self, p: &Ch2<ENSweeps>, runs: &[&Run]) -> Result<StageOutput> {
         let stats = channel::stats_of(runs)?;
-        let m = p.common().table_widths.len().max(1);
-        let groups: Vec<&[ChannelStats]> = stats.chunks(m).collect();
+        let sweeps = Keyed::new(&p.own.e_n, &stats, p.common().table_widths.len());
         let q = |g: &[ChannelStats]| channel::kn_curve(g, |s| s.q);
-        let by_e = |e: f64| p.own.e_n.iter().position(|&x| x == e).map(|i| groups[i]);
+        let by_e = |e: f64| sweeps.get(e);
 
         let mut parts: Vec<(String, Outcome)> = Vec::new();
         let mut details = Vec::new();
@@ -129,56 +98,29 @@ impl Stage for Fig2_08 {
                 channel::monotonic(&q(g), Dir::Decreasing, K_SIGMA),
             ));
         }
-        let mut sorted: Vec<(f64, &[ChannelStats])> = p
-            .own
-            .e_n
-            .iter()
-            .copied()
-            .zip(groups.iter().copied())
-            .collect();
-        sorted.sort_by(|a, b| a.0.total_cmp(&b.0));
-        let rises = Outcome::all_of(sorted.windows(2).map(|w| {
-            let (o, d) = channel::above_at_same_x(&q(w[0].1), &q(w[1].1), K_SIGMA);
-            details.push(format!(
-                "Q(e_n {}) - Q(e_n {}) at Kn: {}",
-                w[0].0,
-                w[1].0,
-                d.iter()
-                    .map(|(x, e)| format!("{x:.3}: {e}"))
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            ));
-            o
-        }));
+        let rises = falls_as_key_rises(&sweeps, q, "Q", "e_n", &mut details);
         parts.push(("Q rises as e_n falls".into(), rises));
-        for (e, g) in &sorted {
+        for (e, g) in sweeps.sorted() {
             details.push(format!("Q(Kn) at e_n {e}: {}", channel::fmt_curve(&q(g))));
         }
-        let all: Vec<&ChannelStats> = stats.iter().collect();
-        let outcome = channel::steady_gate(Outcome::all_of(parts.iter().map(|p| p.1)), &all);
+        let all = refs(&stats);
+        let outcome = gate_parts(&parts, &all);
 
         let mut panel =
             Panel::new(format!("Q vs Kn, beta_w = {}", p.own.beta_w), "Kn", "Q").log_x();
         let mut curves = Vec::new();
-        for (&e, g) in p.own.e_n.iter().zip(&groups) {
+        for (e, g) in sweeps.iter() {
             panel = panel.with(channel::curve_series(format!("e_n = {e}"), &q(g)));
             curves.push(Curve {
                 e_n: e,
-                kn: g
-                    .iter()
-                    .map(|s| super::round_sig(s.kn().value, 2))
-                    .collect(),
+                kn: kn_values(g),
                 q: g.iter().map(|s| super::round_sig(s.q.mean, 2)).collect(),
             });
         }
-        let fmt_parts = parts
-            .iter()
-            .map(|(n, o)| format!("{n}: {o}"))
-            .collect::<Vec<_>>()
-            .join("; ");
+        let fmt_parts = fmt_parts(&parts);
         Ok(StageOutput::new(&Metrics { curves, verdict_parts: parts.clone() })?
             .verdict(
-                Verdict::new("C2.7", outcome, "relative change of Q (e_n = 0.99) over the Kn step nearest 1", headline)
+                Verdict::of_part("C2.7", outcome, "relative change of Q (e_n = 0.99) over the Kn step nearest 1", headline)
                     .thesis("e_n = 0.99: Q falls to Kn ~ 0.2, plateau at Kn = O(1), falls again; e_n = 0.8 monotonically decreasing; Q larger at lower e_n")
                     .criterion(format!(
                         "all runs at the E(t) plateau (else inconclusive) and all parts: plateau = relative change of Q over the sampled step nearest Kn = {PLATEAU_KN} (within a factor 3) within {}% with its {K_SIGMA}-sigma interval; monotonic = no reversal and a net fall beyond {K_SIGMA} sigma; Q(lower e_n) - Q(higher e_n) > {K_SIGMA} sigma at every common Kn (log-Kn interpolation). {fmt_parts}",

@@ -1,18 +1,18 @@
-//! Fig. 2.9: phase diagram in the (beta_w, 1 - e_n) plane of Delta Q (2.17) = Q_max(Kn != 0)
-//! - Q_min, the Knudsen-paradox rise of Q(Kn), on a small grid (runs shared with fig2_07 and
-//! fig2_08 where the grid points coincide).
+//! Fig. 2.9: phase diagram in the (beta_w, 1 - e_n) plane of Delta Q (2.17), the
+//! Knudsen-paradox rise Q_max(Kn != 0) - Q_min of Q(Kn), on a small grid (runs shared with
+//! fig2_07 and fig2_08 where the grid points coincide).
 
 use anyhow::Result;
 use serde::{Deserialize, Serialize};
 
-use super::channel::{self, Ch2, ChannelStats, Dir, Pt};
-use super::{ClaimSpec, Estimate, Outcome, Scene, Stage, StageOutput, Verdict};
-use crate::pipeline::{Profile, Run};
+use super::channel::{self, Ch2, Dir, Pt};
+use super::chapter2::{Chapter2, K_SIGMA};
+use super::sweep::refs;
+use super::{ClaimSpec, Estimate, Outcome, Part, StageOutput, Verdict};
+use crate::pipeline::Run;
 use crate::report::plot::{Figure, Panel, Series};
 use crate::scenes::RunConfig;
 
-/// Standard errors a difference must exceed to count.
-const K_SIGMA: f64 = 2.0;
 /// The thesis's boundaries: Delta Q > 0 only for e_n above this ...
 const E_N_EDGE: f64 = 0.989;
 /// ... and beta_w below this.
@@ -45,11 +45,6 @@ struct Metrics {
     cells: Vec<Cell>,
 }
 
-const CLAIMS: &[ClaimSpec] = &[ClaimSpec {
-    id: "C2.8",
-    statement: "Delta Q > 0 (Knudsen minimum) only for e_n > ~0.989 and beta_w < ~-0.6",
-}];
-
 /// Delta Q (2.17): the largest Q at Kn above the minimum's Kn minus the minimum of the sampled
 /// curve, with the two points' combined error (0 with its error when the minimum is the last
 /// point).
@@ -76,37 +71,25 @@ fn delta_q(pts: &[Pt]) -> Estimate {
     }
 }
 
-impl Stage for Fig2_09 {
-    type Params = Ch2<Own>;
+impl Chapter2 for Fig2_09 {
+    type Own = Own;
+    const ID: &'static str = "fig2_09";
+    const TITLE: &'static str = "Fig. 2.9: phase diagram of Delta Q in the (beta_w, 1 - e_n) plane";
+    const CLAIMS: &'static [ClaimSpec] = &[ClaimSpec {
+        id: "C2.8",
+        statement: "Delta Q > 0 (Knudsen minimum) only for e_n > ~0.989 and beta_w < ~-0.6",
+    }];
 
-    fn id(&self) -> &'static str {
-        "fig2_09"
-    }
-    fn title(&self) -> &'static str {
-        "Fig. 2.9: phase diagram of Delta Q in the (beta_w, 1 - e_n) plane"
-    }
-    fn scene(&self) -> Scene {
-        Scene::Channel2d
-    }
-    fn claims(&self) -> &'static [ClaimSpec] {
-        CLAIMS
-    }
-    fn with_shared(&self, p: Self::Params, profile: &Profile) -> Result<Self::Params> {
-        p.load(profile)
-    }
-
-    fn runs(&self, p: &Self::Params) -> Result<Vec<RunConfig>> {
-        let c = p.common();
-        let mut runs = Vec::new();
-        for &b in &p.own.beta_w {
-            for &e in &p.own.e_n {
-                runs.extend(c.table_sweep(b, e)?);
-            }
-        }
-        Ok(runs)
+    fn runs(&self, p: &Ch2<Own>) -> Result<Vec<RunConfig>> {
+        let grid = p
+            .own
+            .beta_w
+            .iter()
+            .flat_map(|&b| p.own.e_n.iter().map(move |&e| (b, e)));
+        p.common().table_sweeps(grid)
     }
 
-    fn analyse(&self, p: &Self::Params, runs: &[&Run]) -> Result<StageOutput> {
+    fn analyse(&self, p: &Ch2<Own>, runs: &[&Run]) -> Result<StageOutput> {
         let stats = channel::stats_of(runs)?;
         let m = p.common().table_widths.len().max(1);
         let mut cells = Vec::new();
@@ -114,6 +97,7 @@ impl Stage for Fig2_09 {
         let mut inset = Panel::new("Q vs Kn on the grid", "Kn", "Q").log_x();
         let (mut rise_pts, mut mono_pts, mut open_pts) = (Vec::new(), Vec::new(), Vec::new());
         let mut n_rise_resolved = 0usize;
+        let mut gates = Vec::new();
         for (g, (b, e)) in stats.chunks(m).zip(
             p.own
                 .beta_w
@@ -123,13 +107,14 @@ impl Stage for Fig2_09 {
             let q = channel::kn_curve(g, |s| s.q);
             let dq = delta_q(&q);
             let predicted = e > E_N_EDGE && b < BETA_EDGE;
-            let refs: Vec<&ChannelStats> = g.iter().collect();
             let raw = if predicted {
                 channel::non_monotonic(&q, K_SIGMA)
             } else {
                 channel::monotonic(&q, Dir::Decreasing, K_SIGMA)
             };
-            let verdict = channel::steady_gate(raw, &refs);
+            let gated = channel::steady_gate_part(Part::new(raw), &refs(g));
+            let verdict = gated.outcome;
+            gates.push(gated);
             let resolved_rise = channel::non_monotonic(&q, K_SIGMA) == Outcome::Reproduced;
             if resolved_rise {
                 n_rise_resolved += 1;
@@ -164,7 +149,7 @@ impl Stage for Fig2_09 {
                 verdict,
             });
         }
-        let outcome = Outcome::all_of(cells.iter().map(|c| c.verdict));
+        let outcome = Part::all_of(gates);
         let mut phase = Panel::new(
             "Phase diagram: Delta Q > 0 (resolved non-monotonic Q) vs monotonic",
             "beta_w",
@@ -194,7 +179,7 @@ impl Stage for Fig2_09 {
             ));
         Ok(StageOutput::new(&Metrics { cells })?
             .verdict(
-                Verdict::new("C2.8", outcome, "grid cells with a resolved Knudsen minimum (Delta Q > 0)", Estimate::new(n_rise_resolved as f64, 0.0))
+                Verdict::of_part("C2.8", outcome, "grid cells with a resolved Knudsen minimum (Delta Q > 0)", Estimate::new(n_rise_resolved as f64, 0.0))
                     .thesis("Delta Q > 0 for e_n > 0.989 and beta_w < -0.6; Delta Q = 0 elsewhere")
                     .criterion(format!(
                         "every grid cell at the E(t) plateau (else inconclusive) and as predicted beyond {K_SIGMA} sigma: cells with e_n > {E_N_EDGE} and beta_w < {BETA_EDGE} non-monotonic Q(Kn) (a resolved interior extremum), all others monotonically decreasing (no resolved reversal, resolved net fall). Delta Q (2.17) is reported per cell (biased upward by noise: it picks extremes)"
@@ -209,6 +194,6 @@ impl Stage for Fig2_09 {
                 p.common().table_widths,
                 p.common().length
             ))
-            .assume(channel::steady_state_note(&stats.iter().collect::<Vec<_>>())))
+            .assume(channel::steady_state_note(&refs(&stats))))
     }
 }

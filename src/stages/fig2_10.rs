@@ -9,13 +9,13 @@ use anyhow::{bail, Result};
 use serde::{Deserialize, Serialize};
 
 use super::channel::{self, Ch2, ChannelCommon, ChannelStats, Dir, Pt};
-use super::{ClaimSpec, Estimate, Outcome, Scene, Stage, StageOutput, Verdict};
-use crate::pipeline::{Profile, Run};
+use super::chapter2::{Chapter2, K_SIGMA};
+use super::sweep::{fmt_parts, gate_parts, kn_values, refs, Keyed};
+use super::{ClaimSpec, Estimate, Outcome, Part, StageOutput, Verdict};
+use crate::pipeline::Run;
 use crate::report::plot::{Figure, Panel};
 use crate::scenes::RunConfig;
 
-/// Standard errors a difference must exceed to count.
-pub(super) const K_SIGMA: f64 = 2.0;
 /// |Delta nu| below which a density profile counts as "nearly flat".
 const FLAT_TOLERANCE: f64 = 0.1;
 
@@ -78,54 +78,29 @@ struct Metrics {
     verdicts: Vec<(String, Outcome)>,
 }
 
-const CLAIMS: &[ClaimSpec] = &[
-    ClaimSpec {
-        id: "C2.9",
-        statement: "U_slip rises with Kn at e_n = 1 but falls at e_n = 0.8; lower e_n gives larger U_slip and U_0",
-    },
-    ClaimSpec {
-        id: "C2.10",
-        statement: "nu(y) at e_n = 0.8 peaks at the centreline; e_n = 0.99 and 1 nearly flat",
-    },
-];
+impl Chapter2 for Fig2_10 {
+    type Own = Own;
+    const ID: &'static str = "fig2_10";
+    const TITLE: &'static str = "Fig. 2.10: U_slip and U_0 vs Kn for e_n = 0.8 and 1; nu(y) for e_n = 0.8, 0.99, 1 (beta_w = -0.9)";
+    const CLAIMS: &'static [ClaimSpec] = &[
+        ClaimSpec {
+            id: "C2.9",
+            statement: "U_slip rises with Kn at e_n = 1 but falls at e_n = 0.8; lower e_n gives larger U_slip and U_0",
+        },
+        ClaimSpec {
+            id: "C2.10",
+            statement: "nu(y) at e_n = 0.8 peaks at the centreline; e_n = 0.99 and 1 nearly flat",
+        },
+    ];
 
-pub(super) fn fmt_parts(v: &[(String, Outcome)]) -> String {
-    v.iter()
-        .map(|(n, o)| format!("{n}: {o}"))
-        .collect::<Vec<_>>()
-        .join("; ")
-}
-
-impl Stage for Fig2_10 {
-    type Params = Ch2<Own>;
-
-    fn id(&self) -> &'static str {
-        "fig2_10"
-    }
-    fn title(&self) -> &'static str {
-        "Fig. 2.10: U_slip and U_0 vs Kn for e_n = 0.8 and 1; nu(y) for e_n = 0.8, 0.99, 1 (beta_w = -0.9)"
-    }
-    fn scene(&self) -> Scene {
-        Scene::Channel2d
-    }
-    fn claims(&self) -> &'static [ClaimSpec] {
-        CLAIMS
-    }
-    fn with_shared(&self, p: Self::Params, profile: &Profile) -> Result<Self::Params> {
-        p.load(profile)
-    }
-
-    fn runs(&self, p: &Self::Params) -> Result<Vec<RunConfig>> {
+    fn runs(&self, p: &Ch2<Own>) -> Result<Vec<RunConfig>> {
         let c = p.common();
-        let mut runs = Vec::new();
-        for &e in &p.own.e_n {
-            runs.extend(c.table_sweep(p.own.beta_w, e)?);
-        }
+        let mut runs = c.table_sweeps(p.own.e_n.iter().map(|&e| (p.own.beta_w, e)))?;
         runs.extend(p.own.profiles.configs(c, p.own.beta_w));
         Ok(runs)
     }
 
-    fn analyse(&self, p: &Self::Params, runs: &[&Run]) -> Result<StageOutput> {
+    fn analyse(&self, p: &Ch2<Own>, runs: &[&Run]) -> Result<StageOutput> {
         let c = p.common();
         let stats = channel::stats_of(runs)?;
         let m = c.table_widths.len();
@@ -134,8 +109,8 @@ impl Stage for Fig2_10 {
             bail!("fig2_10: unexpected number of runs");
         }
         let (sweep, prof) = stats.split_at(n_sweep);
-        let groups: Vec<&[ChannelStats]> = sweep.chunks(m).collect();
-        let by_e = |e: f64| p.own.e_n.iter().position(|&x| x == e).map(|i| groups[i]);
+        let sweeps = Keyed::new(&p.own.e_n, sweep, m);
+        let by_e = |e: f64| sweeps.get(e);
         let us = |g: &[ChannelStats]| channel::kn_curve(g, |s| s.u_slip);
         let u0 = |g: &[ChannelStats]| channel::kn_curve(g, |s| s.u0);
 
@@ -184,18 +159,18 @@ impl Stage for Fig2_10 {
                 ));
             }
         }
-        for (e, g) in p.own.e_n.iter().zip(&groups) {
+        for (e, g) in sweeps.iter() {
             details9.push(format!(
                 "e_n {e}: U_slip(Kn) {}; U_0(Kn) {}",
                 channel::fmt_curve(&us(g)),
                 channel::fmt_curve(&u0(g))
             ));
         }
-        let sweep_refs: Vec<&ChannelStats> = sweep.iter().collect();
-        let c29 = channel::steady_gate(Outcome::all_of(parts9.iter().map(|p| p.1)), &sweep_refs);
+        let c29 = gate_parts(&parts9, &refs(sweep));
 
         // C2.10.
         let mut parts10: Vec<(String, Outcome)> = Vec::new();
+        let mut tests10 = Vec::new();
         let mut details10 = Vec::new();
         let mut head10 = Estimate::new(f64::NAN, f64::NAN);
         for (e, s) in p.own.profiles.e_n.iter().zip(prof) {
@@ -203,19 +178,20 @@ impl Stage for Fig2_10 {
             details10.push(format!("e_n {e}: Kn {}, Delta nu {dn}", s.kn()));
             if *e <= 0.8 {
                 head10 = dn;
+                tests10.push(dn.sign_part(true, K_SIGMA));
                 parts10.push((
                     format!("e_n {e}: centreline peak (Delta nu > 0)"),
-                    dn.sign_test(true, K_SIGMA),
+                    tests10[tests10.len() - 1].outcome,
                 ));
             } else {
+                tests10.push(dn.match_part(0.0, FLAT_TOLERANCE, K_SIGMA));
                 parts10.push((
                     format!("e_n {e}: nearly flat (|Delta nu| < {FLAT_TOLERANCE})"),
-                    dn.match_test(0.0, FLAT_TOLERANCE, K_SIGMA),
+                    tests10[tests10.len() - 1].outcome,
                 ));
             }
         }
-        let prof_refs: Vec<&ChannelStats> = prof.iter().collect();
-        let c210 = channel::steady_gate(Outcome::all_of(parts10.iter().map(|p| p.1)), &prof_refs);
+        let c210 = channel::steady_gate_part(Part::all_of(tests10), &refs(prof));
 
         // Figure.
         let mut panel_a = Panel::new(
@@ -224,17 +200,14 @@ impl Stage for Fig2_10 {
             "U / sqrt(gW)",
         )
         .log_x();
-        let mut sweeps = Vec::new();
-        for (e, g) in p.own.e_n.iter().zip(&groups) {
+        let mut sweep_metrics = Vec::new();
+        for (e, g) in sweeps.iter() {
             panel_a = panel_a
                 .with(channel::curve_series(format!("U_slip, e_n = {e}"), &us(g)))
                 .with(channel::curve_series(format!("U_0, e_n = {e}"), &u0(g)));
-            sweeps.push(SweepMetrics {
-                e_n: *e,
-                kn: g
-                    .iter()
-                    .map(|s| super::round_sig(s.kn().value, 2))
-                    .collect(),
+            sweep_metrics.push(SweepMetrics {
+                e_n: e,
+                kn: kn_values(g),
                 u_slip: g.iter().map(|s| channel::rounded(s.u_slip, 2)).collect(),
                 u0: g.iter().map(|s| channel::rounded(s.u0, 2)).collect(),
             });
@@ -259,14 +232,13 @@ impl Stage for Fig2_10 {
         }
         let mut verdicts = parts9.clone();
         verdicts.extend(parts10.clone());
-        let all: Vec<&ChannelStats> = stats.iter().collect();
         Ok(StageOutput::new(&Metrics {
-            sweeps,
+            sweeps: sweep_metrics,
             profiles,
             verdicts,
         })?
         .verdict(
-            Verdict::new("C2.9", c29, "U_slip(e_n 0.8) - U_slip(e_n 1) at the smallest common Kn", head9)
+            Verdict::of_part("C2.9", c29, "U_slip(e_n 0.8) - U_slip(e_n 1) at the smallest common Kn", head9)
                 .thesis("U_slip increases with Kn at e_n = 1, decreases at e_n = 0.8; U_slip and U_0 larger at e_n = 0.8")
                 .criterion(format!(
                     "runs at the E(t) plateau (else inconclusive) and all parts, differences beyond {K_SIGMA} sigma: monotonic = no resolved reversal and a resolved net change; larger = e_n = 0.8 curve (interpolated in log Kn) above the e_n = 1 curve at every common Kn. {}",
@@ -275,7 +247,7 @@ impl Stage for Fig2_10 {
                 .detail(details9.join("; ")),
         )
         .verdict(
-            Verdict::new("C2.10", c210, "Delta nu (2.19) at e_n = 0.8", head10)
+            Verdict::of_part("C2.10", c210, "Delta nu (2.19) at e_n = 0.8", head10)
                 .thesis("density maximum at the centreline for e_n = 0.8; nearly uniform nu(y) for e_n = 0.99 and 1")
                 .criterion(format!(
                     "runs at the E(t) plateau (else inconclusive); e_n <= 0.8: Delta nu > 0 beyond {K_SIGMA} sigma; other e_n: |Delta nu| within {FLAT_TOLERANCE} with its {K_SIGMA}-sigma interval. {}",
@@ -289,6 +261,6 @@ impl Stage for Fig2_10 {
             channel::KN_AXIS, c.table_widths, c.length, p.own.profiles.width, p.own.profiles.n, c.length
         ))
         .assume(format!("\"Nearly flat\" is |Delta nu| < {FLAT_TOLERANCE} (our choice; the thesis judges by eye). Delta nu = nu(0)/nu_av - 1 (2.19)."))
-        .assume(channel::steady_state_note(&all)))
+        .assume(channel::steady_state_note(&refs(&stats))))
     }
 }

@@ -9,10 +9,12 @@ use anyhow::{bail, Result};
 use serde::{Deserialize, Serialize};
 
 use super::channel::{self, Ch2, ChannelStats};
-use super::fig2_10::{fmt_parts, Set, K_SIGMA};
+use super::chapter2::{Chapter2, K_SIGMA};
+use super::fig2_10::Set;
 use super::fig2_15::rnd;
-use super::{ClaimSpec, Estimate, Outcome, Scene, Stage, StageOutput, Verdict};
-use crate::pipeline::{Profile, Run};
+use super::sweep::{fmt_parts, refs, relative, with_profiles};
+use super::{ClaimSpec, Estimate, Outcome, Part, StageOutput, Verdict};
+use crate::pipeline::Run;
 use crate::report::plot::{Figure, Panel};
 use crate::scenes::RunConfig;
 
@@ -50,11 +52,6 @@ struct Metrics {
     verdicts: Vec<(String, Outcome)>,
 }
 
-const CLAIMS: &[ClaimSpec] = &[ClaimSpec {
-    id: "C2.11",
-    statement: "larger Kn gives a more homogeneous nu(y)",
-}];
-
 fn metrics(s: &ChannelStats) -> RunMetrics {
     RunMetrics {
         e_n: s.e_n,
@@ -70,26 +67,16 @@ fn abs(e: Estimate) -> Estimate {
     Estimate::new(e.value.abs(), e.stderr)
 }
 
-impl Stage for Fig2_11 {
-    type Params = Ch2<Own>;
+impl Chapter2 for Fig2_11 {
+    type Own = Own;
+    const ID: &'static str = "fig2_11";
+    const TITLE: &'static str = "Fig. 2.11: U(y) at Kn ~ 0.1 for e_n = 0.8, 0.99, 1; nu(y) at two Kn for e_n = 0.8 (beta_w = -0.9)";
+    const CLAIMS: &'static [ClaimSpec] = &[ClaimSpec {
+        id: "C2.11",
+        statement: "larger Kn gives a more homogeneous nu(y)",
+    }];
 
-    fn id(&self) -> &'static str {
-        "fig2_11"
-    }
-    fn title(&self) -> &'static str {
-        "Fig. 2.11: U(y) at Kn ~ 0.1 for e_n = 0.8, 0.99, 1; nu(y) at two Kn for e_n = 0.8 (beta_w = -0.9)"
-    }
-    fn scene(&self) -> Scene {
-        Scene::Channel2d
-    }
-    fn claims(&self) -> &'static [ClaimSpec] {
-        CLAIMS
-    }
-    fn with_shared(&self, p: Self::Params, profile: &Profile) -> Result<Self::Params> {
-        p.load(profile)
-    }
-
-    fn runs(&self, p: &Self::Params) -> Result<Vec<RunConfig>> {
+    fn runs(&self, p: &Ch2<Own>) -> Result<Vec<RunConfig>> {
         let c = p.common();
         let mut runs = p.own.velocity.configs(c, p.own.beta_w);
         runs.extend(
@@ -101,7 +88,7 @@ impl Stage for Fig2_11 {
         Ok(runs)
     }
 
-    fn analyse(&self, p: &Self::Params, runs: &[&Run]) -> Result<StageOutput> {
+    fn analyse(&self, p: &Ch2<Own>, runs: &[&Run]) -> Result<StageOutput> {
         let c = p.common();
         let stats = channel::stats_of(runs)?;
         let nv = p.own.velocity.e_n.len();
@@ -114,6 +101,7 @@ impl Stage for Fig2_11 {
         let mut sorted: Vec<&ChannelStats> = den.iter().collect();
         sorted.sort_by(|a, b| a.kn().value.total_cmp(&b.kn().value));
         let mut parts: Vec<(String, Outcome)> = Vec::new();
+        let mut tests = Vec::new();
         let mut head = Estimate::new(f64::NAN, f64::NAN);
         for w in sorted.windows(2) {
             let d = abs(w[0].delta_nu.into()).minus(abs(w[1].delta_nu.into()));
@@ -128,52 +116,39 @@ impl Stage for Fig2_11 {
                 ),
                 d.sign_test(true, K_SIGMA),
             ));
+            tests.push(d.sign_part(true, K_SIGMA));
         }
-        let den_refs: Vec<&ChannelStats> = den.iter().collect();
-        let outcome = channel::steady_gate(Outcome::all_of(parts.iter().map(|p| p.1)), &den_refs);
+        let outcome = channel::steady_gate_part(Part::all_of(tests), &refs(den));
 
-        let mut panel_a = Panel::new(
-            format!("(a) U(y), W/d = {}", p.own.velocity.width),
-            "y / W",
-            "U / sqrt(gW)",
+        let panel_a = with_profiles(
+            Panel::new(
+                format!("(a) U(y), W/d = {}", p.own.velocity.width),
+                "y / W",
+                "U / sqrt(gW)",
+            ),
+            vel,
+            |s| format!("e_n = {}, Kn = {:.3}", s.e_n, s.kn().value),
+            |s| &s.profiles.u,
         );
-        for s in vel {
-            panel_a = panel_a.with(channel::profile_series(
-                format!("e_n = {}, Kn = {:.3}", s.e_n, s.kn().value),
-                &s.profiles.y,
-                &s.profiles.u,
-            ));
-        }
         let mut panel_b = Panel::new(
             format!("(b) nu(y), e_n = {}", p.own.density_e_n),
             "y / W",
             "nu / nu_av",
         );
         for s in den {
-            let scaled: Vec<_> = s
-                .profiles
-                .nu
-                .iter()
-                .map(|m| crate::observe::stats::MeanErr {
-                    mean: m.mean / s.nu_av,
-                    stderr: m.stderr / s.nu_av,
-                    n: m.n,
-                })
-                .collect();
             panel_b = panel_b.with(channel::profile_series(
                 format!("Kn = {:.3} (W/d = {})", s.kn().value, s.width),
                 &s.profiles.y,
-                &scaled,
+                &relative(&s.profiles.nu, s.nu_av),
             ));
         }
-        let all: Vec<&ChannelStats> = stats.iter().collect();
         Ok(StageOutput::new(&Metrics {
             velocity: vel.iter().map(metrics).collect(),
             density: den.iter().map(metrics).collect(),
             verdicts: parts.clone(),
         })?
         .verdict(
-            Verdict::new("C2.11", outcome, "|Delta nu|(smaller Kn) - |Delta nu|(larger Kn)", head)
+            Verdict::of_part("C2.11", outcome, "|Delta nu|(smaller Kn) - |Delta nu|(larger Kn)", head)
                 .thesis("nu(y) more homogeneous at Kn = 1.14 than at Kn = 0.14 (e_n = 0.8)")
                 .criterion(format!(
                     "density runs at the E(t) plateau (else inconclusive); |Delta nu| (2.19) at each Kn exceeds that at the next larger Kn beyond {K_SIGMA} sigma. {}",
@@ -185,6 +160,6 @@ impl Stage for Fig2_11 {
             "Homogeneity measured by |Delta nu| = |nu(0)/nu_av - 1| (our choice; the thesis judges by eye). Kn on the {:?} definition. Runs at L/d = {} with N scaled from L/d = 500: velocity (W/d, N) = ({}, {}), density {:?}.",
             channel::KN_AXIS, c.length, p.own.velocity.width, p.own.velocity.n, p.own.density
         ))
-        .assume(channel::steady_state_note(&all)))
+        .assume(channel::steady_state_note(&refs(&stats))))
     }
 }

@@ -3,14 +3,14 @@
 //! `fig2_15`'s (the same `table_sweep` calls), so they are computed once.
 
 use anyhow::Result;
-use serde::{Deserialize, Serialize};
+use serde::Serialize;
 
 use super::channel::{self, Ch2, ChannelStats, Pt};
-use super::fig2_10::{fmt_parts, K_SIGMA};
+use super::chapter2::{Chapter2, ENSweeps, K_SIGMA};
 use super::fig2_15::rnd;
-use super::{ClaimSpec, Estimate, Outcome, Scene, Stage, StageOutput, Verdict};
-use crate::observe::stats::MeanErr;
-use crate::pipeline::{Profile, Run};
+use super::sweep::{fmt_parts, gate_parts, kn_values, refs, relative, Keyed};
+use super::{ClaimSpec, Estimate, Outcome, StageOutput, Verdict};
+use crate::pipeline::Run;
 use crate::report::plot::{Figure, Panel};
 use crate::scenes::RunConfig;
 
@@ -23,16 +23,6 @@ const COINCIDE_TOLERANCE: f64 = 0.05;
 
 /// The `fig2_12` stage.
 pub struct Fig2_12;
-
-/// Own block of `fig2_12`.
-#[derive(Clone, Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Own {
-    /// Wall roughness (the thesis: 0).
-    pub beta_w: f64,
-    /// Restitution coefficients (the thesis: 1, 0.99).
-    pub e_n: Vec<f64>,
-}
 
 #[derive(Serialize)]
 struct Curve {
@@ -48,44 +38,25 @@ struct Metrics {
     verdicts: Vec<(String, Outcome)>,
 }
 
-const CLAIMS: &[ClaimSpec] = &[ClaimSpec {
-    id: "C2.12",
-    statement: "e_n = 1: Delta nu changes sign near Kn ~ 0.2; e_n = 0.99: Delta nu > 0 for Kn < 0.2; the two coincide for Kn >= 0.2",
-}];
+impl Chapter2 for Fig2_12 {
+    type Own = ENSweeps;
+    const ID: &'static str = "fig2_12";
+    const TITLE: &'static str =
+        "Fig. 2.12: nu(y) and Delta nu vs Kn for e_n = 1 and 0.99 (beta_w = 0)";
+    const CLAIMS: &'static [ClaimSpec] = &[ClaimSpec {
+        id: "C2.12",
+        statement: "e_n = 1: Delta nu changes sign near Kn ~ 0.2; e_n = 0.99: Delta nu > 0 for Kn < 0.2; the two coincide for Kn >= 0.2",
+    }];
 
-impl Stage for Fig2_12 {
-    type Params = Ch2<Own>;
-
-    fn id(&self) -> &'static str {
-        "fig2_12"
-    }
-    fn title(&self) -> &'static str {
-        "Fig. 2.12: nu(y) and Delta nu vs Kn for e_n = 1 and 0.99 (beta_w = 0)"
-    }
-    fn scene(&self) -> Scene {
-        Scene::Channel2d
-    }
-    fn claims(&self) -> &'static [ClaimSpec] {
-        CLAIMS
-    }
-    fn with_shared(&self, p: Self::Params, profile: &Profile) -> Result<Self::Params> {
-        p.load(profile)
+    fn runs(&self, p: &Ch2<ENSweeps>) -> Result<Vec<RunConfig>> {
+        p.own.runs(p.common())
     }
 
-    fn runs(&self, p: &Self::Params) -> Result<Vec<RunConfig>> {
-        let mut out = Vec::new();
-        for &e in &p.own.e_n {
-            out.extend(p.common().table_sweep(p.own.beta_w, e)?);
-        }
-        Ok(out)
-    }
-
-    fn analyse(&self, p: &Self::Params, runs: &[&Run]) -> Result<StageOutput> {
+    fn analyse(&self, p: &Ch2<ENSweeps>, runs: &[&Run]) -> Result<StageOutput> {
         let c = p.common();
         let stats = channel::stats_of(runs)?;
-        let m = c.table_widths.len();
-        let groups: Vec<&[ChannelStats]> = stats.chunks(m).collect();
-        let by_e = |e: f64| p.own.e_n.iter().position(|&x| x == e).map(|i| groups[i]);
+        let sweeps = Keyed::new(&p.own.e_n, &stats, c.table_widths.len());
+        let by_e = |e: f64| sweeps.get(e);
         let dn = |g: &[ChannelStats]| channel::kn_curve(g, |s| s.delta_nu);
 
         let mut parts: Vec<(String, Outcome)> = Vec::new();
@@ -144,14 +115,14 @@ impl Stage for Fig2_12 {
                 Outcome::all_of(co),
             ));
         }
-        for (e, g) in p.own.e_n.iter().zip(&groups) {
+        for (e, g) in sweeps.iter() {
             details.push(format!(
                 "e_n {e}: Delta nu(Kn) {}",
                 channel::fmt_curve(&dn(g))
             ));
         }
-        let all: Vec<&ChannelStats> = stats.iter().collect();
-        let outcome = channel::steady_gate(Outcome::all_of(parts.iter().map(|p| p.1)), &all);
+        let all = refs(&stats);
+        let outcome = gate_parts(&parts, &all);
 
         let mut panel_a = Panel::new(
             format!(
@@ -161,22 +132,12 @@ impl Stage for Fig2_12 {
             "y / W",
             "nu / nu_av",
         );
-        if let Some(g) = groups.first() {
+        if let Some(g) = sweeps.groups.first() {
             for s in g.iter() {
-                let scaled: Vec<MeanErr> = s
-                    .profiles
-                    .nu
-                    .iter()
-                    .map(|m| MeanErr {
-                        mean: m.mean / s.nu_av,
-                        stderr: m.stderr / s.nu_av,
-                        n: m.n,
-                    })
-                    .collect();
                 panel_a = panel_a.with(channel::profile_series(
                     format!("Kn = {:.3}", s.kn().value),
                     &s.profiles.y,
-                    &scaled,
+                    &relative(&s.profiles.nu, s.nu_av),
                 ));
             }
         }
@@ -187,15 +148,12 @@ impl Stage for Fig2_12 {
         )
         .log_x();
         let mut curves = Vec::new();
-        for (e, g) in p.own.e_n.iter().zip(&groups) {
+        for (e, g) in sweeps.iter() {
             let pts: Vec<Pt> = dn(g);
             panel_b = panel_b.with(channel::curve_series(format!("e_n = {e}"), &pts));
             curves.push(Curve {
-                e_n: *e,
-                kn: g
-                    .iter()
-                    .map(|s| super::round_sig(s.kn().value, 2))
-                    .collect(),
+                e_n: e,
+                kn: kn_values(g),
                 delta_nu: g.iter().map(|s| rnd(s.delta_nu.into())).collect(),
             });
         }
@@ -206,7 +164,7 @@ impl Stage for Fig2_12 {
             verdicts: parts.clone(),
         })?
         .verdict(
-            Verdict::new("C2.12", outcome, "Kn of the e_n = 1 sign change of Delta nu", head)
+            Verdict::of_part("C2.12", outcome, "Kn of the e_n = 1 sign change of Delta nu", head)
                 .thesis("Delta nu(e_n = 1) changes sign at Kn ~ 0.2; Delta nu(e_n = 0.99) > 0 below Kn = 0.2; the curves coincide for Kn >= 0.2")
                 .criterion(format!(
                     "runs at the E(t) plateau (else inconclusive) and all parts beyond {K_SIGMA} sigma: e_n = 1 has resolved points of both signs with the log-interpolated crossing within a factor {NEAR} of {KN_SPLIT}; every e_n = 0.99 point with Kn < {KN_SPLIT} positive; at each width with Kn >= {KN_SPLIT} the difference within {COINCIDE_TOLERANCE} with its interval. {}",

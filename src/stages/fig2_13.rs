@@ -7,11 +7,13 @@
 use anyhow::Result;
 use serde::{Deserialize, Serialize};
 
-use super::channel::{self, Ch2, ChannelStats, Dir, Pt};
-use super::fig2_10::{fmt_parts, Set, K_SIGMA};
+use super::channel::{self, Ch2, Dir, Pt};
+use super::chapter2::{Chapter2, K_SIGMA};
+use super::fig2_10::Set;
 use super::fig2_15::rnd;
-use super::{ClaimSpec, Estimate, Outcome, Scene, Stage, StageOutput, Verdict};
-use crate::pipeline::{Profile, Run};
+use super::sweep::{bulk_mean, fmt_parts, gate_parts, refs, with_profiles};
+use super::{ClaimSpec, Estimate, Outcome, StageOutput, Verdict};
+use crate::pipeline::Run;
 use crate::report::plot::{Figure, Panel};
 use crate::scenes::RunConfig;
 
@@ -45,57 +47,29 @@ struct Metrics {
     verdicts: Vec<(String, Outcome)>,
 }
 
-const CLAIMS: &[ClaimSpec] = &[ClaimSpec {
-    id: "C2.13",
-    statement: "dissipation (lower e_n) raises N_1 across the channel",
-}];
+impl Chapter2 for Fig2_13 {
+    type Own = Own;
+    const ID: &'static str = "fig2_13";
+    const TITLE: &'static str =
+        "Fig. 2.13: N_1(y) at Kn ~ 0.1 for e_n = 0.8, 0.99, 1 (beta_w = -0.9)";
+    const CLAIMS: &'static [ClaimSpec] = &[ClaimSpec {
+        id: "C2.13",
+        statement: "dissipation (lower e_n) raises N_1 across the channel",
+    }];
 
-/// Mean of the bins with |y| <= BULK (errors combined as independent).
-fn bulk_mean(s: &ChannelStats) -> Estimate {
-    let sel: Vec<_> = s
-        .profiles
-        .y
-        .iter()
-        .zip(&s.profiles.n1)
-        .filter(|(y, m)| y.abs() <= BULK && m.mean.is_finite() && m.stderr.is_finite())
-        .map(|(_, m)| m)
-        .collect();
-    let n = sel.len() as f64;
-    Estimate::new(
-        sel.iter().map(|m| m.mean).sum::<f64>() / n,
-        sel.iter().map(|m| m.stderr * m.stderr).sum::<f64>().sqrt() / n,
-    )
-}
-
-impl Stage for Fig2_13 {
-    type Params = Ch2<Own>;
-
-    fn id(&self) -> &'static str {
-        "fig2_13"
-    }
-    fn title(&self) -> &'static str {
-        "Fig. 2.13: N_1(y) at Kn ~ 0.1 for e_n = 0.8, 0.99, 1 (beta_w = -0.9)"
-    }
-    fn scene(&self) -> Scene {
-        Scene::Channel2d
-    }
-    fn claims(&self) -> &'static [ClaimSpec] {
-        CLAIMS
-    }
-    fn with_shared(&self, p: Self::Params, profile: &Profile) -> Result<Self::Params> {
-        p.load(profile)
-    }
-
-    fn runs(&self, p: &Self::Params) -> Result<Vec<RunConfig>> {
+    fn runs(&self, p: &Ch2<Own>) -> Result<Vec<RunConfig>> {
         Ok(p.own.profiles.configs(p.common(), p.own.beta_w))
     }
 
-    fn analyse(&self, p: &Self::Params, runs: &[&Run]) -> Result<StageOutput> {
+    fn analyse(&self, p: &Ch2<Own>, runs: &[&Run]) -> Result<StageOutput> {
         let c = p.common();
         let stats = channel::stats_of(runs)?;
         // N_1 against e_n: must fall as e_n rises.
         let mean_pts: Vec<Pt> = stats.iter().map(|s| Pt::new(s.e_n, s.n1_mean)).collect();
-        let bulk_pts: Vec<Pt> = stats.iter().map(|s| Pt::new(s.e_n, bulk_mean(s))).collect();
+        let bulk_pts: Vec<Pt> = stats
+            .iter()
+            .map(|s| Pt::new(s.e_n, bulk_mean(s, &s.profiles.n1, BULK)))
+            .collect();
         let parts: Vec<(String, Outcome)> = vec![
             (
                 "channel-mean N_1 falls as e_n rises".into(),
@@ -106,8 +80,8 @@ impl Stage for Fig2_13 {
                 channel::monotonic(&bulk_pts, Dir::Decreasing, K_SIGMA),
             ),
         ];
-        let all: Vec<&ChannelStats> = stats.iter().collect();
-        let outcome = channel::steady_gate(Outcome::all_of(parts.iter().map(|p| p.1)), &all);
+        let all = refs(&stats);
+        let outcome = gate_parts(&parts, &all);
         let mut sorted = mean_pts.clone();
         sorted.sort_by(|a, b| a.x.total_cmp(&b.x));
         let head = match (sorted.first(), sorted.last()) {
@@ -115,21 +89,19 @@ impl Stage for Fig2_13 {
             _ => Estimate::new(f64::NAN, f64::NAN),
         };
 
-        let mut panel = Panel::new(
-            format!(
-                "N_1(y), W/d = {}, beta_w = {}",
-                p.own.profiles.width, p.own.beta_w
+        let panel = with_profiles(
+            Panel::new(
+                format!(
+                    "N_1(y), W/d = {}, beta_w = {}",
+                    p.own.profiles.width, p.own.beta_w
+                ),
+                "y / W",
+                "N_1 (2.20)",
             ),
-            "y / W",
-            "N_1 (2.20)",
+            &stats,
+            |s| format!("e_n = {}, Kn = {:.3}", s.e_n, s.kn().value),
+            |s| &s.profiles.n1,
         );
-        for s in &stats {
-            panel = panel.with(channel::profile_series(
-                format!("e_n = {}, Kn = {:.3}", s.e_n, s.kn().value),
-                &s.profiles.y,
-                &s.profiles.n1,
-            ));
-        }
         let details = format!(
             "channel-mean N_1(e_n): {}; bulk N_1(e_n): {}",
             channel::fmt_curve(&mean_pts),
@@ -149,7 +121,7 @@ impl Stage for Fig2_13 {
             verdicts: parts.clone(),
         })?
         .verdict(
-            Verdict::new("C2.13", outcome, "channel-mean N_1(lowest e_n) - N_1(highest e_n)", head)
+            Verdict::of_part("C2.13", outcome, "channel-mean N_1(lowest e_n) - N_1(highest e_n)", head)
                 .thesis("N_1(y) larger at every y for lower e_n (0.8 > 0.99 > 1)")
                 .criterion(format!(
                     "runs at the E(t) plateau (else inconclusive); both the channel-mean N_1 and the bulk N_1 monotonically decreasing in e_n: no reversal and a net fall beyond {K_SIGMA} sigma. {}",

@@ -6,9 +6,10 @@ use anyhow::{bail, Result};
 use serde::{Deserialize, Serialize};
 
 use super::channel::{self, channel_run, Ch2, ChannelStats};
-use super::fig2_15::{rnd, shape, shape_assumption, Modality, Shape, K_SIGMA};
-use super::{ClaimSpec, Estimate, Outcome, Scene, Stage, StageOutput, Verdict};
-use crate::pipeline::{Profile, Run};
+use super::chapter2::{Chapter2, K_SIGMA};
+use super::fig2_15::{rnd, shape, shape_assumption, Modality, Shape};
+use super::{ClaimSpec, Estimate, Part, StageOutput, Verdict};
+use crate::pipeline::Run;
 use crate::report::plot::{Figure, Panel, Series, Style};
 use crate::scenes::RunConfig;
 
@@ -87,43 +88,25 @@ struct Metrics {
     runs: Vec<RunMetrics>,
 }
 
-const CLAIMS: &[ClaimSpec] = &[ClaimSpec {
-    id: "C2.14",
-    statement: "e_n = 1 unimodal at Kn = 0.012, bimodal at 0.11; e_n = 0.99 bimodal at both, more so at the lower Kn",
-}];
-
 /// Verdict on "the profile is unimodal": T''(0) < 0 resolved; bimodal resolved contradicts.
-fn unimodal(sh: &Shape) -> Outcome {
-    sh.t2.sign_test(false, K_SIGMA)
+fn unimodal(sh: &Shape) -> Part {
+    sh.t2.sign_part(false, K_SIGMA)
 }
 
 /// Verdict on "the profile is bimodal": T''(0) > 0 resolved.
-fn bimodal(sh: &Shape) -> Outcome {
-    sh.t2.sign_test(true, K_SIGMA)
+fn bimodal(sh: &Shape) -> Part {
+    sh.t2.sign_part(true, K_SIGMA)
 }
 
-impl Stage for Fig2_14 {
-    type Params = Ch2<Own>;
-
-    fn id(&self) -> &'static str {
-        "fig2_14"
-    }
-
-    fn title(&self) -> &'static str {
-        "Temperature profiles T/T_0 against y/lambda_0 at two Kn, e_n = 1 and 0.99 (beta_w = 0)"
-    }
-
-    fn scene(&self) -> Scene {
-        Scene::Channel2d
-    }
-
-    fn claims(&self) -> &'static [ClaimSpec] {
-        CLAIMS
-    }
-
-    fn with_shared(&self, p: Ch2<Own>, profile: &Profile) -> Result<Ch2<Own>> {
-        p.load(profile)
-    }
+impl Chapter2 for Fig2_14 {
+    type Own = Own;
+    const ID: &'static str = "fig2_14";
+    const TITLE: &'static str =
+        "Temperature profiles T/T_0 against y/lambda_0 at two Kn, e_n = 1 and 0.99 (beta_w = 0)";
+    const CLAIMS: &'static [ClaimSpec] = &[ClaimSpec {
+        id: "C2.14",
+        statement: "e_n = 1 unimodal at Kn = 0.012, bimodal at 0.11; e_n = 0.99 bimodal at both, more so at the lower Kn",
+    }];
 
     fn runs(&self, p: &Ch2<Own>) -> Result<Vec<RunConfig>> {
         Ok(p.own.configs(p))
@@ -183,10 +166,11 @@ impl Stage for Fig2_14 {
             } else {
                 parts.push(bimodal(lo));
                 parts.push(bimodal(hi));
-                parts.push(lo.delta_t.minus(hi.delta_t).sign_test(true, K_SIGMA));
+                parts.push(lo.delta_t.minus(hi.delta_t).sign_part(true, K_SIGMA));
             }
         }
-        let outcome = Outcome::all_of(parts.iter().copied());
+        let parts_text: Vec<String> = parts.iter().map(|p| p.outcome.to_string()).collect();
+        let outcome = Part::all_of(parts);
         let head = groups
             .iter()
             .find(|(e, _)| *e != 1.0)
@@ -197,11 +181,10 @@ impl Stage for Fig2_14 {
             })
             .transpose()?
             .unwrap_or(Estimate::new(f64::NAN, f64::NAN));
-        let parts_text: Vec<String> = parts.iter().map(|o| o.to_string()).collect();
         let stats: Vec<&ChannelStats> = groups.iter().flat_map(|(_, s)| s.iter()).collect();
         Ok(StageOutput::new(&metrics)?
             .verdict(
-                Verdict::new(
+                Verdict::of_part(
                     "C2.14",
                     outcome,
                     "Delta T(lower Kn) - Delta T(higher Kn) at e_n = 0.99",

@@ -17,16 +17,17 @@
 //! * lambda_0 and Kn_0 = lambda_0/W: the local Kn(y) of `channel` averaged over
 //!   |y| <= W/20 ([`LAMBDA0_HALF_WINDOW`]); Fr_0 = Kn_0/(2 T_0) (2.25), T_0 in units of gW.
 //! * bimodality (a local minimum of T at y = 0, (2.22)) is resolved when T''(0) > 0 beyond
-//!   [`K_SIGMA`] standard errors; a resolved T''(0) < 0 is a unimodal (centre-maximum)
+//!   [`K_SIGMA`](super::chapter2::K_SIGMA) standard errors; a resolved T''(0) < 0 is a unimodal (centre-maximum)
 //!   profile; otherwise the shape is unresolved.
 
 use anyhow::{Context, Result};
-use serde::{Deserialize, Serialize};
+use serde::Serialize;
 
 use super::channel::{self, curve_series, fmt_curve, sign_change, Ch2, ChannelStats, Pt};
-use super::{round_sig, ClaimSpec, Estimate, Outcome, Scene, Stage, StageOutput, Verdict};
+use super::chapter2::{Chapter2, ENSweeps, K_SIGMA};
+use super::{round_sig, ClaimSpec, Estimate, Outcome, Part, StageOutput, Verdict};
 use crate::observe::stats::{polyfit_even, MeanErr};
-use crate::pipeline::{Profile, Run};
+use crate::pipeline::Run;
 use crate::report::plot::{Figure, Panel};
 use crate::scenes::RunConfig;
 
@@ -38,8 +39,6 @@ const FIT_HALF_DEGREE: u32 = 2;
 const COARSE_HALF_BINS: usize = 10;
 /// Half-width of the window over which lambda_0 is averaged, in units of W.
 const LAMBDA0_HALF_WINDOW: f64 = 0.05;
-/// Standard errors a difference or sign must exceed to count.
-pub(super) const K_SIGMA: f64 = 2.0;
 
 /// Shape of one run's temperature profile (sec. 2.5.1); temperatures in units of gW.
 #[derive(Clone, Copy, Debug, Serialize)]
@@ -75,7 +74,7 @@ pub(super) enum Modality {
 }
 
 impl Shape {
-    /// Sign of T''(0) beyond [`K_SIGMA`].
+    /// Sign of T''(0) beyond [`K_SIGMA`](super::chapter2::K_SIGMA).
     pub fn modality(&self) -> Modality {
         match self.t2.sign_test(true, K_SIGMA) {
             Outcome::Reproduced => Modality::Bimodal,
@@ -203,16 +202,6 @@ pub(super) fn shape_assumption() -> String {
 /// The `fig2_15` stage.
 pub struct Fig2_15;
 
-/// Own profile block of `fig2_15`; widths and run settings come from `shared.channel`.
-#[derive(Clone, Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Own {
-    /// Wall roughness (the thesis: 0).
-    pub beta_w: f64,
-    /// Restitution coefficients (the thesis: 1, 0.9997, 0.9995, 0.99).
-    pub e_n: Vec<f64>,
-}
-
 #[derive(Serialize)]
 struct PointMetrics {
     e_n: f64,
@@ -229,11 +218,6 @@ struct Metrics {
     points: Vec<PointMetrics>,
     kn_c_elastic: Option<f64>,
 }
-
-const CLAIMS: &[ClaimSpec] = &[ClaimSpec {
-    id: "C2.15",
-    statement: "e_n = 1 turns bimodal at Kn_c ~ 0.01; e_n <= 0.9995 bimodal at every Kn; the curves meet at Kn ~ O(1)",
-}];
 
 /// One e_n curve of the sweep: e_n and the (statistics, shape) of each width, as run.
 pub(super) type Curve = (f64, Vec<(ChannelStats, Shape)>);
@@ -263,46 +247,34 @@ const MEET_FRACTION: f64 = 0.25;
 const KN_C_FACTOR: f64 = 3.0;
 
 /// "The e_n = 0.99 and e_n = 1 curves of q coincide at the largest Kn": the difference there
-/// must lie within [`MEET_FRACTION`] of the (resolved) difference at the smallest Kn.
-fn meet_test(low: Estimate, high: Estimate) -> Outcome {
-    if low.sign_test(low.value > 0.0, K_SIGMA) != Outcome::Reproduced {
-        return Outcome::Inconclusive;
+/// must lie within [`MEET_FRACTION`] of the (resolved) difference at the smallest Kn. While
+/// the small-Kn difference is unresolved, resolving it is what decides.
+fn meet_test(low: Estimate, high: Estimate) -> Part {
+    let gap = low.sign_part(low.value > 0.0, K_SIGMA);
+    if gap.outcome != Outcome::Reproduced {
+        return Part {
+            outcome: Outcome::Inconclusive,
+            ..gap
+        };
     }
-    high.match_test(0.0, MEET_FRACTION * low.value.abs(), K_SIGMA)
+    high.match_part(0.0, MEET_FRACTION * low.value.abs(), K_SIGMA)
 }
 
-impl Stage for Fig2_15 {
-    type Params = Ch2<Own>;
+impl Chapter2 for Fig2_15 {
+    type Own = ENSweeps;
+    const ID: &'static str = "fig2_15";
+    const TITLE: &'static str =
+        "Excess temperature Delta T and T''(0) against Kn for four e_n (beta_w = 0)";
+    const CLAIMS: &'static [ClaimSpec] = &[ClaimSpec {
+        id: "C2.15",
+        statement: "e_n = 1 turns bimodal at Kn_c ~ 0.01; e_n <= 0.9995 bimodal at every Kn; the curves meet at Kn ~ O(1)",
+    }];
 
-    fn id(&self) -> &'static str {
-        "fig2_15"
+    fn runs(&self, p: &Ch2<ENSweeps>) -> Result<Vec<RunConfig>> {
+        p.own.runs(p.common())
     }
 
-    fn title(&self) -> &'static str {
-        "Excess temperature Delta T and T''(0) against Kn for four e_n (beta_w = 0)"
-    }
-
-    fn scene(&self) -> Scene {
-        Scene::Channel2d
-    }
-
-    fn claims(&self) -> &'static [ClaimSpec] {
-        CLAIMS
-    }
-
-    fn with_shared(&self, p: Ch2<Own>, profile: &Profile) -> Result<Ch2<Own>> {
-        p.load(profile)
-    }
-
-    fn runs(&self, p: &Ch2<Own>) -> Result<Vec<RunConfig>> {
-        let mut out = Vec::new();
-        for &e in &p.own.e_n {
-            out.extend(p.common().table_sweep(p.own.beta_w, e)?);
-        }
-        Ok(out)
-    }
-
-    fn analyse(&self, p: &Ch2<Own>, runs: &[&Run]) -> Result<StageOutput> {
+    fn analyse(&self, p: &Ch2<ENSweeps>, runs: &[&Run]) -> Result<StageOutput> {
         let widths = p.common().table_widths.len();
         let sweep = sweep_shapes(&p.own.e_n, widths, runs)?;
         let curve = |rows: &[(ChannelStats, Shape)], f: fn(&Shape) -> Estimate| -> Vec<Pt> {
@@ -333,13 +305,13 @@ impl Stage for Fig2_15 {
         let mut parts_b = Vec::new();
         let mut detail_b = Vec::new();
         for (e, rows) in sweep.iter().filter(|(e, _)| *e <= 0.9995) {
-            parts_b.extend(rows.iter().map(|(_, sh)| sh.t2.sign_test(true, K_SIGMA)));
+            parts_b.extend(rows.iter().map(|(_, sh)| sh.t2.sign_part(true, K_SIGMA)));
             detail_b.push(format!(
                 "e_n = {e} T''(0): {}",
                 fmt_curve(&curve(rows, |s| s.t2))
             ));
         }
-        let part_b = Outcome::all_of(parts_b);
+        let part_b = Part::all_of(parts_b);
         // (c) the e_n = 0.99 and e_n = 1 curves meet at the largest Kn (same widths).
         let (part_c, detail_c) = match (find(0.99), find(1.0)) {
             (Some(d), Some(el)) if !d.is_empty() && d.len() == el.len() => {
@@ -368,14 +340,15 @@ impl Stage for Fig2_15 {
                         round_sig(el[hi].1.kn.value, 3)
                     ));
                 }
-                (Outcome::all_of(parts), text.join("; "))
+                (Part::all_of(parts), text.join("; "))
             }
             _ => (
-                Outcome::Inconclusive,
+                Part::new(Outcome::Inconclusive),
                 "needs e_n = 0.99 and 1 on the same widths".into(),
             ),
         };
-        let outcome = Outcome::all_of([part_a, part_b, part_c]);
+        let (o_b, o_c) = (part_b.outcome, part_c.outcome);
+        let outcome = Part::all_of([Part::new(part_a), part_b, part_c]);
         let kn_c_est = Estimate::new(kn_c.unwrap_or(f64::NAN), f64::NAN);
 
         let points = sweep
@@ -412,13 +385,13 @@ impl Stage for Fig2_15 {
             .collect();
         Ok(StageOutput::new(&metrics)?
             .verdict(
-                Verdict::new("C2.15", outcome, "Kn_c of e_n = 1 (T''(0) sign change)", kn_c_est)
+                Verdict::of_part("C2.15", outcome, "Kn_c of e_n = 1 (T''(0) sign change)", kn_c_est)
                     .thesis("Kn_c ~ 0.01 for e_n = 1; Delta T, T''(0) > 0 at every Kn for e_n <= 0.9995; curves coincide at Kn ~ O(1)")
                     .criterion(format!(
                         "all of: (a) e_n = 1 T''(0) changes sign beyond {K_SIGMA} sigma along Kn, crossing (log-interpolated) within a factor {KN_C_FACTOR} of 0.01 [{part_a}]; \
-                         (b) T''(0) > {K_SIGMA} sigma at every Kn for every e_n <= 0.9995 [{part_b}]; \
+                         (b) T''(0) > {K_SIGMA} sigma at every Kn for every e_n <= 0.9995 [{o_b}]; \
                          (c) for Delta T and T''(0), the e_n = 0.99 minus e_n = 1 difference at the largest Kn lies within {MEET_FRACTION} of the \
-                         (resolved) difference at the smallest Kn, with its {K_SIGMA}-sigma interval [{part_c}]"
+                         (resolved) difference at the smallest Kn, with its {K_SIGMA}-sigma interval [{o_c}]"
                     ))
                     .detail(format!("{detail_a}; {}; {detail_c}", detail_b.join("; "))),
             )
@@ -475,17 +448,17 @@ mod tests {
         // Gap 1.0 +- 0.1 at small Kn: 0.05 +- 0.05 at large Kn is within 25 % (with 2 sigma).
         let low = Estimate::new(1.0, 0.1);
         assert_eq!(
-            meet_test(low, Estimate::new(0.05, 0.05)),
+            meet_test(low, Estimate::new(0.05, 0.05)).outcome,
             Outcome::Reproduced
         );
         assert_eq!(
-            meet_test(low, Estimate::new(0.8, 0.1)),
+            meet_test(low, Estimate::new(0.8, 0.1)).outcome,
             Outcome::NotReproduced
         );
         // No resolved gap at small Kn: nothing to compare with.
         let unresolved = Estimate::new(0.1, 0.1);
         assert_eq!(
-            meet_test(unresolved, Estimate::new(0.0, 0.01)),
+            meet_test(unresolved, Estimate::new(0.0, 0.01)).outcome,
             Outcome::Inconclusive
         );
     }

@@ -11,18 +11,19 @@
 //! * dissipation/rarefaction, Kn_s(e_n): the thesis takes the Kn where dT''(0)/dKn of a
 //!   polynomial fit "saturates to zero (within 5 %)". With a handful of points and error bars
 //!   we use the discrete equivalent: Kn_s is the smallest sweep Kn from which every larger-Kn
-//!   point agrees with it within [`K_SIGMA`] combined errors (a plateau of at least two
-//!   points), provided some smaller-Kn point differs from it beyond [`K_SIGMA`] (so the
+//!   point agrees with it within [`K_SIGMA`](super::chapter2::K_SIGMA) combined errors (a plateau of at least two
+//!   points), provided some smaller-Kn point differs from it beyond [`K_SIGMA`](super::chapter2::K_SIGMA) (so the
 //!   curve does vary before it saturates). Bimodal points at Kn < Kn_s are dissipation-driven,
 //!   at Kn >= Kn_s rarefaction-driven.
 
 use anyhow::Result;
-use serde::{Deserialize, Serialize};
+use serde::Serialize;
 
 use super::channel::{sign_change, Ch2, ChannelStats, Pt};
-use super::fig2_15::{rnd, shape_assumption, sweep_shapes, Modality, Shape, K_SIGMA};
-use super::{round_sig, ClaimSpec, Estimate, Outcome, Scene, Stage, StageOutput, Verdict};
-use crate::pipeline::{Profile, Run};
+use super::chapter2::{Chapter2, ENSweeps, K_SIGMA};
+use super::fig2_15::{rnd, shape_assumption, sweep_shapes, Modality, Shape};
+use super::{round_sig, ClaimSpec, Estimate, Outcome, StageOutput, Verdict};
+use crate::pipeline::Run;
 use crate::report::plot::{Figure, Panel, Series};
 use crate::scenes::RunConfig;
 
@@ -37,16 +38,6 @@ type Marker = (f64, f64, Option<f64>);
 
 /// The `fig2_16` stage.
 pub struct Fig2_16;
-
-/// Own profile block of `fig2_16`.
-#[derive(Clone, Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Own {
-    /// Wall roughness (the thesis: 0).
-    pub beta_w: f64,
-    /// Restitution coefficients: those of `fig2_15` (shared runs) plus any more.
-    pub e_n: Vec<f64>,
-}
 
 /// Region of a grid point.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
@@ -83,11 +74,6 @@ struct Metrics {
     curves: Vec<CurveMetrics>,
 }
 
-const CLAIMS: &[ClaimSpec] = &[ClaimSpec {
-    id: "C2.16",
-    statement: "the unimodal region is small (boundary Kn_c ~ 0.007 at e_n = 0.9997); a second boundary where d T''(0)/dKn saturates",
-}];
-
 /// Saturation Kn of a curve (module documentation), with the curve sorted by Kn.
 fn saturation(pts: &[Pt]) -> Option<f64> {
     let agree = |a: Estimate, b: Estimate| {
@@ -101,38 +87,20 @@ fn saturation(pts: &[Pt]) -> Option<f64> {
     })
 }
 
-impl Stage for Fig2_16 {
-    type Params = Ch2<Own>;
+impl Chapter2 for Fig2_16 {
+    type Own = ENSweeps;
+    const ID: &'static str = "fig2_16";
+    const TITLE: &'static str = "Phase diagram (Kn, 1 - e_n): unimodal, dissipation- and rarefaction-driven bimodal temperature";
+    const CLAIMS: &'static [ClaimSpec] = &[ClaimSpec {
+        id: "C2.16",
+        statement: "the unimodal region is small (boundary Kn_c ~ 0.007 at e_n = 0.9997); a second boundary where d T''(0)/dKn saturates",
+    }];
 
-    fn id(&self) -> &'static str {
-        "fig2_16"
+    fn runs(&self, p: &Ch2<ENSweeps>) -> Result<Vec<RunConfig>> {
+        p.own.runs(p.common())
     }
 
-    fn title(&self) -> &'static str {
-        "Phase diagram (Kn, 1 - e_n): unimodal, dissipation- and rarefaction-driven bimodal temperature"
-    }
-
-    fn scene(&self) -> Scene {
-        Scene::Channel2d
-    }
-
-    fn claims(&self) -> &'static [ClaimSpec] {
-        CLAIMS
-    }
-
-    fn with_shared(&self, p: Ch2<Own>, profile: &Profile) -> Result<Ch2<Own>> {
-        p.load(profile)
-    }
-
-    fn runs(&self, p: &Ch2<Own>) -> Result<Vec<RunConfig>> {
-        let mut out = Vec::new();
-        for &e in &p.own.e_n {
-            out.extend(p.common().table_sweep(p.own.beta_w, e)?);
-        }
-        Ok(out)
-    }
-
-    fn analyse(&self, p: &Ch2<Own>, runs: &[&Run]) -> Result<StageOutput> {
+    fn analyse(&self, p: &Ch2<ENSweeps>, runs: &[&Run]) -> Result<StageOutput> {
         let widths = p.common().table_widths.len();
         let sweep = sweep_shapes(&p.own.e_n, widths, runs)?;
         let mut points = Vec::new();

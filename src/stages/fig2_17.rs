@@ -20,9 +20,10 @@ use serde::{Deserialize, Serialize};
 use super::channel::{
     self, channel_run_exact, curve_series, fmt_curve, monotonic, Ch2, ChannelStats, Dir, Pt,
 };
-use super::fig2_15::{rnd, shape, shape_assumption, Shape, K_SIGMA};
-use super::{round_sig, ClaimSpec, Estimate, Outcome, Scene, Stage, StageOutput, Verdict};
-use crate::pipeline::{Profile, Run};
+use super::chapter2::{Chapter2, K_SIGMA};
+use super::fig2_15::{rnd, shape, shape_assumption, Shape};
+use super::{round_sig, ClaimSpec, Estimate, Outcome, StageOutput, Verdict};
+use crate::pipeline::Run;
 use crate::report::plot::{Figure, Panel, Series, Style};
 use crate::scenes::RunConfig;
 use crate::theory::tij_santos;
@@ -86,7 +87,8 @@ pub(super) fn theory_assumption() -> String {
 /// The `fig2_17` stage.
 pub struct Fig2_17;
 
-/// Own profile block of `fig2_17`.
+/// Own profile block of `fig2_17` (also the shape of `fig2_19`'s, whose e_n are a subset, so
+/// the runs are shared).
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Own {
@@ -94,8 +96,15 @@ pub struct Own {
     pub beta_w: f64,
     /// The channel and its e_n values (the thesis: 294.5, 400, 1500).
     pub sweep: Sweep,
-    /// Density-spectrum grid (n_x, n_y), shared with `fig2_19` so the runs coincide.
+    /// Density-spectrum grid (n_x, n_y), the same in `fig2_17`, `fig2_18` and `fig2_19`.
     pub spectrum: (usize, usize),
+}
+
+impl Own {
+    /// The sweep's runs ([`sweep_runs`]).
+    pub(super) fn runs(&self, c: &channel::ChannelCommon) -> Vec<RunConfig> {
+        sweep_runs(c, &self.sweep, self.beta_w, self.spectrum)
+    }
 }
 
 #[derive(Serialize)]
@@ -114,11 +123,6 @@ struct Metrics {
     theory_min_e_d2: f64,
     theory_min_e_d3: f64,
 }
-
-const CLAIMS: &[ClaimSpec] = &[ClaimSpec {
-    id: "C2.17",
-    statement: "Delta T rises monotonically as e_n falls (theory: falls until e_n ~ 0.4-0.5); T_0 falls ~ (1 - e_n^2)",
-}];
 
 /// e_n of the minimum of a theory curve on a 1e-3 grid in (0, 1].
 fn theory_minimum(f: impl Fn(f64) -> f64) -> f64 {
@@ -144,36 +148,17 @@ pub(super) fn sweep_shapes(sw: &Sweep, runs: &[&Run]) -> Result<Vec<(f64, Channe
         .collect()
 }
 
-impl Stage for Fig2_17 {
-    type Params = Ch2<Own>;
-
-    fn id(&self) -> &'static str {
-        "fig2_17"
-    }
-
-    fn title(&self) -> &'static str {
-        "Temperature profiles, Delta T and T_0 against e_n (W/d = 400, nu_av = 0.01), with Tij & Santos (2004)"
-    }
-
-    fn scene(&self) -> Scene {
-        Scene::Channel2d
-    }
-
-    fn claims(&self) -> &'static [ClaimSpec] {
-        CLAIMS
-    }
-
-    fn with_shared(&self, p: Ch2<Own>, profile: &Profile) -> Result<Ch2<Own>> {
-        p.load(profile)
-    }
+impl Chapter2 for Fig2_17 {
+    type Own = Own;
+    const ID: &'static str = "fig2_17";
+    const TITLE: &'static str = "Temperature profiles, Delta T and T_0 against e_n (W/d = 400, nu_av = 0.01), with Tij & Santos (2004)";
+    const CLAIMS: &'static [ClaimSpec] = &[ClaimSpec {
+        id: "C2.17",
+        statement: "Delta T rises monotonically as e_n falls (theory: falls until e_n ~ 0.4-0.5); T_0 falls ~ (1 - e_n^2)",
+    }];
 
     fn runs(&self, p: &Ch2<Own>) -> Result<Vec<RunConfig>> {
-        Ok(sweep_runs(
-            p.common(),
-            &p.own.sweep,
-            p.own.beta_w,
-            p.own.spectrum,
-        ))
+        Ok(p.own.runs(p.common()))
     }
 
     fn analyse(&self, p: &Ch2<Own>, runs: &[&Run]) -> Result<StageOutput> {

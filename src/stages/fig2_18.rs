@@ -10,10 +10,11 @@ use serde::{Deserialize, Serialize};
 use super::channel::{
     curve_series, extremum, fmt_curve, location_claim, Ch2, ChannelStats, Pt, Turn,
 };
-use super::fig2_15::{rnd, shape_assumption, K_SIGMA};
+use super::chapter2::{Chapter2, K_SIGMA};
+use super::fig2_15::{rnd, shape_assumption};
 use super::fig2_17::{sweep_runs, sweep_shapes, theory_assumption, theory_ratio, Sweep};
-use super::{round_sig, ClaimSpec, Estimate, Outcome, Scene, Stage, StageOutput, Verdict};
-use crate::pipeline::{Profile, Run};
+use super::{round_sig, ClaimSpec, Estimate, Outcome, Part, StageOutput, Verdict};
+use crate::pipeline::Run;
 use crate::report::plot::{Figure, Panel, Series};
 use crate::scenes::RunConfig;
 use crate::theory::tij_santos;
@@ -62,37 +63,19 @@ struct Metrics {
     sets: Vec<SetMetrics>,
 }
 
-const CLAIMS: &[ClaimSpec] = &[ClaimSpec {
-    id: "C2.18",
-    statement: "simulation disagrees with theory; Kn_0 ~ 0.05 near e_n = 1, max ~ 0.12 near e_n = 0.7, then falls",
-}];
-
 fn nu_av(sw: &Sweep) -> f64 {
     std::f64::consts::PI * sw.n as f64 / (4.0 * sw.length * sw.width)
 }
 
-impl Stage for Fig2_18 {
-    type Params = Ch2<Own>;
-
-    fn id(&self) -> &'static str {
-        "fig2_18"
-    }
-
-    fn title(&self) -> &'static str {
-        "Delta T/Fr_0^2 against e_n with Tij & Santos (2004); centreline Kn_0 against e_n"
-    }
-
-    fn scene(&self) -> Scene {
-        Scene::Channel2d
-    }
-
-    fn claims(&self) -> &'static [ClaimSpec] {
-        CLAIMS
-    }
-
-    fn with_shared(&self, p: Ch2<Own>, profile: &Profile) -> Result<Ch2<Own>> {
-        p.load(profile)
-    }
+impl Chapter2 for Fig2_18 {
+    type Own = Own;
+    const ID: &'static str = "fig2_18";
+    const TITLE: &'static str =
+        "Delta T/Fr_0^2 against e_n with Tij & Santos (2004); centreline Kn_0 against e_n";
+    const CLAIMS: &'static [ClaimSpec] = &[ClaimSpec {
+        id: "C2.18",
+        statement: "simulation disagrees with theory; Kn_0 ~ 0.05 near e_n = 1, max ~ 0.12 near e_n = 0.7, then falls",
+    }];
 
     fn runs(&self, p: &Ch2<Own>) -> Result<Vec<RunConfig>> {
         Ok(p.own
@@ -203,11 +186,12 @@ impl Stage for Fig2_18 {
             .copied()
             .map(|pt| pt.y)
             .unwrap_or(Estimate::new(f64::NAN, f64::NAN));
-        let part_b = top.match_test(KN0_ELASTIC.0, KN0_ELASTIC.1, K_SIGMA);
+        let part_b = top.match_part(KN0_ELASTIC.0, KN0_ELASTIC.1, K_SIGMA);
         // (c) interior maximum of Kn_0(e_n) near e_n = 0.7.
         let peak = extremum(kn0, Turn::Max, K_SIGMA);
         let part_c = location_claim(peak, 0.7, KN0_MAX_FACTOR);
-        let outcome = Outcome::all_of([part_a, part_b, part_c]);
+        let o_b = part_b.outcome;
+        let outcome = Part::all_of([Part::new(part_a), part_b, Part::new(part_c)]);
         let head = peak.map_or(Estimate::new(f64::NAN, f64::NAN), |e| e.y);
 
         let stats: Vec<&ChannelStats> = sets
@@ -216,13 +200,13 @@ impl Stage for Fig2_18 {
             .collect();
         Ok(StageOutput::new(&metrics)?
             .verdict(
-                Verdict::new("C2.18", outcome, "Kn_0 at its interior maximum (nu_av = 0.01 set)", head)
+                Verdict::of_part("C2.18", outcome, "Kn_0 at its interior maximum (nu_av = 0.01 set)", head)
                     .thesis("simulation disagrees with Tij & Santos; Kn_0 -> 0.05 as e_n -> 1, maximum ~ 0.12 at e_n = 0.7, then falls")
                     .criterion(format!(
                         "all of, on the first data set: (a) a majority of e_n points resolved outside +-{THEORY_BAND} x theory \
                          (reconstruction, d = 2, our lambda_0) with their {K_SIGMA}-sigma intervals; a majority resolved inside refutes \
                          [{part_a}: {outside} outside, {inside} inside of {}]; (b) Kn_0 at the largest e_n within {} +- {} with its \
-                         {K_SIGMA}-sigma interval [{part_b}]; (c) an interior maximum of Kn_0(e_n) resolved beyond {K_SIGMA} sigma on both \
+                         {K_SIGMA}-sigma interval [{o_b}]; (c) an interior maximum of Kn_0(e_n) resolved beyond {K_SIGMA} sigma on both \
                          sides, at e_n within a factor {KN0_MAX_FACTOR} of 0.7 [{part_c}]",
                         levels.len(),
                         KN0_ELASTIC.0,

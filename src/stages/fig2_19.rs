@@ -16,15 +16,16 @@
 //! plug modes) fluctuate less, so this overstates their errors.
 
 use anyhow::{bail, Context, Result};
-use serde::{Deserialize, Serialize};
+use serde::Serialize;
 
 use super::channel::{self, profile_series, Ch2, ChannelStats};
-use super::fig2_15::{rnd, K_SIGMA};
-use super::fig2_17::{sweep_runs, Sweep};
-use super::{ClaimSpec, Estimate, Outcome, Scene, Stage, StageOutput, Verdict};
+use super::chapter2::{Chapter2, K_SIGMA};
+use super::fig2_15::rnd;
+use super::fig2_17::Own;
+use super::sweep::relative;
+use super::{ClaimSpec, Estimate, Outcome, Part, StageOutput, Verdict};
 use crate::observe::spectrum::ranked_peaks;
-use crate::observe::stats::MeanErr;
-use crate::pipeline::{Profile, Run};
+use crate::pipeline::Run;
 use crate::report::plot::{Figure, Heatmap, Panel, Series, Style};
 use crate::scenes::RunConfig;
 
@@ -37,18 +38,6 @@ const SUB_DOMINANT_RANK: usize = 5;
 
 /// The `fig2_19` stage.
 pub struct Fig2_19;
-
-/// Own profile block of `fig2_19`.
-#[derive(Clone, Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Own {
-    /// Wall roughness (the thesis: 0).
-    pub beta_w: f64,
-    /// The channel, e_n = [0.9, 0.2] (a subset of `fig2_17`'s sweep, so the runs are shared).
-    pub sweep: Sweep,
-    /// Density-spectrum grid (n_x, n_y), as `fig2_17`.
-    pub spectrum: (usize, usize),
-}
 
 /// Snapshot-averaged spectrum of one run with the batch-count error model.
 struct Spectrum {
@@ -119,11 +108,6 @@ struct Metrics {
     runs: Vec<RunMetrics>,
 }
 
-const CLAIMS: &[ClaimSpec] = &[ClaimSpec {
-    id: "C2.19",
-    statement: "e_n = 0.9 dominant peak (k_x, k_y) = (0, 1) (plug); e_n = 0.2 adds (0, 2) and sub-dominant (1, 0), (1, 1) (slug/clump)",
-}];
-
 fn fmt_peaks(sp: &Spectrum, count: usize) -> String {
     sp.peaks()
         .iter()
@@ -133,36 +117,17 @@ fn fmt_peaks(sp: &Spectrum, count: usize) -> String {
         .join(", ")
 }
 
-impl Stage for Fig2_19 {
-    type Params = Ch2<Own>;
-
-    fn id(&self) -> &'static str {
-        "fig2_19"
-    }
-
-    fn title(&self) -> &'static str {
-        "Density power spectra at e_n = 0.9 and 0.2: plug versus slug/clump (W/d = 400, nu_av = 0.01)"
-    }
-
-    fn scene(&self) -> Scene {
-        Scene::Channel2d
-    }
-
-    fn claims(&self) -> &'static [ClaimSpec] {
-        CLAIMS
-    }
-
-    fn with_shared(&self, p: Ch2<Own>, profile: &Profile) -> Result<Ch2<Own>> {
-        p.load(profile)
-    }
+impl Chapter2 for Fig2_19 {
+    type Own = Own;
+    const ID: &'static str = "fig2_19";
+    const TITLE: &'static str = "Density power spectra at e_n = 0.9 and 0.2: plug versus slug/clump (W/d = 400, nu_av = 0.01)";
+    const CLAIMS: &'static [ClaimSpec] = &[ClaimSpec {
+        id: "C2.19",
+        statement: "e_n = 0.9 dominant peak (k_x, k_y) = (0, 1) (plug); e_n = 0.2 adds (0, 2) and sub-dominant (1, 0), (1, 1) (slug/clump)",
+    }];
 
     fn runs(&self, p: &Ch2<Own>) -> Result<Vec<RunConfig>> {
-        Ok(sweep_runs(
-            p.common(),
-            &p.own.sweep,
-            p.own.beta_w,
-            p.own.spectrum,
-        ))
+        Ok(p.own.runs(p.common()))
     }
 
     fn analyse(&self, p: &Ch2<Own>, runs: &[&Run]) -> Result<StageOutput> {
@@ -179,8 +144,8 @@ impl Stage for Fig2_19 {
 
         // (1) e_n = 0.9: (0, 1) strongest, beyond the runner-up.
         let part_plug = match plug.best_except(&[(0, 1)]) {
-            Some((_, _, second)) => plug.at(0, 1).minus(second).sign_test(true, K_SIGMA),
-            None => Outcome::Inconclusive,
+            Some((_, _, second)) => plug.at(0, 1).minus(second).sign_part(true, K_SIGMA),
+            None => Part::new(Outcome::Inconclusive),
         };
         // (2) e_n = 0.2: (0, 1) and (0, 2) the two strongest, the weaker beyond the third.
         let weaker = if slug.at(0, 1).value < slug.at(0, 2).value {
@@ -189,8 +154,8 @@ impl Stage for Fig2_19 {
             slug.at(0, 2)
         };
         let part_lateral = match slug.best_except(&[(0, 1), (0, 2)]) {
-            Some((_, _, third)) => weaker.minus(third).sign_test(true, K_SIGMA),
-            None => Outcome::Inconclusive,
+            Some((_, _, third)) => weaker.minus(third).sign_part(true, K_SIGMA),
+            None => Part::new(Outcome::Inconclusive),
         };
         // (3) e_n = 0.2: (1, 0) and (1, 1) among the strongest few and grown from e_n = 0.9.
         let fifth = slug
@@ -200,18 +165,20 @@ impl Stage for Fig2_19 {
         let mut parts_axial = Vec::new();
         for mode in [(1, 0), (1, 1)] {
             let grown = slug.at(mode.0, mode.1).minus(plug.at(mode.0, mode.1));
-            parts_axial.push(grown.sign_test(true, K_SIGMA));
+            parts_axial.push(grown.sign_part(true, K_SIGMA));
             parts_axial.push(if slug.rank(mode) <= SUB_DOMINANT_RANK {
-                Outcome::Reproduced
+                Part::new(Outcome::Reproduced)
             } else {
                 match fifth {
-                    Some(f) => slug.at(mode.0, mode.1).minus(f).sign_test(true, K_SIGMA),
-                    None => Outcome::Inconclusive,
+                    Some(f) => slug.at(mode.0, mode.1).minus(f).sign_part(true, K_SIGMA),
+                    None => Part::new(Outcome::Inconclusive),
                 }
             });
         }
-        let part_axial = Outcome::all_of(parts_axial);
-        let outcome = Outcome::all_of([part_plug, part_lateral, part_axial]);
+        let part_axial = Part::all_of(parts_axial);
+        let (o_plug, o_lateral, o_axial) =
+            (part_plug.outcome, part_lateral.outcome, part_axial.outcome);
+        let outcome = Part::all_of([part_plug, part_lateral, part_axial]);
         let head = slug.at(1, 0).ratio(plug.at(1, 0));
 
         let metrics = Metrics {
@@ -232,17 +199,7 @@ impl Stage for Fig2_19 {
                 .collect(),
         };
 
-        let nu_scaled = |s: &ChannelStats| -> Vec<MeanErr> {
-            s.profiles
-                .nu
-                .iter()
-                .map(|m| MeanErr {
-                    mean: m.mean / s.nu_av,
-                    stderr: m.stderr / s.nu_av,
-                    n: m.n,
-                })
-                .collect()
-        };
+        let nu_scaled = |s: &ChannelStats| relative(&s.profiles.nu, s.nu_av);
         let pa = Panel::new(
             "(a) density profiles (replace snapshots)",
             "y / W",
@@ -328,13 +285,13 @@ impl Stage for Fig2_19 {
         let (nx, ny) = p.own.spectrum;
         Ok(StageOutput::new(&metrics)?
             .verdict(
-                Verdict::new("C2.19", outcome, "P(1,0) at e_n = 0.2 over P(1,0) at e_n = 0.9", head)
+                Verdict::of_part("C2.19", outcome, "P(1,0) at e_n = 0.2 over P(1,0) at e_n = 0.9", head)
                     .thesis("e_n = 0.9: dominant (0, 1); e_n = 0.2: dominant (0, 1) and (0, 2), sub-dominant (1, 0) and (1, 1)")
                     .criterion(format!(
-                        "all of, each difference beyond {K_SIGMA} sigma: (1) e_n = 0.9: P(0,1) above every other mode [{part_plug}]; \
-                         (2) e_n = 0.2: (0,1) and (0,2) the two strongest, the weaker above the third mode [{part_lateral}]; \
+                        "all of, each difference beyond {K_SIGMA} sigma: (1) e_n = 0.9: P(0,1) above every other mode [{o_plug}]; \
+                         (2) e_n = 0.2: (0,1) and (0,2) the two strongest, the weaker above the third mode [{o_lateral}]; \
                          (3) e_n = 0.2: P(1,0) and P(1,1) each above their e_n = 0.9 values and among the {SUB_DOMINANT_RANK} strongest \
-                         (if ranked lower, above the {SUB_DOMINANT_RANK}th mode) [{part_axial}]"
+                         (if ranked lower, above the {SUB_DOMINANT_RANK}th mode) [{o_axial}]"
                     ))
                     .detail(format!(
                         "strongest modes e_n = 0.9: {}; e_n = 0.2: {}",

@@ -13,11 +13,13 @@ use nalgebra::DVector;
 use serde::Serialize;
 
 use super::channel::{profile_series, Ch2, ChannelStats};
+use super::chapter2::{Chapter2, K_SIGMA};
 use super::fig2_14::Own;
-use super::fig2_15::{rnd, K_SIGMA};
-use super::{ClaimSpec, Estimate, Outcome, Scene, Stage, StageOutput, Verdict};
-use crate::observe::stats::{polyfit_even, MeanErr};
-use crate::pipeline::{Profile, Run};
+use super::fig2_15::rnd;
+use super::sweep::{bulk_mean, relative};
+use super::{ClaimSpec, Estimate, Outcome, Part, StageOutput, Verdict};
+use crate::observe::stats::polyfit_even;
+use crate::pipeline::Run;
 use crate::report::plot::{Figure, Panel};
 use crate::scenes::RunConfig;
 
@@ -45,28 +47,6 @@ struct Metrics {
     runs: Vec<RunMetrics>,
 }
 
-const CLAIMS: &[ClaimSpec] = &[ClaimSpec {
-    id: "C2.20",
-    statement: "N_1 grows with Kn in the bulk; p uniform in the bulk at e_n = 1, Kn = 0.012, not at Kn = 0.11 nor at e_n = 0.99",
-}];
-
-/// Mean of the bulk bins of a profile (errors combined as independent).
-fn bulk_mean(s: &ChannelStats, v: &[MeanErr]) -> Estimate {
-    let sel: Vec<&MeanErr> = s
-        .profiles
-        .y
-        .iter()
-        .zip(v)
-        .filter(|(y, m)| y.abs() <= BULK && m.mean.is_finite() && m.stderr.is_finite())
-        .map(|(_, m)| m)
-        .collect();
-    let n = sel.len() as f64;
-    Estimate::new(
-        sel.iter().map(|m| m.mean).sum::<f64>() / n,
-        sel.iter().map(|m| m.stderr * m.stderr).sum::<f64>().sqrt() / n,
-    )
-}
-
 /// delta_p = p(W/4)/p(0) - 1 from the even bulk fit (module documentation).
 fn pressure_change(s: &ChannelStats) -> Result<Estimate> {
     let (mut x, mut y, mut w) = (Vec::new(), Vec::new(), Vec::new());
@@ -92,28 +72,14 @@ fn pressure_change(s: &ChannelStats) -> Result<Estimate> {
     Ok(Estimate::new(value, var.max(0.0).sqrt()))
 }
 
-impl Stage for Fig2_20 {
-    type Params = Ch2<Own>;
-
-    fn id(&self) -> &'static str {
-        "fig2_20"
-    }
-
-    fn title(&self) -> &'static str {
-        "First normal stress difference N_1(y) and pressure p(y)/p(0), e_n = 1 and 0.99 (beta_w = 0)"
-    }
-
-    fn scene(&self) -> Scene {
-        Scene::Channel2d
-    }
-
-    fn claims(&self) -> &'static [ClaimSpec] {
-        CLAIMS
-    }
-
-    fn with_shared(&self, p: Ch2<Own>, profile: &Profile) -> Result<Ch2<Own>> {
-        p.load(profile)
-    }
+impl Chapter2 for Fig2_20 {
+    type Own = Own;
+    const ID: &'static str = "fig2_20";
+    const TITLE: &'static str = "First normal stress difference N_1(y) and pressure p(y)/p(0), e_n = 1 and 0.99 (beta_w = 0)";
+    const CLAIMS: &'static [ClaimSpec] = &[ClaimSpec {
+        id: "C2.20",
+        statement: "N_1 grows with Kn in the bulk; p uniform in the bulk at e_n = 1, Kn = 0.012, not at Kn = 0.11 nor at e_n = 0.99",
+    }];
 
     fn runs(&self, p: &Ch2<Own>) -> Result<Vec<RunConfig>> {
         Ok(p.own.configs(p))
@@ -146,20 +112,14 @@ impl Stage for Fig2_20 {
                 let label = format!("Kn = {:.3}", kn.value);
                 pn = pn.with(profile_series(&label, &s.profiles.y, &s.profiles.n1));
                 let p0 = bulk_centre(s);
-                let scaled: Vec<MeanErr> = s
-                    .profiles
-                    .p
-                    .iter()
-                    .map(|m| MeanErr {
-                        mean: m.mean / p0,
-                        stderr: m.stderr / p0,
-                        n: m.n,
-                    })
-                    .collect();
-                pp = pp.with(profile_series(&label, &s.profiles.y, &scaled));
-                let n1 = bulk_mean(s, &s.profiles.n1);
+                pp = pp.with(profile_series(
+                    &label,
+                    &s.profiles.y,
+                    &relative(&s.profiles.p, p0),
+                ));
+                let n1 = bulk_mean(s, &s.profiles.n1, BULK);
                 let dp = pressure_change(s)?;
-                let uniform = dp.match_test(0.0, UNIFORM_TOLERANCE, K_SIGMA);
+                let uniform = dp.match_part(0.0, UNIFORM_TOLERANCE, K_SIGMA);
                 details.push(format!(
                     "e_n = {e}, Kn = {:.3}: bulk N_1 = {n1}, delta_p = {dp}",
                     kn.value
@@ -170,37 +130,38 @@ impl Stage for Fig2_20 {
                     kn: rnd(kn),
                     n1_bulk: rnd(n1),
                     delta_p: rnd(dp),
-                    uniform,
+                    uniform: uniform.outcome,
                 });
                 n1s.push((n1, uniform));
             }
             // N_1 grows with Kn: highest-Kn run minus lowest-Kn run.
             let growth = n1s[n1s.len() - 1].0.minus(n1s[0].0);
-            parts_n1.push(growth.sign_test(true, K_SIGMA));
+            parts_n1.push(growth.sign_part(true, K_SIGMA));
             if *e == 1.0 {
                 head = growth;
-                parts_p.push(n1s[0].1);
-                parts_p.push(flip(n1s[n1s.len() - 1].1));
+                parts_p.push(n1s[0].1.clone());
+                parts_p.push(n1s[n1s.len() - 1].1.clone().negated());
             } else {
-                parts_p.extend(n1s.iter().map(|x| flip(x.1)));
+                parts_p.extend(n1s.iter().map(|x| x.1.clone().negated()));
             }
             n1_panels.push(pn);
             p_panels.push(pp);
         }
-        let part_n1 = Outcome::all_of(parts_n1);
-        let part_p = Outcome::all_of(parts_p);
-        let outcome = Outcome::all_of([part_n1, part_p]);
+        let part_n1 = Part::all_of(parts_n1);
+        let part_p = Part::all_of(parts_p);
+        let (o_n1, o_p) = (part_n1.outcome, part_p.outcome);
+        let outcome = Part::all_of([part_n1, part_p]);
         n1_panels.extend(p_panels);
         let mut fig = Figure::new(n1_panels);
         fig.columns = 2;
         Ok(StageOutput::new(&metrics)?
             .verdict(
-                Verdict::new("C2.20", outcome, "bulk N_1(higher Kn) - N_1(lower Kn) at e_n = 1", head)
+                Verdict::of_part("C2.20", outcome, "bulk N_1(higher Kn) - N_1(lower Kn) at e_n = 1", head)
                     .thesis("N_1 grows with Kn in the bulk; p uniform in the bulk for e_n = 1, Kn = 0.012; non-uniform at Kn = 0.11 and at e_n = 0.99 (Kn = 0.011, 0.12)")
                     .criterion(format!(
-                        "all of: (a) bulk N_1 at the higher Kn exceeds that at the lower Kn beyond {K_SIGMA} sigma, for each e_n [{part_n1}]; \
+                        "all of: (a) bulk N_1 at the higher Kn exceeds that at the lower Kn beyond {K_SIGMA} sigma, for each e_n [{o_n1}]; \
                          (b) e_n = 1 lower Kn: |delta_p| within {UNIFORM_TOLERANCE} with its {K_SIGMA}-sigma interval; e_n = 1 higher Kn and \
-                         both e_n = 0.99 runs: the interval wholly outside {UNIFORM_TOLERANCE} [{part_p}]"
+                         both e_n = 0.99 runs: the interval wholly outside {UNIFORM_TOLERANCE} [{o_p}]"
                     ))
                     .detail(details.join("; ")),
             )
@@ -228,13 +189,4 @@ fn bulk_centre(s: &ChannelStats) -> f64 {
     polyfit_even(&x, &y, None, 1)
         .map(|f| f.coeffs[0])
         .unwrap_or_else(|_| s.profiles.p[s.profiles.p.len() / 2].mean)
-}
-
-/// "Not uniform" from a uniformity verdict.
-fn flip(o: Outcome) -> Outcome {
-    match o {
-        Outcome::Reproduced => Outcome::NotReproduced,
-        Outcome::NotReproduced => Outcome::Reproduced,
-        Outcome::Inconclusive => Outcome::Inconclusive,
-    }
 }

@@ -4,7 +4,9 @@
 //! never re-simulates.
 //!
 //! To add a stage:
-//! 1. write `src/stages/<id>.rs` with a unit struct implementing [`Stage`] (see `box_eos.rs`):
+//! 1. write `src/stages/<id>.rs` with a unit struct implementing [`Stage`] (see `box_eos.rs`;
+//!    a chapter-2 stage implements [`chapter2::Chapter2`], which supplies the shared channel
+//!    settings):
 //!    a `Params` struct with `#[serde(deny_unknown_fields)]`, `runs` building `RunConfig`s
 //!    from it, `analyse` computing a metrics struct (values rounded with [`round_sig`] so the
 //!    `ci` snapshot is qualitative), judging each claim with [`Estimate`] tests into
@@ -15,15 +17,8 @@
 
 mod box_eos;
 pub mod channel;
+pub mod chapter2;
 mod conv;
-mod stiff;
-mod fig2_14;
-mod fig2_15;
-mod fig2_16;
-mod fig2_17;
-mod fig2_18;
-mod fig2_19;
-mod fig2_20;
 mod fig2_04;
 mod fig2_05;
 mod fig2_06;
@@ -34,6 +29,15 @@ mod fig2_10;
 mod fig2_11;
 mod fig2_12;
 mod fig2_13;
+mod fig2_14;
+mod fig2_15;
+mod fig2_16;
+mod fig2_17;
+mod fig2_18;
+mod fig2_19;
+mod fig2_20;
+mod stiff;
+mod sweep;
 mod tab2_1;
 pub mod verdict;
 
@@ -45,7 +49,7 @@ use crate::pipeline::{Profile, Run};
 use crate::report::plot::Figure;
 use crate::scenes::RunConfig;
 
-pub use verdict::{fmt_sig, round_sig, Estimate, Outcome, Verdict};
+pub use verdict::{fmt_sig, round_sig, Estimate, Needs, Outcome, Part, Verdict};
 
 /// Every registered stage, in report order.
 pub static REGISTRY: &[&dyn AnyStage] = &[

@@ -6,16 +6,16 @@ use anyhow::Result;
 use serde::{Deserialize, Serialize};
 
 use super::channel::{self, table_row, Ch2, ChannelStats, KnDef, Pt, KN_AXIS};
-use super::{fmt_sig, round_sig, ClaimSpec, Estimate, Outcome, Scene, Stage, StageOutput, Verdict};
-use crate::pipeline::{Profile, Run};
+use super::chapter2::{Chapter2, K_SIGMA};
+use super::sweep::refs;
+use super::{fmt_sig, round_sig, ClaimSpec, Estimate, Outcome, Part, StageOutput, Verdict};
+use crate::pipeline::Run;
 use crate::report::plot::{Figure, Panel, Series};
 use crate::scenes::RunConfig;
 
 /// Relative agreement demanded of each Kn with the thesis's value: the thesis gives Kn to one
 /// or two significant figures and does not define lambda(y), so 25 %.
 const TOLERANCE: f64 = 0.25;
-/// Standard errors the interval must clear.
-const K_SIGMA: f64 = 2.0;
 
 /// The `tab2_1` stage.
 pub struct Tab21;
@@ -52,11 +52,6 @@ struct Metrics {
     rows: Vec<Row>,
 }
 
-const CLAIMS: &[ClaimSpec] = &[ClaimSpec {
-    id: "C2.1",
-    statement: "Table 2.1: Kn (2.7) of each (W/d, N) at nu_av = 0.01, L/d = 500, for beta_w = -0.95, 0.95, 0 (e_n = 0.9999) and beta_w = 0, e_n = 0.99",
-}];
-
 /// The thesis's Kn of a column, if it lists one.
 fn thesis_kn(width: f64, beta_w: f64, e_n: f64) -> Option<f64> {
     let r = table_row(width)?;
@@ -74,39 +69,27 @@ fn thesis_kn(width: f64, beta_w: f64, e_n: f64) -> Option<f64> {
     }
 }
 
-impl Stage for Tab21 {
-    type Params = Ch2<Own>;
+impl Chapter2 for Tab21 {
+    type Own = Own;
+    const ID: &'static str = "tab2_1";
+    const TITLE: &'static str =
+        "Table 2.1: mean Knudsen number of each (W/d, N), two mean-free-path definitions";
+    const CLAIMS: &'static [ClaimSpec] = &[ClaimSpec {
+        id: "C2.1",
+        statement: "Table 2.1: Kn (2.7) of each (W/d, N) at nu_av = 0.01, L/d = 500, for beta_w = -0.95, 0.95, 0 (e_n = 0.9999) and beta_w = 0, e_n = 0.99",
+    }];
 
-    fn id(&self) -> &'static str {
-        "tab2_1"
-    }
-    fn title(&self) -> &'static str {
-        "Table 2.1: mean Knudsen number of each (W/d, N), two mean-free-path definitions"
-    }
-    fn scene(&self) -> Scene {
-        Scene::Channel2d
-    }
-    fn claims(&self) -> &'static [ClaimSpec] {
-        CLAIMS
-    }
-    fn with_shared(&self, p: Self::Params, profile: &Profile) -> Result<Self::Params> {
-        p.load(profile)
+    fn runs(&self, p: &Ch2<Own>) -> Result<Vec<RunConfig>> {
+        p.common().table_sweeps(p.own.columns.iter().copied())
     }
 
-    fn runs(&self, p: &Self::Params) -> Result<Vec<RunConfig>> {
-        let mut runs = Vec::new();
-        for &(beta_w, e_n) in &p.own.columns {
-            runs.extend(p.common().table_sweep(beta_w, e_n)?);
-        }
-        Ok(runs)
-    }
-
-    fn analyse(&self, p: &Self::Params, runs: &[&Run]) -> Result<StageOutput> {
+    fn analyse(&self, p: &Ch2<Own>, runs: &[&Run]) -> Result<StageOutput> {
         let stats = channel::stats_of(runs)?;
         let axis = |s: &ChannelStats| s.kn();
         let mut rows = Vec::new();
         let mut details = Vec::new();
         let mut ratios = Vec::new();
+        let mut parts = Vec::new();
         for s in &stats {
             let thesis = thesis_kn(s.width, s.beta_w, s.e_n);
             let ratio = |k: Estimate| thesis.map(|t| k.scale(1.0 / t));
@@ -114,7 +97,15 @@ impl Stage for Tab21 {
             let rp = ratio(s.kn_pec.into());
             let r_axis = ratio(axis(s));
             let verdict = match r_axis {
-                Some(r) => channel::steady_gate(r.match_test(1.0, TOLERANCE, K_SIGMA), &[s]),
+                Some(r) => {
+                    let part =
+                        channel::steady_gate_part(r.match_part(1.0, TOLERANCE, K_SIGMA), &[s]);
+                    let outcome = part.outcome;
+                    if thesis.is_some() {
+                        parts.push(part);
+                    }
+                    outcome
+                }
                 None => Outcome::Inconclusive,
             };
             if let (Some(t), Some(r)) = (thesis, r_axis) {
@@ -149,17 +140,13 @@ impl Stage for Tab21 {
                 verdict,
             });
         }
-        let outcome = Outcome::all_of(
-            rows.iter()
-                .filter(|r| r.kn_thesis.is_some())
-                .map(|r| r.verdict),
-        );
+        let outcome = Part::all_of(parts);
         let worst = ratios
             .iter()
             .copied()
             .max_by(|a, b| (a.value.ln().abs()).total_cmp(&b.value.ln().abs()))
             .unwrap_or(Estimate::new(f64::NAN, f64::NAN));
-        let steady = channel::steady_state_note(&stats.iter().collect::<Vec<_>>());
+        let steady = channel::steady_state_note(&refs(&stats));
 
         let mut panels = Vec::new();
         for (col, &(beta_w, e_n)) in p.own.columns.iter().enumerate() {
@@ -206,7 +193,7 @@ impl Stage for Tab21 {
 
         Ok(StageOutput::new(&Metrics { kn_axis: KN_AXIS, rows })?
             .verdict(
-                Verdict::new("C2.1", outcome, "Kn / Kn_thesis furthest from 1 (axis lambda)", worst)
+                Verdict::of_part("C2.1", outcome, "Kn / Kn_thesis furthest from 1 (axis lambda)", worst)
                     .thesis("Table 2.1 Kn (ratio 1)")
                     .criterion(format!(
                         "every listed (W/d, N, beta_w, e_n) at the E(t) plateau (else inconclusive): Kn/Kn_thesis within {}% of 1 with its {K_SIGMA}-sigma interval (outside: not reproduced); Kn on the axis definition {KN_AXIS:?}",

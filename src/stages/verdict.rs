@@ -1,6 +1,13 @@
 //! Claim verdicts from measured numbers with standard errors. A verdict is `reproduced` only
 //! when the error bars exclude the opposite conclusion, `not reproduced` when they exclude the
 //! claim, and `inconclusive` when they are too wide at this profile to tell.
+//!
+//! An inconclusive verdict also says what would decide it ([`Needs`]): for an error-limited
+//! test, the standard error at which it would be decided given the current value
+//! ([`Estimate::sign_decisive_error`], [`Estimate::match_decisive_error`]); since batch-means
+//! errors scale as cost^(-1/2) (the `conv` stage measures the exponent), the run cost must
+//! grow by (error / decisive error)^2 ([`Needs::cost_multiplier`]). Claims built from parts
+//! carry this through [`Part`] and [`Part::all_of`].
 
 use std::fmt;
 
@@ -131,6 +138,160 @@ impl Estimate {
             Outcome::Inconclusive
         }
     }
+
+    /// The standard error at which [`Estimate::sign_test`] with the same `k` is decided at
+    /// the current value: the sign is resolved once |value| > k stderr, i.e. below
+    /// |value| / k (either way: the value's own sign says which verdict).
+    pub fn sign_decisive_error(self, k: f64) -> f64 {
+        self.value.abs() / k
+    }
+
+    /// The standard error at which [`Estimate::match_test`] with the same `reference`,
+    /// `tolerance` and `k` is decided at the current value: with dev = |value - reference|,
+    /// the interval dev +- k stderr leaves the band edge `tolerance` once k stderr <
+    /// |dev - tolerance|, i.e. below |dev - tolerance| / k (reproduced when dev < tolerance,
+    /// not reproduced when dev > tolerance).
+    pub fn match_decisive_error(self, reference: f64, tolerance: f64, k: f64) -> f64 {
+        ((self.value - reference).abs() - tolerance).abs() / k
+    }
+
+    /// [`Estimate::sign_test`] as a claim part, with what would decide it.
+    pub fn sign_part(self, expect_positive: bool, k: f64) -> Part {
+        Part::tested(
+            self.sign_test(expect_positive, k),
+            self.stderr,
+            self.sign_decisive_error(k),
+        )
+    }
+
+    /// [`Estimate::match_test`] as a claim part, with what would decide it.
+    pub fn match_part(self, reference: f64, tolerance: f64, k: f64) -> Part {
+        Part::tested(
+            self.match_test(reference, tolerance, k),
+            self.stderr,
+            self.match_decisive_error(reference, tolerance, k),
+        )
+    }
+}
+
+/// What would decide an inconclusive verdict.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Needs {
+    /// Error-limited: the deciding estimate has standard error `error` and the test is
+    /// decided once it falls below `decisive_error` (its value unchanged).
+    Error {
+        /// Standard error of the deciding estimate now.
+        error: f64,
+        /// Standard error at which the test is decided.
+        decisive_error: f64,
+    },
+    /// Not error-limited: what it needs instead (e.g. a Kn range this profile does not run).
+    Other(String),
+}
+
+impl Needs {
+    /// Factor by which the cost must grow to decide: (error / decisive_error)^2, since the
+    /// batch-means standard error scales as cost^(-1/2). None when not error-limited.
+    pub fn cost_multiplier(&self) -> Option<f64> {
+        match self {
+            Needs::Error {
+                error,
+                decisive_error,
+            } => Some((error / decisive_error).powi(2)),
+            Needs::Other(_) => None,
+        }
+    }
+}
+
+/// One part of a claim: its outcome and, when inconclusive, what would decide it (None:
+/// unknown, e.g. a trend test whose deciding estimate is not a single number).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Part {
+    /// The part's verdict.
+    pub outcome: Outcome,
+    /// What would decide it when inconclusive.
+    pub needs: Option<Needs>,
+}
+
+impl Part {
+    /// A part whose deciding estimate is unknown.
+    pub fn new(outcome: Outcome) -> Part {
+        Part {
+            outcome,
+            needs: None,
+        }
+    }
+
+    /// A part decided by a test on one estimate of standard error `error`, decided at
+    /// `decisive_error`: error-limited when inconclusive with finite, positive errors
+    /// (otherwise unknown).
+    pub fn tested(outcome: Outcome, error: f64, decisive_error: f64) -> Part {
+        let limited = outcome == Outcome::Inconclusive
+            && error.is_finite()
+            && decisive_error.is_finite()
+            && decisive_error > 0.0;
+        Part {
+            outcome,
+            needs: limited.then_some(Needs::Error {
+                error,
+                decisive_error,
+            }),
+        }
+    }
+
+    /// A part that is not error-limited when inconclusive: it needs `what`.
+    pub fn not_error_limited(outcome: Outcome, what: impl Into<String>) -> Part {
+        Part {
+            outcome,
+            needs: (outcome == Outcome::Inconclusive).then(|| Needs::Other(what.into())),
+        }
+    }
+
+    /// Combine the parts of one claim ([`Outcome::all_of`]). When the claim is inconclusive,
+    /// it needs what its inconclusive parts need: a part that is not error-limited makes the
+    /// claim so; otherwise, when every inconclusive part is error-limited, the one needing
+    /// the largest cost multiplier (smallest relative error) decides; any unknown part makes
+    /// the whole unknown.
+    pub fn all_of(parts: impl IntoIterator<Item = Part>) -> Part {
+        let parts: Vec<Part> = parts.into_iter().collect();
+        let outcome = Outcome::all_of(parts.iter().map(|p| p.outcome));
+        if outcome != Outcome::Inconclusive {
+            return Part::new(outcome);
+        }
+        let open: Vec<&Option<Needs>> = parts
+            .iter()
+            .filter(|p| p.outcome == Outcome::Inconclusive)
+            .map(|p| &p.needs)
+            .collect();
+        let other = open
+            .iter()
+            .find_map(|n| matches!(n, Some(Needs::Other(_))).then(|| (*n).clone()));
+        let needs = match other {
+            Some(n) => n,
+            None if open.is_empty() || open.iter().any(|n| n.is_none()) => None,
+            None => open
+                .iter()
+                .filter_map(|n| n.as_ref())
+                .max_by(|a, b| {
+                    let m = |n: &Needs| n.cost_multiplier().unwrap_or(f64::NAN);
+                    m(a).total_cmp(&m(b))
+                })
+                .cloned(),
+        };
+        Part { outcome, needs }
+    }
+
+    /// "Not reproduced" for "reproduced" and vice versa (a claim part stated as the
+    /// negation of a test); what would decide it is unchanged.
+    pub fn negated(self) -> Part {
+        let outcome = match self.outcome {
+            Outcome::Reproduced => Outcome::NotReproduced,
+            Outcome::NotReproduced => Outcome::Reproduced,
+            Outcome::Inconclusive => Outcome::Inconclusive,
+        };
+        Part { outcome, ..self }
+    }
 }
 
 impl From<crate::observe::stats::MeanErr> for Estimate {
@@ -197,6 +358,9 @@ pub struct Verdict {
     pub criterion: String,
     /// Further numbers (one line).
     pub detail: String,
+    /// For an inconclusive verdict, what would decide it (None: unknown, or decided).
+    #[serde(default)]
+    pub needs: Option<Needs>,
 }
 
 impl Verdict {
@@ -211,6 +375,15 @@ impl Verdict {
             thesis: String::new(),
             criterion: String::new(),
             detail: String::new(),
+            needs: None,
+        }
+    }
+
+    /// A verdict on `claim` from a claim [`Part`] (its outcome and what would decide it).
+    pub fn of_part(claim: &str, part: Part, quantity: &str, measured: Estimate) -> Self {
+        Verdict {
+            needs: part.needs,
+            ..Verdict::new(claim, part.outcome, quantity, measured)
         }
     }
 
@@ -280,6 +453,68 @@ mod tests {
             Estimate::new(1.0, 0.001).match_test(1.1, 0.01, 3.0),
             Outcome::NotReproduced
         );
+    }
+
+    #[test]
+    fn decisive_errors_are_where_the_tests_flip() {
+        // Sign test, k = 2: 1.0 +- 0.6 is inconclusive; it resolves once 2 e < 1.0, i.e. at
+        // e = 0.5, so the cost must grow by (0.6 / 0.5)^2 = 1.44.
+        let e = Estimate::new(1.0, 0.6);
+        assert!((e.sign_decisive_error(2.0) - 0.5).abs() < 1e-12);
+        assert_eq!(
+            Estimate::new(1.0, 0.49).sign_test(true, 2.0),
+            Outcome::Reproduced
+        );
+        let part = e.sign_part(true, 2.0);
+        assert_eq!(part.outcome, Outcome::Inconclusive);
+        let m = part.needs.unwrap().cost_multiplier().unwrap();
+        assert!((m - 1.44).abs() < 1e-12);
+        // Match test, k = 3, tolerance 0.01: dev = 0.002 leaves 0.008 to the band edge, so
+        // it is decided (reproduced) below e = 0.008 / 3; dev = 0.02 (outside) is decided
+        // (not reproduced) below 0.01 / 3.
+        let inside = Estimate::new(1.0, 0.01);
+        let d = inside.match_decisive_error(1.002, 0.01, 3.0);
+        assert!((d - 0.008 / 3.0).abs() < 1e-12);
+        assert_eq!(
+            Estimate::new(1.0, 0.99 * d).match_test(1.002, 0.01, 3.0),
+            Outcome::Reproduced
+        );
+        let outside = Estimate::new(1.0, 0.01);
+        let d = outside.match_decisive_error(1.02, 0.01, 3.0);
+        assert!((d - 0.01 / 3.0).abs() < 1e-12);
+        assert_eq!(
+            Estimate::new(1.0, 0.99 * d).match_test(1.02, 0.01, 3.0),
+            Outcome::NotReproduced
+        );
+        // Decided tests need nothing; non-finite estimates are unknown.
+        assert_eq!(Estimate::new(1.0, 0.1).sign_part(true, 2.0).needs, None);
+        assert_eq!(
+            Estimate::new(f64::NAN, 0.1).sign_part(true, 2.0).needs,
+            None
+        );
+    }
+
+    #[test]
+    fn claim_parts_need_their_most_expensive_open_part() {
+        use Outcome::*;
+        let cheap = Estimate::new(1.0, 0.6).sign_part(true, 2.0); // x 1.44
+        let dear = Estimate::new(0.2, 0.3).sign_part(true, 2.0); // x 9
+        let both = Part::all_of([cheap.clone(), dear.clone(), Part::new(Reproduced)]);
+        assert_eq!(both.outcome, Inconclusive);
+        let m = both.needs.unwrap().cost_multiplier().unwrap();
+        assert!((m - 9.0).abs() < 1e-9);
+        let other = Part::not_error_limited(Inconclusive, "a wider Kn range");
+        assert_eq!(
+            Part::all_of([cheap.clone(), other]).needs,
+            Some(Needs::Other("a wider Kn range".into()))
+        );
+        assert_eq!(
+            Part::all_of([dear.clone(), Part::new(Inconclusive)]).needs,
+            None
+        );
+        let refuted = Part::all_of([dear, Part::new(NotReproduced)]);
+        assert_eq!((refuted.outcome, refuted.needs), (NotReproduced, None));
+        assert_eq!(cheap.clone().negated().needs, cheap.needs);
     }
 
     #[test]
