@@ -7,8 +7,8 @@ use serde::Serialize;
 
 use super::channel::{self, Ch2, ChannelStats, Dir, Pt};
 use super::chapter2::{Chapter2, ENSweeps, K_SIGMA};
-use super::sweep::{falls_as_key_rises, fmt_parts, gate_parts, kn_values, refs, Keyed};
-use super::{ClaimSpec, Estimate, Outcome, StageOutput, Verdict};
+use super::sweep::{falls_as_key_rises, fmt_parts, kn_values, refs, Keyed};
+use super::{ClaimSpec, Estimate, Outcome, Part, StageOutput, Verdict};
 use crate::pipeline::Run;
 use crate::report::plot::{Figure, Panel};
 use crate::scenes::RunConfig;
@@ -73,38 +73,43 @@ impl Chapter2 for Fig2_08 {
         let by_e = |e: f64| sweeps.get(e);
 
         let mut parts: Vec<(String, Outcome)> = Vec::new();
+        let mut tests = Vec::new();
         let mut details = Vec::new();
         let mut headline = Estimate::new(f64::NAN, f64::NAN);
         if let Some(g) = by_e(0.99) {
-            let o = match step_near(&q(g), PLATEAU_KN) {
+            let unsampled = |what: &str| Part::not_error_limited(Outcome::Inconclusive, what);
+            let t = match step_near(&q(g), PLATEAU_KN) {
                 Some((a, b, d)) => {
                     headline = d;
                     details.push(format!(
                         "e_n 0.99: relative change of Q over Kn {a:.3}-{b:.3}: {d}"
                     ));
                     if a <= PLATEAU_KN * 3.0 && b >= PLATEAU_KN / 3.0 {
-                        d.match_test(0.0, PLATEAU_TOLERANCE, K_SIGMA)
+                        d.match_part(0.0, PLATEAU_TOLERANCE, K_SIGMA)
                     } else {
-                        Outcome::Inconclusive
+                        unsampled("a sampled Kn step within a factor 3 of Kn = 1")
                     }
                 }
-                None => Outcome::Inconclusive,
+                None => unsampled("two or more sampled Kn"),
             };
-            parts.push(("e_n 0.99 plateau near Kn 1".into(), o));
+            parts.push(("e_n 0.99 plateau near Kn 1".into(), t.outcome));
+            tests.push(t);
         }
         if let Some(g) = by_e(0.8) {
             parts.push((
                 "e_n 0.8 monotonic (decreasing)".into(),
                 channel::monotonic(&q(g), Dir::Decreasing, K_SIGMA),
             ));
+            tests.push(Part::new(parts[parts.len() - 1].1));
         }
         let rises = falls_as_key_rises(&sweeps, q, "Q", "e_n", &mut details);
         parts.push(("Q rises as e_n falls".into(), rises));
+        tests.push(Part::new(rises));
         for (e, g) in sweeps.sorted() {
             details.push(format!("Q(Kn) at e_n {e}: {}", channel::fmt_curve(&q(g))));
         }
         let all = refs(&stats);
-        let outcome = gate_parts(&parts, &all);
+        let outcome = channel::steady_gate_part(Part::all_of(tests), &all);
 
         let mut panel =
             Panel::new(format!("Q vs Kn, beta_w = {}", p.own.beta_w), "Kn", "Q").log_x();

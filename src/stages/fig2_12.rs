@@ -8,8 +8,8 @@ use serde::Serialize;
 use super::channel::{self, Ch2, ChannelStats, Pt};
 use super::chapter2::{Chapter2, ENSweeps, K_SIGMA};
 use super::fig2_15::rnd;
-use super::sweep::{fmt_parts, gate_parts, kn_values, refs, relative, Keyed};
-use super::{ClaimSpec, Estimate, Outcome, StageOutput, Verdict};
+use super::sweep::{fmt_parts, kn_values, refs, relative, Keyed};
+use super::{ClaimSpec, Estimate, Outcome, Part, StageOutput, Verdict};
 use crate::pipeline::Run;
 use crate::report::plot::{Figure, Panel};
 use crate::scenes::RunConfig;
@@ -60,6 +60,7 @@ impl Chapter2 for Fig2_12 {
         let dn = |g: &[ChannelStats]| channel::kn_curve(g, |s| s.delta_nu);
 
         let mut parts: Vec<(String, Outcome)> = Vec::new();
+        let mut tests = Vec::new();
         let mut details = Vec::new();
         let mut crossing = None;
         match by_e(1.0) {
@@ -78,23 +79,39 @@ impl Chapter2 for Fig2_12 {
                     format!("e_n 1: sign change near Kn {KN_SPLIT} (at {x:?})"),
                     o,
                 ));
+                tests.push(Part::new(o));
             }
-            None => parts.push(("no e_n = 1 sweep".into(), Outcome::Inconclusive)),
+            None => {
+                parts.push(("no e_n = 1 sweep".into(), Outcome::Inconclusive));
+                tests.push(Part::new(Outcome::Inconclusive));
+            }
         }
         let dissipative = by_e(0.99);
         match dissipative {
             Some(g) => {
-                let low: Vec<Outcome> = dn(g)
+                let low: Vec<Part> = dn(g)
                     .iter()
                     .filter(|q| q.x < KN_SPLIT)
-                    .map(|q| q.y.sign_test(true, K_SIGMA))
+                    .map(|q| q.y.sign_part(true, K_SIGMA))
                     .collect();
+                let t = if low.is_empty() {
+                    Part::not_error_limited(
+                        Outcome::Inconclusive,
+                        format!("e_n = 0.99 runs at Kn below {KN_SPLIT}"),
+                    )
+                } else {
+                    Part::all_of(low)
+                };
                 parts.push((
                     format!("e_n 0.99: Delta nu > 0 for Kn < {KN_SPLIT}"),
-                    Outcome::all_of(low),
+                    t.outcome,
                 ));
+                tests.push(t);
             }
-            None => parts.push(("no e_n = 0.99 sweep".into(), Outcome::Inconclusive)),
+            None => {
+                parts.push(("no e_n = 0.99 sweep".into(), Outcome::Inconclusive));
+                tests.push(Part::new(Outcome::Inconclusive));
+            }
         }
         if let (Some(a), Some(b)) = (dissipative, by_e(1.0)) {
             // Same widths: compare run by run where the elastic Kn >= KN_SPLIT.
@@ -107,13 +124,19 @@ impl Chapter2 for Fig2_12 {
                         sa.width,
                         super::fmt_sig(sb.kn().value, 3)
                     ));
-                    co.push(d.match_test(0.0, COINCIDE_TOLERANCE, K_SIGMA));
+                    co.push(d.match_part(0.0, COINCIDE_TOLERANCE, K_SIGMA));
                 }
             }
-            parts.push((
-                format!("curves coincide for Kn >= {KN_SPLIT}"),
-                Outcome::all_of(co),
-            ));
+            let t = if co.is_empty() {
+                Part::not_error_limited(
+                    Outcome::Inconclusive,
+                    format!("runs at Kn of at least {KN_SPLIT}"),
+                )
+            } else {
+                Part::all_of(co)
+            };
+            parts.push((format!("curves coincide for Kn >= {KN_SPLIT}"), t.outcome));
+            tests.push(t);
         }
         for (e, g) in sweeps.iter() {
             details.push(format!(
@@ -122,7 +145,7 @@ impl Chapter2 for Fig2_12 {
             ));
         }
         let all = refs(&stats);
-        let outcome = gate_parts(&parts, &all);
+        let outcome = channel::steady_gate_part(Part::all_of(tests), &all);
 
         let mut panel_a = Panel::new(
             format!(
