@@ -98,21 +98,34 @@ impl Chapter2 for Fig2_04 {
                 let early = est(window(EARLY_CPP, 2.0 * EARLY_CPP));
                 let late = est(window(s.transient_cpp, f64::INFINITY));
                 let gap = early.minus(late).scale(1.0 / late.value);
+                // A window without a blocking plateau (E drifting, or correlated over most of
+                // the window) admits no error bar on its mean.
+                let drifting = !gap.value.is_finite();
                 let part = if !s.plateau_reached {
                     Part::not_error_limited(
                         Outcome::Inconclusive,
                         "a longer transient (no E(t) plateau)",
+                    )
+                } else if drifting {
+                    Part::not_error_limited(
+                        Outcome::Inconclusive,
+                        "an error bar on E over the early window (no blocking plateau: E drifts or is correlated over most of the window); a denser E(t) record there",
                     )
                 } else {
                     gap.match_part(0.0, TOLERANCE, K_SIGMA)
                 };
                 let verdict = part.outcome;
                 parts.push(part);
-                if worst.value.is_nan() || gap.value.abs() > worst.value.abs() {
+                if !drifting && (worst.value.is_nan() || gap.value.abs() > worst.value.abs()) {
                     worst = gap;
                 }
+                let gap_text = if drifting {
+                    "undefined (no blocking plateau in the window: drift or correlations as long as the window)".to_string()
+                } else {
+                    gap.to_string()
+                };
                 details.push(format!(
-                    "W {} beta {b}: plateau {} after {:.0} cpp, (E[{EARLY_CPP}-{}] - E_sample)/E_sample = {gap}",
+                    "W {} beta {b}: plateau {} after {:.0} cpp, (E[{EARLY_CPP}-{}] - E_sample)/E_sample = {gap_text}",
                     s.width, s.plateau_reached, s.transient_cpp, 2.0 * EARLY_CPP
                 ));
                 cases.push(Case {
