@@ -164,6 +164,26 @@ fn systems(scale: f64) -> Vec<System> {
             ),
             None,
         ),
+        (
+            "cylinder3d quadrant N=125000 nu=0.26 R=50..75 L=100 elastic",
+            config(
+                SceneConfig::Cylinder3d {
+                    n: 125_000,
+                    r_in: 50.0,
+                    r_out: 75.0,
+                    length: 100.0,
+                    omega_in: 0.1,
+                    t_wall: 1.0,
+                    ends: Ends::Periodic,
+                    quadrant: true,
+                },
+                1.0,
+                Init::Random,
+                s(1.0),
+                s(2.0),
+            ),
+            None,
+        ),
     ]
 }
 
