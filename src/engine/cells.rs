@@ -7,7 +7,7 @@
 //! (Hirshfeld & Rapaport 1998), and a neighbour-table entry carries that rotation in its top
 //! two bits.
 
-use super::Vect;
+use super::{vec_bytes, Vect};
 
 const NONE: u32 = u32::MAX;
 
@@ -217,16 +217,28 @@ impl<const D: usize> CellGrid<D> {
         self
     }
 
+    /// A grid over the same region and topology (periodic axes, quadrant seams) with cells
+    /// about `target` wide per axis, for `n` particles.
+    pub fn reshaped(&self, target: Vect<D>, n: usize) -> Self {
+        let grid = Self::with_widths(self.lo, self.len, self.periodic, target, 1.0, n);
+        if self.quadrant {
+            grid.into_quadrant()
+        } else {
+            grid
+        }
+    }
+
     /// Heap memory of the lists and tables, in bytes.
     pub fn heap_bytes(&self) -> usize {
-        4 * (self.head.capacity()
-            + self.next.capacity()
-            + self.prev.capacity()
-            + self.row.capacity()
-            + self.neighbours.capacity()
-            + self.slabs.capacity())
-            + 8 * (self.offsets.capacity() + self.slab_offsets.capacity())
-            + self.coord.capacity() * std::mem::size_of::<[i32; D]>()
+        vec_bytes(&self.head)
+            + vec_bytes(&self.next)
+            + vec_bytes(&self.prev)
+            + vec_bytes(&self.coord)
+            + vec_bytes(&self.offsets)
+            + vec_bytes(&self.slab_offsets)
+            + vec_bytes(&self.row)
+            + vec_bytes(&self.neighbours)
+            + vec_bytes(&self.slabs)
     }
 
     pub fn cell_count(&self) -> usize {

@@ -23,3 +23,8 @@ pub use sim::{EngineCounters, Observer, Sim};
 
 /// A position or velocity in `D` dimensions.
 pub type Vect<const D: usize> = nalgebra::SVector<f64, D>;
+
+/// Heap bytes a vector holds (its capacity), for the engine's memory footprint.
+pub(crate) fn vec_bytes<T>(v: &Vec<T>) -> usize {
+    v.capacity() * std::mem::size_of::<T>()
+}

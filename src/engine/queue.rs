@@ -49,7 +49,7 @@ impl EventTree {
 
     /// Heap memory of the nodes, in bytes.
     pub fn heap_bytes(&self) -> usize {
-        self.nodes.capacity() * std::mem::size_of::<(f64, u32)>()
+        super::vec_bytes(&self.nodes)
     }
 
     /// Set particle `i`'s pending event time.

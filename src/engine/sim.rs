@@ -11,7 +11,7 @@ use super::random::EngineRng;
 use super::roots::pair_contact_time;
 use super::streaming::Streaming;
 use super::walls::Walls;
-use super::Vect;
+use super::{vec_bytes, Vect};
 
 const NONE: u32 = u32::MAX;
 const NO_WALL: u8 = u8::MAX;
@@ -569,14 +569,11 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
     /// Heap memory the engine holds (particles, events, cells, tree), in bytes: the
     /// deterministic part of a run's footprint, the same on every machine.
     pub fn heap_bytes(&self) -> usize {
-        fn bytes<T>(v: &Vec<T>) -> usize {
-            v.capacity() * std::mem::size_of::<T>()
-        }
-        bytes(&self.p)
-            + bytes(&self.last_coll)
-            + bytes(&self.best)
-            + bytes(&self.cross)
-            + bytes(&self.id)
+        vec_bytes(&self.p)
+            + vec_bytes(&self.last_coll)
+            + vec_bytes(&self.best)
+            + vec_bytes(&self.cross)
+            + vec_bytes(&self.id)
             + self.cells.heap_bytes()
             + self.tree.heap_bytes()
     }

@@ -40,12 +40,7 @@ fn shaped_grid<const D: usize>(old: &CellGrid<D>, speed: Vect<D>, n: usize) -> C
     let mean = speed.iter().map(|s| s.max(1e-12).ln()).sum::<f64>() / D as f64;
     let scale = (cell_volume.ln() / D as f64 - mean).exp();
     let widths = speed.map(|s| s.max(1e-12) * scale);
-    let grid = CellGrid::with_widths(old.lo, old.len, old.periodic, widths, 1.0, n);
-    if old.quadrant {
-        grid.into_quadrant()
-    } else {
-        grid
-    }
+    old.reshaped(widths, n)
 }
 
 /// Re-shape the cells when the motion has changed enough for it to matter (any width off by

@@ -152,6 +152,18 @@ impl<P> Ch2<P> {
 }
 
 impl ChannelCommon {
+    /// The shared chapter-2 run length.
+    pub fn run_length(&self) -> RunLength {
+        RunLength {
+            transient_cpp: self.transient_cpp,
+            detect_plateau: self.detect_plateau,
+            max_transient_cpp: self.max_transient_cpp,
+            sample_cpp: self.sample_cpp,
+            snapshot_every_cpp: self.snapshot_every_cpp,
+            batches: self.batches,
+        }
+    }
+
     /// Particles for a run of length `length` from a count given at L/d = 500:
     /// round(N_500 L / 500), so nu_av (2.8) is unchanged.
     pub fn scaled_n(&self, n_500: usize, length: f64) -> usize {
@@ -270,14 +282,7 @@ pub fn channel_run_exact(
             dr_tol: None,
             init: Init::Random,
         },
-        length: RunLength {
-            transient_cpp: common.transient_cpp,
-            detect_plateau: common.detect_plateau,
-            max_transient_cpp: common.max_transient_cpp,
-            sample_cpp: common.sample_cpp,
-            snapshot_every_cpp: common.snapshot_every_cpp,
-            batches: common.batches,
-        },
+        length: common.run_length(),
         observe: ObserveConfig {
             series: true,
             channel_bins: Some(common.bins(width)),

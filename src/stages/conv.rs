@@ -526,14 +526,7 @@ impl Stage for Conv {
             let own: Params = other.params("conv")?;
             let common: ChannelCommon = other.shared("channel")?;
             // The profile's own chapter-2 run length, applied to the stand-in too.
-            let len = RunLength {
-                transient_cpp: common.transient_cpp,
-                detect_plateau: common.detect_plateau,
-                max_transient_cpp: common.max_transient_cpp,
-                sample_cpp: common.sample_cpp,
-                snapshot_every_cpp: common.snapshot_every_cpp,
-                batches: common.batches,
-            };
+            let len = common.run_length();
             p.others.push((name.clone(), common, own.ch5, len));
         }
         Ok(p)
