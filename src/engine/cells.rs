@@ -342,7 +342,7 @@ impl<const D: usize> CellGrid<D> {
     /// Whether every neighbour of the cell at `c` is the plain translate (no wrap, wall or
     /// seam in reach).
     #[inline(always)]
-    fn is_interior(&self, c: &[i32; D]) -> bool {
+    pub fn is_interior(&self, c: &[i32; D]) -> bool {
         (0..D).all(|a| c[a] >= 1 && c[a] + 2 <= self.dims[a] as i32)
     }
 

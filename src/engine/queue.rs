@@ -1,83 +1,148 @@
-//! Event scheduler: a complete binary (tournament) tree over the particles, one leaf each,
-//! holding the time of the particle's single pending event. Updating a particle's event is one
-//! walk up the tree (log2 N comparisons, no allocation); the root is the next event. Ties go to
-//! the lower particle index, so the event order is fully deterministic.
+//! Event scheduler: a complete 4-ary tournament tree over the particles, one leaf each,
+//! holding the time of the particle's single pending event. Each node holds the earliest
+//! (time, particle) below it; the root is the next event. A node's four children share one
+//! 64-byte cache line, so updating a particle's event walks up log4 N lines (half the depth of
+//! a binary tree, one line per level) with no allocation. Ties go to the lower particle index,
+//! so the event order is fully deterministic.
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Node {
+    time: f64,
+    particle: u32,
+}
+
+const EMPTY: Node = Node {
+    time: f64::INFINITY,
+    particle: u32::MAX,
+};
+
+/// Four sibling nodes, aligned to a cache line.
+#[derive(Clone, Copy, Debug)]
+#[repr(C, align(64))]
+struct Group([Node; 4]);
+
+impl Group {
+    /// The earliest of the four, the leftmost (lowest particle index) on ties.
+    #[inline(always)]
+    fn best(&self) -> Node {
+        let [a, b, c, d] = self.0;
+        let ab = if b.time < a.time { b } else { a };
+        let cd = if d.time < c.time { d } else { c };
+        if cd.time < ab.time {
+            cd
+        } else {
+            ab
+        }
+    }
+}
 
 #[derive(Clone, Debug)]
 pub struct EventTree {
-    leaves: usize,
-    /// Node k holds (time, particle) of the earliest leaf below it; root at 1, leaf i at
-    /// `leaves + i`.
-    nodes: Vec<(f64, u32)>,
+    /// All levels, root level first, each starting on its own group; level l holds nodes
+    /// k = 0.. at group `start[l] + k / 4`, slot `k % 4`, and node k's children are nodes
+    /// 4k..4k+3 of level l + 1. The last level holds the leaves.
+    groups: Vec<Group>,
+    start: Vec<usize>,
 }
 
 impl EventTree {
     pub fn new(n: usize) -> Self {
-        let leaves = n.max(1).next_power_of_two();
-        let mut nodes = vec![(f64::INFINITY, u32::MAX); 2 * leaves];
-        for (i, node) in nodes[leaves..leaves + n].iter_mut().enumerate() {
-            node.1 = i as u32;
+        let mut sizes = vec![n.max(1)];
+        while *sizes.last().unwrap_or(&1) > 1 {
+            let below = sizes[sizes.len() - 1];
+            sizes.push(below.div_ceil(4));
         }
-        let mut tree = EventTree { leaves, nodes };
-        for k in (1..leaves).rev() {
-            tree.nodes[k] = tree.better(2 * k);
+        sizes.reverse();
+        let mut start = Vec::with_capacity(sizes.len());
+        let mut total = 0;
+        for &s in &sizes {
+            start.push(total);
+            total += s.div_ceil(4);
         }
+        let mut tree = EventTree {
+            groups: vec![Group([EMPTY; 4]); total],
+            start,
+        };
+        let leaves = tree.leaf_level();
+        for i in 0..n {
+            tree.node_mut(leaves, i).particle = i as u32;
+        }
+        tree.rebuild();
         tree
     }
 
     /// A tree holding `times[i]` for particle i, built bottom-up in O(N).
     pub fn from_times(times: &[f64]) -> Self {
         let mut tree = EventTree::new(times.len());
+        let leaves = tree.leaf_level();
         for (i, &t) in times.iter().enumerate() {
-            tree.nodes[tree.leaves + i].0 = t;
+            tree.node_mut(leaves, i).time = t;
         }
-        for k in (1..tree.leaves).rev() {
-            tree.nodes[k] = tree.better(2 * k);
-        }
+        tree.rebuild();
         tree
     }
 
+    fn leaf_level(&self) -> usize {
+        self.start.len() - 1
+    }
+
     #[inline(always)]
-    fn better(&self, left: usize) -> (f64, u32) {
-        let (l, r) = (self.nodes[left], self.nodes[left + 1]);
-        if l.0 <= r.0 {
-            l
-        } else {
-            r
+    fn node_mut(&mut self, level: usize, k: usize) -> &mut Node {
+        &mut self.groups[self.start[level] + k / 4].0[k % 4]
+    }
+
+    /// Groups in `level` (the node count of the level above).
+    fn groups_in(&self, level: usize) -> usize {
+        self.start
+            .get(level + 1)
+            .copied()
+            .unwrap_or(self.groups.len())
+            - self.start[level]
+    }
+
+    /// Recompute every inner node from the leaves.
+    fn rebuild(&mut self) {
+        for level in (0..self.leaf_level()).rev() {
+            for k in 0..self.groups_in(level + 1) {
+                *self.node_mut(level, k) = self.groups[self.start[level + 1] + k].best();
+            }
         }
     }
 
     /// Heap memory of the nodes, in bytes.
     pub fn heap_bytes(&self) -> usize {
-        super::vec_bytes(&self.nodes)
+        super::vec_bytes(&self.groups) + super::vec_bytes(&self.start)
     }
 
     /// Set particle `i`'s pending event time.
     #[inline]
     pub fn set(&mut self, i: usize, time: f64) {
-        let mut k = self.leaves + i;
-        self.nodes[k].0 = time;
-        while k > 1 {
-            k >>= 1;
-            let b = self.better(2 * k);
-            if self.nodes[k] == b {
+        let mut level = self.leaf_level();
+        let mut k = i;
+        self.node_mut(level, k).time = time;
+        while level > 0 {
+            let b = self.groups[self.start[level] + k / 4].best();
+            level -= 1;
+            k /= 4;
+            let parent = self.node_mut(level, k);
+            if *parent == b {
                 break;
             }
-            self.nodes[k] = b;
+            *parent = b;
         }
     }
 
     /// The earliest pending event: (time, particle).
     #[inline(always)]
     pub fn min(&self) -> (f64, usize) {
-        let (t, i) = self.nodes[1];
-        (t, i as usize)
+        let root = self.groups[0].0[0];
+        (root.time, root.particle as usize)
     }
 
     /// Subtract `dt` from every stored time (clock rebase); order is unchanged.
     pub fn shift(&mut self, dt: f64) {
-        for node in &mut self.nodes {
-            node.0 -= dt;
+        for node in self.groups.iter_mut().flat_map(|g| g.0.iter_mut()) {
+            node.time -= dt;
         }
     }
 }
@@ -103,5 +168,39 @@ mod tests {
         assert_eq!(tree.min(), (0.5, 4));
         tree.shift(0.5);
         assert_eq!(tree.min(), (0.0, 4));
+    }
+
+    /// Against a linear scan over many sizes (one to three levels, partial groups) and
+    /// random updates with many ties: the root is the earliest time, lowest index first.
+    #[test]
+    fn matches_linear_scan() {
+        let mut state = 12345u64;
+        let mut rand = move || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 33) as usize
+        };
+        for n in [1, 2, 3, 4, 5, 15, 16, 17, 63, 64, 65, 300] {
+            let mut times: Vec<f64> = (0..n).map(|_| (rand() % 7) as f64).collect();
+            let mut tree = EventTree::from_times(&times);
+            for _ in 0..500 {
+                let i = rand() % n;
+                times[i] = (rand() % 7) as f64;
+                tree.set(i, times[i]);
+                let (t, k) =
+                    times
+                        .iter()
+                        .enumerate()
+                        .fold((f64::INFINITY, usize::MAX), |acc, (k, &t)| {
+                            if t < acc.0 {
+                                (t, k)
+                            } else {
+                                acc
+                            }
+                        });
+                assert_eq!(tree.min(), (t, k), "n = {n}");
+            }
+        }
     }
 }

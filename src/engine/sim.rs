@@ -101,6 +101,7 @@ impl<const D: usize> Observer<D> for () {}
 /// detection) and its last pair partner (a pair that has just collided with each other and is
 /// still in contact is receding, see [`REPEAT_CONTACT`]).
 #[derive(Clone, Copy, Debug)]
+#[repr(C, align(64))]
 pub struct Particle<const D: usize> {
     pub r: Vect<D>,
     pub t: f64,
@@ -297,8 +298,14 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
         self.cross[i] = self.next_crossing(i);
         let c = self.cells.coord[i];
         let mut best = self.best[i];
-        for nc in self.cells.slab(&c, axis, up) {
-            self.scan_cell(i, nc, &mut best);
+        if self.cells.is_interior(&c) {
+            for nc in self.cells.slab(&c, axis, up) {
+                self.scan_cell::<false>(i, nc, &mut best);
+            }
+        } else {
+            for nc in self.cells.slab(&c, axis, up) {
+                self.scan_cell::<true>(i, nc, &mut best);
+            }
         }
         self.best[i] = best;
         self.tree.set(i, best.time.min(self.cross[i].time));
@@ -403,9 +410,10 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
 
     /// Earliest collision of `i` (at the current time) with the particles of a neighbour
     /// table entry (a cell, seen through a rotation across a quadrant seam), folded into
-    /// `best`.
+    /// `best`. `BOUNDARY`: the entry may lie across a wrap or a seam (not the plain
+    /// translate of a neighbour of an interior cell), so the minimum image is taken.
     #[inline(always)]
-    fn scan_cell(&self, i: usize, entry: u32, best: &mut Pending) {
+    fn scan_cell<const BOUNDARY: bool>(&self, i: usize, entry: u32, best: &mut Pending) {
         let t = self.t;
         let pi = self.p[i];
         let rot = CellGrid::<D>::rotation(entry);
@@ -420,11 +428,15 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
                 if dt != 0.0 {
                     self.stream.drift(&mut rj, &mut vj, dt);
                 }
-                if rot != Rotation::Identity {
+                if BOUNDARY && rot != Rotation::Identity {
                     rj = rot.apply(rj);
                     vj = rot.apply(vj);
                 }
-                let d = self.cells.min_image(rj - pi.r);
+                let d = if BOUNDARY {
+                    self.cells.min_image(rj - pi.r)
+                } else {
+                    rj - pi.r
+                };
                 let dv = vj - pi.v;
                 let b = d.dot(&dv);
                 if b < 0.0 {
@@ -460,8 +472,14 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
             wall,
         };
         let c = self.cells.coord[i];
-        for nc in self.cells.neighbours(&c) {
-            self.scan_cell(i, nc, &mut best);
+        if self.cells.is_interior(&c) {
+            for nc in self.cells.neighbours(&c) {
+                self.scan_cell::<false>(i, nc, &mut best);
+            }
+        } else {
+            for nc in self.cells.neighbours(&c) {
+                self.scan_cell::<true>(i, nc, &mut best);
+            }
         }
         self.best[i] = best;
         self.cross[i] = self.next_crossing(i);
@@ -494,8 +512,11 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
     /// indices and rebuilding the cell lists and the tree; pending events stay valid.
     fn sort_by_cell(&mut self) {
         let n = self.n();
-        let mut order: Vec<u32> = (0..n as u32).collect();
-        order.sort_by_key(|&i| (morton(&self.cells.coord[i as usize]), i));
+        let mut keyed: Vec<(u64, u32)> = (0..n)
+            .map(|i| (morton(&self.cells.coord[i]), i as u32))
+            .collect();
+        keyed.sort_unstable();
+        let order: Vec<u32> = keyed.into_iter().map(|(_, i)| i).collect();
         let mut inverse = vec![0u32; n];
         for (new, &old) in order.iter().enumerate() {
             inverse[old as usize] = new as u32;
