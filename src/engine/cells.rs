@@ -126,15 +126,15 @@ impl<const D: usize> CellGrid<D> {
         Self::with_widths(lo, len, periodic, Vect::<D>::repeat(target), min_width, n)
     }
 
-    /// As [`CellGrid::new`] with a target width per axis (anisotropic cells).
-    pub fn with_widths(
-        lo: Vect<D>,
+    /// Cell counts and widths along each axis for target widths `target`: as many cells as
+    /// fit at least `min_width` and about `target` wide, [`MIN_PERIODIC_CELLS`] at least on a
+    /// periodic axis.
+    fn layout(
         len: Vect<D>,
         periodic: [bool; D],
         target: Vect<D>,
         min_width: f64,
-        n: usize,
-    ) -> Self {
+    ) -> ([usize; D], Vect<D>) {
         let mut dims = [1usize; D];
         let mut width = len;
         for a in 0..D {
@@ -151,6 +151,19 @@ impl<const D: usize> CellGrid<D> {
                 len[a]
             );
         }
+        (dims, width)
+    }
+
+    /// As [`CellGrid::new`] with a target width per axis (anisotropic cells).
+    pub fn with_widths(
+        lo: Vect<D>,
+        len: Vect<D>,
+        periodic: [bool; D],
+        target: Vect<D>,
+        min_width: f64,
+        n: usize,
+    ) -> Self {
+        let (dims, width) = Self::layout(len, periodic, target, min_width);
         let mut stride = [1usize; D];
         for a in 1..D {
             stride[a] = stride[a - 1] * dims[a - 1];
@@ -215,6 +228,11 @@ impl<const D: usize> CellGrid<D> {
         self.quadrant = true;
         self.build_tables();
         self
+    }
+
+    /// The cell widths [`CellGrid::reshaped`] would give for `target`, without building it.
+    pub fn reshaped_widths(&self, target: Vect<D>) -> Vect<D> {
+        Self::layout(self.len, self.periodic, target, 1.0).1
     }
 
     /// A grid over the same region and topology (periodic axes, quadrant seams) with cells

@@ -22,6 +22,11 @@ const NO_WALL: u8 = u8::MAX;
 /// again through another periodic image.
 const REPEAT_CONTACT: f64 = 1e-9;
 
+/// Particles are re-stored in cell order after this many collisions per particle: they
+/// drift about a diameter per collision, and locality decays slowly (re-sorting every 0.25
+/// to 4 collisions per particle measured within 2 % of each other at N = 108000).
+const RESORT_CPP: u64 = 4;
+
 /// Collisions whose interval since the particle's previous collision is below this count as
 /// signs of inelastic collapse when the TC-rule is off.
 pub const COLLAPSE_INTERVAL: f64 = 1e-12;
@@ -136,15 +141,34 @@ pub struct Sim<const D: usize, S: Streaming<D>, W: Walls<D>> {
 }
 
 /// Z-order (Morton) key of cell coordinates: cells close in every direction get close keys,
-/// so particles stored in this order keep a neighbourhood in few cache lines.
+/// so particles stored in this order keep a neighbourhood in few cache lines. Bit `b` of axis
+/// `a` goes to bit `b D + a` (21 bits per axis).
 fn morton<const D: usize>(c: &[i32; D]) -> u64 {
-    let mut key = 0u64;
-    for bit in 0..(64 / D as u32).min(21) {
-        for (a, &x) in c.iter().enumerate() {
-            key |= (((x as u64) >> bit) & 1) << (bit as usize * D + a);
+    c.iter()
+        .enumerate()
+        .map(|(a, &x)| spread::<D>(x as u64 & 0x1f_ffff) << a)
+        .fold(0, |k, s| k | s)
+}
+
+/// The low 21 bits of `x` moved to every `D`-th bit.
+fn spread<const D: usize>(mut x: u64) -> u64 {
+    match D {
+        2 => {
+            x = (x | x << 16) & 0x0000_ffff_0000_ffff;
+            x = (x | x << 8) & 0x00ff_00ff_00ff_00ff;
+            x = (x | x << 4) & 0x0f0f_0f0f_0f0f_0f0f;
+            x = (x | x << 2) & 0x3333_3333_3333_3333;
+            (x | x << 1) & 0x5555_5555_5555_5555
         }
+        3 => {
+            x = (x | x << 32) & 0x001f_0000_0000_ffff;
+            x = (x | x << 16) & 0x001f_0000_ff00_00ff;
+            x = (x | x << 8) & 0x100f_00f0_0f00_f00f;
+            x = (x | x << 4) & 0x10c3_0c30_c30c_30c3;
+            (x | x << 2) & 0x1249_2492_4924_9249
+        }
+        _ => (0..21).fold(0, |k, b| k | ((x >> b) & 1) << (b * D)),
     }
-    key
 }
 
 impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
@@ -503,7 +527,7 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
         self.tree.shift(dt);
         self.epoch += dt;
         self.t = 0.0;
-        if self.counters.collisions >= self.sorted_at + self.n() as u64 {
+        if self.counters.collisions >= self.sorted_at + RESORT_CPP * self.n() as u64 {
             self.sort_by_cell();
         }
     }
@@ -620,5 +644,28 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
             }
         }
         n
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The magic-number bit spreads put bit b of a coordinate at bit b D, as the plain
+    /// bit-by-bit interleave does, for 21-bit coordinates.
+    #[test]
+    fn morton_spread_matches_bit_loop() {
+        let slow = |x: u64, d: u64| (0..21).fold(0u64, |k, b| k | ((x >> b) & 1) << (b * d));
+        let mut x = 0x9e37_79b9_7f4a_7c15u64;
+        for _ in 0..1000 {
+            x = x.wrapping_mul(6364136223846793005).wrapping_add(1);
+            let c = (x >> 40) & 0x1f_ffff;
+            assert_eq!(spread::<2>(c), slow(c, 2));
+            assert_eq!(spread::<3>(c), slow(c, 3));
+        }
+        assert_eq!(morton(&[1, 0, 0]), 1);
+        assert_eq!(morton(&[0, 1, 0]), 2);
+        assert_eq!(morton(&[0, 0, 1]), 4);
+        assert_eq!(morton(&[3, 0]), 5);
     }
 }

@@ -33,25 +33,26 @@ fn plateau(energy: &[f64]) -> bool {
     (ma - mb).abs() <= (3.0 * se).max(0.01 * 0.5 * (ma + mb).abs())
 }
 
-/// A grid over the same region as `old` with cells of the same volume, their widths in
+/// Target cell widths over the same region as `old` with cells of the same volume, in
 /// proportion to the mean speeds `speed` along each axis.
-fn shaped_grid<const D: usize>(old: &CellGrid<D>, speed: Vect<D>, n: usize) -> CellGrid<D> {
+fn shaped_widths<const D: usize>(old: &CellGrid<D>, speed: Vect<D>) -> Vect<D> {
     let cell_volume: f64 = old.width.iter().product();
     let mean = speed.iter().map(|s| s.max(1e-12).ln()).sum::<f64>() / D as f64;
     let scale = (cell_volume.ln() / D as f64 - mean).exp();
-    let widths = speed.map(|s| s.max(1e-12) * scale);
-    old.reshaped(widths, n)
+    speed.map(|s| s.max(1e-12) * scale)
 }
 
 /// Re-shape the cells when the motion has changed enough for it to matter (any width off by
-/// more than 30 %); the system must be synchronised.
+/// more than 30 %); the system must be synchronised. The new grid is built only then.
 fn reshape_cells<const D: usize, S: Streaming<D>, W: Walls<D>>(sim: &mut Sim<D, S, W>, n: usize) {
-    let grid = shaped_grid(&sim.cells, sim.mean_abs_velocity(), n);
+    let target = shaped_widths(&sim.cells, sim.mean_abs_velocity());
+    let widths = sim.cells.reshaped_widths(target);
     let off = (0..D).any(|a| {
-        let ratio = grid.width[a] / sim.cells.width[a];
+        let ratio = widths[a] / sim.cells.width[a];
         !(1.0 / 1.3..=1.3).contains(&ratio)
     });
     if off {
+        let grid = sim.cells.reshaped(target, n);
         sim.regrid(grid);
     }
 }
