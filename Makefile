@@ -4,7 +4,7 @@ JOBS ?=
 BIN := target/release/grainflow
 JOBS_FLAG := $(if $(JOBS),--jobs $(JOBS),)
 
-.PHONY: report test bless bench clean
+.PHONY: report test bless bench criterion clean
 
 ## Build (release), run every stage at $(PROFILE), write figures/ and REPORT.md.
 report:
@@ -20,10 +20,14 @@ bless:
 	rm -f expected/*.snap
 	INSTA_UPDATE=always INSTA_FORCE_PASS=1 cargo test --test pipeline_snapshots
 
-## Engine throughput benchmark.
+## Engine throughput benchmark: the published comparison systems and the thesis's own.
 bench:
 	cargo build --release
 	$(BIN) bench
+
+## Criterion benchmark of the event loop on small boxes (collisions/s with confidence bounds).
+criterion:
+	cargo bench --bench engine
 
 ## Remove build products, cached results and generated report.
 clean:
