@@ -101,12 +101,12 @@ pub trait Observer<const D: usize> {
 
 impl<const D: usize> Observer<D> for () {}
 
-/// One particle's hot state, packed so a pair check touches one cache line (64 bytes in 3D):
+/// One particle's hot state (64 bytes in 3D, 48 in 2D; aligning to cache lines measured no
+/// faster in 3D and 3 % slower in 2D):
 /// position and velocity at the particle's own clock `t`, its collision counter (stale-event
 /// detection) and its last pair partner (a pair that has just collided with each other and is
 /// still in contact is receding, see [`REPEAT_CONTACT`]).
 #[derive(Clone, Copy, Debug)]
-#[repr(C, align(64))]
 pub struct Particle<const D: usize> {
     pub r: Vect<D>,
     pub t: f64,
