@@ -4,7 +4,7 @@ use anyhow::Result;
 use clap::Args;
 use serde::Serialize;
 
-use crate::pipeline::{self, profile::BUILTIN, Profile, ASSUMED_COLLISIONS_PER_SECOND};
+use crate::pipeline::{self, profile::BUILTIN, Profile, ASSUMED_RATES};
 use crate::stages::REGISTRY;
 
 /// Arguments of `grainflow list`.
@@ -43,16 +43,17 @@ pub fn main(args: ListArgs) -> Result<()> {
         let mut cost = Vec::new();
         for (name, profile) in &profiles {
             let plan = pipeline::plan(&[*stage], profile, 0)?;
-            let collisions: f64 = plan
-                .runs
-                .values()
-                .map(|r| pipeline::estimated_collisions(&r.config))
-                .sum();
+            let runs = plan.runs.values();
             cost.push(Estimate {
                 profile: name,
                 runs: plan.runs.len(),
-                collisions,
-                cpu_seconds: collisions / ASSUMED_COLLISIONS_PER_SECOND,
+                collisions: runs
+                    .clone()
+                    .map(|r| pipeline::estimated_collisions(&r.config))
+                    .sum(),
+                cpu_seconds: runs
+                    .map(|r| pipeline::estimated_cpu_seconds(&r.config))
+                    .sum(),
             });
         }
         entries.push(Entry {
@@ -85,10 +86,7 @@ pub fn main(args: ListArgs) -> Result<()> {
             .collect();
         println!("{:<10} cost: {}", "", costs.join("; "));
     }
-    println!(
-        "(cost: estimated pair collisions and CPU time at {:.0e} collisions/s)",
-        ASSUMED_COLLISIONS_PER_SECOND
-    );
+    println!("(cost: estimated pair collisions (N x cpp) and CPU time at {ASSUMED_RATES})");
     Ok(())
 }
 

@@ -35,7 +35,7 @@ pub use provenance::SourceState;
 
 use crate::observe::result::RunResult;
 use crate::report::plot::Figure;
-use crate::scenes::{RunConfig, SimError};
+use crate::scenes::{RunConfig, SceneConfig, SimError};
 use crate::stages::{AnyStage, ClaimSpec, Scene, Verdict};
 
 /// Anything that can run one simulation: `scenes::run` in production, a fake in tests.
@@ -79,8 +79,29 @@ pub fn estimated_collisions(cfg: &RunConfig) -> f64 {
     cfg.scene.n() as f64 * (cfg.length.max_transient_cpp + cfg.length.sample_cpp)
 }
 
-/// Collision rate assumed for CPU-time estimates (measured on the box scene, 2 cores).
-pub const ASSUMED_COLLISIONS_PER_SECOND: f64 = 5.0e5;
+/// Pair collisions per CPU second assumed for a scene's CPU-time estimates: the whole-run
+/// rate (set-up, transient, snapshots and observables included) measured over the quick
+/// profile's 194 runs (result format 3, commit e17df8a): box 2D 1.5e6, box 3D 4.4e5,
+/// channel2d 1.6e5 (small dilute systems, many cell crossings and snapshots per
+/// collision), annulus2d 1.3e6, cylinder3d 3.4e5.
+pub fn assumed_collisions_per_second(scene: &SceneConfig) -> f64 {
+    match scene {
+        SceneConfig::Box { dim: 2, .. } => 1.5e6,
+        SceneConfig::Box { .. } => 4.4e5,
+        SceneConfig::Channel2d { .. } => 1.6e5,
+        SceneConfig::Annulus2d { .. } => 1.3e6,
+        SceneConfig::Cylinder3d { .. } => 3.4e5,
+    }
+}
+
+/// The rates of [`assumed_collisions_per_second`] in words, for tables that quote them.
+pub const ASSUMED_RATES: &str = "per-scene rates measured over the quick profile: box 2D 1.5e6, \
+    box 3D 4.4e5, channel2d 1.6e5, annulus2d 1.3e6, cylinder3d 3.4e5 collisions/s";
+
+/// Estimated CPU seconds of a run: [`estimated_collisions`] at the scene's assumed rate.
+pub fn estimated_cpu_seconds(cfg: &RunConfig) -> f64 {
+    estimated_collisions(cfg) / assumed_collisions_per_second(&cfg.scene)
+}
 
 /// One unique run of a plan.
 #[derive(Clone, Debug)]

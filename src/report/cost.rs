@@ -13,7 +13,7 @@ use std::fmt::Write as _;
 
 use super::{cell, StageResult};
 use crate::pipeline::profile::BUILTIN;
-use crate::pipeline::{self, Profile, StageReport, ASSUMED_COLLISIONS_PER_SECOND};
+use crate::pipeline::{self, Profile, StageReport, ASSUMED_RATES};
 use crate::stages::{fmt_sig, AnyStage, Needs, Outcome, Verdict};
 
 /// Runs, pair collisions and CPU seconds (runs: None where they are not a count of runs).
@@ -43,19 +43,20 @@ fn measured(stages: &[StageResult<'_>]) -> Total {
 }
 
 /// Estimated cost of the stages' unique runs at a built-in profile, as `grainflow list`
-/// estimates it (N x cpp collisions at [`ASSUMED_COLLISIONS_PER_SECOND`]).
+/// estimates it (N x cpp collisions at [`pipeline::assumed_collisions_per_second`]).
 fn estimated(stages: &[StageResult<'_>], profile: &str) -> anyhow::Result<Total> {
     let list: Vec<&'static dyn AnyStage> = stages.iter().map(|(s, _)| *s).collect();
     let plan = pipeline::plan(&list, &Profile::resolve(profile)?, 0)?;
-    let collisions: f64 = plan
-        .runs
-        .values()
-        .map(|r| pipeline::estimated_collisions(&r.config))
-        .sum();
+    let runs = plan.runs.values();
     Ok(Total {
         runs: Some(plan.runs.len()),
-        collisions,
-        cpu_seconds: collisions / ASSUMED_COLLISIONS_PER_SECOND,
+        collisions: runs
+            .clone()
+            .map(|r| pipeline::estimated_collisions(&r.config))
+            .sum(),
+        cpu_seconds: runs
+            .map(|r| pipeline::estimated_cpu_seconds(&r.config))
+            .sum(),
     })
 }
 
@@ -114,10 +115,7 @@ pub(super) fn pipeline_section(md: &mut String, profile: &str, stages: &[StageRe
                 md,
                 &format!("`{name}`"),
                 t,
-                &format!(
-                    "estimated as `grainflow list` (N x cpp collisions at {} collisions/s)",
-                    fmt_sig(ASSUMED_COLLISIONS_PER_SECOND, 2)
-                ),
+                &format!("estimated as `grainflow list` (N x cpp collisions at {ASSUMED_RATES})"),
             ),
             Err(e) => {
                 let _ = writeln!(
