@@ -34,6 +34,46 @@ pub fn carnahan_starling_g(nu: f64) -> f64 {
     (1.0 - nu / 2.0) / (1.0 - nu).powi(3)
 }
 
+/// Kolafa-Labik-Malijevsky compressibility factor of hard spheres,
+/// Z = (1 + nu + nu^2 - (2/3)(nu^3 + nu^4))/(1 - nu)^3 (J. Kolafa, S. Labik & A. Malijevsky,
+/// Phys. Chem. Chem. Phys. 6, 2335 (2004)), fitted to high-precision molecular dynamics of the
+/// fluid; Carnahan-Starling falls below it by 0.26 % at nu = 0.3.
+pub fn kolafa_z(nu: f64) -> f64 {
+    (1.0 + nu + nu * nu - 2.0 / 3.0 * (nu.powi(3) + nu.powi(4))) / (1.0 - nu).powi(3)
+}
+
+/// Reduced virial coefficients b_k = B_k / B_2^(k-1), k = 3..10, of hard disks (N. Clisby &
+/// B. M. McCoy, J. Stat. Phys. 122, 15 (2006)); B_2 n = 2 nu.
+const DISK_REDUCED_VIRIALS: [f64; 8] = [
+    0.782_004_4,
+    0.532_231_3,
+    0.333_556_0,
+    0.198_842_5,
+    0.114_867_3,
+    0.064_993_0,
+    0.036_219_3,
+    0.019_953_7,
+];
+
+/// Hard-disk compressibility factor from the virial series through B_10 and its remainder:
+/// (value, remainder). The remainder sums the terms beyond B_10 with the coefficients of
+/// Z = 1 + sum c_k nu^(k-1) continued linearly from c_9 and c_10 (they grow by about one per
+/// order); it is the part of the value that rests on an extrapolation (0.07 % of Z at
+/// nu = 0.4).
+pub fn disk_virial_z(nu: f64) -> (f64, f64) {
+    let mut z = 1.0 + 2.0 * nu;
+    let mut c = [0.0; 8];
+    for (k, b) in DISK_REDUCED_VIRIALS.iter().enumerate() {
+        c[k] = b * 2f64.powi(k as i32 + 2);
+        z += c[k] * nu.powi(k as i32 + 2);
+    }
+    let (last, slope) = (c[7], c[7] - c[6]);
+    let remainder: f64 = (1..200)
+        .map(|m| (last + slope * m as f64) * nu.powi(9 + m))
+        .sum();
+    (z + remainder, remainder)
+}
+
 /// Contact value g(sigma) for D = 2 (Henderson) or D = 3 (Carnahan-Starling).
 pub fn contact_g(nu: f64, dim: usize) -> f64 {
     match dim {
@@ -111,5 +151,25 @@ mod tests {
         let b2_sphere = (carnahan_starling_z(h) - carnahan_starling_z(-h)) / (2.0 * h);
         assert!((b2_disk - 2.0).abs() < 1e-6);
         assert!((b2_sphere - 4.0).abs() < 1e-6);
+    }
+
+    #[test]
+    fn accurate_references_agree_with_the_series_they_extend() {
+        // Kolafa's equation has Carnahan-Starling's second and third sphere virial
+        // coefficients (Z - 1 = 4 nu + 10 nu^2 + ..., both exact) and departs from it at order
+        // nu^3 (18.33 against 18, the exact 18.36), by (nu^3/3)/(1 - nu)^3: 3e-4 relative at
+        // nu = 0.1, and 0.26 % at nu = 0.3 (the gap V2 measures). The disk
+        // series starts 1 + 2 nu + 3.128 nu^2 + 4.258 nu^3 (Clisby-McCoy), within 0.5 % of
+        // Henderson up to nu = 0.3 and 0.2 % below it at nu = 0.4.
+        assert!((kolafa_z(0.1) / carnahan_starling_z(0.1) - 1.0).abs() < 1e-3);
+        let cs_gap = kolafa_z(0.3) / carnahan_starling_z(0.3) - 1.0;
+        assert!((cs_gap - 0.0026).abs() < 2e-4, "{cs_gap}");
+        let (z, rest) = disk_virial_z(1e-3);
+        assert!((z - (1.0 + 2e-3 + 3.128e-6)).abs() < 1e-8 && rest < 1e-25);
+        for nu in [0.1, 0.2, 0.3] {
+            assert!((disk_virial_z(nu).0 / henderson_z(nu) - 1.0).abs() < 5e-3);
+        }
+        let (z4, rest4) = disk_virial_z(0.4);
+        assert!(z4 < henderson_z(0.4) && rest4 / z4 < 1e-3, "{z4} {rest4}");
     }
 }
