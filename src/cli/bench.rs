@@ -32,7 +32,11 @@ struct BenchRow {
     cpu_seconds: f64,
     collisions_per_second: f64,
     events_per_second: f64,
-    /// Published rate on the same system (collisions/s per core), where known.
+    /// Published rate on the same system (collisions/s per core), where known, and what the
+    /// same code did here: FSmallenburg/EDMD at 65a9972 built with its own flags (gcc 12
+    /// -Ofast -march=native), FCC start, one thread on an idle 2-core AMD EPYC machine of the
+    /// kind CI runs on (2026-12-13; Cell variant 2.52e5 at nu = 0.2, Single 3.55e5-3.62e5 at
+    /// nu = 0.49, loop time only).
     reference: Option<(&'static str, f64)>,
     peak_rss_mib: f64,
 }
@@ -76,7 +80,10 @@ fn systems(scale: f64) -> Vec<System> {
                 s(2.0),
                 s(6.0),
             ),
-            Some(("Smallenburg EDMD 2022, cell list", 3.9e5)),
+            Some((
+                "Smallenburg EDMD 2022, cell list, published; 2.5e5 measured on this 2-core EPYC",
+                3.9e5,
+            )),
         ),
         (
             "box3d N=108000 nu=0.49 elastic",
@@ -91,7 +98,10 @@ fn systems(scale: f64) -> Vec<System> {
                 s(4.0),
                 s(6.0),
             ),
-            Some(("Smallenburg EDMD 2022, neighbour list", 5.4e5)),
+            Some((
+                "Smallenburg EDMD 2022, neighbour list (Single), published; 3.6e5 measured on this 2-core EPYC",
+                5.4e5,
+            )),
         ),
         (
             "box2d N=100000 nu=0.4 elastic",
