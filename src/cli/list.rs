@@ -43,17 +43,12 @@ pub fn main(args: ListArgs) -> Result<()> {
         let mut cost = Vec::new();
         for (name, profile) in &profiles {
             let plan = pipeline::plan(&[*stage], profile, 0)?;
-            let runs = plan.runs.values();
+            let (collisions, cpu_seconds) = plan.estimated_cost();
             cost.push(Estimate {
                 profile: name,
                 runs: plan.runs.len(),
-                collisions: runs
-                    .clone()
-                    .map(|r| pipeline::estimated_collisions(&r.config))
-                    .sum(),
-                cpu_seconds: runs
-                    .map(|r| pipeline::estimated_cpu_seconds(&r.config))
-                    .sum(),
+                collisions,
+                cpu_seconds,
             });
         }
         entries.push(Entry {

@@ -11,7 +11,7 @@ use indicatif::{MultiProgress, ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rayon::prelude::*;
 
 use super::{
-    estimated_collisions, Cache, Executed, Lookup, Options, Plan, PlannedRun, Runner, SourceState,
+    estimated_cpu_seconds, Cache, Executed, Lookup, Options, Plan, PlannedRun, Runner, SourceState,
 };
 use crate::pipeline::Run;
 
@@ -56,8 +56,8 @@ pub fn execute(plan: &Plan, runner: &dyn Runner, opts: &Options) -> Result<Execu
         return Ok(done);
     }
     todo.sort_by(|a, b| {
-        estimated_collisions(&b.config)
-            .total_cmp(&estimated_collisions(&a.config))
+        estimated_cpu_seconds(&b.config)
+            .total_cmp(&estimated_cpu_seconds(&a.config))
             .then_with(|| a.hash.cmp(&b.hash))
     });
 
@@ -159,9 +159,9 @@ impl Bars {
         let multi = MultiProgress::with_draw_target(target);
         let unit = todo
             .iter()
-            .map(|r| estimated_collisions(&r.config))
+            .map(|r| estimated_cpu_seconds(&r.config))
             .fold(f64::INFINITY, f64::min)
-            .max(1.0);
+            .max(1e-9);
         let total: u64 = todo.iter().map(|r| TICKS * Self::weight_of(unit, r)).sum();
         let overall = multi.add(ProgressBar::new(total));
         overall.set_style(
@@ -181,7 +181,7 @@ impl Bars {
     }
 
     fn weight_of(unit: f64, run: &PlannedRun) -> u64 {
-        (estimated_collisions(&run.config) / unit)
+        (estimated_cpu_seconds(&run.config) / unit)
             .round()
             .clamp(1.0, 1e6) as u64
     }

@@ -103,6 +103,18 @@ pub fn estimated_cpu_seconds(cfg: &RunConfig) -> f64 {
     estimated_collisions(cfg) / assumed_collisions_per_second(&cfg.scene)
 }
 
+impl Plan {
+    /// Estimated (pair collisions, CPU seconds) of the plan's unique runs.
+    pub fn estimated_cost(&self) -> (f64, f64) {
+        self.runs.values().fold((0.0, 0.0), |(c, s), r| {
+            (
+                c + estimated_collisions(&r.config),
+                s + estimated_cpu_seconds(&r.config),
+            )
+        })
+    }
+}
+
 /// One unique run of a plan.
 #[derive(Clone, Debug)]
 pub struct PlannedRun {

@@ -47,16 +47,11 @@ fn measured(stages: &[StageResult<'_>]) -> Total {
 fn estimated(stages: &[StageResult<'_>], profile: &str) -> anyhow::Result<Total> {
     let list: Vec<&'static dyn AnyStage> = stages.iter().map(|(s, _)| *s).collect();
     let plan = pipeline::plan(&list, &Profile::resolve(profile)?, 0)?;
-    let runs = plan.runs.values();
+    let (collisions, cpu_seconds) = plan.estimated_cost();
     Ok(Total {
         runs: Some(plan.runs.len()),
-        collisions: runs
-            .clone()
-            .map(|r| pipeline::estimated_collisions(&r.config))
-            .sum(),
-        cpu_seconds: runs
-            .map(|r| pipeline::estimated_cpu_seconds(&r.config))
-            .sum(),
+        collisions,
+        cpu_seconds,
     })
 }
 
