@@ -668,4 +668,47 @@ mod tests {
         assert_eq!(morton(&[0, 0, 1]), 4);
         assert_eq!(morton(&[3, 0]), 5);
     }
+
+    /// The cell-list overlap count equals the all-pairs minimum-image count, on random
+    /// (overlapping) points in periodic boxes of 5 to 8 cells a side, 2D and 3D.
+    #[test]
+    fn overlap_count_matches_all_pairs() {
+        use super::super::pair::PairRule;
+        use super::super::random::rng_from_seed;
+        use super::super::streaming::Free;
+        use super::super::walls::NoWalls;
+        use rand::Rng;
+        fn check<const D: usize>(n: usize, side: f64, seed: u64) {
+            let mut rng = rng_from_seed(seed);
+            let r: Vec<Vect<D>> = (0..n)
+                .map(|_| Vect::<D>::from_fn(|_, _| rng.random::<f64>() * side))
+                .collect();
+            let v: Vec<Vect<D>> = (0..n)
+                .map(|_| Vect::<D>::from_fn(|_, _| rng.random::<f64>() - 0.5))
+                .collect();
+            let len = Vect::<D>::repeat(side);
+            let cells = CellGrid::new(Vect::<D>::zeros(), len, [true; D], 1.0, 1.0, n);
+            let rule = PairRule {
+                e_n: 1.0,
+                tc: 0.0,
+                dr_tol: None,
+            };
+            let sim = Sim::new(r.clone(), v, cells, Free, NoWalls, rule, rng);
+            let limit = (1.0 - 1e-9f64).powi(2);
+            let mut brute = 0;
+            for i in 0..n {
+                for j in i + 1..n {
+                    if sim.cells.min_image(r[j] - r[i]).norm_squared() < limit {
+                        brute += 1;
+                    }
+                }
+            }
+            assert!(brute > 0, "the test needs overlaps");
+            assert_eq!(sim.count_overlaps(), brute, "D = {D}, side {side}");
+        }
+        for (k, side) in [5.0, 6.5, 8.0].into_iter().enumerate() {
+            check::<2>(60, side, k as u64);
+            check::<3>(150, side, k as u64);
+        }
+    }
 }
