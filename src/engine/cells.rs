@@ -230,9 +230,15 @@ impl<const D: usize> CellGrid<D> {
         self
     }
 
-    /// The cell widths [`CellGrid::reshaped`] would give for `target`, without building it.
+    /// The cell widths [`CellGrid::reshaped`] would give for `target`, without building it
+    /// (in the quadrant, square in (x, y) as [`CellGrid::into_quadrant`] makes them).
     pub fn reshaped_widths(&self, target: Vect<D>) -> Vect<D> {
-        Self::layout(self.len, self.periodic, target, 1.0).1
+        let (dims, mut width) = Self::layout(self.len, self.periodic, target, 1.0);
+        if self.quadrant {
+            width[0] = self.len[0] / dims[0].min(dims[1]) as f64;
+            width[1] = width[0];
+        }
+        width
     }
 
     /// A grid over the same region and topology (periodic axes, quadrant seams) with cells
@@ -610,6 +616,19 @@ mod tests {
             0,
         );
         assert_eq!(g.dims, [5, 7]);
+    }
+
+    /// The widths predicted without building a grid are those of the grid built, with and
+    /// without quadrant seams, for anisotropic targets.
+    #[test]
+    fn reshaped_widths_match_the_built_grid() {
+        let len = vector![30.0, 30.0, 12.0];
+        let plain = CellGrid::<3>::new(Vect::<3>::zeros(), len, [false, false, true], 2.0, 1.0, 0);
+        for grid in [plain.clone(), plain.into_quadrant()] {
+            for target in [vector![1.5, 3.7, 2.2], vector![6.0, 1.1, 2.5]] {
+                assert_eq!(grid.reshaped_widths(target), grid.reshaped(target, 0).width);
+            }
+        }
     }
 
     /// Stepping off the end of a periodic axis wraps the cell and reports the position shift.
