@@ -366,7 +366,7 @@ impl<const D: usize> CellGrid<D> {
     /// Whether every neighbour of the cell at `c` is the plain translate (no wrap, wall or
     /// seam in reach).
     #[inline(always)]
-    pub fn is_interior(&self, c: &[i32; D]) -> bool {
+    fn is_interior(&self, c: &[i32; D]) -> bool {
         (0..D).all(|a| c[a] >= 1 && c[a] + 2 <= self.dims[a] as i32)
     }
 
@@ -476,11 +476,6 @@ impl<const D: usize> CellGrid<D> {
         shift
     }
 
-    #[inline(always)]
-    pub fn cell_index(&self, i: usize) -> usize {
-        self.index_of(&self.coord[i])
-    }
-
     /// The 3^D neighbour entries of the cell at coordinates `c` (itself included).
     #[inline(always)]
     pub fn neighbours(&self, c: &[i32; D]) -> Entries<'_> {
@@ -551,7 +546,8 @@ impl<const D: usize> CellGrid<D> {
     }
 }
 
-/// Neighbour entries of one cell: translates of an interior cell, or a boundary cell's row.
+/// Neighbour entries of one cell: translates of an interior cell (`Offsets`, never across a
+/// wrap, wall or seam, so their separations need no minimum image), or a boundary cell's row.
 pub enum Entries<'a> {
     Offsets {
         base: i64,

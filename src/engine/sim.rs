@@ -4,7 +4,7 @@
 //! made stale by the partner's later collision is recognised when it surfaces and re-predicted,
 //! never searched for and deleted.
 
-use super::cells::{CellGrid, Rotation, END};
+use super::cells::{CellGrid, Entries, Rotation, END};
 use super::pair::PairRule;
 use super::queue::EventTree;
 use super::random::EngineRng;
@@ -320,17 +320,12 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
         let shift = self.cells.step(i, axis, up);
         self.p[i].r[axis] += shift;
         self.cross[i] = self.next_crossing(i);
-        let c = self.cells.coord[i];
         let mut best = self.best[i];
-        if self.cells.is_interior(&c) {
-            for nc in self.cells.slab(&c, axis, up) {
-                self.scan_cell::<false>(i, nc, &mut best);
-            }
-        } else {
-            for nc in self.cells.slab(&c, axis, up) {
-                self.scan_cell::<true>(i, nc, &mut best);
-            }
-        }
+        self.scan_entries(
+            i,
+            self.cells.slab(&self.cells.coord[i], axis, up),
+            &mut best,
+        );
         self.best[i] = best;
         self.tree.set(i, best.time.min(self.cross[i].time));
     }
@@ -432,6 +427,21 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
         best
     }
 
+    /// Fold the collisions of `i` with the particles of every entry into `best`: the
+    /// translates of an interior cell's neighbours need no minimum image, table rows may.
+    #[inline(always)]
+    fn scan_entries(&self, i: usize, entries: Entries<'_>, best: &mut Pending) {
+        if matches!(entries, Entries::Offsets { .. }) {
+            for nc in entries {
+                self.scan_cell::<false>(i, nc, best);
+            }
+        } else {
+            for nc in entries {
+                self.scan_cell::<true>(i, nc, best);
+            }
+        }
+    }
+
     /// Earliest collision of `i` (at the current time) with the particles of a neighbour
     /// table entry (a cell, seen through a rotation across a quadrant seam), folded into
     /// `best`. `BOUNDARY`: the entry may lie across a wrap or a seam (not the plain
@@ -495,16 +505,7 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
             partner_count: 0,
             wall,
         };
-        let c = self.cells.coord[i];
-        if self.cells.is_interior(&c) {
-            for nc in self.cells.neighbours(&c) {
-                self.scan_cell::<false>(i, nc, &mut best);
-            }
-        } else {
-            for nc in self.cells.neighbours(&c) {
-                self.scan_cell::<true>(i, nc, &mut best);
-            }
-        }
+        self.scan_entries(i, self.cells.neighbours(&self.cells.coord[i]), &mut best);
         self.best[i] = best;
         self.cross[i] = self.next_crossing(i);
         self.tree.set(i, best.time.min(self.cross[i].time));
