@@ -43,8 +43,10 @@ impl Rotation {
         Rotation::Half,
     ];
 
-    fn from_bits(bits: u32) -> Rotation {
-        Rotation::ALL[bits as usize & 3]
+    /// The rotation in the top two bits of a neighbour entry or a tagged candidate.
+    #[inline(always)]
+    pub fn of_tagged(tagged: u32) -> Rotation {
+        Rotation::ALL[(tagged >> ROT_SHIFT) as usize]
     }
 
     /// The rotation that undoes this one.
@@ -508,9 +510,20 @@ impl<const D: usize> CellGrid<D> {
         }
     }
 
-    /// Walk the particles of a neighbour-table entry (NONE-terminated list).
+    /// The particles of `entries`, see [`Particles`].
     #[inline(always)]
-    pub fn first(&self, entry: u32) -> u32 {
+    pub fn particles<'a>(&'a self, entries: Entries<'a>) -> Particles<'a, D> {
+        Particles {
+            grid: self,
+            entries,
+            tag: 0,
+            j: NONE,
+        }
+    }
+
+    /// The first particle of a neighbour-table entry (NONE-terminated list).
+    #[inline(always)]
+    fn first(&self, entry: u32) -> u32 {
         if entry == NONE {
             NONE
         } else {
@@ -518,15 +531,12 @@ impl<const D: usize> CellGrid<D> {
         }
     }
 
-    /// The rotation under which a neighbour-table entry's particles are seen.
+    /// Hint the cache to fetch the list head of an entry.
     #[inline(always)]
-    pub fn rotation(entry: u32) -> Rotation {
-        Rotation::from_bits(entry >> ROT_SHIFT)
-    }
-
-    #[inline(always)]
-    pub fn after(&self, i: u32) -> u32 {
-        self.next[i as usize]
+    pub fn prefetch_head(&self, entry: u32) {
+        if let Some(h) = self.head.get((entry & CELL_MASK) as usize) {
+            super::sim::prefetch(h);
+        }
     }
 
     /// Minimum image of a separation along the periodic axes.
@@ -548,6 +558,7 @@ impl<const D: usize> CellGrid<D> {
 
 /// Neighbour entries of one cell: translates of an interior cell (`Offsets`, never across a
 /// wrap, wall or seam, so their separations need no minimum image), or a boundary cell's row.
+#[derive(Clone)]
 pub enum Entries<'a> {
     Offsets {
         base: i64,
@@ -568,8 +579,33 @@ impl Iterator for Entries<'_> {
     }
 }
 
-/// End-of-list marker for [`CellGrid::first`] / [`CellGrid::after`].
-pub const END: u32 = NONE;
+/// A candidate from [`CellGrid::particles`] is the particle index in these low bits, with
+/// the rotation of its entry in the top two ([`Rotation::of_tagged`]).
+pub const INDEX_MASK: u32 = CELL_MASK;
+
+/// The particles of a sequence of neighbour entries, each tagged with its entry's rotation.
+pub struct Particles<'a, const D: usize> {
+    grid: &'a CellGrid<D>,
+    entries: Entries<'a>,
+    tag: u32,
+    j: u32,
+}
+
+impl<const D: usize> Iterator for Particles<'_, D> {
+    type Item = u32;
+
+    #[inline(always)]
+    fn next(&mut self) -> Option<u32> {
+        while self.j == NONE {
+            let entry = self.entries.next()?;
+            self.tag = entry & !CELL_MASK;
+            self.j = self.grid.first(entry);
+        }
+        let j = self.j;
+        self.j = self.grid.next[j as usize];
+        Some(j | self.tag)
+    }
+}
 
 #[cfg(test)]
 mod tests {

@@ -4,7 +4,7 @@
 //! made stale by the partner's later collision is recognised when it surfaces and re-predicted,
 //! never searched for and deleted.
 
-use super::cells::{CellGrid, Entries, Rotation, END};
+use super::cells::{CellGrid, Entries, Rotation, INDEX_MASK};
 use super::pair::PairRule;
 use super::queue::EventTree;
 use super::random::EngineRng;
@@ -21,6 +21,10 @@ const NO_WALL: u8 = u8::MAX;
 /// sign of r.v, and is skipped. Farther apart it is predicted like any pair: it may meet
 /// again through another periodic image.
 const REPEAT_CONTACT: f64 = 1e-9;
+
+/// Candidates gathered from the cell lists before they are tested (a 3D neighbourhood holds
+/// about 10 at the occupancies the scenes choose).
+const GATHER: usize = 32;
 
 /// Particles are re-stored in cell order after this many collisions per particle: they
 /// drift about a diameter per collision, and locality decays slowly (re-sorting every 0.25
@@ -140,6 +144,17 @@ pub struct Sim<const D: usize, S: Streaming<D>, W: Walls<D>> {
     sorted_at: u64,
 }
 
+#[inline(always)]
+pub(super) fn prefetch<T>(x: &T) {
+    #[cfg(target_arch = "x86_64")]
+    // SAFETY: a prefetch is a hint; it reads nothing and cannot fault.
+    unsafe {
+        std::arch::x86_64::_mm_prefetch::<{ std::arch::x86_64::_MM_HINT_T0 }>(
+            x as *const T as *const i8,
+        )
+    };
+}
+
 /// Z-order (Morton) key of cell coordinates: cells close in every direction get close keys,
 /// so particles stored in this order keep a neighbourhood in few cache lines. Bit `b` of axis
 /// `a` goes to bit `b D + a` (21 bits per axis).
@@ -184,6 +199,10 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
     ) -> Self {
         let n = r.len();
         assert_eq!(n, v.len(), "one velocity per position");
+        assert!(
+            n <= INDEX_MASK as usize,
+            "at most 2^30 particles (tagged indices)"
+        );
         for (i, ri) in r.iter().enumerate() {
             let c = cells.locate(ri);
             cells.insert(i, c);
@@ -432,67 +451,98 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
     #[inline(always)]
     fn scan_entries(&self, i: usize, entries: Entries<'_>, best: &mut Pending) {
         if matches!(entries, Entries::Offsets { .. }) {
-            for nc in entries {
-                self.scan_cell::<false>(i, nc, best);
-            }
+            self.scan::<false>(i, entries, best);
         } else {
-            for nc in entries {
-                self.scan_cell::<true>(i, nc, best);
-            }
+            self.scan::<true>(i, entries, best);
         }
     }
 
-    /// Earliest collision of `i` (at the current time) with the particles of a neighbour
-    /// table entry (a cell, seen through a rotation across a quadrant seam), folded into
-    /// `best`. `BOUNDARY`: the entry may lie across a wrap or a seam (not the plain
-    /// translate of a neighbour of an interior cell), so the minimum image is taken.
+    /// Test the particles of `entries` other than `i`. In 3D they are first gathered, in
+    /// chunks of [`GATHER`], with their cache lines prefetched, so that their loads overlap
+    /// instead of following the chain of the cell lists: a 3D neighbourhood at N = 1e5 lies
+    /// outside the cache (+15 % collisions/s in the N = 108000 benchmark boxes). In 2D the
+    /// lists are walked as they are tested: gathering measured 10 % slower in the channel
+    /// and no faster in the box.
     #[inline(always)]
-    fn scan_cell<const BOUNDARY: bool>(&self, i: usize, entry: u32, best: &mut Pending) {
+    fn scan<const BOUNDARY: bool>(&self, i: usize, entries: Entries<'_>, best: &mut Pending) {
+        let others = self
+            .cells
+            .particles(entries.clone())
+            .filter(|&c| (c & INDEX_MASK) as usize != i);
+        if D == 2 {
+            self.test_candidates::<BOUNDARY>(i, others, best);
+            return;
+        }
+        for entry in entries {
+            self.cells.prefetch_head(entry);
+        }
+        let mut buf = [0u32; GATHER];
+        let mut k = 0;
+        for c in others {
+            prefetch(&self.p[(c & INDEX_MASK) as usize]);
+            buf[k] = c;
+            k += 1;
+            if k == GATHER {
+                self.test_candidates::<BOUNDARY>(i, buf.iter().copied(), best);
+                k = 0;
+            }
+        }
+        self.test_candidates::<BOUNDARY>(i, buf[..k].iter().copied(), best);
+    }
+
+    /// Earliest collision of `i` (at the current time) with the gathered candidates, folded
+    /// into `best`. `BOUNDARY`: a candidate may lie across a wrap or a seam (not in the
+    /// plain translate of a neighbour of an interior cell), so its rotation tag is applied
+    /// and the minimum image taken.
+    #[inline(always)]
+    fn test_candidates<const BOUNDARY: bool>(
+        &self,
+        i: usize,
+        cand: impl Iterator<Item = u32>,
+        best: &mut Pending,
+    ) {
         let t = self.t;
         let pi = self.p[i];
-        let rot = CellGrid::<D>::rotation(entry);
-        let mut j = self.cells.first(entry);
-        while j != END {
-            let ju = j as usize;
-            let pj = &self.p[ju];
-            if ju != i {
-                let mut rj = pj.r;
-                let mut vj = pj.v;
-                let dt = t - pj.t;
-                if dt != 0.0 {
-                    self.stream.drift(&mut rj, &mut vj, dt);
-                }
-                if BOUNDARY && rot != Rotation::Identity {
+        for c in cand {
+            let j = c & INDEX_MASK;
+            let pj = &self.p[j as usize];
+            let mut rj = pj.r;
+            let mut vj = pj.v;
+            let dt = t - pj.t;
+            if dt != 0.0 {
+                self.stream.drift(&mut rj, &mut vj, dt);
+            }
+            if BOUNDARY {
+                let rot = Rotation::of_tagged(c);
+                if rot != Rotation::Identity {
                     rj = rot.apply(rj);
                     vj = rot.apply(vj);
                 }
-                let d = if BOUNDARY {
-                    self.cells.min_image(rj - pi.r)
-                } else {
-                    rj - pi.r
-                };
-                let dv = vj - pi.v;
-                let b = d.dot(&dv);
-                if b < 0.0 {
-                    let r2 = d.norm_squared();
-                    let c = r2 - 1.0;
-                    let just_parted =
-                        c < REPEAT_CONTACT && pi.partner == j && pj.partner == i as u32;
-                    if !just_parted && (c > 0.0 || self.rule.admits(r2)) {
-                        if let Some(tc) = pair_contact_time(b, dv.norm_squared(), c) {
-                            if t + tc < best.time {
-                                *best = Pending {
-                                    time: t + tc,
-                                    partner: j,
-                                    partner_count: pj.count,
-                                    wall: NO_WALL,
-                                };
-                            }
+            }
+            let d = if BOUNDARY {
+                self.cells.min_image(rj - pi.r)
+            } else {
+                rj - pi.r
+            };
+            let dv = vj - pi.v;
+            let b = d.dot(&dv);
+            if b < 0.0 {
+                let r2 = d.norm_squared();
+                let c = r2 - 1.0;
+                let just_parted = c < REPEAT_CONTACT && pi.partner == j && pj.partner == i as u32;
+                if !just_parted && (c > 0.0 || self.rule.admits(r2)) {
+                    if let Some(tc) = pair_contact_time(b, dv.norm_squared(), c) {
+                        if t + tc < best.time {
+                            *best = Pending {
+                                time: t + tc,
+                                partner: j,
+                                partner_count: pj.count,
+                                wall: NO_WALL,
+                            };
                         }
                     }
                 }
             }
-            j = self.cells.after(j);
         }
     }
 
@@ -629,18 +679,15 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
         let limit = (1.0 - 1e-9f64).powi(2);
         let mut n = 0;
         for i in 0..self.n() {
-            for nc in self.cells.neighbours(&self.cells.coord[i]) {
-                let rot = CellGrid::<D>::rotation(nc);
-                let mut j = self.cells.first(nc);
-                while j != END {
-                    if (j as usize) > i {
-                        let rj = rot.apply(self.p[j as usize].r);
-                        let d = self.cells.min_image(rj - self.p[i].r);
-                        if d.norm_squared() < limit {
-                            n += 1;
-                        }
+            let entries = self.cells.neighbours(&self.cells.coord[i]);
+            for c in self.cells.particles(entries) {
+                let j = (c & INDEX_MASK) as usize;
+                if j > i {
+                    let rot = Rotation::of_tagged(c);
+                    let d = self.cells.min_image(rot.apply(self.p[j].r) - self.p[i].r);
+                    if d.norm_squared() < limit {
+                        n += 1;
                     }
-                    j = self.cells.after(j);
                 }
             }
         }

@@ -2,7 +2,7 @@
 //! a lattice (triangular in 2D, FCC in 3D) for denser states, and seeded normal velocities.
 
 use super::{Init, SimError};
-use crate::engine::cells::{CellGrid, END};
+use crate::engine::cells::{CellGrid, INDEX_MASK};
 use crate::engine::random::{gauss, EngineRng};
 use crate::engine::Vect;
 use rand::Rng;
@@ -64,15 +64,10 @@ fn random_insertion<const D: usize>(
             continue;
         }
         let c = grid.locate(&r);
-        let clear = grid.neighbours(&c).all(|nc| {
-            let mut j = grid.first(nc);
-            while j != END {
-                if grid.min_image(pos[j as usize] - r).norm_squared() < MIN_GAP * MIN_GAP {
-                    return false;
-                }
-                j = grid.after(j);
-            }
-            true
+        let clear = grid.particles(grid.neighbours(&c)).all(|j| {
+            grid.min_image(pos[(j & INDEX_MASK) as usize] - r)
+                .norm_squared()
+                >= MIN_GAP * MIN_GAP
         });
         if clear {
             grid.insert(pos.len(), c);
