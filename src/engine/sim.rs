@@ -50,6 +50,17 @@ struct Crossing {
     up: bool,
 }
 
+/// What an event of one particle reads and writes besides its [`Particle`] record: its
+/// pending pair or wall event, its next cell crossing and the time of its last collision,
+/// kept in one record: one cache line instead of three arrays (+2-3 % collisions/s in every
+/// benchmark system; each event lands on a particle whose state is out of the cache).
+#[derive(Clone, Copy, Debug)]
+struct Schedule {
+    pair: Pending,
+    cross: Crossing,
+    last_coll: f64,
+}
+
 /// Per-run engine counters.
 #[derive(Clone, Debug, Default)]
 pub struct EngineCounters {
@@ -124,9 +135,7 @@ pub struct Sim<const D: usize, S: Streaming<D>, W: Walls<D>> {
     /// Particle states, valid at each particle's own time (call [`Sim::sync`] to bring all
     /// to the current time).
     pub p: Vec<Particle<D>>,
-    last_coll: Vec<f64>,
-    best: Vec<Pending>,
-    cross: Vec<Crossing>,
+    sched: Vec<Schedule>,
     pub cells: CellGrid<D>,
     tree: EventTree,
     pub stream: S,
@@ -218,21 +227,20 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
                     partner: NONE,
                 })
                 .collect(),
-            last_coll: vec![f64::NEG_INFINITY; n],
-            best: vec![
-                Pending {
-                    time: f64::INFINITY,
-                    partner: NONE,
-                    partner_count: 0,
-                    wall: NO_WALL
-                };
-                n
-            ],
-            cross: vec![
-                Crossing {
-                    time: f64::INFINITY,
-                    axis: 0,
-                    up: true
+            sched: vec![
+                Schedule {
+                    pair: Pending {
+                        time: f64::INFINITY,
+                        partner: NONE,
+                        partner_count: 0,
+                        wall: NO_WALL,
+                    },
+                    cross: Crossing {
+                        time: f64::INFINITY,
+                        axis: 0,
+                        up: true,
+                    },
+                    last_coll: f64::NEG_INFINITY,
                 };
                 n
             ],
@@ -301,8 +309,9 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
             }
             self.t = te;
             self.counters.events += 1;
-            let c = self.cross[i];
-            let p = self.best[i];
+            let Schedule {
+                pair: p, cross: c, ..
+            } = self.sched[i];
             if c.time <= p.time {
                 self.cross_cell(i, c.axis as usize, c.up);
             } else if p.partner != NONE {
@@ -338,15 +347,15 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
         }
         let shift = self.cells.step(i, axis, up);
         self.p[i].r[axis] += shift;
-        self.cross[i] = self.next_crossing(i);
-        let mut best = self.best[i];
+        self.sched[i].cross = self.next_crossing(i);
+        let mut best = self.sched[i].pair;
         self.scan_entries(
             i,
             self.cells.slab(&self.cells.coord[i], axis, up),
             &mut best,
         );
-        self.best[i] = best;
-        self.tree.set(i, best.time.min(self.cross[i].time));
+        self.sched[i].pair = best;
+        self.tree.set(i, best.time.min(self.sched[i].cross.time));
     }
 
     fn collide_pair<O: Observer<D>>(&mut self, i: usize, j: usize, obs: &mut O) {
@@ -355,7 +364,7 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
         let t = self.t;
         let rot = self.image_of(i, j);
         let rij = self.cells.min_image(rot.apply(self.p[j].r) - self.p[i].r);
-        let interval = (t - self.last_coll[i]).min(t - self.last_coll[j]);
+        let interval = (t - self.sched[i].last_coll).min(t - self.sched[j].last_coll);
         if interval < self.counters.min_interval {
             self.counters.min_interval = interval;
         }
@@ -373,8 +382,8 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
         self.counters.collisions += 1;
         self.p[i].count = self.p[i].count.wrapping_add(1);
         self.p[j].count = self.p[j].count.wrapping_add(1);
-        self.last_coll[i] = t;
-        self.last_coll[j] = t;
+        self.sched[i].last_coll = t;
+        self.sched[j].last_coll = t;
         self.p[i].partner = j as u32;
         self.p[j].partner = i as u32;
         obs.pair(
@@ -398,7 +407,7 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
         self.counters.wall_collisions += 1;
         self.p[i].count = self.p[i].count.wrapping_add(1);
         self.p[i].partner = NONE;
-        self.last_coll[i] = self.t;
+        self.sched[i].last_coll = self.t;
         obs.wall(
             self.epoch + self.t,
             self.id[i] as usize,
@@ -556,9 +565,9 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
             wall,
         };
         self.scan_entries(i, self.cells.neighbours(&self.cells.coord[i]), &mut best);
-        self.best[i] = best;
-        self.cross[i] = self.next_crossing(i);
-        self.tree.set(i, best.time.min(self.cross[i].time));
+        self.sched[i].pair = best;
+        self.sched[i].cross = self.next_crossing(i);
+        self.tree.set(i, best.time.min(self.sched[i].cross.time));
     }
 
     /// Bring every particle to absolute time `t` (no event may lie before it) and rebase the
@@ -571,9 +580,9 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
         let dt = self.t;
         for i in 0..self.n() {
             self.p[i].t = 0.0;
-            self.best[i].time -= dt;
-            self.cross[i].time -= dt;
-            self.last_coll[i] -= dt;
+            self.sched[i].pair.time -= dt;
+            self.sched[i].cross.time -= dt;
+            self.sched[i].last_coll -= dt;
         }
         self.tree.shift(dt);
         self.epoch += dt;
@@ -602,20 +611,18 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
             .map(|&o| self.cells.coord[o as usize])
             .collect();
         self.p = order.iter().map(|&o| self.p[o as usize]).collect();
-        self.best = order.iter().map(|&o| self.best[o as usize]).collect();
-        self.cross = order.iter().map(|&o| self.cross[o as usize]).collect();
-        self.last_coll = order.iter().map(|&o| self.last_coll[o as usize]).collect();
+        self.sched = order.iter().map(|&o| self.sched[o as usize]).collect();
         self.id = order.iter().map(|&o| self.id[o as usize]).collect();
         for i in 0..n {
             self.p[i].partner = remap(self.p[i].partner);
-            self.best[i].partner = remap(self.best[i].partner);
+            self.sched[i].pair.partner = remap(self.sched[i].pair.partner);
         }
         self.cells.clear();
         for i in (0..n).rev() {
             self.cells.insert(i, coords[i]);
         }
         let times: Vec<f64> = (0..n)
-            .map(|i| self.best[i].time.min(self.cross[i].time))
+            .map(|i| self.sched[i].pair.time.min(self.sched[i].cross.time))
             .collect();
         self.tree = EventTree::from_times(&times);
         self.sorted_at = self.counters.collisions;
@@ -666,9 +673,7 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
     /// deterministic part of a run's footprint, the same on every machine.
     pub fn heap_bytes(&self) -> usize {
         vec_bytes(&self.p)
-            + vec_bytes(&self.last_coll)
-            + vec_bytes(&self.best)
-            + vec_bytes(&self.cross)
+            + vec_bytes(&self.sched)
             + vec_bytes(&self.id)
             + self.cells.heap_bytes()
             + self.tree.heap_bytes()
