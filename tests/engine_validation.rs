@@ -17,6 +17,16 @@ use grainflow::theory::{enskog, eos};
 use std::f64::consts::PI;
 
 fn periodic_box<const D: usize>(n: usize, nu: f64, seed: u64, e_n: f64) -> Sim<D, Free, NoWalls> {
+    periodic_box_from::<D>(n, nu, seed, e_n, Init::Random)
+}
+
+fn periodic_box_from<const D: usize>(
+    n: usize,
+    nu: f64,
+    seed: u64,
+    e_n: f64,
+    init: Init,
+) -> Sim<D, Free, NoWalls> {
     let v1 = if D == 2 { PI / 4.0 } else { PI / 6.0 };
     let side = (n as f64 * v1 / nu).powf(1.0 / D as f64);
     let lo = Vect::<D>::zeros();
@@ -28,7 +38,7 @@ fn periodic_box<const D: usize>(n: usize, nu: f64, seed: u64, e_n: f64) -> Sim<D
         periodic: [true; D],
         inside: &|_| true,
     };
-    let r = place(n, nu, Init::Random, &region, &mut rng).expect("placement");
+    let r = place(n, nu, init, &region, &mut rng).expect("placement");
     let v = velocities::<D>(n, 1.0, true, &mut rng);
     let cells = CellGrid::new(lo, len, [true; D], 1.2, 1.0, n);
     Sim::new(
@@ -99,6 +109,54 @@ fn elastic_disks_conserve_energy_and_momentum() {
 #[test]
 fn elastic_spheres_conserve_energy_and_momentum() {
     conservation::<3>(0.2);
+}
+
+/// Neighbour lists (dense boxes) must find every collision the cell lists find. Over 2
+/// collisions per particle of a melting FCC box at nu = 0.45 the two modes process the same
+/// collisions, differing only in round-off (the periodic shift of a position happens at a
+/// cell crossing in one and at a list rebuild in the other), so the collision counts agree
+/// exactly and positions to 1e-9 (round-off grows by orders of magnitude per collision
+/// per particle in a dense gas, from 1e-15). Over 1e6 collisions the list mode conserves
+/// energy to 1e-10 and never overlaps, as the cell mode does.
+#[test]
+fn neighbour_lists_find_the_collisions_cells_find() {
+    let (n, nu) = (2048, 0.45);
+    let cells = periodic_box_from::<3>(n, nu, 5, 1.0, Init::Lattice);
+    let lists = periodic_box_from::<3>(n, nu, 5, 1.0, Init::Lattice).with_neighbour_lists(0.6);
+    assert!(lists.uses_lists() && !cells.uses_lists());
+    let mut runs = [cells, lists];
+    let t = 0.5;
+    let mut state = Vec::new();
+    for sim in &mut runs {
+        sim.run_until(t, u64::MAX, &mut ());
+        sim.sync(t);
+        let (mut r, mut v) = (Vec::new(), Vec::new());
+        sim.state_into(&mut r, &mut v);
+        state.push(r);
+    }
+    let [cells, mut lists] = runs;
+    assert!(
+        cells.counters.collisions > 2 * n as u64,
+        "{} {}",
+        cells.counters.collisions,
+        lists.counters.collisions
+    );
+    assert_eq!(cells.counters.collisions, lists.counters.collisions);
+    assert!(lists.counters.list_rebuilds > 0 && lists.counters.cell_crossings == 0);
+    for (a, b) in state[0].iter().zip(&state[1]) {
+        let d = cells.cells.min_image(a - b).norm();
+        assert!(d < 1e-9, "positions differ by {d:e}");
+    }
+    let e0 = lists.energy_per_particle();
+    let mut t = t;
+    while lists.counters.collisions < 1_000_000 {
+        t += 0.5;
+        lists.run_until(t, u64::MAX, &mut ());
+        lists.sync(t);
+        assert_eq!(lists.count_overlaps(), 0, "overlap at t = {t}");
+    }
+    let drift = ((lists.energy_per_particle() - e0) / e0).abs();
+    assert!(drift < 1e-10, "relative energy drift {drift:e}");
 }
 
 /// The collisional-virial compressibility factor against Henderson (1975) for disks and

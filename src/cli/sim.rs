@@ -246,6 +246,7 @@ pub fn main(args: SimArgs) -> Result<()> {
         "events": c.events,
         "wall_collisions": c.wall_collisions,
         "cell_crossings": c.cell_crossings,
+        "list_rebuilds": c.list_rebuilds,
         "cpu_seconds": c.cpu_seconds,
         "collisions_per_second": c.collisions_per_second,
         "sim_time": c.sim_time,

@@ -368,7 +368,7 @@ impl<const D: usize> CellGrid<D> {
     /// Whether every neighbour of the cell at `c` is the plain translate (no wrap, wall or
     /// seam in reach).
     #[inline(always)]
-    fn is_interior(&self, c: &[i32; D]) -> bool {
+    pub fn is_interior(&self, c: &[i32; D]) -> bool {
         (0..D).all(|a| c[a] >= 1 && c[a] + 2 <= self.dims[a] as i32)
     }
 
@@ -397,6 +397,12 @@ impl<const D: usize> CellGrid<D> {
             self.prev[h as usize] = i as u32;
         }
         self.head[cell] = i as u32;
+    }
+
+    /// Move particle `i` to the cell at `c`.
+    pub fn relocate(&mut self, i: usize, c: [i32; D]) {
+        self.remove(i);
+        self.insert(i, c);
     }
 
     fn remove(&mut self, i: usize) {

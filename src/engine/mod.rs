@@ -11,6 +11,7 @@
 
 pub mod cells;
 pub mod clock;
+pub mod lists;
 pub mod pair;
 pub mod queue;
 pub mod random;

@@ -2,15 +2,17 @@
 //! (`best`) and its next cell crossing (`cross`); the tree orders particles by the earlier of
 //! the two. A pair event stores the partner's collision counter at prediction time, so an event
 //! made stale by the partner's later collision is recognised when it surfaces and re-predicted,
-//! never searched for and deleted.
+//! never searched for and deleted. Dense periodic boxes can trade the cell crossings for
+//! neighbour-list rebuilds ([`Sim::with_neighbour_lists`]).
 
 use super::cells::{CellGrid, Entries, Rotation, INDEX_MASK};
+use super::lists::NeighbourLists;
 use super::pair::PairRule;
 use super::queue::EventTree;
 use super::random::EngineRng;
-use super::roots::pair_contact_time;
-use super::streaming::Streaming;
-use super::walls::Walls;
+use super::roots::{exit_circle_time, pair_contact_time};
+use super::streaming::{Free, Streaming};
+use super::walls::{NoWalls, Walls};
 use super::{vec_bytes, Vect};
 
 const NONE: u32 = u32::MAX;
@@ -25,6 +27,9 @@ const REPEAT_CONTACT: f64 = 1e-9;
 /// Candidates gathered from the cell lists before they are tested (a 3D neighbourhood holds
 /// about 10 at the occupancies the scenes choose).
 const GATHER: usize = 32;
+/// Centres gathered at a list rebuild before they are tested (about 100 in the 3^3 cells,
+/// 1.6 wide, of a box at nu = 0.49).
+const REBUILD_GATHER: usize = 128;
 
 /// Particles are re-stored in cell order after this many collisions per particle: they
 /// drift about a diameter per collision, and locality decays slowly (re-sorting every 0.25
@@ -67,6 +72,8 @@ pub struct EngineCounters {
     pub collisions: u64,
     pub wall_collisions: u64,
     pub cell_crossings: u64,
+    /// Neighbour-list rebuilds (list mode; it has no cell crossings).
+    pub list_rebuilds: u64,
     /// Every popped event, stale ones included.
     pub events: u64,
     pub stale: u64,
@@ -136,7 +143,11 @@ pub struct Sim<const D: usize, S: Streaming<D>, W: Walls<D>> {
     /// to the current time).
     pub p: Vec<Particle<D>>,
     sched: Vec<Schedule>,
+    /// The cells of the particles' positions, or in list mode of their list centres.
     pub cells: CellGrid<D>,
+    /// List mode: each particle's neighbour list; its crossing is then the exit from its
+    /// shell.
+    lists: Option<NeighbourLists<D>>,
     tree: EventTree,
     pub stream: S,
     pub walls: W,
@@ -245,6 +256,7 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
                 n
             ],
             cells,
+            lists: None,
             tree: EventTree::new(n),
             stream,
             walls,
@@ -313,7 +325,11 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
                 pair: p, cross: c, ..
             } = self.sched[i];
             if c.time <= p.time {
-                self.cross_cell(i, c.axis as usize, c.up);
+                if self.lists.is_some() {
+                    self.rebuild_list(i);
+                } else {
+                    self.cross_cell(i, c.axis as usize, c.up);
+                }
             } else if p.partner != NONE {
                 let j = p.partner as usize;
                 if self.p[j].count != p.partner_count {
@@ -356,6 +372,54 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
         );
         self.sched[i].pair = best;
         self.tree.set(i, best.time.min(self.sched[i].cross.time));
+    }
+
+    /// List mode: particle `i` has reached the edge of its shell. Its list is rebuilt about
+    /// its present position (brought into the box): it leaves the lists of its old
+    /// neighbours and joins those of the particles whose centres lie within 1 + s of it,
+    /// found in the 3^D cells of centres about it. Its motion is unchanged, so no other
+    /// particle's event is touched.
+    fn rebuild_list(&mut self, i: usize) {
+        self.counters.list_rebuilds += 1;
+        self.drift(i);
+        let Some(lists) = self.lists.as_mut() else {
+            return;
+        };
+        let r = &mut self.p[i].r;
+        for a in 0..D {
+            if r[a] < self.cells.lo[a] {
+                r[a] += self.cells.len[a];
+            } else if r[a] >= self.cells.lo[a] + self.cells.len[a] {
+                r[a] -= self.cells.len[a];
+            }
+        }
+        let ri = *r;
+        for k in 0..lists.of(i).len() {
+            let j = lists.of(i)[k] as usize;
+            lists.remove(j, i);
+        }
+        lists.clear(i);
+        lists.centre[i] = ri;
+        let c = self.cells.locate(&ri);
+        self.cells.relocate(i, c);
+        let entries = self.cells.neighbours(&c);
+        for entry in entries.clone() {
+            self.cells.prefetch_head(entry);
+        }
+        let mut buf = [0u32; REBUILD_GATHER];
+        let mut k = 0;
+        for cand in self.cells.particles(entries) {
+            let j = cand & INDEX_MASK;
+            prefetch(&lists.centre[j as usize]);
+            buf[k] = j;
+            k += 1;
+            if k == REBUILD_GATHER {
+                lists.link(i, &buf, &self.cells);
+                k = 0;
+            }
+        }
+        lists.link(i, &buf[..k], &self.cells);
+        self.predict(i);
     }
 
     fn collide_pair<O: Observer<D>>(&mut self, i: usize, j: usize, obs: &mut O) {
@@ -439,6 +503,16 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
             axis: 0,
             up: true,
         };
+        if let Some(lists) = &self.lists {
+            // Free flight in list mode: the exit from the sphere of radius s / 2 about the
+            // centre.
+            let d = self.p[i].r - lists.centre[i];
+            let v = self.p[i].v;
+            let h = 0.5 * lists.shell;
+            best.time =
+                self.t + exit_circle_time(d.dot(&v), v.norm_squared(), d.norm_squared() - h * h);
+            return best;
+        }
         for a in 0..D {
             let (lo, hi) = self.cells.faces(i, a);
             let (dt, up) = self
@@ -557,6 +631,7 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
 
     /// Full prediction for `i`, which must be at the current time.
     fn predict(&mut self, i: usize) {
+        let cross = self.next_crossing(i);
         let (tw, wall) = self.walls.predict(&self.stream, &self.p[i].r, &self.p[i].v);
         let mut best = Pending {
             time: self.t + tw,
@@ -564,10 +639,28 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
             partner_count: 0,
             wall,
         };
-        self.scan_entries(i, self.cells.neighbours(&self.cells.coord[i]), &mut best);
+        if let Some(lists) = &self.lists {
+            let list = lists.of(i);
+            for &j in list {
+                prefetch(&self.p[j as usize]);
+            }
+            // A centre in an interior cell has every listed centre at its plain translate.
+            if self.cells.is_interior(&self.cells.coord[i]) {
+                self.test_candidates::<false>(i, list.iter().copied(), &mut best);
+            } else {
+                self.test_candidates::<true>(i, list.iter().copied(), &mut best);
+            }
+        } else {
+            self.scan_entries(i, self.cells.neighbours(&self.cells.coord[i]), &mut best);
+        }
         self.sched[i].pair = best;
-        self.sched[i].cross = self.next_crossing(i);
-        self.tree.set(i, best.time.min(self.sched[i].cross.time));
+        self.sched[i].cross = cross;
+        self.tree.set(i, best.time.min(cross.time));
+    }
+
+    /// Whether predictions use neighbour lists.
+    pub fn uses_lists(&self) -> bool {
+        self.lists.is_some()
     }
 
     /// Bring every particle to absolute time `t` (no event may lie before it) and rebase the
@@ -612,6 +705,9 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
             .collect();
         self.p = order.iter().map(|&o| self.p[o as usize]).collect();
         self.sched = order.iter().map(|&o| self.sched[o as usize]).collect();
+        if let Some(lists) = &mut self.lists {
+            lists.permute(&order, &inverse);
+        }
         self.id = order.iter().map(|&o| self.id[o as usize]).collect();
         for i in 0..n {
             self.p[i].partner = remap(self.p[i].partner);
@@ -630,7 +726,12 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
 
     /// Replace the cell grid by `grid` (same region, other widths) and re-predict every
     /// event. Call right after [`Sim::sync`], when every particle is at the current time.
+    /// List mode keeps its grid of centres (cells at least 1 + shell wide; the mode is for
+    /// isotropic boxes).
     pub fn regrid(&mut self, mut grid: CellGrid<D>) {
+        if self.lists.is_some() {
+            return;
+        }
         for (i, p) in self.p.iter().enumerate().rev() {
             let c = grid.locate(&p.r);
             grid.insert(i, c);
@@ -676,6 +777,7 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
             + vec_bytes(&self.sched)
             + vec_bytes(&self.id)
             + self.cells.heap_bytes()
+            + self.lists.as_ref().map_or(0, NeighbourLists::heap_bytes)
             + self.tree.heap_bytes()
     }
 
@@ -697,6 +799,45 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
             }
         }
         n
+    }
+}
+
+impl<const D: usize> Sim<D, Free, NoWalls> {
+    /// Switch a periodic box in free flight to neighbour lists with shell width `shell`
+    /// (call before the first event): each particle's centre is its present position, the
+    /// cells are rebuilt over the centres at least 1 + shell wide, and every event is
+    /// predicted afresh. Only boxes qualify: the shell exit is a straight-line time, and
+    /// lists are built through the minimum image.
+    pub fn with_neighbour_lists(mut self, shell: f64) -> Self {
+        assert!(shell > 0.0, "a neighbour-list shell is wider than zero");
+        assert!(
+            self.cells.periodic.iter().all(|&p| p),
+            "neighbour lists are for periodic boxes"
+        );
+        let n = self.n();
+        let reach = 1.0 + shell;
+        let mut grid = CellGrid::new(self.cells.lo, self.cells.len, [true; D], reach, reach, n);
+        let centre: Vec<Vect<D>> = self.p.iter().map(|p| p.r).collect();
+        for (i, c) in centre.iter().enumerate().rev() {
+            let cell = grid.locate(c);
+            grid.insert(i, cell);
+        }
+        let mut lists = NeighbourLists::new(shell, centre);
+        for i in 0..n {
+            let later: Vec<u32> = grid
+                .particles(grid.neighbours(&grid.coord[i]))
+                .map(|c| c & INDEX_MASK)
+                .filter(|&j| j as usize > i)
+                .collect();
+            lists.link(i, &later, &grid);
+        }
+        self.cells = grid;
+        self.lists = Some(lists);
+        for i in 0..n {
+            self.predict(i);
+        }
+        self.sort_by_cell();
+        self
     }
 }
 

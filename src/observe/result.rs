@@ -6,7 +6,7 @@ use serde::{Deserialize, Serialize};
 
 /// Bump when the meaning or layout of a result changes, or the engine changes the physics of
 /// a run (the driver, placement, initial state); part of every run's cache key.
-pub const RESULT_FORMAT_VERSION: u32 = 3;
+pub const RESULT_FORMAT_VERSION: u32 = 4;
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct RunResult {
@@ -33,6 +33,8 @@ pub struct Counters {
     pub collisions: u64,
     pub wall_collisions: u64,
     pub cell_crossings: u64,
+    /// Neighbour-list rebuilds (dense 3D boxes, which have no cell crossings).
+    pub list_rebuilds: u64,
     /// All processed events (pair, wall, cell crossings, stale events re-predicted, samples).
     pub events: u64,
     pub tc_activations: u64,

@@ -209,6 +209,7 @@ impl Driver<'_> {
                 collisions: c.collisions,
                 wall_collisions: c.wall_collisions,
                 cell_crossings: c.cell_crossings,
+                list_rebuilds: c.list_rebuilds,
                 events: c.events,
                 tc_activations: c.tc_activations,
                 overlaps,

@@ -30,11 +30,14 @@ use std::f64::consts::PI;
 /// Mean number of particles per cell the grid aims at (cells are never narrower than d),
 /// measured best in `grainflow bench`: small cells in dense systems (few candidates per
 /// prediction), larger ones in dilute flows, where cell crossings dominate the event count.
+/// 0.35 puts the 3D benchmark boxes at nu = 0.2 at width-1 cells, 5 % faster than 0.5
+/// (3.16e5 -> 3.32e5 collisions/s); 2D boxes at nu = 0.1 and 0.25 measured the same within
+/// 4 % either way.
 pub fn cell_occupancy(nu: f64) -> f64 {
     if nu < 0.05 {
         2.0
     } else {
-        0.5
+        0.35
     }
 }
 
@@ -259,7 +262,16 @@ fn grid<const D: usize>(
     CellGrid::new(lo, len, periodic, target, 1.0, n)
 }
 
-/// The periodic validation box: side from the packing fraction, zero total momentum.
+/// Packing fraction from which 3D boxes predict through neighbour lists instead of cells,
+/// and the lists' shell width, both measured in `grainflow bench` and `grainflow sim box`
+/// (N = 5e4-1.08e5, lattice start): at nu = 0.35 lists run 0.78x the cells' rate, at 0.42
+/// 1.08x, at 0.49 1.25-1.33x; shells of 0.1-1.0 gave 1.8e5-3.6e5 collisions/s at nu = 0.49,
+/// best at 0.6. In 2D the lists lost at every shell tried (0.1-1.0, nu = 0.4).
+const LIST_MIN_NU: f64 = 0.4;
+const LIST_SHELL: f64 = 0.6;
+
+/// The periodic validation box: side from the packing fraction, zero total momentum; dense
+/// 3D boxes predict through neighbour lists.
 fn build_box<const D: usize>(
     cfg: &RunConfig,
     n: usize,
@@ -288,5 +300,10 @@ fn build_box<const D: usize>(
     let r = place(n, nu, cfg.model.init, &region, rng)?;
     let v = velocities::<D>(n, 1.0, true, rng);
     let cells = grid(lo, len, periodic, n, side.powi(D as i32));
-    Ok(Sim::new(r, v, cells, Free, NoWalls, rule, rng.clone()))
+    let sim = Sim::new(r, v, cells, Free, NoWalls, rule, rng.clone());
+    Ok(if D == 3 && nu >= LIST_MIN_NU {
+        sim.with_neighbour_lists(LIST_SHELL)
+    } else {
+        sim
+    })
 }

@@ -1,0 +1,143 @@
+//! Neighbour lists for dense periodic boxes (the neighbour-list scheme of Smallenburg 2022,
+//! after Donev, Torquato & Stillinger 2005): each particle keeps the particles whose list
+//! centres lie within `1 + shell` of its own centre, the position it had when its list was
+//! last built. A particle stays within `shell / 2` of its centre (leaving that sphere is its
+//! rebuild event), so two particles can touch only while each is on the other's list, and a
+//! prediction tests the list instead of 3^D cells. Lists are symmetric: j is on i's list
+//! exactly when i is on j's.
+
+use super::cells::CellGrid;
+use super::{vec_bytes, Vect};
+
+#[derive(Clone, Debug)]
+pub struct NeighbourLists<const D: usize> {
+    /// Shell width s: lists reach 1 + s, a particle rebuilds on moving s / 2 from its centre.
+    pub shell: f64,
+    /// Slots per particle: `nbr[i * cap]` holds the length of i's list, the entries follow.
+    cap: usize,
+    nbr: Vec<u32>,
+    pub centre: Vec<Vect<D>>,
+}
+
+impl<const D: usize> NeighbourLists<D> {
+    /// Empty lists for particles with these centres.
+    pub fn new(shell: f64, centre: Vec<Vect<D>>) -> Self {
+        let cap = 32;
+        NeighbourLists {
+            shell,
+            cap,
+            nbr: vec![0; centre.len() * cap],
+            centre,
+        }
+    }
+
+    /// Squared reach of a list: centres closer than 1 + s are neighbours.
+    #[inline(always)]
+    pub fn reach2(&self) -> f64 {
+        (1.0 + self.shell).powi(2)
+    }
+
+    /// Particle `i`'s neighbours.
+    #[inline(always)]
+    pub fn of(&self, i: usize) -> &[u32] {
+        let base = i * self.cap;
+        let len = self.nbr[base] as usize;
+        &self.nbr[base + 1..base + 1 + len]
+    }
+
+    /// Put `j` on `i`'s list, doubling every list's capacity when `i`'s is full (rare: the
+    /// lists hold about 10 at nu = 0.49, and the layout is rebuilt the same way every time,
+    /// so runs stay deterministic).
+    pub fn push(&mut self, i: usize, j: usize) {
+        if self.nbr[i * self.cap] as usize + 1 == self.cap {
+            self.grow();
+        }
+        let base = i * self.cap;
+        let len = self.nbr[base] as usize;
+        self.nbr[base + 1 + len] = j as u32;
+        self.nbr[base] += 1;
+    }
+
+    /// Link `i` with every candidate other than itself whose centre lies within reach of
+    /// its own (minimum image through `grid`).
+    pub fn link(&mut self, i: usize, candidates: &[u32], grid: &CellGrid<D>) {
+        let reach2 = self.reach2();
+        let ci = self.centre[i];
+        for &j in candidates {
+            let j = j as usize;
+            if j != i && grid.min_image(self.centre[j] - ci).norm_squared() < reach2 {
+                self.push(i, j);
+                self.push(j, i);
+            }
+        }
+    }
+
+    /// Take `j` off `i`'s list (the last entry takes its place).
+    pub fn remove(&mut self, i: usize, j: usize) {
+        let base = i * self.cap;
+        let len = self.nbr[base] as usize;
+        let list = &mut self.nbr[base + 1..base + 1 + len];
+        if let Some(k) = list.iter().position(|&x| x as usize == j) {
+            list[k] = list[len - 1];
+            self.nbr[base] -= 1;
+        }
+    }
+
+    /// Empty `i`'s list (the caller takes `i` off its neighbours' lists).
+    pub fn clear(&mut self, i: usize) {
+        self.nbr[i * self.cap] = 0;
+    }
+
+    fn grow(&mut self) {
+        let cap = 2 * self.cap;
+        let mut nbr = vec![0; self.centre.len() * cap];
+        for (old, new) in self.nbr.chunks(self.cap).zip(nbr.chunks_mut(cap)) {
+            new[..self.cap].copy_from_slice(old);
+        }
+        self.nbr = nbr;
+        self.cap = cap;
+    }
+
+    /// Re-store the lists in a new particle order: particle `order[k]` becomes `k`, and
+    /// `inverse` maps old indices to new.
+    pub fn permute(&mut self, order: &[u32], inverse: &[u32]) {
+        let mut nbr = vec![0; self.nbr.len()];
+        for (new, &old) in order.iter().enumerate() {
+            let list = self.of(old as usize);
+            let base = new * self.cap;
+            nbr[base] = list.len() as u32;
+            for (slot, &j) in nbr[base + 1..].iter_mut().zip(list) {
+                *slot = inverse[j as usize];
+            }
+        }
+        self.nbr = nbr;
+        self.centre = order.iter().map(|&o| self.centre[o as usize]).collect();
+    }
+
+    /// Heap memory of the lists and centres, in bytes.
+    pub fn heap_bytes(&self) -> usize {
+        vec_bytes(&self.nbr) + vec_bytes(&self.centre)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Push, remove and growth keep every entry; a permutation renames them.
+    #[test]
+    fn push_remove_grow_permute() {
+        let mut l = NeighbourLists::<2>::new(0.2, vec![Vect::<2>::zeros(); 3]);
+        for j in 0..40 {
+            l.push(0, j % 3);
+        }
+        assert_eq!(l.of(0).len(), 40);
+        l.remove(0, 2);
+        assert_eq!(l.of(0).len(), 39);
+        l.push(1, 2);
+        l.push(1, 0);
+        l.permute(&[2, 0, 1], &[1, 2, 0]);
+        assert_eq!(l.of(2), &[0, 1]);
+        assert_eq!(l.of(1).len(), 39);
+    }
+}
