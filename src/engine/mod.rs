@@ -4,10 +4,12 @@
 //! Roles are split as in DynamO: [`streaming`] says how a particle moves between events (free
 //! flight or constant gravity), [`pair`] what a colliding pair does (rule (2.1), the TC-rule,
 //! the thesis's overlap tolerance (3.32)), [`walls`] the single-particle boundaries, [`cells`]
-//! the cell grid whose crossings are the global events, and [`queue`] the event scheduler.
+//! the cell grid whose crossings are the global events (or, in dense boxes, [`lists`], the
+//! neighbour lists whose rebuilds replace them), and [`queue`] the event scheduler.
 //! As in Smallenburg's EDMD each particle holds its own pending event and local clock, and
 //! stale events are detected by collision counters instead of being deleted. [`sim::Sim`] ties
-//! them together with static dispatch only: no trait objects and no allocation in the hot path.
+//! them together with static dispatch only: no trait objects, and no allocation in the hot
+//! path except when a neighbour list outgrows its slots (every list's capacity then doubles).
 
 pub mod cells;
 pub mod clock;

@@ -1,5 +1,5 @@
-//! The event loop. Each particle carries its own clock `t`, one pending pair-or-wall event
-//! (`best`) and its next cell crossing (`cross`); the tree orders particles by the earlier of
+//! The event loop. Each particle carries its own clock `t` and a [`Schedule`]: one pending
+//! pair-or-wall event and its next cell crossing; the tree orders particles by the earlier of
 //! the two. A pair event stores the partner's collision counter at prediction time, so an event
 //! made stale by the partner's later collision is recognised when it surfaces and re-predicted,
 //! never searched for and deleted. Dense periodic boxes can trade the cell crossings for
