@@ -1,4 +1,4 @@
-//! The event loop. Each particle carries its own clock `t` and a [`Schedule`]: one pending
+//! The event loop. Each particle carries its own clock `t` and a `Schedule`: one pending
 //! pair-or-wall event and its next cell crossing; the tree orders particles by the earlier of
 //! the two. A pair event stores the partner's collision counter at prediction time, so an event
 //! made stale by the partner's later collision is recognised when it surfaces and re-predicted,
@@ -127,7 +127,7 @@ impl<const D: usize> Observer<D> for () {}
 /// faster in 3D and 3 % slower in 2D):
 /// position and velocity at the particle's own clock `t`, its collision counter (stale-event
 /// detection) and its last pair partner (a pair that has just collided with each other and is
-/// still in contact is receding, see [`REPEAT_CONTACT`]).
+/// still in contact is receding, see `REPEAT_CONTACT`).
 #[derive(Clone, Copy, Debug)]
 pub struct Particle<const D: usize> {
     pub r: Vect<D>,

@@ -17,7 +17,7 @@ pub fn energy_per_particle<const D: usize>(v: &[Vect<D>]) -> f64 {
     v.iter().map(|c| c.norm_squared()).sum::<f64>() / (2.0 * v.len() as f64)
 }
 
-/// Granular temperature about the mean velocity: sum |c - <c>|^2 / (D N).
+/// Granular temperature about the mean velocity: `sum |c - <c>|^2 / (D N)`.
 pub fn temperature<const D: usize>(v: &[Vect<D>]) -> f64 {
     let n = v.len() as f64;
     let mean = v.iter().fold(Vect::<D>::zeros(), |s, c| s + c) / n;

@@ -12,7 +12,7 @@ pub const RESULT_FORMAT_VERSION: u32 = 4;
 pub struct RunResult {
     pub counters: Counters,
     pub transient: Transient,
-    /// Granular temperature T = <|c - <c>|^2>/D averaged over the sampling window.
+    /// Granular temperature T = `<|c - <c>|^2> / D` averaged over the sampling window.
     pub temperature: f64,
     pub temperature_final: f64,
     /// Relative energy drift |E_end - E_0|/E_0 for elastic closed systems, else `None`.
@@ -112,7 +112,7 @@ pub struct SpectrumSums {
     pub nx: usize,
     pub ny: usize,
     pub snapshots: u64,
-    /// Row-major [kx][ky] sum over snapshots of |rho_k|^2 (mean density removed).
+    /// Row-major `[kx][ky]` sum over snapshots of |rho_k|^2 (mean density removed).
     pub power: Vec<f64>,
 }
 
@@ -134,7 +134,7 @@ pub struct RadialSums {
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct RadialBatch {
     pub snapshots: u64,
-    /// Per (r, z) bin, row-major [r][z]: count, sums of V_r, V_theta, V_z and their squares.
+    /// Per (r, z) bin, row-major `[r][z]`: count, sums of V_r, V_theta, V_z and their squares.
     pub count: Vec<f64>,
     pub vr: Vec<f64>,
     pub vt: Vec<f64>,

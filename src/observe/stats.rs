@@ -191,7 +191,7 @@ pub fn tau_int(series: &[f64], dt: f64) -> Option<f64> {
     Some(dt * n * plateau.stderr.powi(2) / (2.0 * var))
 }
 
-/// A fitted polynomial sum_k coeffs[k] x^powers[k] with the covariance of its coefficients.
+/// A fitted polynomial `sum_k coeffs[k] x^powers[k]` with the covariance of its coefficients.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Poly {
     pub powers: Vec<u32>,

@@ -1,5 +1,5 @@
 //! Output: figures (`figures/<stage>.svg` and `.png`) and `REPORT.md`, both written
-//! atomically and byte-identical for identical inputs (the cost tables of [`cost`] include
+//! atomically and byte-identical for identical inputs (the cost tables of `cost` include
 //! measured CPU seconds, which vary between machines).
 
 pub mod plot;
