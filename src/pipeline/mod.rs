@@ -81,22 +81,22 @@ pub fn estimated_collisions(cfg: &RunConfig) -> f64 {
 
 /// Pair collisions per CPU second assumed for a scene's CPU-time estimates: the whole-run
 /// rate (set-up, transient, snapshots and observables included) measured over the quick
-/// profile's 194 runs (result format 3, commit e17df8a): box 2D 1.5e6, box 3D 4.4e5,
-/// channel2d 1.6e5 (small dilute systems, many cell crossings and snapshots per
-/// collision), annulus2d 1.3e6, cylinder3d 3.4e5.
+/// profile's runs (result format 4, commit 9367f93, two jobs on two cores): box 2D 2.2e6,
+/// box 3D 5.4e5, channel2d 2.2e5 (small dilute systems, many cell crossings and snapshots
+/// per collision), annulus2d 1.7e6, cylinder3d 5.1e5.
 pub fn assumed_collisions_per_second(scene: &SceneConfig) -> f64 {
     match scene {
-        SceneConfig::Box { dim: 2, .. } => 1.5e6,
-        SceneConfig::Box { .. } => 4.4e5,
-        SceneConfig::Channel2d { .. } => 1.6e5,
-        SceneConfig::Annulus2d { .. } => 1.3e6,
-        SceneConfig::Cylinder3d { .. } => 3.4e5,
+        SceneConfig::Box { dim: 2, .. } => 2.2e6,
+        SceneConfig::Box { .. } => 5.4e5,
+        SceneConfig::Channel2d { .. } => 2.2e5,
+        SceneConfig::Annulus2d { .. } => 1.7e6,
+        SceneConfig::Cylinder3d { .. } => 5.1e5,
     }
 }
 
 /// The rates of [`assumed_collisions_per_second`] in words, for tables that quote them.
-pub const ASSUMED_RATES: &str = "per-scene rates measured over the quick profile: box 2D 1.5e6, \
-    box 3D 4.4e5, channel2d 1.6e5, annulus2d 1.3e6, cylinder3d 3.4e5 collisions/s";
+pub const ASSUMED_RATES: &str = "per-scene rates measured over the quick profile: box 2D 2.2e6, \
+    box 3D 5.4e5, channel2d 2.2e5, annulus2d 1.7e6, cylinder3d 5.1e5 collisions/s";
 
 /// Estimated CPU seconds of a run: [`estimated_collisions`] at the scene's assumed rate.
 pub fn estimated_cpu_seconds(cfg: &RunConfig) -> f64 {
