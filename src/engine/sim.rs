@@ -807,7 +807,9 @@ impl<const D: usize> Sim<D, Free, NoWalls> {
     /// (call before the first event): each particle's centre is its present position, the
     /// cells are rebuilt over the centres at least 1 + shell wide, and every event is
     /// predicted afresh. Only boxes qualify: the shell exit is a straight-line time, and
-    /// lists are built through the minimum image.
+    /// lists are built through the minimum image. Positions are brought back into the box
+    /// at rebuilds only, so between them a position may lie up to s / 2 beyond a periodic
+    /// face (an image of the same state; every separation is taken as a minimum image).
     pub fn with_neighbour_lists(mut self, shell: f64) -> Self {
         assert!(shell > 0.0, "a neighbour-list shell is wider than zero");
         assert!(
