@@ -541,7 +541,7 @@ impl<const D: usize> CellGrid<D> {
     #[inline(always)]
     pub fn prefetch_head(&self, entry: u32) {
         if let Some(h) = self.head.get((entry & CELL_MASK) as usize) {
-            super::sim::prefetch(h);
+            super::prefetch(h);
         }
     }
 

@@ -13,7 +13,7 @@ use super::random::EngineRng;
 use super::roots::{exit_circle_time, pair_contact_time};
 use super::streaming::{Free, Streaming};
 use super::walls::{NoWalls, Walls};
-use super::{vec_bytes, Vect};
+use super::{prefetch, vec_bytes, Vect};
 
 const NONE: u32 = u32::MAX;
 const NO_WALL: u8 = u8::MAX;
@@ -162,17 +162,6 @@ pub struct Sim<const D: usize, S: Streaming<D>, W: Walls<D>> {
     id: Vec<u32>,
     /// Pair-collision count at the last re-sort.
     sorted_at: u64,
-}
-
-#[inline(always)]
-pub(super) fn prefetch<T>(x: &T) {
-    #[cfg(target_arch = "x86_64")]
-    // SAFETY: a prefetch is a hint; it reads nothing and cannot fault.
-    unsafe {
-        std::arch::x86_64::_mm_prefetch::<{ std::arch::x86_64::_MM_HINT_T0 }>(
-            x as *const T as *const i8,
-        )
-    };
 }
 
 /// Z-order (Morton) key of cell coordinates: cells close in every direction get close keys,
