@@ -4,44 +4,27 @@
 //! `cargo bench --bench engine`; criterion reports the throughput in collisions per second.
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
-use grainflow::engine::cells::CellGrid;
 use grainflow::engine::pair::PairRule;
 use grainflow::engine::random::rng_from_seed;
 use grainflow::engine::streaming::Free;
 use grainflow::engine::walls::NoWalls;
-use grainflow::engine::{Sim, Vect};
-use grainflow::scenes::placement::{place, velocities, Region};
-use grainflow::scenes::{cell_occupancy, Init};
-use std::f64::consts::PI;
+use grainflow::engine::Sim;
+use grainflow::scenes::{periodic_box, Init};
 use std::time::{Duration, Instant};
 
 /// Collisions per timed batch.
 const BATCH: u64 = 20_000;
 
-/// An elastic periodic box at packing fraction `nu`, cells sized as the scenes size them,
-/// run for 5 collisions per particle to forget its start.
+/// An elastic periodic box at packing fraction `nu`, built as the `box` scene builds it
+/// (cells, or neighbour lists when dense), run for 5 collisions per particle to forget its
+/// start.
 fn equilibrated_box<const D: usize>(n: usize, nu: f64, init: Init) -> Sim<D, Free, NoWalls> {
-    let v1 = if D == 2 { PI / 4.0 } else { PI / 6.0 };
-    let side = (n as f64 * v1 / nu).powf(1.0 / D as f64);
-    let (lo, len) = (Vect::<D>::zeros(), Vect::<D>::repeat(side));
-    let mut rng = rng_from_seed(1);
-    let region = Region {
-        lo,
-        len,
-        periodic: [true; D],
-        inside: &|_| true,
-    };
-    let r = place(n, nu, init, &region, &mut rng).expect("placement");
-    let v = velocities::<D>(n, 1.0, true, &mut rng);
-    let density = n as f64 / side.powi(D as i32);
-    let width = (cell_occupancy(nu) / density).powf(1.0 / D as f64);
-    let cells = CellGrid::new(lo, len, [true; D], width, 1.0, n);
     let rule = PairRule {
         e_n: 1.0,
         tc: 0.0,
         dr_tol: None,
     };
-    let mut sim = Sim::new(r, v, cells, Free, NoWalls, rule, rng);
+    let mut sim = periodic_box::<D>(n, nu, init, rule, &mut rng_from_seed(1)).expect("box");
     sim.run_until(f64::INFINITY, 5 * n as u64, &mut ());
     sim
 }

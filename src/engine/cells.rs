@@ -527,6 +527,32 @@ impl<const D: usize> CellGrid<D> {
         }
     }
 
+    /// The particles of `entries` as [`CellGrid::particles`], after a prefetch of every
+    /// entry's list head.
+    #[inline(always)]
+    pub fn prefetched_particles<'a>(&'a self, entries: Entries<'a>) -> Particles<'a, D> {
+        for entry in entries.clone() {
+            if let Some(h) = self.head.get((entry & CELL_MASK) as usize) {
+                super::prefetch(h);
+            }
+        }
+        self.particles(entries)
+    }
+
+    /// Bring a position back into [lo, lo + len) along the periodic axes (from less than
+    /// one period outside).
+    pub fn wrap_position(&self, r: &mut Vect<D>) {
+        for a in 0..D {
+            if self.periodic[a] {
+                if r[a] < self.lo[a] {
+                    r[a] += self.len[a];
+                } else if r[a] >= self.lo[a] + self.len[a] {
+                    r[a] -= self.len[a];
+                }
+            }
+        }
+    }
+
     /// The first particle of a neighbour-table entry (NONE-terminated list).
     #[inline(always)]
     fn first(&self, entry: u32) -> u32 {
@@ -534,14 +560,6 @@ impl<const D: usize> CellGrid<D> {
             NONE
         } else {
             self.head[(entry & CELL_MASK) as usize]
-        }
-    }
-
-    /// Hint the cache to fetch the list head of an entry.
-    #[inline(always)]
-    pub fn prefetch_head(&self, entry: u32) {
-        if let Some(h) = self.head.get((entry & CELL_MASK) as usize) {
-            super::prefetch(h);
         }
     }
 

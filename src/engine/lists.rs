@@ -83,8 +83,12 @@ impl<const D: usize> NeighbourLists<D> {
         }
     }
 
-    /// Empty `i`'s list (the caller takes `i` off its neighbours' lists).
-    pub fn clear(&mut self, i: usize) {
+    /// Take `i` off its neighbours' lists and empty its own.
+    pub fn unlink(&mut self, i: usize) {
+        for k in 0..self.of(i).len() {
+            let j = self.of(i)[k] as usize;
+            self.remove(j, i);
+        }
         self.nbr[i * self.cap] = 0;
     }
 

@@ -32,16 +32,38 @@ pub(crate) fn vec_bytes<T>(v: &Vec<T>) -> usize {
     v.capacity() * std::mem::size_of::<T>()
 }
 
-/// Hint the cache to fetch the line holding `x` (x86_64; a no-op elsewhere).
+/// Hint the cache to fetch the line at `x` (x86_64; a no-op elsewhere). A hint never
+/// dereferences, so `x` may be any address.
 #[inline(always)]
-pub(crate) fn prefetch<T>(x: &T) {
+pub(crate) fn prefetch<T>(x: *const T) {
     #[cfg(target_arch = "x86_64")]
     // SAFETY: a prefetch is a hint; it reads nothing and cannot fault.
     unsafe {
-        std::arch::x86_64::_mm_prefetch::<{ std::arch::x86_64::_MM_HINT_T0 }>(
-            x as *const T as *const i8,
-        )
+        std::arch::x86_64::_mm_prefetch::<{ std::arch::x86_64::_MM_HINT_T0 }>(x as *const i8)
     };
     #[cfg(not(target_arch = "x86_64"))]
     let _ = x;
+}
+
+/// Feed `items` to `test` in chunks of `N`, calling `touch` (a prefetch) on each item as it
+/// is gathered: the loads `test` makes then overlap instead of following the chain the items
+/// came from (a cell list).
+#[inline(always)]
+pub(crate) fn in_prefetched_chunks<const N: usize>(
+    items: impl Iterator<Item = u32>,
+    touch: impl Fn(u32),
+    mut test: impl FnMut(&[u32]),
+) {
+    let mut buf = [0u32; N];
+    let mut k = 0;
+    for item in items {
+        touch(item);
+        buf[k] = item;
+        k += 1;
+        if k == N {
+            test(&buf);
+            k = 0;
+        }
+    }
+    test(&buf[..k]);
 }

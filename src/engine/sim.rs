@@ -13,7 +13,7 @@ use super::random::EngineRng;
 use super::roots::{exit_circle_time, pair_contact_time};
 use super::streaming::{Free, Streaming};
 use super::walls::{NoWalls, Walls};
-use super::{prefetch, vec_bytes, Vect};
+use super::{in_prefetched_chunks, prefetch, vec_bytes, Vect};
 
 const NONE: u32 = u32::MAX;
 const NO_WALL: u8 = u8::MAX;
@@ -374,40 +374,20 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
         let Some(lists) = self.lists.as_mut() else {
             return;
         };
-        let r = &mut self.p[i].r;
-        for a in 0..D {
-            if r[a] < self.cells.lo[a] {
-                r[a] += self.cells.len[a];
-            } else if r[a] >= self.cells.lo[a] + self.cells.len[a] {
-                r[a] -= self.cells.len[a];
-            }
-        }
-        let ri = *r;
-        for k in 0..lists.of(i).len() {
-            let j = lists.of(i)[k] as usize;
-            lists.remove(j, i);
-        }
-        lists.clear(i);
+        self.cells.wrap_position(&mut self.p[i].r);
+        let ri = self.p[i].r;
+        lists.unlink(i);
         lists.centre[i] = ri;
         let c = self.cells.locate(&ri);
         self.cells.relocate(i, c);
-        let entries = self.cells.neighbours(&c);
-        for entry in entries.clone() {
-            self.cells.prefetch_head(entry);
-        }
-        let mut buf = [0u32; REBUILD_GATHER];
-        let mut k = 0;
-        for cand in self.cells.particles(entries) {
-            let j = cand & INDEX_MASK;
-            prefetch(&lists.centre[j as usize]);
-            buf[k] = j;
-            k += 1;
-            if k == REBUILD_GATHER {
-                lists.link(i, &buf, &self.cells);
-                k = 0;
-            }
-        }
-        lists.link(i, &buf[..k], &self.cells);
+        let centres = lists.centre.as_ptr();
+        in_prefetched_chunks::<REBUILD_GATHER>(
+            self.cells
+                .prefetched_particles(self.cells.neighbours(&c))
+                .map(|cand| cand & INDEX_MASK),
+            |j| prefetch(centres.wrapping_add(j as usize)),
+            |chunk| lists.link(i, chunk, &self.cells),
+        );
         self.predict(i);
     }
 
@@ -537,29 +517,17 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
     /// and no faster in the box.
     #[inline(always)]
     fn scan<const BOUNDARY: bool>(&self, i: usize, entries: Entries<'_>, best: &mut Pending) {
-        let others = self
-            .cells
-            .particles(entries.clone())
-            .filter(|&c| (c & INDEX_MASK) as usize != i);
+        let other = |c: &u32| (c & INDEX_MASK) as usize != i;
         if D == 2 {
+            let others = self.cells.particles(entries).filter(other);
             self.test_candidates::<BOUNDARY>(i, others, best);
             return;
         }
-        for entry in entries {
-            self.cells.prefetch_head(entry);
-        }
-        let mut buf = [0u32; GATHER];
-        let mut k = 0;
-        for c in others {
-            prefetch(&self.p[(c & INDEX_MASK) as usize]);
-            buf[k] = c;
-            k += 1;
-            if k == GATHER {
-                self.test_candidates::<BOUNDARY>(i, buf.iter().copied(), best);
-                k = 0;
-            }
-        }
-        self.test_candidates::<BOUNDARY>(i, buf[..k].iter().copied(), best);
+        in_prefetched_chunks::<GATHER>(
+            self.cells.prefetched_particles(entries).filter(other),
+            |c| prefetch(&self.p[(c & INDEX_MASK) as usize]),
+            |chunk| self.test_candidates::<BOUNDARY>(i, chunk.iter().copied(), best),
+        );
     }
 
     /// Earliest collision of `i` (at the current time) with the gathered candidates, folded

@@ -33,7 +33,7 @@ use std::f64::consts::PI;
 /// 0.35 puts the 3D benchmark boxes at nu = 0.2 at width-1 cells, 5 % faster than 0.5
 /// (3.16e5 -> 3.32e5 collisions/s); 2D boxes at nu = 0.1 and 0.25 measured the same within
 /// 4 % either way.
-pub fn cell_occupancy(nu: f64) -> f64 {
+fn cell_occupancy(nu: f64) -> f64 {
     if nu < 0.05 {
         2.0
     } else {
@@ -66,11 +66,11 @@ pub fn run(
     let nu = cfg.scene.nu_av();
     match cfg.scene {
         SceneConfig::Box { dim: 2, n, .. } => {
-            let sim = build_box::<2>(cfg, n, nu, rule, &mut rng)?;
+            let sim = periodic_box::<2>(n, nu, cfg.model.init, rule, &mut rng)?;
             driver.run(sim, Both(VirialProbe::new(n, nb), intervals))
         }
         SceneConfig::Box { n, .. } => {
-            let sim = build_box::<3>(cfg, n, nu, rule, &mut rng)?;
+            let sim = periodic_box::<3>(n, nu, cfg.model.init, rule, &mut rng)?;
             driver.run(sim, Both(VirialProbe::new(n, nb), intervals))
         }
         SceneConfig::Channel2d {
@@ -271,11 +271,11 @@ const LIST_MIN_NU: f64 = 0.4;
 const LIST_SHELL: f64 = 0.6;
 
 /// The periodic validation box: side from the packing fraction, zero total momentum; dense
-/// 3D boxes predict through neighbour lists.
-fn build_box<const D: usize>(
-    cfg: &RunConfig,
+/// 3D boxes predict through neighbour lists. The `box` scene, and the criterion bench.
+pub fn periodic_box<const D: usize>(
     n: usize,
     nu: f64,
+    init: Init,
     rule: PairRule,
     rng: &mut EngineRng,
 ) -> Result<Sim<D, Free, NoWalls>, SimError> {
@@ -297,7 +297,7 @@ fn build_box<const D: usize>(
         periodic,
         inside: &|_| true,
     };
-    let r = place(n, nu, cfg.model.init, &region, rng)?;
+    let r = place(n, nu, init, &region, rng)?;
     let v = velocities::<D>(n, 1.0, true, rng);
     let cells = grid(lo, len, periodic, n, side.powi(D as i32));
     let sim = Sim::new(r, v, cells, Free, NoWalls, rule, rng.clone());
