@@ -4,7 +4,7 @@ use anyhow::Result;
 use clap::Args;
 use serde::Serialize;
 
-use crate::pipeline::{self, profile::BUILTIN, Profile, ASSUMED_RATES};
+use crate::pipeline::{self, profile::BUILTIN, Profile};
 use crate::stages::REGISTRY;
 
 /// Arguments of `grainflow list`.
@@ -81,7 +81,10 @@ pub fn main(args: ListArgs) -> Result<()> {
             .collect();
         println!("{:<10} cost: {}", "", costs.join("; "));
     }
-    println!("(cost: estimated pair collisions (N x cpp) and CPU time at {ASSUMED_RATES})");
+    println!(
+        "(cost: estimated pair collisions (N x cpp) and CPU time at {})",
+        pipeline::assumed_rates()
+    );
     Ok(())
 }
 

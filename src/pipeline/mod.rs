@@ -79,24 +79,38 @@ pub fn estimated_collisions(cfg: &RunConfig) -> f64 {
     cfg.scene.n() as f64 * (cfg.length.max_transient_cpp + cfg.length.sample_cpp)
 }
 
-/// Pair collisions per CPU second assumed for a scene's CPU-time estimates: the whole-run
+/// Pair collisions per CPU second assumed for each scene's CPU-time estimates: the whole-run
 /// rate (set-up, transient, snapshots and observables included) measured over the quick
-/// profile's runs (result format 4, commit 9367f93, two jobs on two cores): box 2D 2.2e6,
-/// box 3D 5.4e5, channel2d 2.2e5 (small dilute systems, many cell crossings and snapshots
-/// per collision), annulus2d 1.7e6, cylinder3d 5.1e5.
+/// profile's runs (result format 4, commit 9367f93, two jobs on two cores). channel2d is
+/// slowest: small dilute systems, many cell crossings and snapshots per collision.
+const RATES: [(&str, f64); 5] = [
+    ("box 2D", 2.2e6),
+    ("box 3D", 5.4e5),
+    ("channel2d", 2.2e5),
+    ("annulus2d", 1.7e6),
+    ("cylinder3d", 5.1e5),
+];
+
+/// The assumed rate of [`RATES`] for a scene.
 pub fn assumed_collisions_per_second(scene: &SceneConfig) -> f64 {
-    match scene {
-        SceneConfig::Box { dim: 2, .. } => 2.2e6,
-        SceneConfig::Box { .. } => 5.4e5,
-        SceneConfig::Channel2d { .. } => 2.2e5,
-        SceneConfig::Annulus2d { .. } => 1.7e6,
-        SceneConfig::Cylinder3d { .. } => 5.1e5,
-    }
+    let row = match scene {
+        SceneConfig::Box { dim: 2, .. } => 0,
+        SceneConfig::Box { .. } => 1,
+        SceneConfig::Channel2d { .. } => 2,
+        SceneConfig::Annulus2d { .. } => 3,
+        SceneConfig::Cylinder3d { .. } => 4,
+    };
+    RATES[row].1
 }
 
-/// The rates of [`assumed_collisions_per_second`] in words, for tables that quote them.
-pub const ASSUMED_RATES: &str = "per-scene rates measured over the quick profile: box 2D 2.2e6, \
-    box 3D 5.4e5, channel2d 2.2e5, annulus2d 1.7e6, cylinder3d 5.1e5 collisions/s";
+/// The assumed rates in words, for tables that quote them.
+pub fn assumed_rates() -> String {
+    let rates: Vec<String> = RATES.iter().map(|(s, r)| format!("{s} {r:.1e}")).collect();
+    format!(
+        "per-scene rates measured over the quick profile: {} collisions/s",
+        rates.join(", ")
+    )
+}
 
 /// Estimated CPU seconds of a run: [`estimated_collisions`] at the scene's assumed rate.
 pub fn estimated_cpu_seconds(cfg: &RunConfig) -> f64 {

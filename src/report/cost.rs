@@ -13,7 +13,7 @@ use std::fmt::Write as _;
 
 use super::{cell, StageResult};
 use crate::pipeline::profile::BUILTIN;
-use crate::pipeline::{self, Profile, StageReport, ASSUMED_RATES};
+use crate::pipeline::{self, Profile, StageReport};
 use crate::stages::{fmt_sig, AnyStage, Needs, Outcome, Verdict};
 
 /// Runs, pair collisions and CPU seconds (runs: None where they are not a count of runs).
@@ -110,7 +110,10 @@ pub(super) fn pipeline_section(md: &mut String, profile: &str, stages: &[StageRe
                 md,
                 &format!("`{name}`"),
                 t,
-                &format!("estimated as `grainflow list` (N x cpp collisions at {ASSUMED_RATES})"),
+                &format!(
+                    "estimated as `grainflow list` (N x cpp collisions at {})",
+                    pipeline::assumed_rates()
+                ),
             ),
             Err(e) => {
                 let _ = writeln!(
