@@ -298,6 +298,7 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
         let watch_collapse = self.rule.tc == 0.0 && self.rule.e_n < 1.0;
         loop {
             let (te, i) = self.tree.min();
+            self.prefetch_event(i, self.tree.min_hint());
             if te > t_stop {
                 return if te == f64::INFINITY {
                     Stop::Idle
@@ -360,7 +361,7 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
             &mut best,
         );
         self.sched[i].pair = best;
-        self.tree.set(i, best.time.min(self.sched[i].cross.time));
+        self.schedule(i);
     }
 
     /// List mode: particle `i` has reached the edge of its shell. Its list is rebuilt about
@@ -612,7 +613,37 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
         }
         self.sched[i].pair = best;
         self.sched[i].cross = cross;
-        self.tree.set(i, best.time.min(cross.time));
+        self.schedule(i);
+    }
+
+    /// Enter `i`'s next event, the earlier of its pair-or-wall event and its crossing, in the
+    /// tree, with the pair partner as the hint.
+    #[inline(always)]
+    fn schedule(&mut self, i: usize) {
+        let Schedule { pair, cross, .. } = self.sched[i];
+        if cross.time <= pair.time {
+            self.tree.set(i, cross.time, NONE);
+        } else {
+            self.tree.set(i, pair.time, pair.partner);
+        }
+    }
+
+    /// Hint the cache to fetch what the event of `i` with partner `j` (NONE: no partner)
+    /// will read and write, all at once instead of one load after another: the schedule,
+    /// particle record, cell coordinates and tree leaf of each.
+    #[inline(always)]
+    fn prefetch_event(&self, i: usize, j: u32) {
+        prefetch(self.sched.as_ptr().wrapping_add(i));
+        prefetch(self.p.as_ptr().wrapping_add(i));
+        prefetch(self.cells.coord.as_ptr().wrapping_add(i));
+        self.tree.prefetch_leaf(i);
+        if j != NONE {
+            let j = j as usize;
+            prefetch(self.sched.as_ptr().wrapping_add(j));
+            prefetch(self.p.as_ptr().wrapping_add(j));
+            prefetch(self.cells.coord.as_ptr().wrapping_add(j));
+            self.tree.prefetch_leaf(j);
+        }
     }
 
     /// Whether predictions use neighbour lists.
