@@ -45,6 +45,15 @@ impl<const D: usize> NeighbourLists<D> {
         &self.nbr[base + 1..base + 1 + len]
     }
 
+    /// Hint the cache to fetch the first two lines of `i`'s list (its length and about 30
+    /// entries).
+    #[inline(always)]
+    pub fn prefetch(&self, i: usize) {
+        let base = self.nbr.as_ptr().wrapping_add(i * self.cap);
+        super::prefetch(base);
+        super::prefetch(base.wrapping_add(16));
+    }
+
     /// Put `j` on `i`'s list, doubling every list's capacity when `i`'s is full (rare: the
     /// lists hold about 10 at nu = 0.49, and the layout is rebuilt the same way every time,
     /// so runs stay deterministic).

@@ -429,6 +429,7 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
             &dv,
             interval,
         );
+        self.prefetch_neighbourhood(j);
         self.predict(i);
         self.predict(j);
     }
@@ -637,12 +638,30 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
         prefetch(self.p.as_ptr().wrapping_add(i));
         prefetch(self.cells.coord.as_ptr().wrapping_add(i));
         self.tree.prefetch_leaf(i);
+        if let Some(lists) = &self.lists {
+            lists.prefetch(i);
+        }
         if j != NONE {
             let j = j as usize;
             prefetch(self.sched.as_ptr().wrapping_add(j));
             prefetch(self.p.as_ptr().wrapping_add(j));
             prefetch(self.cells.coord.as_ptr().wrapping_add(j));
             self.tree.prefetch_leaf(j);
+            if let Some(lists) = &self.lists {
+                lists.prefetch(j);
+            }
+        }
+    }
+
+    /// List mode: hint the cache to fetch the records of `j`'s listed neighbours, so that
+    /// they arrive while `i`'s coming prediction runs (+6 % at nu = 0.49; prefetching the
+    /// list heads of `j`'s cells in cell mode measured no faster).
+    #[inline(always)]
+    fn prefetch_neighbourhood(&self, j: usize) {
+        if let Some(lists) = &self.lists {
+            for &k in lists.of(j) {
+                prefetch(self.p.as_ptr().wrapping_add(k as usize));
+            }
         }
     }
 
