@@ -45,13 +45,14 @@ impl<const D: usize> NeighbourLists<D> {
         &self.nbr[base + 1..base + 1 + len]
     }
 
-    /// Hint the cache to fetch the first two lines of `i`'s list (its length and about 30
-    /// entries).
+    /// Hint the cache to fetch `i`'s centre and the first two lines of its list (its length
+    /// and about 30 entries).
     #[inline(always)]
     pub fn prefetch(&self, i: usize) {
         let base = self.nbr.as_ptr().wrapping_add(i * self.cap);
         super::prefetch(base);
         super::prefetch(base.wrapping_add(16));
+        super::prefetch(self.centre.as_ptr().wrapping_add(i));
     }
 
     /// Put `j` on `i`'s list, doubling every list's capacity when `i`'s is full (rare: the
