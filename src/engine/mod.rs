@@ -17,6 +17,7 @@ pub mod lists;
 pub mod pair;
 pub mod queue;
 pub mod random;
+pub mod records;
 pub mod roots;
 pub mod sim;
 pub mod streaming;

@@ -10,6 +10,7 @@ use super::lists::NeighbourLists;
 use super::pair::PairRule;
 use super::queue::EventTree;
 use super::random::EngineRng;
+use super::records::Records;
 use super::roots::{exit_circle_time, pair_contact_time};
 use super::streaming::{Free, Streaming};
 use super::walls::{NoWalls, Walls};
@@ -137,11 +138,24 @@ pub struct Particle<const D: usize> {
     partner: u32,
 }
 
+impl<const D: usize> Particle<D> {
+    /// A particle at `r` with zero velocity, clock and collision count.
+    pub fn at_rest(r: Vect<D>) -> Self {
+        Particle {
+            r,
+            t: 0.0,
+            v: Vect::<D>::zeros(),
+            count: 0,
+            partner: NONE,
+        }
+    }
+}
+
 /// An event-driven system of equal hard spheres (d = 1, m = 1) in `D` dimensions.
 pub struct Sim<const D: usize, S: Streaming<D>, W: Walls<D>> {
     /// Particle states, valid at each particle's own time (call [`Sim::sync`] to bring all
     /// to the current time).
-    pub p: Vec<Particle<D>>,
+    pub p: Records<D>,
     sched: Vec<Schedule>,
     /// The cells of the particles' positions, or in list mode of their list centres.
     pub cells: CellGrid<D>,
@@ -527,7 +541,7 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
         }
         in_prefetched_chunks::<GATHER>(
             self.cells.prefetched_particles(entries).filter(other),
-            |c| prefetch(&self.p[(c & INDEX_MASK) as usize]),
+            |c| prefetch(self.p.ptr((c & INDEX_MASK) as usize)),
             |chunk| self.test_candidates::<BOUNDARY>(i, chunk.iter().copied(), best),
         );
     }
@@ -601,7 +615,7 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
         if let Some(lists) = &self.lists {
             let list = lists.of(i);
             for &j in list {
-                prefetch(&self.p[j as usize]);
+                prefetch(self.p.ptr(j as usize));
             }
             // A centre in an interior cell has every listed centre at its plain translate.
             if self.cells.is_interior(&self.cells.coord[i]) {
@@ -635,7 +649,7 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
     #[inline(always)]
     fn prefetch_event(&self, i: usize, j: u32) {
         prefetch(self.sched.as_ptr().wrapping_add(i));
-        prefetch(self.p.as_ptr().wrapping_add(i));
+        prefetch(self.p.ptr(i));
         prefetch(self.cells.coord.as_ptr().wrapping_add(i));
         self.tree.prefetch_leaf(i);
         if let Some(lists) = &self.lists {
@@ -644,7 +658,7 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
         if j != NONE {
             let j = j as usize;
             prefetch(self.sched.as_ptr().wrapping_add(j));
-            prefetch(self.p.as_ptr().wrapping_add(j));
+            prefetch(self.p.ptr(j));
             prefetch(self.cells.coord.as_ptr().wrapping_add(j));
             self.tree.prefetch_leaf(j);
             if let Some(lists) = &self.lists {
@@ -660,7 +674,7 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
     fn prefetch_neighbourhood(&self, j: usize) {
         if let Some(lists) = &self.lists {
             for &k in lists.of(j) {
-                prefetch(self.p.as_ptr().wrapping_add(k as usize));
+                prefetch(self.p.ptr(k as usize));
             }
         }
     }
@@ -780,7 +794,7 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
     /// Heap memory the engine holds (particles, events, cells, tree), in bytes: the
     /// deterministic part of a run's footprint, the same on every machine.
     pub fn heap_bytes(&self) -> usize {
-        vec_bytes(&self.p)
+        self.p.heap_bytes()
             + vec_bytes(&self.sched)
             + vec_bytes(&self.id)
             + self.cells.heap_bytes()
