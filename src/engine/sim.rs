@@ -644,26 +644,25 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
     }
 
     /// Hint the cache to fetch what the event of `i` with partner `j` (NONE: no partner)
-    /// will read and write, all at once instead of one load after another: the schedule,
-    /// particle record, cell coordinates and tree leaf of each.
+    /// will read and write first, all at once instead of one load after another.
     #[inline(always)]
     fn prefetch_event(&self, i: usize, j: u32) {
+        self.prefetch_particle(i);
+        if j != NONE {
+            self.prefetch_particle(j as usize);
+        }
+    }
+
+    /// Hint the cache to fetch `i`'s schedule, record, cell coordinates and tree leaf, and
+    /// in list mode its list and centre.
+    #[inline(always)]
+    fn prefetch_particle(&self, i: usize) {
         prefetch(self.sched.as_ptr().wrapping_add(i));
         prefetch(self.p.ptr(i));
         prefetch(self.cells.coord.as_ptr().wrapping_add(i));
         self.tree.prefetch_leaf(i);
         if let Some(lists) = &self.lists {
             lists.prefetch(i);
-        }
-        if j != NONE {
-            let j = j as usize;
-            prefetch(self.sched.as_ptr().wrapping_add(j));
-            prefetch(self.p.ptr(j));
-            prefetch(self.cells.coord.as_ptr().wrapping_add(j));
-            self.tree.prefetch_leaf(j);
-            if let Some(lists) = &self.lists {
-                lists.prefetch(j);
-            }
         }
     }
 
