@@ -13,6 +13,7 @@
 
 pub mod cells;
 pub mod clock;
+pub mod hugepages;
 pub mod lists;
 pub mod pair;
 pub mod queue;

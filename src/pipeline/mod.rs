@@ -91,7 +91,7 @@ const RATES: [(&str, f64); 5] = [
     ("cylinder3d", 5.1e5),
 ];
 
-/// The assumed rate of [`RATES`] for a scene.
+/// The assumed rate for a scene, from the table `RATES`.
 pub fn assumed_collisions_per_second(scene: &SceneConfig) -> f64 {
     let row = match scene {
         SceneConfig::Box { dim: 2, .. } => 0,
