@@ -1,6 +1,7 @@
 //! Event scheduler: a complete 4-ary tournament tree over the particles, one leaf each,
-//! holding the time of the particle's single pending event. Each node holds the earliest
-//! (time, particle) below it; the root is the next event. A node's four children share one
+//! holding the time of the particle's single pending event (and, as a hint for prefetching,
+//! its partner). Each node holds the earliest (time, particle) below it; the root is the next
+//! event. A node's four children share one
 //! 64-byte cache line, so updating a particle's event walks up log4 N lines (half the depth of
 //! a binary tree, one line per level) with no allocation. Ties go to the lower particle index,
 //! so the event order is fully deterministic.
