@@ -83,15 +83,7 @@ fn elastic(init: Init) -> CollisionModel {
 fn conservation<const D: usize>(nu: f64) {
     let n = 2000;
     let mut sim = periodic_box::<D>(n, nu, 11, 1.0);
-    let e0 = sim.energy_per_particle();
-    let mut t = 0.0;
-    while sim.counters.collisions < 1_000_000 {
-        t += 5.0;
-        sim.run_until(t, u64::MAX, &mut ());
-        sim.sync(t);
-        assert_eq!(sim.count_overlaps(), 0, "overlap at t = {t}");
-    }
-    let drift = ((sim.energy_per_particle() - e0) / e0).abs();
+    let drift = energy_drift_without_overlaps(&mut sim, 0.0, 5.0);
     assert!(
         drift < 1e-10,
         "relative energy drift {drift:e} over {} collisions",
@@ -99,6 +91,23 @@ fn conservation<const D: usize>(nu: f64) {
     );
     let p = sim.momentum().norm() / (n as f64).sqrt();
     assert!(p < 1e-10, "momentum per sqrt(N) {p:e}");
+}
+
+/// Run an elastic box from time `t` to 1e6 collisions, checking for overlapping pairs every
+/// `dt`, and return the relative energy drift.
+fn energy_drift_without_overlaps<const D: usize>(
+    sim: &mut Sim<D, Free, NoWalls>,
+    mut t: f64,
+    dt: f64,
+) -> f64 {
+    let e0 = sim.energy_per_particle();
+    while sim.counters.collisions < 1_000_000 {
+        t += dt;
+        sim.run_until(t, u64::MAX, &mut ());
+        sim.sync(t);
+        assert_eq!(sim.count_overlaps(), 0, "overlap at t = {t}");
+    }
+    ((sim.energy_per_particle() - e0) / e0).abs()
 }
 
 #[test]
@@ -147,15 +156,7 @@ fn neighbour_lists_find_the_collisions_cells_find() {
         let d = cells.cells.min_image(a - b).norm();
         assert!(d < 1e-9, "positions differ by {d:e}");
     }
-    let e0 = lists.energy_per_particle();
-    let mut t = t;
-    while lists.counters.collisions < 1_000_000 {
-        t += 0.5;
-        lists.run_until(t, u64::MAX, &mut ());
-        lists.sync(t);
-        assert_eq!(lists.count_overlaps(), 0, "overlap at t = {t}");
-    }
-    let drift = ((lists.energy_per_particle() - e0) / e0).abs();
+    let drift = energy_drift_without_overlaps(&mut lists, t, 0.5);
     assert!(drift < 1e-10, "relative energy drift {drift:e}");
 }
 

@@ -19,6 +19,14 @@ struct Node {
 
 impl Node {
     #[inline(always)]
+    fn new(time: f64, particle: usize, hint: u32) -> Self {
+        Node {
+            time,
+            ids: particle as u64 | (hint as u64) << 32,
+        }
+    }
+
+    #[inline(always)]
     fn particle(&self) -> u32 {
         self.ids as u32
     }
@@ -78,18 +86,19 @@ impl EventTree {
         };
         let leaves = tree.leaf_level();
         for i in 0..n {
-            tree.node_mut(leaves, i).ids = i as u64 | (u32::MAX as u64) << 32;
+            *tree.node_mut(leaves, i) = Node::new(f64::INFINITY, i, u32::MAX);
         }
         tree.rebuild();
         tree
     }
 
-    /// A tree holding `times[i]` for particle i, built bottom-up in O(N).
-    pub fn from_times(times: &[f64]) -> Self {
-        let mut tree = EventTree::new(times.len());
+    /// A tree holding `events[i]` = (time, partner hint) for particle i, built bottom-up
+    /// in O(N).
+    pub fn from_events(events: &[(f64, u32)]) -> Self {
+        let mut tree = EventTree::new(events.len());
         let leaves = tree.leaf_level();
-        for (i, &t) in times.iter().enumerate() {
-            tree.node_mut(leaves, i).time = t;
+        for (i, &(time, hint)) in events.iter().enumerate() {
+            *tree.node_mut(leaves, i) = Node::new(time, i, hint);
         }
         tree.rebuild();
         tree
@@ -133,10 +142,7 @@ impl EventTree {
     pub fn set(&mut self, i: usize, time: f64, hint: u32) {
         let mut level = self.leaf_level();
         let mut k = i;
-        *self.node_mut(level, k) = Node {
-            time,
-            ids: i as u64 | (hint as u64) << 32,
-        };
+        *self.node_mut(level, k) = Node::new(time, i, hint);
         while level > 0 {
             let b = self.groups[self.start[level] + k / 4].best();
             level -= 1;
@@ -213,7 +219,8 @@ mod tests {
         };
         for n in [1, 2, 3, 4, 5, 15, 16, 17, 63, 64, 65, 300] {
             let mut times: Vec<f64> = (0..n).map(|_| (rand() % 7) as f64).collect();
-            let mut tree = EventTree::from_times(&times);
+            let events: Vec<(f64, u32)> = times.iter().map(|&t| (t, u32::MAX)).collect();
+            let mut tree = EventTree::from_events(&events);
             for _ in 0..500 {
                 let i = rand() % n;
                 times[i] = (rand() % 7) as f64;

@@ -67,6 +67,19 @@ struct Schedule {
     last_coll: f64,
 }
 
+impl Schedule {
+    /// The particle's next event for the tree: the earlier of its pair-or-wall event and its
+    /// crossing, with the pair partner as the hint (NONE for a crossing or a wall).
+    #[inline(always)]
+    fn next(&self) -> (f64, u32) {
+        if self.cross.time <= self.pair.time {
+            (self.cross.time, NONE)
+        } else {
+            (self.pair.time, self.pair.partner)
+        }
+    }
+}
+
 /// Per-run engine counters.
 #[derive(Clone, Debug, Default)]
 pub struct EngineCounters {
@@ -138,6 +151,7 @@ pub struct Particle<const D: usize> {
     partner: u32,
 }
 
+#[cfg(test)]
 impl<const D: usize> Particle<D> {
     /// A particle at `r` with zero velocity, clock and collision count.
     pub fn at_rest(r: Vect<D>) -> Self {
@@ -631,16 +645,11 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
         self.schedule(i);
     }
 
-    /// Enter `i`'s next event, the earlier of its pair-or-wall event and its crossing, in the
-    /// tree, with the pair partner as the hint.
+    /// Enter `i`'s next event ([`Schedule::next`]) in the tree.
     #[inline(always)]
     fn schedule(&mut self, i: usize) {
-        let Schedule { pair, cross, .. } = self.sched[i];
-        if cross.time <= pair.time {
-            self.tree.set(i, cross.time, NONE);
-        } else {
-            self.tree.set(i, pair.time, pair.partner);
-        }
+        let (time, hint) = self.sched[i].next();
+        self.tree.set(i, time, hint);
     }
 
     /// Hint the cache to fetch what the event of `i` with partner `j` (NONE: no partner)
@@ -737,10 +746,8 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
         for i in (0..n).rev() {
             self.cells.insert(i, coords[i]);
         }
-        let times: Vec<f64> = (0..n)
-            .map(|i| self.sched[i].pair.time.min(self.sched[i].cross.time))
-            .collect();
-        self.tree = EventTree::from_times(&times);
+        let events: Vec<(f64, u32)> = self.sched.iter().map(Schedule::next).collect();
+        self.tree = EventTree::from_events(&events);
         self.sorted_at = self.counters.collisions;
     }
 
