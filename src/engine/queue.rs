@@ -168,6 +168,25 @@ impl EventTree {
         (self.groups[0].0[0].ids >> 32) as u32
     }
 
+    /// The likely next event after the root's: the earliest of the root's three siblings on
+    /// the level below (each the earliest of a quarter of the particles), as (particle,
+    /// partner hint); `u32::MAX` if there is none. The true runner-up lies in another quarter
+    /// than the root's in about 3 cases of 4.
+    #[inline(always)]
+    pub fn runner_up(&self) -> (u32, u32) {
+        let Some(group) = self.groups.get(1) else {
+            return (u32::MAX, u32::MAX);
+        };
+        let root = self.groups[0].0[0].ids;
+        let mut best = EMPTY;
+        for node in group.0 {
+            if node.ids != root && node.time < best.time {
+                best = node;
+            }
+        }
+        (best.particle(), (best.ids >> 32) as u32)
+    }
+
     /// Hint the cache to fetch particle `i`'s leaf, which its next [`EventTree::set`] writes.
     #[inline(always)]
     pub fn prefetch_leaf(&self, i: usize) {
@@ -204,6 +223,28 @@ mod tests {
         assert_eq!(tree.min(), (0.5, 4));
         tree.shift(0.5);
         assert_eq!(tree.min(), (0.0, 4));
+    }
+
+    /// The runner-up hint is the earliest particle outside the root's quarter of the leaves
+    /// (16 of 64 here), with its partner hint; with no other pending event there is none.
+    #[test]
+    fn runner_up_is_the_earliest_in_another_quarter() {
+        let mut tree = EventTree::new(64);
+        for i in 0..64 {
+            tree.set(i, 100.0 + i as f64, 1000 + i as u32);
+        }
+        tree.set(5, 1.0, 7);
+        tree.set(9, 2.0, 8);
+        tree.set(40, 3.0, 9);
+        assert_eq!(tree.min(), (1.0, 5));
+        assert_eq!(tree.runner_up(), (40, 9));
+        tree.set(5, 50.0, 7);
+        assert_eq!(
+            tree.runner_up(),
+            (40, 9),
+            "9 now is the root, in the first quarter"
+        );
+        assert_eq!(EventTree::new(3).runner_up(), (u32::MAX, u32::MAX));
     }
 
     /// Against a linear scan over many sizes (one to three levels, partial groups) and

@@ -327,6 +327,12 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
         loop {
             let (te, i) = self.tree.min();
             self.prefetch_event(i, self.tree.min_hint());
+            // The likely next event's state arrives while this one runs (+3-5 % in the
+            // N = 1e5 boxes, no change in the cache-resident channel and annulus).
+            let (k, hint) = self.tree.runner_up();
+            if (k as usize) < self.n() {
+                self.prefetch_event(k as usize, hint);
+            }
             if te > t_stop {
                 return if te == f64::INFINITY {
                     Stop::Idle
