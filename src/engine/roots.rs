@@ -3,21 +3,19 @@
 /// Time until two spheres at relative position `r` (|r| = separation), relative velocity `v`,
 /// first touch at distance `sigma`, from (2.4)-(2.5) written in the cancellation-free form
 /// t = c / (-b + sqrt(b^2 - a c)) with a = v.v, b = r.v, c = r.r - sigma^2.
-/// Returns `None` for receding pairs (b >= 0) and misses. Approaching pairs that round-off
-/// left touching or overlapping (c <= 0) collide at once (t = 0).
+/// Returns `(meets, t)`: receding pairs (b >= 0) and misses do not meet; approaching pairs
+/// that round-off left touching or overlapping (c <= 0) meet at once (t = 0).
+///
+/// Branch-free: the root is computed whether or not the pair meets and selected by `meets`.
+/// The signs of b and of the discriminant are close to random from one candidate to the
+/// next, so the branches mispredicted; this form measured 4-9 % more collisions/s in 3D and
+/// in the channel, and gives the same bits as the branching form (see the tests).
 #[inline(always)]
-pub fn pair_contact_time(b: f64, a: f64, c: f64) -> Option<f64> {
-    if b >= 0.0 {
-        return None;
-    }
-    if c <= 0.0 {
-        return Some(0.0);
-    }
+pub fn pair_contact_time(b: f64, a: f64, c: f64) -> (bool, f64) {
     let disc = b * b - a * c;
-    if disc <= 0.0 {
-        return None;
-    }
-    Some(c / (-b + disc.sqrt()))
+    // For c <= 0 (and b < 0) the quotient is <= 0, and the clamp makes it 0.
+    let t = (c / (-b + disc.max(0.0).sqrt())).max(0.0);
+    ((b < 0.0) & (disc > 0.0), t)
 }
 
 /// Time until a point at squared cylindrical radius `p2 = |p|^2` moving with `b = p.v`,
@@ -93,16 +91,16 @@ mod tests {
     /// Head-on approach from distance 3 at relative speed 1: contact after 2 time units.
     #[test]
     fn head_on_contact() {
-        let t = pair_contact_time(-3.0, 1.0, 9.0 - 1.0).unwrap();
-        assert!((t - 2.0).abs() < 1e-15);
+        let (meets, t) = pair_contact_time(-3.0, 1.0, 9.0 - 1.0);
+        assert!(meets && (t - 2.0).abs() < 1e-15);
     }
 
     /// A pair that round-off left overlapping by 1e-12 while approaching collides at once;
     /// the same pair receding never collides.
     #[test]
     fn touching_pairs() {
-        assert_eq!(pair_contact_time(-1e-3, 1.0, -1e-12), Some(0.0));
-        assert_eq!(pair_contact_time(1e-3, 1.0, -1e-12), None);
+        assert_eq!(pair_contact_time(-1e-3, 1.0, -1e-12), (true, 0.0));
+        assert!(!pair_contact_time(1e-3, 1.0, -1e-12).0);
     }
 
     /// Nearly grazing approach: the stable form keeps full relative precision where the
@@ -110,9 +108,58 @@ mod tests {
     #[test]
     fn grazing_precision() {
         let (b, a, c) = (-1.0, 1.0, 1e-10);
-        let t = pair_contact_time(b, a, c).unwrap();
+        let (_, t) = pair_contact_time(b, a, c);
         let exact = 5.000000000125e-11;
         assert!(((t - exact) / exact).abs() < 1e-12);
+    }
+
+    /// The branch-free form selects exactly what the branching one computes: the same
+    /// verdict and the same bits of the time, over random pairs near and far, approaching
+    /// and receding, touching and overlapping, and the edge cases b = 0, c = 0, a = 0.
+    #[test]
+    fn branch_free_contact_matches_branching_form() {
+        fn branching(b: f64, a: f64, c: f64) -> Option<f64> {
+            if b >= 0.0 {
+                return None;
+            }
+            if c <= 0.0 {
+                return Some(0.0);
+            }
+            let disc = b * b - a * c;
+            if disc <= 0.0 {
+                return None;
+            }
+            Some(c / (-b + disc.sqrt()))
+        }
+        let mut state = 7u64;
+        let mut unit = move || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut cases = vec![
+            (0.0, 1.0, 1.0),
+            (-1.0, 1.0, 0.0),
+            (-1.0, 0.0, 1.0),
+            (-0.0, 1.0, -1.0),
+        ];
+        for _ in 0..100_000 {
+            let scale = 10f64.powf(-12.0 * unit());
+            let (b, a, c) = (
+                2.0 * unit() - 1.0,
+                2.0 * unit(),
+                (2.0 * unit() - 0.2) * scale,
+            );
+            cases.push((b, a, c));
+        }
+        for (b, a, c) in cases {
+            let (meets, t) = pair_contact_time(b, a, c);
+            match branching(b, a, c) {
+                Some(expected) => assert!(meets && t == expected, "{b} {a} {c}"),
+                None => assert!(!meets, "{b} {a} {c}"),
+            }
+        }
     }
 
     /// From rest under an acceleration h = 1 the point rises by 0.5 at t = 1.

@@ -602,22 +602,18 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
             };
             let dv = vj - pi.v;
             let b = d.dot(&dv);
-            if b < 0.0 {
-                let r2 = d.norm_squared();
-                let c = r2 - 1.0;
-                let just_parted = c < REPEAT_CONTACT && pi.partner == j && pj.partner == i as u32;
-                if !just_parted && (c > 0.0 || self.rule.admits(r2)) {
-                    if let Some(tc) = pair_contact_time(b, dv.norm_squared(), c) {
-                        if t + tc < best.time {
-                            *best = Pending {
-                                time: t + tc,
-                                partner: j,
-                                partner_count: pj.count,
-                                wall: NO_WALL,
-                            };
-                        }
-                    }
-                }
+            let r2 = d.norm_squared();
+            let c = r2 - 1.0;
+            let (approaching, tc) = pair_contact_time(b, dv.norm_squared(), c);
+            let just_parted = (c < REPEAT_CONTACT) & (pi.partner == j) & (pj.partner == i as u32);
+            let meets = approaching & !just_parted & ((c > 0.0) | self.rule.admits(r2));
+            if meets && t + tc < best.time {
+                *best = Pending {
+                    time: t + tc,
+                    partner: j,
+                    partner_count: pj.count,
+                    wall: NO_WALL,
+                };
             }
         }
     }
