@@ -584,10 +584,8 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
             let pj = &self.p[j as usize];
             let mut rj = pj.r;
             let mut vj = pj.v;
-            let dt = t - pj.t;
-            if dt != 0.0 {
-                self.stream.drift(&mut rj, &mut vj, dt);
-            }
+            // Drifting by dt = 0 changes nothing; testing for it would be a branch.
+            self.stream.drift(&mut rj, &mut vj, t - pj.t);
             if BOUNDARY {
                 let rot = Rotation::of_tagged(c);
                 if rot != Rotation::Identity {
