@@ -1,5 +1,8 @@
 //! The cell grid: a box [lo, lo + len) split into cells no narrower than one diameter, each
-//! with a doubly linked list of the particles whose centres lie inside. Neighbour cells and the
+//! with a doubly linked list of the particles whose centres lie inside. Lists end in a
+//! sentinel particle whose successor is itself, and neighbour entries beyond the end of a
+//! non-periodic grid name a sentinel cell that is always empty, so a walk can follow links
+//! without testing for their end first. Neighbour cells and the
 //! slabs of new neighbours entered at a crossing are precomputed per cell, so the hot path only
 //! walks index arrays. Periodic axes wrap; the others end at the walls, except in the quadrant
 //! domain, where the faces x = 0 and y = 0 are rotating seams: the cells beyond a seam are
@@ -90,9 +93,15 @@ pub struct CellGrid<const D: usize> {
     pub dims: [usize; D],
     pub periodic: [bool; D],
     stride: [usize; D],
+    /// First particle of each cell, `end` for an empty one; one more, always empty, entry
+    /// at index `cell_count()` (the sentinel cell).
     head: Vec<u32>,
+    /// Successor and predecessor of each particle in its cell's list, `end` at the ends;
+    /// one more entry, at index `end`, with `next[end] == end`.
     next: Vec<u32>,
     prev: Vec<u32>,
+    /// The sentinel particle index (the particle count).
+    end: u32,
     /// Cell coordinates of each particle.
     pub coord: Vec<[i32; D]>,
     /// Index offsets of the 3^D neighbours of an interior cell (itself included), and of the
@@ -103,7 +112,7 @@ pub struct CellGrid<const D: usize> {
     /// tables below, NONE for interior cells. Interior neighbours are computed from the
     /// offsets, so the tables stay small enough to stay in cache.
     row: Vec<u32>,
-    /// Per boundary cell, its 3^D neighbour entries, NONE where the grid ends.
+    /// Per boundary cell, its 3^D neighbour entries, the sentinel cell where the grid ends.
     neighbours: Vec<u32>,
     /// Per boundary cell and (axis, direction), the 3^(D-1) entries that become neighbours
     /// when a particle enters the cell moving along `axis` in `direction`.
@@ -180,9 +189,10 @@ impl<const D: usize> CellGrid<D> {
             dims,
             periodic,
             stride,
-            head: vec![NONE; cells],
-            next: vec![NONE; n],
-            prev: vec![NONE; n],
+            head: vec![n as u32; cells + 1],
+            next: vec![n as u32; n + 1],
+            prev: vec![n as u32; n + 1],
+            end: n as u32,
             coord: vec![[0; D]; n],
             offsets: Vec::new(),
             slab_offsets: Vec::new(),
@@ -225,7 +235,7 @@ impl<const D: usize> CellGrid<D> {
             cells <= CELL_MASK as usize,
             "too many cells for tagged entries"
         );
-        self.head = vec![NONE; cells];
+        self.head = vec![self.end; cells + 1];
         self.row = vec![NONE; cells];
         self.quadrant = true;
         self.build_tables();
@@ -268,7 +278,7 @@ impl<const D: usize> CellGrid<D> {
     }
 
     pub fn cell_count(&self) -> usize {
-        self.head.len()
+        self.head.len() - 1
     }
 
     fn wrap(&self, a: usize, c: i32) -> Option<i32> {
@@ -290,7 +300,8 @@ impl<const D: usize> CellGrid<D> {
         std::array::from_fn(|a| ((idx / self.stride[a]) % self.dims[a]) as i32)
     }
 
-    /// The cell at `base + offset`, wrapped, or NONE outside a non-periodic grid. In the
+    /// The cell at `base + offset`, wrapped, or the sentinel cell outside a non-periodic
+    /// grid. In the
     /// quadrant, a cell beyond a seam is the real cell it is the rotated image of, tagged
     /// with the rotation that carries that cell's particles there.
     fn offset_cell(&self, base: &[i32; D], off: &[i32; D]) -> u32 {
@@ -311,7 +322,7 @@ impl<const D: usize> CellGrid<D> {
         for (a, ca) in c.iter_mut().enumerate() {
             match self.wrap(a, *ca) {
                 Some(w) => *ca = w,
-                None => return NONE,
+                None => return self.cell_count() as u32,
             }
         }
         self.index_of(&c) as u32 | (rot as u32) << ROT_SHIFT
@@ -384,7 +395,8 @@ impl<const D: usize> CellGrid<D> {
 
     /// Empty every cell.
     pub fn clear(&mut self) {
-        self.head.iter_mut().for_each(|h| *h = NONE);
+        let end = self.end;
+        self.head.iter_mut().for_each(|h| *h = end);
     }
 
     pub fn insert(&mut self, i: usize, c: [i32; D]) {
@@ -392,8 +404,8 @@ impl<const D: usize> CellGrid<D> {
         self.coord[i] = c;
         let h = self.head[cell];
         self.next[i] = h;
-        self.prev[i] = NONE;
-        if h != NONE {
+        self.prev[i] = self.end;
+        if h != self.end {
             self.prev[h as usize] = i as u32;
         }
         self.head[cell] = i as u32;
@@ -408,12 +420,12 @@ impl<const D: usize> CellGrid<D> {
     fn remove(&mut self, i: usize) {
         let cell = self.index_of(&self.coord[i]);
         let (p, n) = (self.prev[i], self.next[i]);
-        if p != NONE {
+        if p != self.end {
             self.next[p as usize] = n;
         } else {
             self.head[cell] = n;
         }
-        if n != NONE {
+        if n != self.end {
             self.prev[n as usize] = p;
         }
     }
@@ -523,20 +535,74 @@ impl<const D: usize> CellGrid<D> {
             grid: self,
             entries,
             tag: 0,
-            j: NONE,
+            j: self.end,
         }
+    }
+
+    /// Call `test` on the particles of `entries` other than `skip`, tagged as
+    /// [`CellGrid::particles`] yields them and in the same order, gathered in chunks of at
+    /// most `N` (N >= 4), after `touch` has seen each (the sentinel included: touch may
+    /// only hint, never read). The first two particles of each cell are taken without a branch
+    /// (a cell holds 0, 1 or 2 at the occupancies the scenes choose, and which is close to
+    /// random), longer lists by a loop.
+    #[inline(always)]
+    pub fn for_each_chunk<const N: usize>(
+        &self,
+        entries: Entries<'_>,
+        skip: u32,
+        touch: impl Fn(u32),
+        mut test: impl FnMut(&[u32]),
+    ) {
+        let end = self.end;
+        let mut buf = [0u32; N];
+        let mut k = 0;
+        for entry in entries {
+            if k + 2 > N {
+                test(&buf[..k]);
+                k = 0;
+            }
+            let tag = entry & !CELL_MASK;
+            let first = self.head[(entry & CELL_MASK) as usize];
+            touch(first);
+            buf[k] = first | tag;
+            k += (first != end && first != skip) as usize;
+            let second = self.next[first as usize];
+            touch(second);
+            buf[k] = second | tag;
+            k += (second != end && second != skip) as usize;
+            let mut j = self.next[second as usize];
+            while j != end {
+                if k == N {
+                    test(&buf[..k]);
+                    k = 0;
+                }
+                touch(j);
+                buf[k] = j | tag;
+                k += (j != skip) as usize;
+                j = self.next[j as usize];
+            }
+        }
+        test(&buf[..k]);
     }
 
     /// The particles of `entries` as [`CellGrid::particles`], after a prefetch of every
     /// entry's list head.
     #[inline(always)]
     pub fn prefetched_particles<'a>(&'a self, entries: Entries<'a>) -> Particles<'a, D> {
-        for entry in entries.clone() {
-            if let Some(h) = self.head.get((entry & CELL_MASK) as usize) {
-                super::prefetch(h);
-            }
-        }
+        self.prefetch_heads(entries.clone());
         self.particles(entries)
+    }
+
+    /// Hint the cache to fetch the list head of every entry.
+    #[inline(always)]
+    pub fn prefetch_heads(&self, entries: Entries<'_>) {
+        for entry in entries {
+            super::prefetch(
+                self.head
+                    .as_ptr()
+                    .wrapping_add((entry & CELL_MASK) as usize),
+            );
+        }
     }
 
     /// Bring a position back into [lo, lo + len) along the periodic axes (from less than
@@ -553,14 +619,10 @@ impl<const D: usize> CellGrid<D> {
         }
     }
 
-    /// The first particle of a neighbour-table entry (NONE-terminated list).
+    /// The first particle of a neighbour-table entry (`end` for an empty cell).
     #[inline(always)]
     fn first(&self, entry: u32) -> u32 {
-        if entry == NONE {
-            NONE
-        } else {
-            self.head[(entry & CELL_MASK) as usize]
-        }
+        self.head[(entry & CELL_MASK) as usize]
     }
 
     /// Minimum image of a separation along the periodic axes.
@@ -620,7 +682,7 @@ impl<const D: usize> Iterator for Particles<'_, D> {
 
     #[inline(always)]
     fn next(&mut self) -> Option<u32> {
-        while self.j == NONE {
+        while self.j == self.grid.end {
             let entry = self.entries.next()?;
             self.tag = entry & !CELL_MASK;
             self.j = self.grid.first(entry);
@@ -656,6 +718,47 @@ mod tests {
         }
         for c in g.slab(&g.coords_of(0), 0, true) {
             assert_eq!(g.coords_of(c as usize)[0], 1);
+        }
+    }
+
+    /// The chunked gather yields what the list walk yields, minus the skipped particle, in
+    /// the same order: cells with 0 to 6 particles (past the two taken without a branch),
+    /// chunks of 4 (so cells straddle chunks), entries beyond a wall (the sentinel cell).
+    #[test]
+    fn chunks_match_the_list_walk() {
+        let n = 40;
+        let mut g = CellGrid::<2>::new(
+            vector![0.0, 0.0],
+            vector![4.0, 5.0],
+            [false, true],
+            1.0,
+            1.0,
+            n,
+        );
+        for i in 0..n {
+            g.insert(i, [(i % 7 % 4) as i32, (i % 3) as i32]);
+        }
+        for cell in 0..g.cell_count() {
+            let c = g.coords_of(cell);
+            for skip in [0, 5, 17, n as u32] {
+                let walk: Vec<u32> = g
+                    .particles(g.neighbours(&c))
+                    .filter(|&j| j & INDEX_MASK != skip)
+                    .collect();
+                let mut chunks = Vec::new();
+                let touched = std::cell::Cell::new(0);
+                g.for_each_chunk::<4>(
+                    g.neighbours(&c),
+                    skip,
+                    |_| touched.set(touched.get() + 1),
+                    |k| {
+                        assert!(k.len() <= 4);
+                        chunks.extend_from_slice(k)
+                    },
+                );
+                assert_eq!(chunks, walk, "cell {c:?} skip {skip}");
+                assert!(touched.get() >= walk.len());
+            }
         }
     }
 

@@ -548,20 +548,24 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
     /// Test the particles of `entries` other than `i`. In 3D they are first gathered, in
     /// chunks of [`GATHER`], with their cache lines prefetched, so that their loads overlap
     /// instead of following the chain of the cell lists: a 3D neighbourhood at N = 1e5 lies
-    /// outside the cache (+15 % collisions/s in the N = 108000 benchmark boxes). In 2D the
-    /// lists are walked as they are tested: gathering measured 10 % slower in the channel
-    /// and no faster in the box.
+    /// outside the cache (+15 % collisions/s in the N = 108000 benchmark boxes); the gather
+    /// takes each cell's first two particles without branching on the list's end (+6-10 %
+    /// in the 3D cell-mode systems, [`CellGrid::for_each_chunk`]). In 2D the lists are
+    /// walked as they are tested: gathering measured 5-10 % slower in the channel and the
+    /// annulus and no faster in the box, with or without the branch-free gather.
     #[inline(always)]
     fn scan<const BOUNDARY: bool>(&self, i: usize, entries: Entries<'_>, best: &mut Pending) {
-        let other = |c: &u32| (c & INDEX_MASK) as usize != i;
         if D == 2 {
+            let other = |c: &u32| (c & INDEX_MASK) as usize != i;
             let others = self.cells.particles(entries).filter(other);
             self.test_candidates::<BOUNDARY>(i, others, best);
             return;
         }
-        in_prefetched_chunks::<GATHER>(
-            self.cells.prefetched_particles(entries).filter(other),
-            |c| prefetch(self.p.ptr((c & INDEX_MASK) as usize)),
+        self.cells.prefetch_heads(entries.clone());
+        self.cells.for_each_chunk::<GATHER>(
+            entries,
+            i as u32,
+            |j| prefetch(self.p.ptr(j as usize)),
             |chunk| self.test_candidates::<BOUNDARY>(i, chunk.iter().copied(), best),
         );
     }
