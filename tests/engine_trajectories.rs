@@ -27,180 +27,81 @@ const FINGERPRINT: [&str; 13] = [
     "min_collision_interval",
 ];
 
-/// Named runs, each a few tenths of a second: every scene, both box prediction modes (cells;
-/// neighbour lists from nu = 0.4 in 3D), gravity, flat walls with beta_w, thermal and
-/// specular walls, a rotating inner cylinder, both cylinder ends and the quadrant's seams.
-const RUNS: [(&str, &[&str]); 11] = [
+/// The cylinder3d runs' common geometry (10 diameters long, radii 10 and 15, inner cylinder
+/// turning at 0.5), followed by `$rest`.
+macro_rules! cylinder {
+    ($rest:literal) => {
+        concat!(
+            "cylinder3d --r-in 10 --r-out 15 --length 10 --nu 0.2 --omega-in 0.5 ",
+            $rest
+        )
+    };
+}
+
+/// Named runs (`sim` arguments), each a few tenths of a second: every scene, both box
+/// prediction modes (cells; neighbour lists from nu = 0.4 in 3D), gravity, flat walls with
+/// beta_w, thermal and specular walls, a rotating inner cylinder, both cylinder ends and the
+/// quadrant's seams.
+const RUNS: [(&str, &str); 11] = [
     (
         "box2d_cells_inelastic",
-        &[
-            "box", "--dim", "2", "--n", "2000", "--nu", "0.3", "--e-n", "0.9",
-        ],
+        "box --dim 2 --n 2000 --nu 0.3 --e-n 0.9",
     ),
-    (
-        "box3d_cells_elastic",
-        &["box", "--dim", "3", "--n", "3000", "--nu", "0.2"],
-    ),
+    ("box3d_cells_elastic", "box --dim 3 --n 3000 --nu 0.2"),
     (
         "box3d_lists_inelastic",
-        &[
-            "box", "--dim", "3", "--n", "4000", "--nu", "0.45", "--init", "lattice", "--e-n", "0.8",
-        ],
+        "box --dim 3 --n 4000 --nu 0.45 --init lattice --e-n 0.8",
     ),
     (
         "box2d_overlap_check",
-        &[
-            "box", "--dim", "2", "--n", "1000", "--nu", "0.5", "--init", "lattice", "--e-n", "0.7",
-            "--dr-tol", "1e-6",
-        ],
+        "box --dim 2 --n 1000 --nu 0.5 --init lattice --e-n 0.7 --dr-tol 1e-6",
     ),
     (
         "channel2d_rough_walls",
-        &[
-            "channel2d",
-            "--width",
-            "20",
-            "--length",
-            "40",
-            "--n",
-            "300",
-            "--beta-w",
-            "-0.9",
-            "--e-n",
-            "0.9",
-        ],
+        "channel2d --width 20 --length 40 --n 300 --beta-w -0.9 --e-n 0.9",
     ),
     (
         "channel2d_smooth_inelastic_walls",
-        &[
-            "channel2d",
-            "--width",
-            "10",
-            "--length",
-            "60",
-            "--n",
-            "100",
-            "--beta-w",
-            "0.95",
-            "--e-w",
-            "0.9",
-            "--e-n",
-            "0.8",
-        ],
+        "channel2d --width 10 --length 60 --n 100 --beta-w 0.95 --e-w 0.9 --e-n 0.8",
     ),
     (
         "annulus2d_thermal",
-        &[
-            "annulus2d",
-            "--r-in",
-            "10",
-            "--r-out",
-            "20",
-            "--nu",
-            "0.2",
-            "--omega-in",
-            "0.5",
-            "--e-n",
-            "0.9",
-        ],
+        "annulus2d --r-in 10 --r-out 20 --nu 0.2 --omega-in 0.5 --e-n 0.9",
     ),
     (
         "annulus2d_minguito_meerson",
-        &[
-            "annulus2d",
-            "--r-in",
-            "10",
-            "--r-out",
-            "20",
-            "--nu",
-            "0.3",
-            "--omega-in",
-            "0",
-            "--outer",
-            "specular",
-            "--e-n",
-            "0.9",
-        ],
+        "annulus2d --r-in 10 --r-out 20 --nu 0.3 --omega-in 0 --outer specular --e-n 0.9",
     ),
     (
         "cylinder3d_periodic",
-        &[
-            "cylinder3d",
-            "--r-in",
-            "10",
-            "--r-out",
-            "15",
-            "--length",
-            "10",
-            "--nu",
-            "0.2",
-            "--omega-in",
-            "0.5",
-            "--ends",
-            "periodic",
-            "--e-n",
-            "0.9",
-        ],
+        cylinder!("--ends periodic --e-n 0.9"),
     ),
     (
         "cylinder3d_reflecting",
-        &[
-            "cylinder3d",
-            "--r-in",
-            "10",
-            "--r-out",
-            "15",
-            "--length",
-            "10",
-            "--nu",
-            "0.2",
-            "--omega-in",
-            "0.5",
-            "--ends",
-            "reflecting",
-            "--e-n",
-            "0.9",
-        ],
+        cylinder!("--ends reflecting --e-n 0.9"),
     ),
     (
         "cylinder3d_quadrant",
-        &[
-            "cylinder3d",
-            "--r-in",
-            "10",
-            "--r-out",
-            "15",
-            "--length",
-            "10",
-            "--nu",
-            "0.2",
-            "--omega-in",
-            "0.5",
-            "--ends",
-            "periodic",
-            "--quadrant",
-        ],
+        cylinder!("--ends periodic --quadrant"),
     ),
 ];
 
-fn fingerprint(args: &[&str]) -> serde_json::Value {
+fn fingerprint(args: &str) -> serde_json::Value {
     let out = Command::new(env!("CARGO_BIN_EXE_grainflow"))
         .arg("sim")
-        .args(args)
+        .args(args.split_whitespace())
         .args(["--collisions-per-particle", "30", "--seed", "11", "--json"])
         .output()
         .expect("the binary runs");
     assert!(
         out.status.success(),
-        "{args:?}: {}",
+        "{args}: {}",
         String::from_utf8_lossy(&out.stderr)
     );
     let all: serde_json::Value = serde_json::from_slice(&out.stdout).expect("one JSON object");
     let mut kept = serde_json::Map::new();
     for key in FINGERPRINT {
-        let value = all
-            .get(key)
-            .unwrap_or_else(|| panic!("{args:?}: no `{key}`"));
+        let value = all.get(key).unwrap_or_else(|| panic!("{args}: no `{key}`"));
         kept.insert(key.to_owned(), value.clone());
     }
     serde_json::Value::Object(kept)

@@ -113,24 +113,12 @@ mod tests {
         assert!(((t - exact) / exact).abs() < 1e-12);
     }
 
-    /// The branch-free form selects exactly what the branching one computes: the same
+    /// The branch-free form selects exactly what the branching one computes (the same root
+    /// as [`enter_circle_time`], written with branches): the same
     /// verdict and the same bits of the time, over random pairs near and far, approaching
     /// and receding, touching and overlapping, and the edge cases b = 0, c = 0, a = 0.
     #[test]
     fn branch_free_contact_matches_branching_form() {
-        fn branching(b: f64, a: f64, c: f64) -> Option<f64> {
-            if b >= 0.0 {
-                return None;
-            }
-            if c <= 0.0 {
-                return Some(0.0);
-            }
-            let disc = b * b - a * c;
-            if disc <= 0.0 {
-                return None;
-            }
-            Some(c / (-b + disc.sqrt()))
-        }
         let mut state = 7u64;
         let mut unit = move || {
             state = state
@@ -155,7 +143,7 @@ mod tests {
         }
         for (b, a, c) in cases {
             let (meets, t) = pair_contact_time(b, a, c);
-            match branching(b, a, c) {
+            match enter_circle_time(b, a, c) {
                 Some(expected) => assert!(meets && t == expected, "{b} {a} {c}"),
                 None => assert!(!meets, "{b} {a} {c}"),
             }
