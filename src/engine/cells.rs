@@ -585,14 +585,6 @@ impl<const D: usize> CellGrid<D> {
         test(&buf[..k]);
     }
 
-    /// The particles of `entries` as [`CellGrid::particles`], after a prefetch of every
-    /// entry's list head.
-    #[inline(always)]
-    pub fn prefetched_particles<'a>(&'a self, entries: Entries<'a>) -> Particles<'a, D> {
-        self.prefetch_heads(entries.clone());
-        self.particles(entries)
-    }
-
     /// Hint the cache to fetch the list head of every entry.
     #[inline(always)]
     pub fn prefetch_heads(&self, entries: Entries<'_>) {

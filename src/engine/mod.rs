@@ -47,25 +47,16 @@ pub(crate) fn prefetch<T>(x: *const T) {
     let _ = x;
 }
 
-/// Feed `items` to `test` in chunks of `N`, calling `touch` (a prefetch) on each item as it
-/// is gathered: the loads `test` makes then overlap instead of following the chain the items
-/// came from (a cell list).
-#[inline(always)]
-pub(crate) fn in_prefetched_chunks<const N: usize>(
-    items: impl Iterator<Item = u32>,
-    touch: impl Fn(u32),
-    mut test: impl FnMut(&[u32]),
-) {
-    let mut buf = [0u32; N];
-    let mut k = 0;
-    for item in items {
-        touch(item);
-        buf[k] = item;
-        k += 1;
-        if k == N {
-            test(&buf);
-            k = 0;
-        }
+/// A 64-bit linear congruential generator (Knuth's MMIX constants) for unit tests that want
+/// many reproducible pseudo-random inputs without an RNG dependency: each call returns the
+/// next state.
+#[cfg(test)]
+pub(crate) fn test_lcg(seed: u64) -> impl FnMut() -> u64 {
+    let mut state = seed;
+    move || {
+        state = state
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        state
     }
-    test(&buf[..k]);
 }

@@ -30,6 +30,11 @@ impl Node {
     fn particle(&self) -> u32 {
         self.ids as u32
     }
+
+    #[inline(always)]
+    fn hint(&self) -> u32 {
+        (self.ids >> 32) as u32
+    }
 }
 
 const EMPTY: Node = Node {
@@ -165,7 +170,7 @@ impl EventTree {
     /// The partner hint of the earliest pending event.
     #[inline(always)]
     pub fn min_hint(&self) -> u32 {
-        (self.groups[0].0[0].ids >> 32) as u32
+        self.groups[0].0[0].hint()
     }
 
     /// The likely next event after the root's: the earliest of the root's three siblings on
@@ -184,7 +189,7 @@ impl EventTree {
                 best = node;
             }
         }
-        (best.particle(), (best.ids >> 32) as u32)
+        (best.particle(), best.hint())
     }
 
     /// Hint the cache to fetch particle `i`'s leaf, which its next [`EventTree::set`] writes.
@@ -251,13 +256,8 @@ mod tests {
     /// random updates with many ties: the root is the earliest time, lowest index first.
     #[test]
     fn matches_linear_scan() {
-        let mut state = 12345u64;
-        let mut rand = move || {
-            state = state
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (state >> 33) as usize
-        };
+        let mut next = crate::engine::test_lcg(12345);
+        let mut rand = move || (next() >> 33) as usize;
         for n in [1, 2, 3, 4, 5, 15, 16, 17, 63, 64, 65, 300] {
             let mut times: Vec<f64> = (0..n).map(|_| (rand() % 7) as f64).collect();
             let events: Vec<(f64, u32)> = times.iter().map(|&t| (t, u32::MAX)).collect();

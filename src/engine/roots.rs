@@ -119,13 +119,8 @@ mod tests {
     /// and receding, touching and overlapping, and the edge cases b = 0, c = 0, a = 0.
     #[test]
     fn branch_free_contact_matches_branching_form() {
-        let mut state = 7u64;
-        let mut unit = move || {
-            state = state
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (state >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut next = crate::engine::test_lcg(7);
+        let mut unit = move || (next() >> 11) as f64 / (1u64 << 53) as f64;
         let mut cases = vec![
             (0.0, 1.0, 1.0),
             (-1.0, 1.0, 0.0),

@@ -14,7 +14,7 @@ use super::records::Records;
 use super::roots::{exit_circle_time, pair_contact_time};
 use super::streaming::{Free, Streaming};
 use super::walls::{NoWalls, Walls};
-use super::{in_prefetched_chunks, prefetch, vec_bytes, Vect};
+use super::{prefetch, vec_bytes, Vect};
 
 const NONE: u32 = u32::MAX;
 const NO_WALL: u8 = u8::MAX;
@@ -415,11 +415,13 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
         lists.centre[i] = ri;
         let c = self.cells.locate(&ri);
         self.cells.relocate(i, c);
+        // List mode has no quadrant seams, so the entries carry no rotation tag.
         let centres = lists.centre.as_ptr();
-        in_prefetched_chunks::<REBUILD_GATHER>(
-            self.cells
-                .prefetched_particles(self.cells.neighbours(&c))
-                .map(|cand| cand & INDEX_MASK),
+        let entries = self.cells.neighbours(&c);
+        self.cells.prefetch_heads(entries.clone());
+        self.cells.for_each_chunk::<REBUILD_GATHER>(
+            entries,
+            i as u32,
             |j| prefetch(centres.wrapping_add(j as usize)),
             |chunk| lists.link(i, chunk, &self.cells),
         );
