@@ -585,6 +585,15 @@ impl<const D: usize> CellGrid<D> {
         test(&buf[..k]);
     }
 
+    /// Call `touch` on the first particle of every entry (the sentinel for an empty cell:
+    /// touch may only hint, never read).
+    #[inline(always)]
+    pub fn touch_firsts(&self, entries: Entries<'_>, touch: impl Fn(u32)) {
+        for entry in entries {
+            touch(self.first(entry));
+        }
+    }
+
     /// Hint the cache to fetch the list head of every entry.
     #[inline(always)]
     pub fn prefetch_heads(&self, entries: Entries<'_>) {

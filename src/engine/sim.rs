@@ -554,10 +554,14 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
     /// takes each cell's first two particles without branching on the list's end (+6-10 %
     /// in the 3D cell-mode systems, [`CellGrid::for_each_chunk`]). In 2D the lists are
     /// walked as they are tested: gathering measured 5-10 % slower in the channel and the
-    /// annulus and no faster in the box, with or without the branch-free gather.
+    /// annulus and no faster in the box, with or without the branch-free gather; the record
+    /// of each cell's first particle is prefetched before the walk instead (+5-8 % in the
+    /// N = 1e5 box, channel and annulus within noise).
     #[inline(always)]
     fn scan<const BOUNDARY: bool>(&self, i: usize, entries: Entries<'_>, best: &mut Pending) {
         if D == 2 {
+            self.cells
+                .touch_firsts(entries.clone(), |j| prefetch(self.p.ptr(j as usize)));
             let other = |c: &u32| (c & INDEX_MASK) as usize != i;
             let others = self.cells.particles(entries).filter(other);
             self.test_candidates::<BOUNDARY>(i, others, best);
