@@ -69,7 +69,14 @@ pub struct EventTree {
     /// 4k..4k+3 of level l + 1. The last level holds the leaves.
     groups: Vec<Group>,
     start: Vec<usize>,
+    /// Levels, counted from the leaves (at least the leaves), of [`UNCACHED_GROUPS`] groups
+    /// or more.
+    uncached: usize,
 }
+
+/// A tree level of this many groups (256 KiB, half the L2 cache of one core of the
+/// benchmark machine) or more is taken to live outside the cache between updates.
+const UNCACHED_GROUPS: usize = 4096;
 
 impl EventTree {
     pub fn new(n: usize) -> Self {
@@ -85,9 +92,15 @@ impl EventTree {
             start.push(total);
             total += s.div_ceil(4);
         }
+        let uncached = sizes
+            .iter()
+            .filter(|&&s| s.div_ceil(4) >= UNCACHED_GROUPS)
+            .count()
+            .max(1);
         let mut tree = EventTree {
             groups: vec![Group([EMPTY; 4]); total],
             start,
+            uncached,
         };
         let leaves = tree.leaf_level();
         for i in 0..n {
@@ -192,11 +205,18 @@ impl EventTree {
         (best.particle(), best.hint())
     }
 
-    /// Hint the cache to fetch particle `i`'s leaf, which its next [`EventTree::set`] writes.
+    /// Hint the cache to fetch particle `i`'s leaf group and, on the levels too large to
+    /// stay cached ([`UNCACHED_GROUPS`]), the groups above it: the lines its next
+    /// [`EventTree::set`] reads and writes first (+3-10 % in the 3D benchmark systems of
+    /// 1e5 particles and more, where two or three levels qualify).
     #[inline(always)]
     pub fn prefetch_leaf(&self, i: usize) {
-        let leaves = self.start[self.leaf_level()];
-        super::prefetch(self.groups.as_ptr().wrapping_add(leaves + i / 4));
+        let leaf = self.leaf_level();
+        let mut k = i / 4;
+        for level in (leaf + 1 - self.uncached..=leaf).rev() {
+            super::prefetch(self.groups.as_ptr().wrapping_add(self.start[level] + k));
+            k /= 4;
+        }
     }
 
     /// Subtract `dt` from every stored time (clock rebase); order is unchanged.
