@@ -186,20 +186,37 @@ impl EventTree {
         self.groups[0].0[0].hint()
     }
 
-    /// The likely next event after the root's: the earliest of the root's three siblings on
-    /// the level below (each the earliest of a quarter of the particles), as (particle,
-    /// partner hint); `u32::MAX` if there is none. The true runner-up lies in another quarter
-    /// than the root's in about 3 cases of 4.
+    /// The likely next event after the root's, as (particle, partner hint), `u32::MAX` if
+    /// there is none: the earliest of the root's three siblings on level 1 (each the earliest
+    /// of a quarter of the particles), right in about 3 cases of 4; if `deep` and the tree
+    /// has two uncached levels or more, also of the three siblings on level 2 of the root's
+    /// own quarter, right in about 15 of 16.
     #[inline(always)]
-    pub fn runner_up(&self) -> (u32, u32) {
+    pub fn runner_up(&self, deep: bool) -> (u32, u32) {
         let Some(group) = self.groups.get(1) else {
             return (u32::MAX, u32::MAX);
         };
         let root = self.groups[0].0[0].ids;
         let mut best = EMPTY;
-        for node in group.0 {
-            if node.ids != root && node.time < best.time {
-                best = node;
+        let mut quarter = 0;
+        for (k, node) in group.0.iter().enumerate() {
+            if node.ids == root {
+                quarter = k;
+            } else if node.time < best.time {
+                best = *node;
+            }
+        }
+        if deep && self.uncached >= 2 {
+            if let Some(group) = self
+                .start
+                .get(2)
+                .and_then(|&s| self.groups.get(s + quarter))
+            {
+                for node in group.0 {
+                    if node.ids != root && node.time < best.time {
+                        best = node;
+                    }
+                }
             }
         }
         (best.particle(), best.hint())
@@ -252,6 +269,7 @@ mod tests {
 
     /// The runner-up hint is the earliest particle outside the root's quarter of the leaves
     /// (16 of 64 here), with its partner hint; with no other pending event there is none.
+    /// A small tree has no uncached levels, so `deep` changes nothing.
     #[test]
     fn runner_up_is_the_earliest_in_another_quarter() {
         let mut tree = EventTree::new(64);
@@ -262,14 +280,35 @@ mod tests {
         tree.set(9, 2.0, 8);
         tree.set(40, 3.0, 9);
         assert_eq!(tree.min(), (1.0, 5));
-        assert_eq!(tree.runner_up(), (40, 9));
+        for deep in [false, true] {
+            assert_eq!(tree.runner_up(deep), (40, 9));
+        }
         tree.set(5, 50.0, 7);
         assert_eq!(
-            tree.runner_up(),
+            tree.runner_up(false),
             (40, 9),
             "9 now is the root, in the first quarter"
         );
-        assert_eq!(EventTree::new(3).runner_up(), (u32::MAX, u32::MAX));
+        assert_eq!(EventTree::new(3).runner_up(true), (u32::MAX, u32::MAX));
+    }
+
+    /// In a tree of 65536 leaves (two levels of 4096 groups) the deep guess also looks at
+    /// the root's own quarter, one level down (4096 leaves each): 5000 shares the root's
+    /// quarter but not its sixteenth, and beats 40000 in another quarter; 9, in the root's
+    /// sixteenth, is seen by neither guess.
+    #[test]
+    fn deep_runner_up_looks_inside_the_roots_quarter() {
+        let mut tree = EventTree::new(65536);
+        assert_eq!(tree.uncached, 2);
+        for i in 0..65536 {
+            tree.set(i, 100.0 + i as f64, u32::MAX);
+        }
+        tree.set(5, 1.0, 7);
+        tree.set(9, 1.5, 8);
+        tree.set(5000, 2.0, 9);
+        tree.set(40000, 3.0, 10);
+        assert_eq!(tree.runner_up(true), (5000, 9));
+        assert_eq!(tree.runner_up(false), (40000, 10));
     }
 
     /// Against a linear scan over many sizes (one to three levels, partial groups) and

@@ -328,8 +328,9 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
             let (te, i) = self.tree.min();
             self.prefetch_event(i, self.tree.min_hint());
             // The likely next event's state arrives while this one runs (+3-5 % in the
-            // N = 1e5 boxes, no change in the cache-resident channel and annulus).
-            let (k, hint) = self.tree.runner_up();
+            // N = 1e5 boxes, no change in the cache-resident channel and annulus). The deeper
+            // guess gains 1-2 % in cell mode and loses 1.5 % in list mode (nu = 0.49).
+            let (k, hint) = self.tree.runner_up(self.lists.is_none());
             if (k as usize) < self.n() {
                 self.prefetch_event(k as usize, hint);
             }
