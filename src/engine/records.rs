@@ -46,6 +46,19 @@ impl<const D: usize> Records<D> {
         (self.blocks.as_ptr() as *const Particle<D>).wrapping_add(i)
     }
 
+    /// Hint the cache to fetch record `i` (any `i`): both lines of a 2D record that
+    /// straddles two (every second one: four 48-byte records fill three lines).
+    #[inline(always)]
+    pub fn prefetch(&self, i: usize) {
+        let first = self.ptr(i);
+        super::prefetch(first);
+        if 64 % std::mem::size_of::<Particle<D>>() != 0 {
+            super::prefetch(
+                (first as *const u8).wrapping_add(std::mem::size_of::<Particle<D>>() - 1),
+            );
+        }
+    }
+
     pub fn iter(&self) -> impl DoubleEndedIterator<Item = &Particle<D>> + ExactSizeIterator + '_ {
         (0..self.n).map(move |i| &self[i])
     }

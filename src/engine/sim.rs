@@ -562,7 +562,7 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
     fn scan<const BOUNDARY: bool>(&self, i: usize, entries: Entries<'_>, best: &mut Pending) {
         if D == 2 {
             self.cells
-                .touch_firsts(entries.clone(), |j| prefetch(self.p.ptr(j as usize)));
+                .touch_firsts(entries.clone(), |j| self.p.prefetch(j as usize));
             let other = |c: &u32| (c & INDEX_MASK) as usize != i;
             let others = self.cells.particles(entries).filter(other);
             self.test_candidates::<BOUNDARY>(i, others, best);
@@ -572,7 +572,7 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
         self.cells.for_each_chunk::<GATHER>(
             entries,
             i as u32,
-            |j| prefetch(self.p.ptr(j as usize)),
+            |j| self.p.prefetch(j as usize),
             |chunk| self.test_candidates::<BOUNDARY>(i, chunk.iter().copied(), best),
         );
     }
@@ -640,7 +640,7 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
         if let Some(lists) = &self.lists {
             let list = lists.of(i);
             for &j in list {
-                prefetch(self.p.ptr(j as usize));
+                self.p.prefetch(j as usize);
             }
             // A centre in an interior cell has every listed centre at its plain translate.
             if self.cells.is_interior(&self.cells.coord[i]) {
@@ -678,7 +678,7 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
     #[inline(always)]
     fn prefetch_particle(&self, i: usize) {
         prefetch(self.sched.as_ptr().wrapping_add(i));
-        prefetch(self.p.ptr(i));
+        self.p.prefetch(i);
         prefetch(self.cells.coord.as_ptr().wrapping_add(i));
         self.tree.prefetch_leaf(i);
         if let Some(lists) = &self.lists {
@@ -693,7 +693,7 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
     fn prefetch_neighbourhood(&self, j: usize) {
         if let Some(lists) = &self.lists {
             for &k in lists.of(j) {
-                prefetch(self.p.ptr(k as usize));
+                self.p.prefetch(k as usize);
             }
         }
     }
