@@ -45,14 +45,20 @@ impl<const D: usize> NeighbourLists<D> {
         &self.nbr[base + 1..base + 1 + len]
     }
 
-    /// Hint the cache to fetch `i`'s centre and the first two lines of its list (its length
-    /// and about 30 entries).
+    /// Hint the cache to fetch `i`'s centre and the first two lines of its list.
     #[inline(always)]
     pub fn prefetch(&self, i: usize) {
+        self.prefetch_list(i);
+        super::prefetch(self.centre.as_ptr().wrapping_add(i));
+    }
+
+    /// Hint the cache to fetch the first two lines of `i`'s list (its length and about 30
+    /// entries).
+    #[inline(always)]
+    fn prefetch_list(&self, i: usize) {
         let base = self.nbr.as_ptr().wrapping_add(i * self.cap);
         super::prefetch(base);
         super::prefetch(base.wrapping_add(16));
-        super::prefetch(self.centre.as_ptr().wrapping_add(i));
     }
 
     /// Put `j` on `i`'s list, doubling every list's capacity when `i`'s is full (rare: the
@@ -93,8 +99,12 @@ impl<const D: usize> NeighbourLists<D> {
         }
     }
 
-    /// Take `i` off its neighbours' lists and empty its own.
+    /// Take `i` off its neighbours' lists and empty its own. The neighbours' lists are
+    /// fetched all at once first, instead of one miss after another.
     pub fn unlink(&mut self, i: usize) {
+        for &j in self.of(i) {
+            self.prefetch_list(j as usize);
+        }
         for k in 0..self.of(i).len() {
             let j = self.of(i)[k] as usize;
             self.remove(j, i);
