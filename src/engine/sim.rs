@@ -60,23 +60,87 @@ struct Crossing {
 /// pending pair or wall event, its next cell crossing and the time of its last collision,
 /// kept in one record: one cache line instead of three arrays (+2-3 % collisions/s in every
 /// benchmark system; each event lands on a particle whose state is out of the cache).
+/// Packed into 32 bytes, aligned, so that no record straddles two lines (48 bytes before:
+/// +2-5 % in the boxes, the channel and the quadrant, box2d 0.996e6 -> 1.025e6): `tag`
+/// holds the partner's collision count modulo 2^29 (a pair event) or the wall (a wall
+/// event) in its low bits, the crossing's axis and direction in the top three.
 #[derive(Clone, Copy, Debug)]
+#[repr(C, align(32))]
 struct Schedule {
-    pair: Pending,
-    cross: Crossing,
+    pair_time: f64,
+    cross_time: f64,
     last_coll: f64,
+    partner: u32,
+    tag: u32,
 }
 
+/// The bits of [`Schedule::tag`] that hold a collision count or a wall.
+const COUNT_MASK: u32 = (1 << 29) - 1;
+const AXIS_SHIFT: u32 = 29;
+const UP_BIT: u32 = 1 << 31;
+
 impl Schedule {
+    const IDLE: Schedule = Schedule {
+        pair_time: f64::INFINITY,
+        cross_time: f64::INFINITY,
+        last_coll: f64::NEG_INFINITY,
+        partner: NONE,
+        tag: NO_WALL as u32 | UP_BIT,
+    };
+
     /// The particle's next event for the tree: the earlier of its pair-or-wall event and its
     /// crossing, with the pair partner as the hint (NONE for a crossing or a wall).
     #[inline(always)]
     fn next(&self) -> (f64, u32) {
-        if self.cross.time <= self.pair.time {
-            (self.cross.time, NONE)
+        if self.cross_time <= self.pair_time {
+            (self.cross_time, NONE)
         } else {
-            (self.pair.time, self.pair.partner)
+            (self.pair_time, self.partner)
         }
+    }
+
+    /// The pending pair or wall event (its partner count modulo 2^29).
+    #[inline(always)]
+    fn pair(&self) -> Pending {
+        let low = self.tag & COUNT_MASK;
+        Pending {
+            time: self.pair_time,
+            partner: self.partner,
+            partner_count: low,
+            wall: if self.partner == NONE {
+                low as u8
+            } else {
+                NO_WALL
+            },
+        }
+    }
+
+    #[inline(always)]
+    fn set_pair(&mut self, p: Pending) {
+        let low = if p.partner == NONE {
+            p.wall as u32
+        } else {
+            p.partner_count & COUNT_MASK
+        };
+        self.pair_time = p.time;
+        self.partner = p.partner;
+        self.tag = (self.tag & !COUNT_MASK) | low;
+    }
+
+    #[inline(always)]
+    fn cross(&self) -> Crossing {
+        Crossing {
+            time: self.cross_time,
+            axis: ((self.tag >> AXIS_SHIFT) & 3) as u8,
+            up: self.tag & UP_BIT != 0,
+        }
+    }
+
+    #[inline(always)]
+    fn set_cross(&mut self, c: Crossing) {
+        self.cross_time = c.time;
+        self.tag =
+            (self.tag & COUNT_MASK) | (c.axis as u32) << AXIS_SHIFT | if c.up { UP_BIT } else { 0 };
     }
 }
 
@@ -255,23 +319,7 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
                     partner: NONE,
                 })
                 .collect(),
-            sched: vec![
-                Schedule {
-                    pair: Pending {
-                        time: f64::INFINITY,
-                        partner: NONE,
-                        partner_count: 0,
-                        wall: NO_WALL,
-                    },
-                    cross: Crossing {
-                        time: f64::INFINITY,
-                        axis: 0,
-                        up: true,
-                    },
-                    last_coll: f64::NEG_INFINITY,
-                };
-                n
-            ],
+            sched: vec![Schedule::IDLE; n],
             cells,
             lists: None,
             tree: EventTree::new(n),
@@ -346,9 +394,7 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
             }
             self.t = te;
             self.counters.events += 1;
-            let Schedule {
-                pair: p, cross: c, ..
-            } = self.sched[i];
+            let (p, c) = (self.sched[i].pair(), self.sched[i].cross());
             if c.time <= p.time {
                 if self.lists.is_some() {
                     self.rebuild_list(i);
@@ -357,7 +403,9 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
                 }
             } else if p.partner != NONE {
                 let j = p.partner as usize;
-                if self.p[j].count != p.partner_count {
+                // Counts modulo 2^29: a stale event would pass only if its partner had
+                // collided a multiple of 5.4e8 times since the prediction.
+                if self.p[j].count & COUNT_MASK != p.partner_count {
                     self.counters.stale += 1;
                     self.drift(i);
                     self.predict(i);
@@ -388,14 +436,15 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
         }
         let shift = self.cells.step(i, axis, up);
         self.p[i].r[axis] += shift;
-        self.sched[i].cross = self.next_crossing(i);
-        let mut best = self.sched[i].pair;
+        let cross = self.next_crossing(i);
+        self.sched[i].set_cross(cross);
+        let mut best = self.sched[i].pair();
         self.scan_entries(
             i,
             self.cells.slab(&self.cells.coord[i], axis, up),
             &mut best,
         );
-        self.sched[i].pair = best;
+        self.sched[i].set_pair(best);
         self.schedule(i);
     }
 
@@ -651,8 +700,8 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
         } else {
             self.scan_entries(i, self.cells.neighbours(&self.cells.coord[i]), &mut best);
         }
-        self.sched[i].pair = best;
-        self.sched[i].cross = cross;
+        self.sched[i].set_pair(best);
+        self.sched[i].set_cross(cross);
         self.schedule(i);
     }
 
@@ -713,8 +762,8 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
         let dt = self.t;
         for i in 0..self.n() {
             self.p[i].t = 0.0;
-            self.sched[i].pair.time -= dt;
-            self.sched[i].cross.time -= dt;
+            self.sched[i].pair_time -= dt;
+            self.sched[i].cross_time -= dt;
             self.sched[i].last_coll -= dt;
         }
         self.tree.shift(dt);
@@ -751,7 +800,7 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
         self.id = order.iter().map(|&o| self.id[o as usize]).collect();
         for i in 0..n {
             self.p[i].partner = remap(self.p[i].partner);
-            self.sched[i].pair.partner = remap(self.sched[i].pair.partner);
+            self.sched[i].partner = remap(self.sched[i].partner);
         }
         self.cells.clear();
         for i in (0..n).rev() {
@@ -884,6 +933,50 @@ impl<const D: usize> Sim<D, Free, NoWalls> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The packed schedule is 32 bytes, and each part reads back as written whatever the
+    /// other holds: pair and wall events (a count above 2^29 keeps its low bits), crossings
+    /// along every axis in both directions.
+    #[test]
+    fn schedule_packs_and_unpacks() {
+        assert_eq!(std::mem::size_of::<Schedule>(), 32);
+        let mut s = Schedule::IDLE;
+        for (axis, up) in [(0, true), (1, false), (2, true), (2, false)] {
+            let cross = Crossing {
+                time: 1.5,
+                axis,
+                up,
+            };
+            for pair in [
+                Pending {
+                    time: 2.5,
+                    partner: 7,
+                    partner_count: (1 << 30) + 12345,
+                    wall: NO_WALL,
+                },
+                Pending {
+                    time: 3.5,
+                    partner: NONE,
+                    partner_count: 0,
+                    wall: 3,
+                },
+            ] {
+                s.set_pair(pair);
+                s.set_cross(cross);
+                let (p, c) = (s.pair(), s.cross());
+                assert_eq!((c.time, c.axis, c.up), (1.5, axis, up));
+                assert_eq!(
+                    (p.time, p.partner, p.wall),
+                    (pair.time, pair.partner, pair.wall)
+                );
+                if pair.partner != NONE {
+                    assert_eq!(p.partner_count, pair.partner_count & COUNT_MASK);
+                }
+                s.set_cross(cross);
+                assert_eq!(s.pair().partner, pair.partner);
+            }
+        }
+    }
 
     /// The magic-number bit spreads put bit b of a coordinate at bit b D, as the plain
     /// bit-by-bit interleave does, for 21-bit coordinates.
