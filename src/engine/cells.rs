@@ -2,13 +2,12 @@
 //! with a doubly linked list of the particles whose centres lie inside. Lists end in a
 //! sentinel particle whose successor is itself, and neighbour entries beyond the end of a
 //! non-periodic grid name a sentinel cell that is always empty, so a walk can follow links
-//! without testing for their end first. Neighbour cells and the
-//! slabs of new neighbours entered at a crossing are precomputed per cell, so the hot path only
-//! walks index arrays. Periodic axes wrap; the others end at the walls, except in the quadrant
-//! domain, where the faces x = 0 and y = 0 are rotating seams: the cells beyond a seam are
-//! the real cells along the other seam seen through a 90-degree rotation about the z axis
-//! (Hirshfeld & Rapaport 1998), and a neighbour-table entry carries that rotation in its top
-//! two bits.
+//! without testing for their end first. Neighbour cells and the slabs of new neighbours entered
+//! at a crossing are precomputed per cell, so the hot path only walks index arrays. Periodic
+//! axes wrap; the others end at the walls, except in the quadrant domain, where the faces
+//! x = 0 and y = 0 are rotating seams: the cells beyond a seam are the real cells along the
+//! other seam seen through a 90-degree rotation about the z axis (Hirshfeld & Rapaport
+//! 1998), and a neighbour-table entry carries that rotation in its top two bits.
 
 use super::{vec_bytes, Vect};
 
@@ -301,9 +300,8 @@ impl<const D: usize> CellGrid<D> {
     }
 
     /// The cell at `base + offset`, wrapped, or the sentinel cell outside a non-periodic
-    /// grid. In the
-    /// quadrant, a cell beyond a seam is the real cell it is the rotated image of, tagged
-    /// with the rotation that carries that cell's particles there.
+    /// grid. In the quadrant, a cell beyond a seam is the real cell it is the rotated image
+    /// of, tagged with the rotation that carries that cell's particles there.
     fn offset_cell(&self, base: &[i32; D], off: &[i32; D]) -> u32 {
         let mut c: [i32; D] = std::array::from_fn(|a| base[a] + off[a]);
         let mut rot = Rotation::Identity;
@@ -562,7 +560,7 @@ impl<const D: usize> CellGrid<D> {
                 k = 0;
             }
             let tag = entry & !CELL_MASK;
-            let first = self.head[(entry & CELL_MASK) as usize];
+            let first = self.first(entry);
             touch(first);
             buf[k] = first | tag;
             k += (first != end && first != skip) as usize;
