@@ -267,6 +267,13 @@ fn grid<const D: usize>(
 /// (N = 5e4-1.08e5, lattice start): at nu = 0.35 lists run 0.78x the cells' rate, at 0.42
 /// 1.08x, at 0.49 1.25-1.33x; shells of 0.1-1.0 gave 1.8e5-3.6e5 collisions/s at nu = 0.49,
 /// best at 0.6. In 2D the lists lost at every shell tried (0.1-1.0, nu = 0.4).
+///
+/// Re-measured at 6.5e5 collisions/s (2026-12-14). In the benchmark's 10 collisions per
+/// particle after an FCC start, wider shells ran faster: 6.9e5 at 0.947. Past 0.98 the rate
+/// fell to 4.5e5, because the lists then reach the lattice's third shell at 1.988 and their
+/// mean length jumps from 18 to 42. Over a run 8 times longer, the lattice melts. The lists at
+/// 0.947 then grow to 22 entries, and that shell runs at 5.4e5 against 6.4e5 at 0.6. The wider
+/// shell's gain belongs to the unmelted lattice, so 0.6 stays.
 const LIST_MIN_NU: f64 = 0.4;
 const LIST_SHELL: f64 = 0.6;
 
