@@ -45,20 +45,21 @@ impl<const D: usize> NeighbourLists<D> {
         &self.nbr[base + 1..base + 1 + len]
     }
 
-    /// Hint the cache to fetch `i`'s centre and the first two lines of its list.
+    /// Hint the cache to fetch `i`'s centre and the first line of its list.
     #[inline(always)]
     pub fn prefetch(&self, i: usize) {
         self.prefetch_list(i);
         super::prefetch(self.centre.as_ptr().wrapping_add(i));
     }
 
-    /// Hint the cache to fetch the first two lines of `i`'s list (its length and about 30
-    /// entries).
+    /// Hint the cache to fetch the first line of `i`'s list: its length and 15 entries,
+    /// enough for most lists (13-14 entries on average at nu = 0.49 with the shell of 0.6).
+    /// Fetching the second line as well measured 2-3 % slower at nu = 0.49, both right after
+    /// the FCC start and once it has melted: an event issues about two dozen prefetches, and
+    /// the second line is seldom read.
     #[inline(always)]
     fn prefetch_list(&self, i: usize) {
-        let base = self.nbr.as_ptr().wrapping_add(i * self.cap);
-        super::prefetch(base);
-        super::prefetch(base.wrapping_add(16));
+        super::prefetch(self.nbr.as_ptr().wrapping_add(i * self.cap));
     }
 
     /// Put `j` on `i`'s list, doubling every list's capacity when `i`'s is full (rare: the
