@@ -32,12 +32,14 @@ pub fn exit_circle_time(b: f64, a: f64, c: f64) -> f64 {
     }
     let disc = (b * b - a * c).max(0.0);
     let s = disc.sqrt();
-    if b <= 0.0 {
-        (-b + s) / a
-    } else {
-        // -b - s < 0 here, c < 0: positive root without cancellation.
-        c / (-b - s)
-    }
+    // (-b + s) / a for b <= 0; for b > 0, -b - s < 0 and c < 0: the positive root without
+    // cancellation, c / (-b - s). Selected, then divided once: the sign of b is close to
+    // random (a particle's heading relative to its list centre), so a branch on it
+    // mispredicted.
+    let outward = b > 0.0;
+    let num = if outward { c } else { -b + s };
+    let den = if outward { -b - s } else { a };
+    num / den
 }
 
 /// Time until a point outside the circle of radius `R` (c = p2 - R^2 >= 0) moving inward
@@ -167,5 +169,31 @@ mod tests {
     fn circle_exit_from_centre() {
         assert!((exit_circle_time(0.0, 1.0, -1.0) - 1.0).abs() < 1e-15);
         assert!((exit_circle_time(0.5, 1.0, -0.75) - 0.5).abs() < 1e-15);
+    }
+
+    /// The selected-then-divided exit root gives the same bits as the branching form it
+    /// replaced, over random points inside the circle (c < 0) moving in and out, close to
+    /// the edge and far from it, and at b = 0 and b = -0.
+    #[test]
+    fn branch_free_exit_matches_branching_form() {
+        let branching = |b: f64, a: f64, c: f64| {
+            let s = (b * b - a * c).max(0.0).sqrt();
+            if b <= 0.0 {
+                (-b + s) / a
+            } else {
+                c / (-b - s)
+            }
+        };
+        let mut next = crate::engine::test_lcg(11);
+        let mut unit = move || (next() >> 11) as f64 / (1u64 << 53) as f64;
+        let mut cases = vec![(0.0, 1.0, -1.0), (-0.0, 2.0, -0.5), (1e-300, 1.0, -1e-300)];
+        for _ in 0..100_000 {
+            let scale = 10f64.powf(-12.0 * unit());
+            cases.push((2.0 * unit() - 1.0, 0.01 + 2.0 * unit(), -unit() * scale));
+        }
+        for (b, a, c) in cases {
+            let t = exit_circle_time(b, a, c);
+            assert_eq!(t.to_bits(), branching(b, a, c).to_bits(), "{b} {a} {c}");
+        }
     }
 }
