@@ -63,8 +63,8 @@ impl<const D: usize> NeighbourLists<D> {
     }
 
     /// Put `j` on `i`'s list, doubling every list's capacity when `i`'s is full (rare: the
-    /// lists hold about 10 at nu = 0.49, and the layout is rebuilt the same way every time,
-    /// so runs stay deterministic).
+    /// lists hold 13-14 entries on average at nu = 0.49 and 20 at most seen, and the layout
+    /// is rebuilt the same way every time, so runs stay deterministic).
     pub fn push(&mut self, i: usize, j: usize) {
         if self.nbr[i * self.cap] as usize + 1 == self.cap {
             self.grow();
