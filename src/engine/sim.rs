@@ -688,9 +688,7 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
         };
         if let Some(lists) = &self.lists {
             let list = lists.of(i);
-            for &j in list {
-                self.p.prefetch(j as usize);
-            }
+            self.prefetch_neighbourhood(i);
             // A centre in an interior cell has every listed centre at its plain translate.
             if self.cells.is_interior(&self.cells.coord[i]) {
                 self.test_candidates::<false>(i, list.iter().copied(), &mut best);
@@ -735,9 +733,11 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
         }
     }
 
-    /// List mode: hint the cache to fetch the records of `j`'s listed neighbours, so that
-    /// they arrive while `i`'s coming prediction runs (+6 % at nu = 0.49; prefetching the
-    /// list heads of `j`'s cells in cell mode measured no faster).
+    /// List mode: hint the cache to fetch the records of `j`'s listed neighbours, all at
+    /// once before `j`'s prediction tests them. At a collision it is issued for the partner
+    /// before the first particle's prediction, so they arrive while that one runs (+6 % at
+    /// nu = 0.49; prefetching the list heads of `j`'s cells in cell mode measured no
+    /// faster).
     #[inline(always)]
     fn prefetch_neighbourhood(&self, j: usize) {
         if let Some(lists) = &self.lists {
