@@ -56,6 +56,14 @@ struct Crossing {
     up: bool,
 }
 
+impl Crossing {
+    const NEVER: Crossing = Crossing {
+        time: f64::INFINITY,
+        axis: 0,
+        up: true,
+    };
+}
+
 /// What an event of one particle reads and writes besides its [`Particle`] record: its
 /// pending pair or wall event, its next cell crossing and the time of its last collision,
 /// kept in one record: one cache line instead of three arrays (+2-3 % collisions/s in every
@@ -554,6 +562,22 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
             .unwrap_or(Rotation::Identity)
     }
 
+    /// List mode: whether `i`, flying freely from now, is still inside its shell (the
+    /// sphere of radius s / 2 about its centre) at time `t`. The sphere is convex, so it
+    /// then stays inside until `t`, and its exit need not be computed: the event at `t`
+    /// predicts afresh. The margin keeps a path that grazes the shell at `t` on the side
+    /// of computing the exit, whatever the round-off of either form.
+    #[inline(always)]
+    fn in_shell_at(&self, i: usize, t: f64) -> bool {
+        let Some(lists) = &self.lists else {
+            return false;
+        };
+        let p = &self.p[i];
+        let d = p.r + p.v * (t - self.t) - lists.centre[i];
+        let h = 0.5 * lists.shell;
+        d.norm_squared() < h * h * (1.0 - 1e-9)
+    }
+
     fn next_crossing(&self, i: usize) -> Crossing {
         let mut best = Crossing {
             time: f64::INFINITY,
@@ -678,7 +702,6 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
 
     /// Full prediction for `i`, which must be at the current time.
     fn predict(&mut self, i: usize) {
-        let cross = self.next_crossing(i);
         let (tw, wall) = self.walls.predict(&self.stream, &self.p[i].r, &self.p[i].v);
         let mut best = Pending {
             time: self.t + tw,
@@ -686,7 +709,7 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
             partner_count: 0,
             wall,
         };
-        if let Some(lists) = &self.lists {
+        let cross = if let Some(lists) = &self.lists {
             let list = lists.of(i);
             self.prefetch_neighbourhood(i);
             // A centre in an interior cell has every listed centre at its plain translate.
@@ -695,9 +718,16 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
             } else {
                 self.test_candidates::<true>(i, list.iter().copied(), &mut best);
             }
+            if self.in_shell_at(i, best.time) {
+                Crossing::NEVER
+            } else {
+                self.next_crossing(i)
+            }
         } else {
+            let cross = self.next_crossing(i);
             self.scan_entries(i, self.cells.neighbours(&self.cells.coord[i]), &mut best);
-        }
+            cross
+        };
         self.sched[i].set_pair(best);
         self.sched[i].set_cross(cross);
         self.schedule(i);
