@@ -17,6 +17,8 @@ pub struct NeighbourLists<const D: usize> {
     cap: usize,
     nbr: Vec<u32>,
     pub centre: Vec<Vect<D>>,
+    /// During a re-link: the particle's old neighbours not yet found in reach again.
+    old: Vec<u32>,
 }
 
 impl<const D: usize> NeighbourLists<D> {
@@ -28,6 +30,7 @@ impl<const D: usize> NeighbourLists<D> {
             cap,
             nbr: vec![0; centre.len() * cap],
             centre,
+            old: Vec::new(),
         }
     }
 
@@ -76,7 +79,8 @@ impl<const D: usize> NeighbourLists<D> {
     }
 
     /// Link `i` with every candidate other than itself whose centre lies within reach of
-    /// its own (minimum image through `grid`).
+    /// its own (minimum image through `grid`). During a re-link an old neighbour found
+    /// again is already on its list and keeps its place there.
     pub fn link(&mut self, i: usize, candidates: &[u32], grid: &CellGrid<D>) {
         let reach2 = self.reach2();
         let ci = self.centre[i];
@@ -84,9 +88,42 @@ impl<const D: usize> NeighbourLists<D> {
             let j = j as usize;
             if j != i && grid.min_image(self.centre[j] - ci).norm_squared() < reach2 {
                 self.push(i, j);
-                self.push(j, i);
+                match self.old.iter().position(|&k| k as usize == j) {
+                    Some(k) => {
+                        self.old.swap_remove(k);
+                    }
+                    None => self.push(j, i),
+                }
             }
         }
+    }
+
+    /// Start re-linking `i` about a new centre: its list is emptied and its old neighbours
+    /// set aside, so that [`NeighbourLists::link`] touches only the lists of the particles
+    /// that come into reach, and [`NeighbourLists::finish_relink`] only of those that leave.
+    /// A particle moves s / 2 between re-links, and most of its neighbours stay: taking it
+    /// off every old neighbour's list and putting it back measured 3 % slower at nu = 0.49
+    /// (6.76e5 against 6.96e5 collisions/s).
+    pub fn begin_relink(&mut self, i: usize) {
+        let base = i * self.cap;
+        let len = self.nbr[base] as usize;
+        self.old.clear();
+        self.old
+            .extend_from_slice(&self.nbr[base + 1..base + 1 + len]);
+        self.nbr[base] = 0;
+    }
+
+    /// Take `i` off the lists of its old neighbours that are out of reach of its new centre.
+    /// Their lists are fetched all at once first, instead of one miss after another.
+    pub fn finish_relink(&mut self, i: usize) {
+        for &j in &self.old {
+            self.prefetch_list(j as usize);
+        }
+        for k in 0..self.old.len() {
+            let j = self.old[k] as usize;
+            self.remove(j, i);
+        }
+        self.old.clear();
     }
 
     /// Take `j` off `i`'s list (the last entry takes its place).
@@ -98,19 +135,6 @@ impl<const D: usize> NeighbourLists<D> {
             list[k] = list[len - 1];
             self.nbr[base] -= 1;
         }
-    }
-
-    /// Take `i` off its neighbours' lists and empty its own. The neighbours' lists are
-    /// fetched all at once first, instead of one miss after another.
-    pub fn unlink(&mut self, i: usize) {
-        for &j in self.of(i) {
-            self.prefetch_list(j as usize);
-        }
-        for k in 0..self.of(i).len() {
-            let j = self.of(i)[k] as usize;
-            self.remove(j, i);
-        }
-        self.nbr[i * self.cap] = 0;
     }
 
     fn grow(&mut self) {
@@ -164,5 +188,53 @@ mod tests {
         l.permute(&[2, 0, 1], &[1, 2, 0]);
         assert_eq!(l.of(2), &[0, 1]);
         assert_eq!(l.of(1).len(), 39);
+    }
+
+    /// A re-link about a moved centre leaves every list holding exactly the particles in
+    /// reach of the new centres, as a build from scratch does, across the periodic wrap.
+    #[test]
+    fn relink_matches_a_fresh_build() {
+        use crate::engine::random::{open_unit, rng_from_seed};
+        let side = 8.0;
+        let n = 300;
+        let grid = CellGrid::<3>::new(
+            Vect::<3>::zeros(),
+            Vect::<3>::repeat(side),
+            [true; 3],
+            1.5,
+            1.5,
+            n,
+        );
+        let mut rng = rng_from_seed(7);
+        let mut centre: Vec<Vect<3>> = (0..n)
+            .map(|_| Vect::<3>::from_fn(|_, _| side * open_unit(&mut rng)))
+            .collect();
+        let all: Vec<u32> = (0..n as u32).collect();
+        let build = |centre: &[Vect<3>]| {
+            let mut l = NeighbourLists::new(0.5, centre.to_vec());
+            for i in 0..n {
+                l.link(i, &all[i + 1..], &grid);
+            }
+            l
+        };
+        let sorted = |l: &NeighbourLists<3>, i: usize| {
+            let mut v = l.of(i).to_vec();
+            v.sort_unstable();
+            v
+        };
+        let mut lists = build(&centre);
+        for step in 0..200 {
+            let i = step * 7 % n;
+            let d = Vect::<3>::from_fn(|_, _| 0.5 * open_unit(&mut rng) - 0.25);
+            centre[i] = (centre[i] + d).map(|x| x.rem_euclid(side));
+            lists.begin_relink(i);
+            lists.centre[i] = centre[i];
+            lists.link(i, &all, &grid);
+            lists.finish_relink(i);
+        }
+        let fresh = build(&centre);
+        for i in 0..n {
+            assert_eq!(sorted(&lists, i), sorted(&fresh, i), "list of {i}");
+        }
     }
 }

@@ -469,7 +469,7 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
         };
         self.cells.wrap_position(&mut self.p[i].r);
         let ri = self.p[i].r;
-        lists.unlink(i);
+        lists.begin_relink(i);
         lists.centre[i] = ri;
         let c = self.cells.locate(&ri);
         self.cells.relocate(i, c);
@@ -483,6 +483,7 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
             |j| prefetch(centres.wrapping_add(j as usize)),
             |chunk| lists.link(i, chunk, &self.cells),
         );
+        lists.finish_relink(i);
         self.predict(i);
     }
 
