@@ -592,6 +592,15 @@ impl<const D: usize> CellGrid<D> {
         }
     }
 
+    /// Hint the cache to fetch the link of the first particle of every entry, so that the
+    /// walks of [`CellGrid::for_each_chunk`] along the cells' lists start from the cache.
+    #[inline(always)]
+    pub fn prefetch_links(&self, entries: Entries<'_>) {
+        for entry in entries {
+            super::prefetch(self.next.as_ptr().wrapping_add(self.first(entry) as usize));
+        }
+    }
+
     /// Hint the cache to fetch the list head of every entry.
     #[inline(always)]
     pub fn prefetch_heads(&self, entries: Entries<'_>) {

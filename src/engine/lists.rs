@@ -79,14 +79,17 @@ impl<const D: usize> NeighbourLists<D> {
     }
 
     /// Link `i` with every candidate other than itself whose centre lies within reach of
-    /// its own (minimum image through `grid`). During a re-link an old neighbour found
-    /// again is already on its list and keeps its place there.
-    pub fn link(&mut self, i: usize, candidates: &[u32], grid: &CellGrid<D>) {
+    /// its own (minimum image through `grid` if `wrap`: candidates from the cells about an
+    /// interior cell are plain translates). During a re-link an old neighbour found again
+    /// is already on its list and keeps its place there.
+    pub fn link(&mut self, i: usize, candidates: &[u32], grid: &CellGrid<D>, wrap: bool) {
         let reach2 = self.reach2();
         let ci = self.centre[i];
         for &j in candidates {
             let j = j as usize;
-            if j != i && grid.min_image(self.centre[j] - ci).norm_squared() < reach2 {
+            let d = self.centre[j] - ci;
+            let d = if wrap { grid.min_image(d) } else { d };
+            if j != i && d.norm_squared() < reach2 {
                 self.push(i, j);
                 match self.old.iter().position(|&k| k as usize == j) {
                     Some(k) => {
@@ -213,7 +216,7 @@ mod tests {
         let build = |centre: &[Vect<3>]| {
             let mut l = NeighbourLists::new(0.5, centre.to_vec());
             for i in 0..n {
-                l.link(i, &all[i + 1..], &grid);
+                l.link(i, &all[i + 1..], &grid, true);
             }
             l
         };
@@ -229,7 +232,7 @@ mod tests {
             centre[i] = (centre[i] + d).map(|x| x.rem_euclid(side));
             lists.begin_relink(i);
             lists.centre[i] = centre[i];
-            lists.link(i, &all, &grid);
+            lists.link(i, &all, &grid, true);
             lists.finish_relink(i);
         }
         let fresh = build(&centre);

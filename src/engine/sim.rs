@@ -476,12 +476,14 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
         // List mode has no quadrant seams, so the entries carry no rotation tag.
         let centres = lists.centre.as_ptr();
         let entries = self.cells.neighbours(&c);
+        let wrap = !self.cells.is_interior(&c);
         self.cells.prefetch_heads(entries.clone());
+        self.cells.prefetch_links(entries.clone());
         self.cells.for_each_chunk::<REBUILD_GATHER>(
             entries,
             i as u32,
             |j| prefetch(centres.wrapping_add(j as usize)),
-            |chunk| lists.link(i, chunk, &self.cells),
+            |chunk| lists.link(i, chunk, &self.cells, wrap),
         );
         lists.finish_relink(i);
         self.predict(i);
@@ -949,7 +951,7 @@ impl<const D: usize> Sim<D, Free, NoWalls> {
                 .map(|c| c & INDEX_MASK)
                 .filter(|&j| j as usize > i)
                 .collect();
-            lists.link(i, &later, &grid);
+            lists.link(i, &later, &grid, true);
         }
         self.cells = grid;
         self.lists = Some(lists);
