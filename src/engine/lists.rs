@@ -17,8 +17,10 @@ pub struct NeighbourLists<const D: usize> {
     cap: usize,
     nbr: Vec<u32>,
     pub centre: Vec<Vect<D>>,
-    /// During a re-link: the particle's old neighbours not yet found in reach again.
+    /// During a re-link: the particle's old neighbours not yet found in reach again, and
+    /// the particles newly in reach, whose lists it joins at the end.
     old: Vec<u32>,
+    fresh: Vec<u32>,
 }
 
 impl<const D: usize> NeighbourLists<D> {
@@ -31,6 +33,7 @@ impl<const D: usize> NeighbourLists<D> {
             nbr: vec![0; centre.len() * cap],
             centre,
             old: Vec::new(),
+            fresh: Vec::new(),
         }
     }
 
@@ -80,8 +83,9 @@ impl<const D: usize> NeighbourLists<D> {
 
     /// Link `i` with every candidate other than itself whose centre lies within reach of
     /// its own (minimum image through `grid` if `wrap`: candidates from the cells about an
-    /// interior cell are plain translates). During a re-link an old neighbour found again
-    /// is already on its list and keeps its place there.
+    /// interior cell are plain translates). An old neighbour found again (during a re-link)
+    /// is already on its list and keeps its place there; `i` joins the lists of the others
+    /// in [`NeighbourLists::finish_relink`], which must follow.
     pub fn link(&mut self, i: usize, candidates: &[u32], grid: &CellGrid<D>, wrap: bool) {
         let reach2 = self.reach2();
         let ci = self.centre[i];
@@ -95,7 +99,7 @@ impl<const D: usize> NeighbourLists<D> {
                     Some(k) => {
                         self.old.swap_remove(k);
                     }
-                    None => self.push(j, i),
+                    None => self.fresh.push(j as u32),
                 }
             }
         }
@@ -116,16 +120,22 @@ impl<const D: usize> NeighbourLists<D> {
         self.nbr[base] = 0;
     }
 
-    /// Take `i` off the lists of its old neighbours that are out of reach of its new centre.
-    /// Their lists are fetched all at once first, instead of one miss after another.
+    /// Put `i` on the lists of the particles newly in reach of its centre and take it off
+    /// those of its old neighbours out of reach. Their lists are fetched all at once first,
+    /// instead of one miss after another.
     pub fn finish_relink(&mut self, i: usize) {
-        for &j in &self.old {
+        for &j in self.fresh.iter().chain(&self.old) {
             self.prefetch_list(j as usize);
+        }
+        for k in 0..self.fresh.len() {
+            let j = self.fresh[k] as usize;
+            self.push(j, i);
         }
         for k in 0..self.old.len() {
             let j = self.old[k] as usize;
             self.remove(j, i);
         }
+        self.fresh.clear();
         self.old.clear();
     }
 
@@ -217,6 +227,7 @@ mod tests {
             let mut l = NeighbourLists::new(0.5, centre.to_vec());
             for i in 0..n {
                 l.link(i, &all[i + 1..], &grid, true);
+                l.finish_relink(i);
             }
             l
         };

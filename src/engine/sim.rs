@@ -952,6 +952,7 @@ impl<const D: usize> Sim<D, Free, NoWalls> {
                 .filter(|&j| j as usize > i)
                 .collect();
             lists.link(i, &later, &grid, true);
+            lists.finish_relink(i);
         }
         self.cells = grid;
         self.lists = Some(lists);
