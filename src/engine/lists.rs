@@ -9,11 +9,15 @@
 use super::cells::CellGrid;
 use super::{vec_bytes, Vect};
 
+/// The bit of a list's first word that marks an interior centre cell.
+const INTERIOR: u32 = 1 << 31;
+
 #[derive(Clone, Debug)]
 pub struct NeighbourLists<const D: usize> {
     /// Shell width s: lists reach 1 + s, a particle rebuilds on moving s / 2 from its centre.
     pub shell: f64,
-    /// Slots per particle: `nbr[i * cap]` holds the length of i's list, the entries follow.
+    /// Slots per particle: `nbr[i * cap]` holds the length of i's list and, in its top
+    /// bit ([`INTERIOR`]), whether its centre's cell is interior; the entries follow.
     cap: usize,
     nbr: Vec<u32>,
     pub centre: Vec<Vect<D>>,
@@ -47,8 +51,17 @@ impl<const D: usize> NeighbourLists<D> {
     #[inline(always)]
     pub fn of(&self, i: usize) -> &[u32] {
         let base = i * self.cap;
-        let len = self.nbr[base] as usize;
+        let len = (self.nbr[base] & !INTERIOR) as usize;
         &self.nbr[base + 1..base + 1 + len]
+    }
+
+    /// Whether `i`'s centre lies in an interior cell, so that every listed centre is at its
+    /// plain translate ([`CellGrid::is_interior`]). Kept in the list's first word, which a
+    /// prediction reads anyway, instead of read from the cell coordinates: one line less
+    /// per particle and event (+3 % at nu = 0.49, 7.17e5 -> 7.40e5 collisions/s).
+    #[inline(always)]
+    pub fn interior(&self, i: usize) -> bool {
+        self.nbr[i * self.cap] & INTERIOR != 0
     }
 
     /// Hint the cache to fetch `i`'s centre and the first line of its list.
@@ -72,11 +85,11 @@ impl<const D: usize> NeighbourLists<D> {
     /// lists hold 13-14 entries on average at nu = 0.49 and 20 at most seen, and the layout
     /// is rebuilt the same way every time, so runs stay deterministic).
     pub fn push(&mut self, i: usize, j: usize) {
-        if self.nbr[i * self.cap] as usize + 1 == self.cap {
+        if self.of(i).len() + 1 == self.cap {
             self.grow();
         }
         let base = i * self.cap;
-        let len = self.nbr[base] as usize;
+        let len = self.of(i).len();
         self.nbr[base + 1 + len] = j as u32;
         self.nbr[base] += 1;
     }
@@ -105,7 +118,8 @@ impl<const D: usize> NeighbourLists<D> {
         }
     }
 
-    /// Start re-linking `i` about a new centre: its list is emptied and its old neighbours
+    /// Start re-linking `i` about a new centre: its list is emptied (its interior mark
+    /// cleared, [`NeighbourLists::set_interior`]) and its old neighbours
     /// set aside, so that [`NeighbourLists::link`] touches only the lists of the particles
     /// that come into reach, and [`NeighbourLists::finish_relink`] only of those that leave.
     /// A particle moves s / 2 between re-links, and most of its neighbours stay: taking it
@@ -113,11 +127,17 @@ impl<const D: usize> NeighbourLists<D> {
     /// (6.76e5 against 6.96e5 collisions/s).
     pub fn begin_relink(&mut self, i: usize) {
         let base = i * self.cap;
-        let len = self.nbr[base] as usize;
+        let len = (self.nbr[base] & !INTERIOR) as usize;
         self.old.clear();
         self.old
             .extend_from_slice(&self.nbr[base + 1..base + 1 + len]);
         self.nbr[base] = 0;
+    }
+
+    /// Mark whether `i`'s centre lies in an interior cell ([`NeighbourLists::interior`]).
+    pub fn set_interior(&mut self, i: usize, interior: bool) {
+        let base = i * self.cap;
+        self.nbr[base] = self.nbr[base] & !INTERIOR | if interior { INTERIOR } else { 0 };
     }
 
     /// Put `i` on the lists of the particles newly in reach of its centre and take it off
@@ -142,7 +162,7 @@ impl<const D: usize> NeighbourLists<D> {
     /// Take `j` off `i`'s list (the last entry takes its place).
     pub fn remove(&mut self, i: usize, j: usize) {
         let base = i * self.cap;
-        let len = self.nbr[base] as usize;
+        let len = self.of(i).len();
         let list = &mut self.nbr[base + 1..base + 1 + len];
         if let Some(k) = list.iter().position(|&x| x as usize == j) {
             list[k] = list[len - 1];
@@ -167,7 +187,7 @@ impl<const D: usize> NeighbourLists<D> {
         for (new, &old) in order.iter().enumerate() {
             let list = self.of(old as usize);
             let base = new * self.cap;
-            nbr[base] = list.len() as u32;
+            nbr[base] = self.nbr[old as usize * self.cap];
             for (slot, &j) in nbr[base + 1..].iter_mut().zip(list) {
                 *slot = inverse[j as usize];
             }
@@ -186,10 +206,12 @@ impl<const D: usize> NeighbourLists<D> {
 mod tests {
     use super::*;
 
-    /// Push, remove and growth keep every entry; a permutation renames them.
+    /// Push, remove and growth keep every entry and the interior mark; a permutation renames
+    /// them and carries the mark along.
     #[test]
     fn push_remove_grow_permute() {
         let mut l = NeighbourLists::<2>::new(0.2, vec![Vect::<2>::zeros(); 3]);
+        l.set_interior(0, true);
         for j in 0..40 {
             l.push(0, j % 3);
         }
@@ -201,6 +223,10 @@ mod tests {
         l.permute(&[2, 0, 1], &[1, 2, 0]);
         assert_eq!(l.of(2), &[0, 1]);
         assert_eq!(l.of(1).len(), 39);
+        assert!(l.interior(1) && !l.interior(0) && !l.interior(2));
+        l.set_interior(1, false);
+        assert!(!l.interior(1));
+        assert_eq!(l.of(1).len(), 39, "the mark is not part of the length");
     }
 
     /// A re-link about a moved centre leaves every list holding exactly the particles in

@@ -469,14 +469,16 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
         };
         self.cells.wrap_position(&mut self.p[i].r);
         let ri = self.p[i].r;
-        lists.begin_relink(i);
-        lists.centre[i] = ri;
         let c = self.cells.locate(&ri);
+        let interior = self.cells.is_interior(&c);
+        lists.begin_relink(i);
+        lists.set_interior(i, interior);
+        lists.centre[i] = ri;
         self.cells.relocate(i, c);
         // List mode has no quadrant seams, so the entries carry no rotation tag.
         let centres = lists.centre.as_ptr();
         let entries = self.cells.neighbours(&c);
-        let wrap = !self.cells.is_interior(&c);
+        let wrap = !interior;
         self.cells.prefetch_heads(entries.clone());
         self.cells.prefetch_links(entries.clone());
         self.cells.for_each_chunk::<REBUILD_GATHER>(
@@ -715,8 +717,7 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
         let cross = if let Some(lists) = &self.lists {
             let list = lists.of(i);
             self.prefetch_neighbourhood(i);
-            // A centre in an interior cell has every listed centre at its plain translate.
-            if self.cells.is_interior(&self.cells.coord[i]) {
+            if lists.interior(i) {
                 self.test_candidates::<false>(i, list.iter().copied(), &mut best);
             } else {
                 self.test_candidates::<true>(i, list.iter().copied(), &mut best);
@@ -753,16 +754,18 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
         }
     }
 
-    /// Hint the cache to fetch `i`'s schedule, record, cell coordinates and tree leaf, and
-    /// in list mode its list and centre.
+    /// Hint the cache to fetch `i`'s schedule, record and tree leaf, and in cell mode its
+    /// cell coordinates, in list mode its list and centre instead (the list marks an interior
+    /// cell, [`NeighbourLists::interior`]).
     #[inline(always)]
     fn prefetch_particle(&self, i: usize) {
         prefetch(self.sched.as_ptr().wrapping_add(i));
         self.p.prefetch(i);
-        prefetch(self.cells.coord.as_ptr().wrapping_add(i));
         self.tree.prefetch_leaf(i);
         if let Some(lists) = &self.lists {
             lists.prefetch(i);
+        } else {
+            prefetch(self.cells.coord.as_ptr().wrapping_add(i));
         }
     }
 
@@ -953,6 +956,7 @@ impl<const D: usize> Sim<D, Free, NoWalls> {
                 .collect();
             lists.link(i, &later, &grid, true);
             lists.finish_relink(i);
+            lists.set_interior(i, grid.is_interior(&grid.coord[i]));
         }
         self.cells = grid;
         self.lists = Some(lists);
