@@ -273,7 +273,11 @@ fn grid<const D: usize>(
 /// fell to 4.5e5, because the lists then reach the lattice's third shell at 1.988 and their
 /// mean length jumps from 18 to 42. Over a run 8 times longer, the lattice melts. The lists at
 /// 0.947 then grow to 22 entries, and that shell runs at 5.4e5 against 6.4e5 at 0.6. The wider
-/// shell's gain belongs to the unmelted lattice, so 0.6 stays.
+/// shell's gain belongs to the unmelted lattice, so 0.6 stays. Next to it, with the cells
+/// at their narrowest, 0.55 ran 6.4e5 and 0.65 6.4e5 against 6.7e5 at 0.6 (same code, two
+/// runs each). Part of that is the lattice too: the FCC lattice at nu = 0.49 has its second
+/// neighbour shell at 1.623, just beyond a reach of 1.6, so the unmelted lists hold the 12
+/// nearest neighbours and little else, while 0.65 takes in 6 more.
 const LIST_MIN_NU: f64 = 0.4;
 const LIST_SHELL: f64 = 0.6;
 
