@@ -9,7 +9,11 @@
 /// Branch-free: the root is computed whether or not the pair meets and selected by `meets`.
 /// The signs of b and of the discriminant are close to random from one candidate to the
 /// next, so the branches mispredicted; this form measured 4-9 % more collisions/s in 3D and
-/// in the channel, and gives the same bits as the branching form (see the tests).
+/// in the channel, and gives the same bits as the branching form (see the tests). Where the
+/// caller folds `meets` into one more condition, LLVM may still branch around the root (it
+/// does in the list-mode candidate loop, rustc 1.95); forcing the select there with an
+/// integer mask measured no faster at nu = 0.49, so the loop waits on its loads, not on
+/// that branch.
 #[inline(always)]
 pub fn pair_contact_time(b: f64, a: f64, c: f64) -> (bool, f64) {
     let disc = b * b - a * c;
