@@ -51,8 +51,13 @@ impl<const D: usize> NeighbourLists<D> {
     #[inline(always)]
     pub fn of(&self, i: usize) -> &[u32] {
         let base = i * self.cap;
-        let len = (self.nbr[base] & !INTERIOR) as usize;
-        &self.nbr[base + 1..base + 1 + len]
+        &self.nbr[base + 1..base + 1 + self.len(i)]
+    }
+
+    /// Length of `i`'s list (its first word without the interior mark).
+    #[inline(always)]
+    fn len(&self, i: usize) -> usize {
+        (self.nbr[i * self.cap] & !INTERIOR) as usize
     }
 
     /// Whether `i`'s centre lies in an interior cell, so that every listed centre is at its
@@ -62,6 +67,15 @@ impl<const D: usize> NeighbourLists<D> {
     #[inline(always)]
     pub fn interior(&self, i: usize) -> bool {
         self.nbr[i * self.cap] & INTERIOR != 0
+    }
+
+    /// Whether position `r` lies strictly inside `i`'s shell (the sphere of radius s / 2
+    /// about its centre), by a relative margin of 1e-9 in the squared distance, so that a
+    /// path grazing the shell counts as leaving it whatever the round-off.
+    #[inline(always)]
+    pub fn within_shell(&self, i: usize, r: &Vect<D>) -> bool {
+        let h = 0.5 * self.shell;
+        (r - self.centre[i]).norm_squared() < h * h * (1.0 - 1e-9)
     }
 
     /// Hint the cache to fetch `i`'s centre and the first line of its list.
@@ -85,11 +99,11 @@ impl<const D: usize> NeighbourLists<D> {
     /// lists hold 13-14 entries on average at nu = 0.49 and 20 at most seen, and the layout
     /// is rebuilt the same way every time, so runs stay deterministic).
     pub fn push(&mut self, i: usize, j: usize) {
-        if self.of(i).len() + 1 == self.cap {
+        if self.len(i) + 1 == self.cap {
             self.grow();
         }
         let base = i * self.cap;
-        let len = self.of(i).len();
+        let len = self.len(i);
         self.nbr[base + 1 + len] = j as u32;
         self.nbr[base] += 1;
     }
@@ -127,7 +141,7 @@ impl<const D: usize> NeighbourLists<D> {
     /// (6.76e5 against 6.96e5 collisions/s).
     pub fn begin_relink(&mut self, i: usize) {
         let base = i * self.cap;
-        let len = (self.nbr[base] & !INTERIOR) as usize;
+        let len = self.len(i);
         self.old.clear();
         self.old
             .extend_from_slice(&self.nbr[base + 1..base + 1 + len]);
@@ -162,7 +176,7 @@ impl<const D: usize> NeighbourLists<D> {
     /// Take `j` off `i`'s list (the last entry takes its place).
     pub fn remove(&mut self, i: usize, j: usize) {
         let base = i * self.cap;
-        let len = self.of(i).len();
+        let len = self.len(i);
         let list = &mut self.nbr[base + 1..base + 1 + len];
         if let Some(k) = list.iter().position(|&x| x as usize == j) {
             list[k] = list[len - 1];

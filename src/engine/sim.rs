@@ -478,14 +478,13 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
         // List mode has no quadrant seams, so the entries carry no rotation tag.
         let centres = lists.centre.as_ptr();
         let entries = self.cells.neighbours(&c);
-        let wrap = !interior;
         self.cells.prefetch_heads(entries.clone());
         self.cells.prefetch_links(entries.clone());
         self.cells.for_each_chunk::<REBUILD_GATHER>(
             entries,
             i as u32,
             |j| prefetch(centres.wrapping_add(j as usize)),
-            |chunk| lists.link(i, chunk, &self.cells, wrap),
+            |chunk| lists.link(i, chunk, &self.cells, !interior),
         );
         lists.finish_relink(i);
         self.predict(i);
@@ -565,22 +564,6 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
             .into_iter()
             .min_by(|&a, &b| dist(a).total_cmp(&dist(b)))
             .unwrap_or(Rotation::Identity)
-    }
-
-    /// List mode: whether `i`, flying freely from now, is still inside its shell (the
-    /// sphere of radius s / 2 about its centre) at time `t`. The sphere is convex, so it
-    /// then stays inside until `t`, and its exit need not be computed: the event at `t`
-    /// predicts afresh. The margin keeps a path that grazes the shell at `t` on the side
-    /// of computing the exit, whatever the round-off of either form.
-    #[inline(always)]
-    fn in_shell_at(&self, i: usize, t: f64) -> bool {
-        let Some(lists) = &self.lists else {
-            return false;
-        };
-        let p = &self.p[i];
-        let d = p.r + p.v * (t - self.t) - lists.centre[i];
-        let h = 0.5 * lists.shell;
-        d.norm_squared() < h * h * (1.0 - 1e-9)
     }
 
     fn next_crossing(&self, i: usize) -> Crossing {
@@ -722,7 +705,10 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
             } else {
                 self.test_candidates::<true>(i, list.iter().copied(), &mut best);
             }
-            if self.in_shell_at(i, best.time) {
+            // Still inside the (convex) shell at its next event, `i` cannot have left it
+            // before: its exit need not be computed, since that event predicts afresh.
+            let p = &self.p[i];
+            if lists.within_shell(i, &(p.r + p.v * (best.time - self.t))) {
                 Crossing::NEVER
             } else {
                 self.next_crossing(i)
