@@ -6,19 +6,26 @@ mod common;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use anyhow::Result;
+use grainflow::analysis::{ClaimSpec, Estimate, Outcome, Verdict};
 use grainflow::observe::result::RunResult;
 use grainflow::pipeline::{self, Options, Plan, Profile, Run, SourceState};
+use grainflow::pipeline::{AnyStage, Scene, StageOutput};
+use grainflow::registry::{self as stages, REGISTRY};
 use grainflow::scenes::{RunConfig, SimError};
-use grainflow::stages::{
-    self, AnyStage, ClaimSpec, Estimate, Outcome, Scene, Stage, StageOutput, Verdict,
-};
+use grainflow::thesis::Stage;
 use serde::Deserialize;
 
 use common::{fake_run, scratch, tree};
 
 fn box_eos_plan(seed: u64) -> Plan {
     let stage = stages::find("box_eos").unwrap();
-    pipeline::plan(&[stage], &Profile::resolve("ci").unwrap(), seed).unwrap()
+    pipeline::plan(
+        &[stage],
+        &stages::ids(),
+        &Profile::resolve("ci").unwrap(),
+        seed,
+    )
+    .unwrap()
 }
 
 fn opts(dir: &std::path::Path, jobs: usize) -> Options {
@@ -210,7 +217,7 @@ fn stages_share_runs_with_the_same_config() {
     )
     .unwrap();
     let stages: [&'static dyn AnyStage; 2] = [&TWIN_A, &TWIN_B];
-    let plan = pipeline::plan(&stages, &profile, 1).unwrap();
+    let plan = pipeline::plan(&stages, &stages::ids(), &profile, 1).unwrap();
     assert_eq!(plan.runs.len(), 3, "nu 0.1, 0.2, 0.3 once each");
     let dir = scratch("dedupe");
     let done = pipeline::execute(&plan, &fake_run, &opts(&dir, 2)).unwrap();
@@ -229,7 +236,12 @@ fn profile_typos_are_errors_naming_them() {
     let err = |text: &str| {
         let p = Profile::parse("typo", text).unwrap();
         let stage = stages::find("box_eos").unwrap();
-        format!("{:#}", pipeline::plan(&[stage], &p, 1).err().unwrap())
+        format!(
+            "{:#}",
+            pipeline::plan(&[stage], &stages::ids(), &p, 1)
+                .err()
+                .unwrap()
+        )
     };
     let ci = grainflow::pipeline::profile::BUILTIN[0].1;
     let e = err(&ci.replace("transient_cpp", "transiant_cpp"));
@@ -249,7 +261,7 @@ fn profile_typos_are_errors_naming_them() {
 fn every_stage_plans_at_every_builtin_profile() {
     for (name, _) in grainflow::pipeline::profile::BUILTIN {
         let p = Profile::resolve(name).unwrap();
-        let plan = pipeline::plan(stages::REGISTRY, &p, 1).unwrap();
+        let plan = pipeline::plan(&REGISTRY, &stages::ids(), &p, 1).unwrap();
         assert!(!plan.runs.is_empty(), "profile {name}");
     }
 }

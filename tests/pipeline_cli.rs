@@ -172,7 +172,7 @@ fn list_json_has_every_stage() {
     assert!(out.status.success());
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let arr = v.as_array().unwrap();
-    assert_eq!(arr.len(), grainflow::stages::REGISTRY.len());
+    assert_eq!(arr.len(), grainflow::registry::REGISTRY.len());
     for e in arr {
         for key in ["id", "title", "scene", "claims", "cost"] {
             assert!(e.get(key).is_some(), "missing {key} in {e}");

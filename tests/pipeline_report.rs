@@ -3,15 +3,22 @@
 
 mod common;
 
+use grainflow::analysis::{fmt_sig, Needs, Outcome};
 use grainflow::pipeline::{self, Options, Profile, SourceState};
-use grainflow::stages::{self, fmt_sig, Needs, Outcome};
+use grainflow::registry as stages;
 
 use common::{fake_run, scratch};
 
 #[test]
 fn report_rows_counts_and_sections() {
     let stage = stages::find("box_eos").unwrap();
-    let plan = pipeline::plan(&[stage], &Profile::resolve("ci").unwrap(), 1).unwrap();
+    let plan = pipeline::plan(
+        &[stage],
+        &stages::ids(),
+        &Profile::resolve("ci").unwrap(),
+        1,
+    )
+    .unwrap();
     let opts = Options {
         results_dir: scratch("report"),
         jobs: 1,
@@ -53,7 +60,13 @@ fn report_rows_counts_and_sections() {
 #[test]
 fn report_costs_the_pipeline_and_each_inconclusive_claim() {
     let stage = stages::find("box_eos").unwrap();
-    let plan = pipeline::plan(&[stage], &Profile::resolve("ci").unwrap(), 1).unwrap();
+    let plan = pipeline::plan(
+        &[stage],
+        &stages::ids(),
+        &Profile::resolve("ci").unwrap(),
+        1,
+    )
+    .unwrap();
     let opts = Options {
         results_dir: scratch("report-cost"),
         jobs: 1,

@@ -9,7 +9,7 @@ use std::path::Path;
 use std::process::{Command, Output};
 
 use grainflow::pipeline::{self, Profile, Run, SourceState};
-use grainflow::stages::REGISTRY;
+use grainflow::registry::REGISTRY;
 use serde_json::json;
 
 use common::{scratch, tree};
@@ -58,7 +58,13 @@ fn check_snapshots(results: &Path) {
     let expected = Path::new(env!("CARGO_MANIFEST_DIR")).join("expected");
     reject_unreferenced(&expected);
     let profile = Profile::resolve("ci").unwrap();
-    let plan = pipeline::plan(REGISTRY, &profile, grainflow::cli::DEFAULT_SEED).unwrap();
+    let plan = pipeline::plan(
+        &REGISTRY,
+        &grainflow::registry::ids(),
+        &profile,
+        grainflow::cli::DEFAULT_SEED,
+    )
+    .unwrap();
     let done = pipeline::load_cached(&plan, results);
     assert_eq!(done.runs.len(), plan.runs.len(), "report cached every run");
     let source = SourceState::current();

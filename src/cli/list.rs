@@ -5,7 +5,7 @@ use clap::Args;
 use serde::Serialize;
 
 use crate::pipeline::{self, profile::BUILTIN, Profile};
-use crate::stages::REGISTRY;
+use crate::registry::{self, REGISTRY};
 
 /// Arguments of `grainflow list`.
 #[derive(Debug, Args)]
@@ -39,10 +39,10 @@ pub fn main(args: ListArgs) -> Result<()> {
         .map(|(name, _)| Ok((*name, Profile::resolve(name)?)))
         .collect::<Result<Vec<_>>>()?;
     let mut entries = Vec::new();
-    for stage in REGISTRY {
+    for stage in REGISTRY.iter() {
         let mut cost = Vec::new();
         for (name, profile) in &profiles {
-            let plan = pipeline::plan(&[*stage], profile, 0)?;
+            let plan = pipeline::plan(&[*stage], &registry::ids(), profile, 0)?;
             let (collisions, cpu_seconds) = plan.estimated_cost();
             cost.push(Estimate {
                 profile: name,

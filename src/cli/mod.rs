@@ -16,10 +16,12 @@ use std::process::ExitCode;
 use anyhow::Result;
 use clap::{Args, Parser, Subcommand};
 
+use crate::fsutil;
+use crate::pipeline::AnyStage;
 use crate::pipeline::{
-    self, fsutil, Executed, Options, Plan, Profile, SourceState, StageReport, UserError,
+    self, Executed, Options, Plan, Profile, SourceState, StageReport, UserError,
 };
-use crate::stages::{self, AnyStage};
+use crate::registry::{self, REGISTRY};
 
 /// Master seed used when `--seed` is not given.
 pub const DEFAULT_SEED: u64 = 1;
@@ -112,12 +114,12 @@ pub fn main() -> ExitCode {
 /// Resolve stage names (`all` = every stage), rejecting unknown ones.
 fn select_stages(names: &[String]) -> Result<Vec<&'static dyn AnyStage>> {
     if names.iter().any(|n| n == "all") {
-        return Ok(stages::REGISTRY.to_vec());
+        return Ok(REGISTRY.to_vec());
     }
     let mut out: Vec<&'static dyn AnyStage> = Vec::new();
     for name in names {
-        let stage = stages::find(name).ok_or_else(|| {
-            let ids: Vec<&str> = stages::REGISTRY.iter().map(|s| s.id()).collect();
+        let stage = registry::find(name).ok_or_else(|| {
+            let ids: Vec<&str> = REGISTRY.iter().map(|s| s.id()).collect();
             UserError::new(format!(
                 "unknown stage `{name}`; allowed: all, {} (see `grainflow list`)",
                 ids.join(", ")
@@ -140,7 +142,7 @@ struct Outcome {
 
 fn run_stages(stages: &[&'static dyn AnyStage], p: &ProfileArgs, x: &ExecArgs) -> Result<Outcome> {
     let profile = Profile::resolve(&p.profile)?;
-    let plan = pipeline::plan(stages, &profile, p.seed)?;
+    let plan = pipeline::plan(stages, &registry::ids(), &profile, p.seed)?;
     fsutil::ensure_writable_dirs(&[
         (&x.out.join("figures"), "--out"),
         (&p.results.join("runs"), "--results"),

@@ -4,8 +4,8 @@ use anyhow::Result;
 use clap::Args;
 
 use super::{run_stages, shown, ExecArgs, ProfileArgs};
-use crate::pipeline::fsutil::write_atomic;
-use crate::stages::REGISTRY;
+use crate::fsutil::write_atomic;
+use crate::registry::REGISTRY;
 
 /// Arguments of `grainflow report`.
 #[derive(Debug, Args)]
@@ -18,7 +18,7 @@ pub struct ReportArgs {
 
 /// Run every stage, write `figures/` and `REPORT.md` into `--out`.
 pub fn main(args: ReportArgs) -> Result<()> {
-    let outcome = run_stages(REGISTRY, &args.profile, &args.exec)?;
+    let outcome = run_stages(&REGISTRY, &args.profile, &args.exec)?;
     let stages: Vec<_> = outcome
         .plan
         .stages

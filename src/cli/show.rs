@@ -4,8 +4,9 @@ use anyhow::Result;
 use clap::Args;
 
 use super::select_stages;
+use crate::analysis::Estimate;
 use crate::pipeline::{self, Profile, SourceState};
-use crate::stages::Estimate;
+use crate::registry;
 
 /// Arguments of `grainflow show`.
 #[derive(Debug, Args)]
@@ -23,7 +24,7 @@ pub struct ShowArgs {
 pub fn main(args: ShowArgs) -> Result<()> {
     let stages = select_stages(std::slice::from_ref(&args.stage))?;
     let profile = Profile::resolve(&args.profile.profile)?;
-    let plan = pipeline::plan(&stages[..1], &profile, args.profile.seed)?;
+    let plan = pipeline::plan(&stages[..1], &registry::ids(), &profile, args.profile.seed)?;
     let done = pipeline::load_cached(&plan, &args.profile.results);
     let r = pipeline::analyse(&plan, &done, &plan.stages[0], &SourceState::current())?;
     if args.json {

@@ -9,9 +9,9 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, Result};
 use serde::{Deserialize, Serialize};
 
-use super::fsutil::write_atomic;
 use super::key::RunHash;
 use super::provenance::SourceState;
+use crate::fsutil::write_atomic;
 use crate::observe::result::RunResult;
 use crate::scenes::RunConfig;
 

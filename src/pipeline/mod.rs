@@ -13,10 +13,10 @@ pub mod cache;
 mod config;
 pub mod error;
 mod exec;
-pub mod fsutil;
 pub mod key;
 pub mod profile;
 pub mod provenance;
+mod stage;
 
 use std::collections::BTreeMap;
 use std::path::PathBuf;
@@ -32,11 +32,12 @@ pub use exec::{execute, load_cached};
 pub use key::{engine_version, RunHash};
 pub use profile::Profile;
 pub use provenance::SourceState;
+pub use stage::{AnyStage, Scene, StageOutput};
 
+use crate::analysis::{ClaimSpec, Verdict};
 use crate::observe::result::RunResult;
-use crate::report::plot::Figure;
+use crate::plot::Figure;
 use crate::scenes::{RunConfig, SceneConfig, SimError};
-use crate::stages::{AnyStage, ClaimSpec, Scene, Verdict};
 
 /// Anything that can run one simulation: `scenes::run` in production, a fake in tests.
 pub trait Runner: Sync {
@@ -165,10 +166,15 @@ pub struct Plan {
 }
 
 /// Plan `stages` at `profile`: read each stage's parameters, build and validate its runs,
-/// deduplicate by hash. Fails (as a user error) before anything is computed or written.
-pub fn plan(stages: &[&'static dyn AnyStage], profile: &Profile, master_seed: u64) -> Result<Plan> {
-    let known = crate::stages::REGISTRY.iter().chain(stages).map(|s| s.id());
-    profile.check_stage_ids(known)?;
+/// deduplicate by hash. `known` is every stage id the caller knows of (a profile block for
+/// any other id is an error). Fails (as a user error) before anything is computed or written.
+pub fn plan(
+    stages: &[&'static dyn AnyStage],
+    known: &[&str],
+    profile: &Profile,
+    master_seed: u64,
+) -> Result<Plan> {
+    profile.check_stage_ids(known.iter().copied().chain(stages.iter().map(|s| s.id())))?;
     let mut planned = Vec::new();
     let mut runs: BTreeMap<RunHash, PlannedRun> = BTreeMap::new();
     for &stage in stages {

@@ -12,9 +12,10 @@ use std::collections::BTreeMap;
 use std::fmt::Write as _;
 
 use super::{cell, StageResult};
+use crate::analysis::{fmt_sig, Needs, Outcome, Verdict};
 use crate::pipeline::profile::BUILTIN;
+use crate::pipeline::AnyStage;
 use crate::pipeline::{self, Profile, StageReport};
-use crate::stages::{fmt_sig, AnyStage, Needs, Outcome, Verdict};
 
 /// Runs, pair collisions and CPU seconds (runs: None where they are not a count of runs).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -46,7 +47,12 @@ fn measured(stages: &[StageResult<'_>]) -> Total {
 /// estimates it (N x cpp collisions at [`pipeline::assumed_collisions_per_second`]).
 fn estimated(stages: &[StageResult<'_>], profile: &str) -> anyhow::Result<Total> {
     let list: Vec<&'static dyn AnyStage> = stages.iter().map(|(s, _)| *s).collect();
-    let plan = pipeline::plan(&list, &Profile::resolve(profile)?, 0)?;
+    let plan = pipeline::plan(
+        &list,
+        &crate::registry::ids(),
+        &Profile::resolve(profile)?,
+        0,
+    )?;
     let (collisions, cpu_seconds) = plan.estimated_cost();
     Ok(Total {
         runs: Some(plan.runs.len()),

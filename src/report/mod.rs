@@ -2,16 +2,15 @@
 //! atomically and byte-identical for identical inputs (the cost tables of `cost` include
 //! measured CPU seconds, which vary between machines).
 
-pub mod plot;
-
 use std::fmt::Write as _;
 use std::path::Path;
 
 use anyhow::Result;
 
-use crate::pipeline::fsutil::write_atomic;
+use crate::analysis::{fmt_sig, Estimate, Outcome, Verdict};
+use crate::fsutil::write_atomic;
+use crate::pipeline::AnyStage;
 use crate::pipeline::{SourceState, StageReport};
-use crate::stages::{fmt_sig, AnyStage, Estimate, Outcome};
 
 mod cost;
 
@@ -23,9 +22,9 @@ pub fn write_figures(report: &StageReport, out: &Path) -> Result<bool> {
     };
     let dir = out.join("figures");
     std::fs::create_dir_all(&dir)?;
-    let svg = plot::render_svg(fig)?;
+    let svg = crate::plot::render_svg(fig)?;
     write_atomic(&dir.join(format!("{}.svg", report.id)), svg.as_bytes())?;
-    plot::write_png(fig, &dir.join(format!("{}.png", report.id)))?;
+    crate::plot::write_png(fig, &dir.join(format!("{}.png", report.id)))?;
     Ok(true)
 }
 
@@ -37,7 +36,7 @@ fn cell(text: &str) -> String {
     text.replace('|', "\\|").replace('\n', " ")
 }
 
-fn measured(v: &crate::stages::Verdict) -> String {
+fn measured(v: &Verdict) -> String {
     let e = Estimate::new(v.measured, v.error);
     format!("{}: {e}", v.quantity)
 }

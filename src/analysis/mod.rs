@@ -1,0 +1,18 @@
+//! The analysis layer: estimates with standard errors, verdict types, trend tests and the
+//! profile analysis of each geometry. It sits between the simulation (engine, observe,
+//! scenes) and the thesis stages, and knows nothing of the pipeline or of plots.
+
+pub mod channel;
+pub mod trend;
+pub mod verdict;
+
+pub use verdict::{fmt_sig, round_sig, Estimate, Needs, Outcome, Part, Verdict};
+
+/// A published claim (or a validation claim) judged by a stage.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+pub struct ClaimSpec {
+    /// Claim id, e.g. `C2.5` (`V1` for validation claims).
+    pub id: &'static str,
+    /// The claim as the thesis states it.
+    pub statement: &'static str,
+}

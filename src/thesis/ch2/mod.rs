@@ -1,0 +1,124 @@
+//! The skeleton every chapter-2 stage (`tab2_1`, `fig2_04` .. `fig2_20`) shares: the
+//! [`Chapter2`] trait, which gives a [`Stage`] whose parameters are the stage's own profile
+//! block plus the profile's `shared.channel` block ([`Ch2`]), in the `channel2d` scene; the
+//! significance threshold [`K_SIGMA`] of every chapter-2 verdict; and [`ENSweeps`], the own
+//! block of the stages that run the Table 2.1 Kn sweep at one wall roughness for several e_n.
+
+use anyhow::Result;
+use serde::de::DeserializeOwned;
+use serde::Deserialize;
+
+use super::{ClaimSpec, Stage};
+use crate::pipeline::{AnyStage, Profile, Run, Scene, StageOutput};
+use crate::scenes::RunConfig;
+use channel::{Ch2, ChannelCommon};
+
+pub mod channel;
+mod runs;
+mod sweep;
+
+mod fig2_04;
+mod fig2_05;
+mod fig2_06;
+mod fig2_07;
+mod fig2_08;
+mod fig2_09;
+mod fig2_10;
+mod fig2_11;
+mod fig2_12;
+mod fig2_13;
+mod fig2_14;
+mod fig2_15;
+mod fig2_16;
+mod fig2_17;
+mod fig2_18;
+mod fig2_19;
+mod fig2_20;
+mod tab2_1;
+
+/// The chapter-2 stages, in report order.
+pub static STAGES: &[&dyn AnyStage] = &[
+    &tab2_1::Tab21,
+    &fig2_04::Fig2_04,
+    &fig2_05::Fig2_05,
+    &fig2_06::Fig2_06,
+    &fig2_07::Fig2_07,
+    &fig2_08::Fig2_08,
+    &fig2_09::Fig2_09,
+    &fig2_10::Fig2_10,
+    &fig2_11::Fig2_11,
+    &fig2_12::Fig2_12,
+    &fig2_13::Fig2_13,
+    &fig2_14::Fig2_14,
+    &fig2_15::Fig2_15,
+    &fig2_16::Fig2_16,
+    &fig2_17::Fig2_17,
+    &fig2_18::Fig2_18,
+    &fig2_19::Fig2_19,
+    &fig2_20::Fig2_20,
+];
+
+/// Standard errors a difference, sign or interval must clear in every chapter-2 verdict.
+pub const K_SIGMA: f64 = 2.0;
+
+/// A chapter-2 stage: its identity, its own profile block and its two functions of
+/// [`Stage`]; the shared channel settings are attached by the blanket [`Stage`] impl.
+pub trait Chapter2: Sync {
+    /// The stage's own block in a profile file (`#[serde(deny_unknown_fields)]`).
+    type Own: DeserializeOwned;
+    /// Figure or table id, e.g. `fig2_07`.
+    const ID: &'static str;
+    /// One-line title.
+    const TITLE: &'static str;
+    /// Claims it judges, each exactly once.
+    const CLAIMS: &'static [ClaimSpec];
+    /// See [`Stage::runs`].
+    fn runs(&self, p: &Ch2<Self::Own>) -> Result<Vec<RunConfig>>;
+    /// See [`Stage::analyse`].
+    fn analyse(&self, p: &Ch2<Self::Own>, runs: &[&Run]) -> Result<StageOutput>;
+}
+
+impl<T: Chapter2> Stage for T {
+    type Params = Ch2<T::Own>;
+
+    fn id(&self) -> &'static str {
+        T::ID
+    }
+    fn title(&self) -> &'static str {
+        T::TITLE
+    }
+    fn scene(&self) -> Scene {
+        Scene::Channel2d
+    }
+    fn claims(&self) -> &'static [ClaimSpec] {
+        T::CLAIMS
+    }
+    fn with_shared(&self, p: Self::Params, profile: &Profile) -> Result<Self::Params> {
+        p.load(profile)
+    }
+    fn runs(&self, p: &Self::Params) -> Result<Vec<RunConfig>> {
+        Chapter2::runs(self, p)
+    }
+    fn analyse(&self, p: &Self::Params, runs: &[&Run]) -> Result<StageOutput> {
+        Chapter2::analyse(self, p, runs)
+    }
+}
+
+/// Own block of a stage that runs the Table 2.1 Kn sweep at one wall roughness for several
+/// restitution coefficients (`fig2_08`, `fig2_12`, `fig2_15`, `fig2_16`; the thesis values are
+/// in each stage's documentation).
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ENSweeps {
+    /// Wall roughness beta_w (2.6).
+    pub beta_w: f64,
+    /// Restitution coefficients, one Kn sweep each.
+    pub e_n: Vec<f64>,
+}
+
+impl ENSweeps {
+    /// One [`ChannelCommon::table_sweep`] per e_n, in order.
+    pub fn runs(&self, c: &ChannelCommon) -> Result<Vec<RunConfig>> {
+        c.table_sweeps(self.e_n.iter().map(|&e| (self.beta_w, e)))
+    }
+}

@@ -1,0 +1,268 @@
+//! The settings every chapter-2 run shares ([`ChannelCommon`], read from the profile's
+//! `shared: { "channel": (...) }` block) and [`channel_run`], the one constructor of channel
+//! runs: every stage asking for the same (W, N, beta_w, e_n, L) builds an identical
+//! [`RunConfig`], so the pipeline computes it once.
+
+use anyhow::{Context, Result};
+use serde::{Deserialize, Serialize};
+
+use crate::analysis::channel::{table_row, TABLE_LENGTH};
+use crate::pipeline::Profile;
+use crate::scenes::{CollisionModel, Init, ObserveConfig, RunConfig, RunLength, SceneConfig};
+/// Settings shared by every chapter-2 run at a profile: the profile's `shared` block
+/// `"channel"`. Stages add only their own sweep lists.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ChannelCommon {
+    /// Channel length L/d of the runs (the thesis: 500). Particle numbers given at L/d = 500
+    /// are scaled by L/500 so that nu_av (2.8) is kept.
+    pub length: f64,
+    /// The Table 2.1 widths W/d run at this profile (the Kn sweeps).
+    pub table_widths: Vec<f64>,
+    /// Gravity along +x.
+    pub g: f64,
+    /// Wall normal restitution e_w of (2.6) (the thesis: 1).
+    pub e_w: f64,
+    /// TC-rule time t_c (the thesis: 1e-9).
+    pub tc: f64,
+    /// Minimum transient, collisions per particle.
+    pub transient_cpp: f64,
+    /// Extend the transient until E(t) has a plateau.
+    pub detect_plateau: bool,
+    /// Longest transient, collisions per particle.
+    pub max_transient_cpp: f64,
+    /// Sampling window, collisions per particle.
+    pub sample_cpp: f64,
+    /// Snapshot spacing, collisions per particle.
+    pub snapshot_every_cpp: f64,
+    /// Batches for batch-means errors.
+    pub batches: usize,
+    /// Bin width for W/d >= `narrow_below` (Table 2.1: 4d).
+    pub bin_width_wide: f64,
+    /// Bin width below (Table 2.1: 1.2d).
+    pub bin_width_narrow: f64,
+    /// Width below which the narrow bins are used (Table 2.1: between 23.56 and 62.83).
+    pub narrow_below: f64,
+}
+
+/// A chapter-2 stage's parameters: its own profile block `own` plus the profile's shared
+/// [`ChannelCommon`], filled in by the stage's `with_shared` through [`Ch2::load`].
+#[derive(Clone, Debug, Deserialize)]
+#[serde(transparent)]
+pub struct Ch2<P> {
+    /// The stage's own block.
+    pub own: P,
+    #[serde(skip)]
+    common: Option<ChannelCommon>,
+}
+
+impl<P> Ch2<P> {
+    /// Attach the profile's `shared.channel` block.
+    pub fn load(self, profile: &Profile) -> Result<Self> {
+        Ok(Ch2 {
+            own: self.own,
+            common: Some(profile.shared("channel")?),
+        })
+    }
+
+    /// The shared settings (filled in by [`Ch2::load`]).
+    pub fn common(&self) -> &ChannelCommon {
+        self.common
+            .as_ref()
+            .expect("Ch2::common before Ch2::load: the stage's with_shared must call load")
+    }
+}
+
+impl ChannelCommon {
+    /// The shared chapter-2 run length.
+    pub fn run_length(&self) -> RunLength {
+        RunLength {
+            transient_cpp: self.transient_cpp,
+            detect_plateau: self.detect_plateau,
+            max_transient_cpp: self.max_transient_cpp,
+            sample_cpp: self.sample_cpp,
+            snapshot_every_cpp: self.snapshot_every_cpp,
+            batches: self.batches,
+        }
+    }
+
+    /// Particles for a run of length `length` from a count given at L/d = 500:
+    /// round(N_500 L / 500), so nu_av (2.8) is unchanged.
+    pub fn scaled_n(&self, n_500: usize, length: f64) -> usize {
+        ((n_500 as f64 * length / TABLE_LENGTH).round() as usize).max(1)
+    }
+
+    /// Bins across W: floor(W / w) with w = 4d for W/d >= `narrow_below`, 1.2d below. Floor,
+    /// not round, reproduces 7 of the 8 bin counts of Table 2.1 (all but the misprinted 325).
+    pub fn bins(&self, width: f64) -> usize {
+        let w = if width >= self.narrow_below {
+            self.bin_width_wide
+        } else {
+            self.bin_width_narrow
+        };
+        ((width / w).floor() as usize).max(1)
+    }
+
+    /// The Table 2.1 (W/d, N at L/d = 500) pairs run at this profile.
+    pub fn table_pairs(&self) -> Result<Vec<(f64, usize)>> {
+        self.table_widths
+            .iter()
+            .map(|&w| {
+                table_row(w)
+                    .map(|r| (r.width, r.n))
+                    .with_context(|| format!("table_widths: {w} is not a width of Table 2.1"))
+            })
+            .collect()
+    }
+
+    /// The Kn sweep at (beta_w, e_n): one [`channel_run`] per Table 2.1 width of the profile.
+    pub fn table_sweep(&self, beta_w: f64, e_n: f64) -> Result<Vec<RunConfig>> {
+        Ok(self
+            .table_pairs()?
+            .into_iter()
+            .map(|(w, n)| channel_run(self, w, n, beta_w, e_n))
+            .collect())
+    }
+
+    /// One [`ChannelCommon::table_sweep`] per (beta_w, e_n), concatenated in order.
+    pub fn table_sweeps(
+        &self,
+        cells: impl IntoIterator<Item = (f64, f64)>,
+    ) -> Result<Vec<RunConfig>> {
+        let mut runs = Vec::new();
+        for (beta_w, e_n) in cells {
+            runs.extend(self.table_sweep(beta_w, e_n)?);
+        }
+        Ok(runs)
+    }
+
+    /// For each beta_w in turn, one [`channel_run`] per width of `widths` (Table 2.1 widths,
+    /// with their N), at `e_n`.
+    pub fn width_runs(&self, beta_w: &[f64], widths: &[f64], e_n: f64) -> Result<Vec<RunConfig>> {
+        let mut runs = Vec::new();
+        for &b in beta_w {
+            for &w in widths {
+                let r = table_row(w)
+                    .with_context(|| format!("widths: {w} is not a width of Table 2.1"))?;
+                runs.push(channel_run(self, w, r.n, b, e_n));
+            }
+        }
+        Ok(runs)
+    }
+}
+
+/// The chapter-2 run at (W/d, N_500, beta_w, e_n) with the profile's length: N = round(N_500
+/// L / 500) particles ([`ChannelCommon::scaled_n`]). Use this (never a hand-built config) so
+/// that stages sharing a run share its cache entry.
+pub fn channel_run(
+    common: &ChannelCommon,
+    width: f64,
+    n_500: usize,
+    beta_w: f64,
+    e_n: f64,
+) -> RunConfig {
+    channel_run_scaled(common, common.length, width, n_500, beta_w, e_n)
+}
+
+/// As [`channel_run`] at another channel length L (e.g. the L-independence check of
+/// Fig. 2.7); N is still scaled from its L/d = 500 value.
+pub fn channel_run_scaled(
+    common: &ChannelCommon,
+    length: f64,
+    width: f64,
+    n_500: usize,
+    beta_w: f64,
+    e_n: f64,
+) -> RunConfig {
+    let n = common.scaled_n(n_500, length);
+    channel_run_exact(common, length, width, n, beta_w, e_n)
+}
+
+/// A channel run with exactly `n` particles in a channel of length `length` (for runs the
+/// thesis specifies at their own L, e.g. Fig. 2.17's L/d = 294.5). The spectrum is off; a
+/// stage needing it sets `observe.spectrum` on the result (a different run).
+pub fn channel_run_exact(
+    common: &ChannelCommon,
+    length: f64,
+    width: f64,
+    n: usize,
+    beta_w: f64,
+    e_n: f64,
+) -> RunConfig {
+    RunConfig {
+        scene: SceneConfig::Channel2d {
+            n,
+            width,
+            length,
+            beta_w,
+            e_w: common.e_w,
+            g: common.g,
+        },
+        model: CollisionModel {
+            e_n,
+            tc: common.tc,
+            dr_tol: None,
+            init: Init::Random,
+        },
+        length: common.run_length(),
+        observe: ObserveConfig {
+            series: true,
+            channel_bins: Some(common.bins(width)),
+            ..Default::default()
+        },
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::analysis::channel::TABLE2_1;
+
+    fn common() -> ChannelCommon {
+        ChannelCommon {
+            length: 100.0,
+            table_widths: vec![62.83, 15.71],
+            g: 1.0,
+            e_w: 1.0,
+            tc: 1e-9,
+            transient_cpp: 100.0,
+            detect_plateau: true,
+            max_transient_cpp: 200.0,
+            sample_cpp: 100.0,
+            snapshot_every_cpp: 5.0,
+            batches: 10,
+            bin_width_wide: 4.0,
+            bin_width_narrow: 1.2,
+            narrow_below: 60.0,
+        }
+    }
+
+    #[test]
+    fn bin_rule_reproduces_table_2_1_except_the_misprint() {
+        let c = common();
+        for r in TABLE2_1 {
+            if r.width == 942.48 {
+                assert_eq!(c.bins(r.width), 235);
+            } else {
+                assert_eq!(c.bins(r.width), r.bins, "W/d = {}", r.width);
+            }
+        }
+    }
+
+    #[test]
+    fn scaled_runs_keep_nu_av_and_identical_requests_give_identical_configs() {
+        let c = common();
+        let a = channel_run(&c, 62.83, 400, -0.95, 0.9999);
+        let b = channel_run(&c, 62.83, 400, -0.95, 0.9999);
+        assert_eq!(a, b);
+        assert_eq!(a.scene.n(), 80);
+        assert!((a.scene.nu_av() - 0.01).abs() < 1e-4);
+        a.validate().unwrap();
+        let sweep = c.table_sweep(0.0, 1.0).unwrap();
+        assert_eq!(sweep.len(), 2);
+        assert_eq!(sweep[1], channel_run(&c, 15.71, 100, 0.0, 1.0));
+        let mut bad = c.clone();
+        bad.table_widths = vec![100.0];
+        assert!(bad.table_pairs().is_err());
+    }
+}

@@ -1,0 +1,65 @@
+//! The thesis stages: one per simulated figure or table of the thesis (plus validation
+//! stages), one folder per chapter, each with its own list of stages ([`validation::STAGES`],
+//! [`ch2::STAGES`]). A stage is a pure function of run results: it declares the runs it needs
+//! from its profile parameters, and turns their results into metrics, claim verdicts and a
+//! figure. Re-plotting never re-simulates. No stage imports another stage: what two stages
+//! share lives in [`crate::analysis`].
+
+pub mod ch2;
+pub mod validation;
+
+use anyhow::Result;
+use serde::de::DeserializeOwned;
+
+pub use crate::analysis::{fmt_sig, round_sig, ClaimSpec, Estimate, Needs, Outcome, Part, Verdict};
+use crate::pipeline::{AnyStage, Profile, Run};
+pub use crate::pipeline::{Scene, StageOutput};
+use crate::scenes::RunConfig;
+
+/// A stage, written against its own typed parameters.
+pub trait Stage: Sync {
+    /// The stage's block in a profile file.
+    type Params: DeserializeOwned;
+
+    /// Figure or table id, e.g. `fig2_07`.
+    fn id(&self) -> &'static str;
+    /// One-line title.
+    fn title(&self) -> &'static str;
+    /// Scene its runs use.
+    fn scene(&self) -> Scene;
+    /// Claims it judges, each exactly once.
+    fn claims(&self) -> &'static [ClaimSpec];
+    /// Complete the parameters from parts of the profile outside the stage's own block (the
+    /// `shared` map, see [`Profile::shared`]); the default keeps the block as it is.
+    /// Chapter-2 stages take the common channel settings from here (see [`channel::Ch2`]).
+    fn with_shared(&self, params: Self::Params, _profile: &Profile) -> Result<Self::Params> {
+        Ok(params)
+    }
+    /// The runs it needs, in the order `analyse` receives them.
+    fn runs(&self, params: &Self::Params) -> Result<Vec<RunConfig>>;
+    /// Metrics, verdicts and figure from the finished runs (same order as `runs`).
+    fn analyse(&self, params: &Self::Params, runs: &[&Run]) -> Result<StageOutput>;
+}
+
+impl<S: Stage> AnyStage for S {
+    fn id(&self) -> &'static str {
+        Stage::id(self)
+    }
+    fn title(&self) -> &'static str {
+        Stage::title(self)
+    }
+    fn scene(&self) -> Scene {
+        Stage::scene(self)
+    }
+    fn claims(&self) -> &'static [ClaimSpec] {
+        Stage::claims(self)
+    }
+    fn runs_for(&self, profile: &Profile) -> Result<Vec<RunConfig>> {
+        let params = profile.params::<S::Params>(Stage::id(self))?;
+        self.runs(&self.with_shared(params, profile)?)
+    }
+    fn analyse_for(&self, profile: &Profile, runs: &[&Run]) -> Result<StageOutput> {
+        let params = profile.params::<S::Params>(Stage::id(self))?;
+        self.analyse(&self.with_shared(params, profile)?, runs)
+    }
+}

@@ -1,0 +1,286 @@
+//! Validation stage `box_eos` (not in the thesis): the compressibility factor Z = P/(n T) of
+//! elastic hard disks and spheres in a periodic box against Henderson (1975) and
+//! Carnahan-Starling (1969), the closed forms the issue names, and beside them against the
+//! accurate references those approximate: the hard-disk virial series (Clisby & McCoy 2006) and
+//! the hard-sphere equation of Kolafa, Labik & Malijevsky (2004).
+
+use anyhow::{Context, Result};
+use serde::{Deserialize, Serialize};
+
+use crate::pipeline::Run;
+use crate::plot::{Figure, Panel, Series};
+use crate::scenes::{CollisionModel, Init, ObserveConfig, RunConfig, RunLength, SceneConfig};
+use crate::theory::eos::{carnahan_starling_z, disk_virial_z, henderson_z, kolafa_z};
+use crate::thesis::{round_sig, ClaimSpec, Estimate, Outcome, Scene, Stage, StageOutput, Verdict};
+
+/// Relative agreement demanded of each point: the reference equations are themselves
+/// approximations of the exact equation of state at about this level in these ranges.
+const TOLERANCE: f64 = 0.01;
+/// Width of the interval, in standard errors, that must lie inside (or outside) the band.
+const K_SIGMA: f64 = 3.0;
+
+/// The `box_eos` stage.
+pub struct BoxEos;
+
+/// Packing fractions for one dimension.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Sweep {
+    /// Particles per run.
+    pub n: usize,
+    /// Packing fractions.
+    pub nu: Vec<f64>,
+}
+
+/// Profile block of `box_eos`.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Params {
+    /// 2D runs (hard disks).
+    pub disks: Sweep,
+    /// 3D runs (hard spheres).
+    pub spheres: Sweep,
+    /// Equilibration, collisions per particle.
+    pub transient_cpp: f64,
+    /// Sampling window, collisions per particle.
+    pub sample_cpp: f64,
+    /// Snapshot spacing, collisions per particle.
+    pub snapshot_every_cpp: f64,
+    /// Batches for the batch-means error.
+    pub batches: usize,
+}
+
+#[derive(Serialize)]
+struct PointMetrics {
+    dim: usize,
+    n: usize,
+    nu: f64,
+    z: f64,
+    z_ref: f64,
+    within_3_sigma: bool,
+    /// Whether Z lies within 3 combined standard errors (its own and the accurate
+    /// reference's) of the accurate reference.
+    within_3_sigma_of_accurate: bool,
+    verdict: Outcome,
+}
+
+#[derive(Serialize)]
+struct Metrics {
+    points: Vec<PointMetrics>,
+}
+
+const CLAIMS: &[ClaimSpec] = &[
+    ClaimSpec {
+        id: "V1",
+        statement: "hard-disk compressibility factor matches Henderson (1975) Z = (1+nu^2/8)/(1-nu)^2 at nu = 0.1..0.4",
+    },
+    ClaimSpec {
+        id: "V2",
+        statement: "hard-sphere Z matches Carnahan-Starling Z = (1+nu+nu^2-nu^3)/(1-nu)^3 at nu = 0.1..0.3",
+    },
+];
+
+impl Params {
+    fn points(&self) -> impl Iterator<Item = (usize, usize, f64)> + '_ {
+        let disks = self.disks.nu.iter().map(|&nu| (2, self.disks.n, nu));
+        let spheres = self.spheres.nu.iter().map(|&nu| (3, self.spheres.n, nu));
+        disks.chain(spheres)
+    }
+}
+
+/// The accurate reference and its uncertainty: the disk virial series (its uncertainty the
+/// extrapolated remainder) or Kolafa's sphere equation (fitted within about 1e-4, taken as 0).
+fn accurate(dim: usize, nu: f64) -> Estimate {
+    if dim == 2 {
+        let (z, remainder) = disk_virial_z(nu);
+        Estimate::new(z, remainder)
+    } else {
+        Estimate::new(kolafa_z(nu), 0.0)
+    }
+}
+
+fn reference(dim: usize, nu: f64) -> f64 {
+    if dim == 2 {
+        henderson_z(nu)
+    } else {
+        carnahan_starling_z(nu)
+    }
+}
+
+impl Stage for BoxEos {
+    type Params = Params;
+
+    fn id(&self) -> &'static str {
+        "box_eos"
+    }
+
+    fn title(&self) -> &'static str {
+        "Equation of state of elastic hard disks and spheres (engine validation)"
+    }
+
+    fn scene(&self) -> Scene {
+        Scene::Box
+    }
+
+    fn claims(&self) -> &'static [ClaimSpec] {
+        CLAIMS
+    }
+
+    fn runs(&self, p: &Params) -> Result<Vec<RunConfig>> {
+        let configs = p.points().map(|(dim, n, nu)| {
+            let lattice = nu >= if dim == 2 { 0.35 } else { 0.25 };
+            RunConfig {
+                scene: SceneConfig::Box { dim, n, nu },
+                model: CollisionModel {
+                    e_n: 1.0,
+                    tc: 0.0,
+                    dr_tol: None,
+                    init: if lattice { Init::Lattice } else { Init::Random },
+                },
+                length: RunLength {
+                    transient_cpp: p.transient_cpp,
+                    detect_plateau: false,
+                    max_transient_cpp: p.transient_cpp,
+                    sample_cpp: p.sample_cpp,
+                    snapshot_every_cpp: p.snapshot_every_cpp,
+                    batches: p.batches,
+                },
+                observe: ObserveConfig {
+                    series: true,
+                    ..Default::default()
+                },
+            }
+        });
+        Ok(configs.collect())
+    }
+
+    fn analyse(&self, p: &Params, runs: &[&Run]) -> Result<StageOutput> {
+        let mut points = Vec::new();
+        let mut measured = Vec::new();
+        for ((dim, n, nu), run) in p.points().zip(runs) {
+            let z = run
+                .result
+                .pressure_z
+                .as_ref()
+                .with_context(|| format!("box run at dim {dim}, nu {nu} has no pressure_z"))?;
+            let z = Estimate::new(z.mean, z.stderr);
+            let z_ref = reference(dim, nu);
+            let verdict = z.match_test(z_ref, TOLERANCE * z_ref, K_SIGMA);
+            let z_acc = accurate(dim, nu);
+            let off = z.minus(z_acc);
+            let sigmas = off.value / off.stderr;
+            points.push(PointMetrics {
+                dim,
+                n,
+                nu,
+                z: round_sig(z.value, 3),
+                z_ref: round_sig(z_ref, 3),
+                within_3_sigma: (z.value - z_ref).abs() <= K_SIGMA * z.stderr,
+                within_3_sigma_of_accurate: sigmas.abs() <= K_SIGMA,
+                verdict,
+            });
+            measured.push((dim, nu, z, z_ref, verdict, sigmas));
+        }
+
+        let mut out = StageOutput::new(&Metrics { points })?;
+        for (claim, dim, name, exact) in [
+            ("V1", 2, "Henderson", "the virial series through B_10"),
+            ("V2", 3, "Carnahan-Starling", "Kolafa et al. (2004)"),
+        ] {
+            let pts: Vec<_> = measured.iter().filter(|m| m.0 == dim).collect();
+            let outcome = Outcome::all_of(pts.iter().map(|m| m.4));
+            let worst = pts
+                .iter()
+                .map(|m| m.2.minus(Estimate::new(m.3, 0.0)).scale(100.0 / m.3))
+                .max_by(|a, b| a.value.abs().total_cmp(&b.value.abs()))
+                .unwrap_or(Estimate::new(f64::NAN, f64::NAN));
+            let detail: Vec<String> = pts
+                .iter()
+                .map(|m| {
+                    format!(
+                        "nu {}: Z = {} (ref {:.4}; {:+.1} sigma from {exact})",
+                        m.1, m.2, m.3, m.5
+                    )
+                })
+                .collect();
+            out = out.verdict(
+                Verdict::new(
+                    claim,
+                    outcome,
+                    "largest deviation (Z - Z_ref)/Z_ref, %",
+                    worst,
+                )
+                .thesis(format!("{name} equation of state (deviation 0 %)"))
+                .criterion(format!(
+                    "every nu: |Z - Z_ref| within {}% of Z_ref with its {K_SIGMA}-sigma interval",
+                    TOLERANCE * 100.0
+                ))
+                .detail(detail.join("; ")),
+            );
+        }
+
+        let top = |dim: usize| {
+            measured
+                .iter()
+                .filter(|m| m.0 == dim)
+                .map(|m| m.1)
+                .fold(0.0, f64::max)
+        };
+        let grid = |dim: usize| (0..=50).map(move |i| top(dim) * 1.05 * i as f64 / 50.0);
+        let panel = |title: &str, dim: usize, name: &str, exact: &str| {
+            let sim = measured
+                .iter()
+                .filter(|m| m.0 == dim)
+                .map(|m| (m.1, m.2.value, Some(m.2.stderr)));
+            Panel::new(title, "packing fraction nu", "Z = P/(n T)")
+                .with(Series::line(
+                    name,
+                    grid(dim).map(|nu| (nu, reference(dim, nu))),
+                ))
+                .with(Series::line(
+                    exact,
+                    grid(dim).map(|nu| (nu, accurate(dim, nu).value)),
+                ))
+                .with(Series::points("simulation (± s.e.)", sim))
+        };
+        // The deviations from the closed form, where the two references and the points part.
+        let deviation = |title: &str, dim: usize, name: &str, exact: &str| {
+            let sim = measured.iter().filter(|m| m.0 == dim).map(|m| {
+                let scale = 100.0 / m.3;
+                (m.1, (m.2.value - m.3) * scale, Some(m.2.stderr * scale))
+            });
+            let gap = |nu: f64| 100.0 * (accurate(dim, nu).value / reference(dim, nu) - 1.0);
+            Panel::new(
+                title,
+                "packing fraction nu",
+                format!("(Z - Z_{name})/Z_{name}, %"),
+            )
+            .with(Series::line(name, grid(dim).map(|nu| (nu, 0.0))))
+            .with(Series::line(exact, grid(dim).map(|nu| (nu, gap(nu)))))
+            .with(Series::points("simulation (± s.e.)", sim))
+        };
+        let (disk, disk_exact) = ("Henderson", "virial series, Clisby & McCoy (2006)");
+        let (sphere, sphere_exact) = ("Carnahan-Starling", "Kolafa et al. (2004)");
+        let mut figure = Figure::new(vec![
+            panel("(a) hard disks", 2, disk, disk_exact),
+            panel("(b) hard spheres", 3, sphere, sphere_exact),
+            deviation("(c) hard disks: deviation", 2, disk, disk_exact),
+            deviation("(d) hard spheres: deviation", 3, sphere, sphere_exact),
+        ]);
+        figure.columns = 2;
+        Ok(out
+            .figure(figure)
+            .assume(format!(
+                "A point agrees when Z and its {K_SIGMA}-sigma interval lie within {}% of the reference equation \
+                 (the references are approximations at about that level); it disagrees when the interval lies \
+                 wholly outside that band; otherwise inconclusive.",
+                TOLERANCE * 100.0
+            ))
+            .assume("Finite-size corrections (O(1/N)) are neglected; Z is the collisional virial over the sampling window.")
+            .assume("Beside each point, its distance in combined standard errors from the accurate reference the closed form approximates: \
+                     for disks the virial series through B_10 (Clisby & McCoy 2006) plus its remainder continued linearly, the remainder \
+                     taken as the reference's uncertainty; for spheres Kolafa, Labik & Malijevsky (2004). Carnahan-Starling lies 0.26 % \
+                     below the latter at nu = 0.3, Henderson 0.14 % above the series at nu = 0.4.")
+            .assume("Lattice start for nu >= 0.35 (disks) and nu >= 0.25 (spheres), random start below."))
+    }
+}
