@@ -12,6 +12,8 @@ use std::f64::consts::PI;
 use anyhow::{bail, Context, Result};
 use serde::{Deserialize, Serialize};
 
+use super::axis::ThesisAxis;
+use super::curve::{Curve, CurvePt};
 use super::trend::Pt;
 use super::{round_sig, Estimate, Outcome, Part};
 use crate::observe::result::{ChannelBatch, RunResult};
@@ -485,6 +487,43 @@ pub fn kn_curve(stats: &[ChannelStats], f: impl Fn(&ChannelStats) -> MeanErr) ->
 /// metrics.
 pub fn rounded(m: MeanErr, digits: u32) -> Estimate {
     Estimate::new(round_sig(m.mean, digits), round_sig(m.stderr, 2))
+}
+
+/// A curve of `f` against Kn over channel runs of one (beta_w, e_n) sweep, located on the
+/// thesis's axis (rule 1): x is Table 2.1's Kn for the run's width where the table has a column
+/// for that (beta_w, e_n) ([`ThesisAxis::table_2_1`]), with our Kn ([`KN_AXIS`]) beside it;
+/// otherwise x is our Kn and the axis is named so. Each point is steady when its run reached the
+/// E(t) plateau.
+pub fn kn_sweep_curve<'a>(
+    name: &str,
+    runs: impl IntoIterator<Item = &'a ChannelStats>,
+    f: impl Fn(&ChannelStats) -> MeanErr,
+) -> Curve {
+    let runs: Vec<&ChannelStats> = runs.into_iter().collect();
+    let axis = runs
+        .first()
+        .and_then(|s| ThesisAxis::table_2_1(s.beta_w, s.e_n));
+    let x_name = if axis.is_some() {
+        "Kn (Table 2.1)"
+    } else {
+        "Kn (ours)"
+    };
+    let mut c = Curve::new(name, x_name);
+    for s in runs {
+        let ours = s.kn().value;
+        let (x, ours) = match axis.as_ref().and_then(|a| a.at(s.width)) {
+            Some(thesis) => (thesis, Some(ours)),
+            None => (ours, None),
+        };
+        c.push(CurvePt {
+            x,
+            ours,
+            y: f(s).into(),
+            steady: s.plateau_reached,
+            at: format!("W/d = {}", s.width),
+        });
+    }
+    c
 }
 
 #[cfg(test)]

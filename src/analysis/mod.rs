@@ -2,10 +2,18 @@
 //! profile analysis of each geometry. It sits between the simulation (engine, observe,
 //! scenes) and the thesis stages, and knows nothing of the pipeline or of plots.
 
+pub mod axis;
 pub mod channel;
+pub mod claim;
+pub mod curve;
+pub mod key;
 pub mod trend;
 pub mod verdict;
 
+pub use crate::key;
+pub use claim::{Claim, Row, Test};
+pub use curve::{Curve, CurvePt};
+pub use key::{Key, Keyed, RunSet};
 pub use verdict::{fmt_sig, round_sig, Estimate, Needs, Outcome, Part, Verdict};
 
 /// A published claim (or a validation claim) judged by a stage.

@@ -141,7 +141,7 @@ pub fn extremum(pts: &[Pt], kind: Turn, k: f64) -> Option<Extremum> {
 }
 
 /// Whether every consecutive step is significant (beyond `k`) in one common direction.
-fn strictly_monotonic(p: &[Pt], k: f64) -> bool {
+pub(crate) fn strictly_monotonic(p: &[Pt], k: f64) -> bool {
     let steps: Vec<f64> = p.windows(2).map(|w| signif(w[0].y, w[1].y)).collect();
     p.len() >= 2 && (steps.iter().all(|&s| s > k) || steps.iter().all(|&s| s < -k))
 }

@@ -302,10 +302,18 @@ impl From<crate::observe::stats::MeanErr> for Estimate {
 }
 
 impl fmt::Display for Estimate {
-    /// `2.831 ± 0.012`: two significant figures in the error, the value to the same decimals.
+    /// `2.831 ± 0.012`: two significant figures in the error, the value to the same decimals;
+    /// an exact value (error 0) without an error, a value without a finite error as
+    /// `1.234 (no error bar)`, and no value as `none`.
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        if !self.stderr.is_finite() || self.stderr == 0.0 {
-            return write!(f, "{} ± {}", fmt_sig(self.value, 4), self.stderr);
+        if !self.value.is_finite() {
+            return f.write_str("none");
+        }
+        if self.stderr == 0.0 {
+            return f.write_str(&fmt_sig(self.value, 4));
+        }
+        if !self.stderr.is_finite() {
+            return write!(f, "{} (no error bar)", fmt_sig(self.value, 4));
         }
         let decimals = (1 - self.stderr.abs().log10().floor() as i32).clamp(0, 12) as usize;
         write!(
@@ -361,6 +369,10 @@ pub struct Verdict {
     /// For an inconclusive verdict, what would decide it (None: unknown, or decided).
     #[serde(default)]
     pub needs: Option<Needs>,
+    /// The judged parts, each with its own criterion and tested rows (empty for verdicts
+    /// decided without parts).
+    #[serde(default)]
+    pub parts: Vec<super::claim::PartVerdict>,
 }
 
 impl Verdict {
@@ -376,6 +388,7 @@ impl Verdict {
             criterion: String::new(),
             detail: String::new(),
             needs: None,
+            parts: Vec::new(),
         }
     }
 

@@ -34,7 +34,7 @@ pub use profile::Profile;
 pub use provenance::SourceState;
 pub use stage::{AnyStage, Scene, StageOutput};
 
-use crate::analysis::{ClaimSpec, Verdict};
+use crate::analysis::{ClaimSpec, Key, Keyed, Verdict};
 use crate::observe::result::RunResult;
 use crate::plot::Figure;
 use crate::scenes::{RunConfig, SceneConfig, SimError};
@@ -143,12 +143,14 @@ pub struct PlannedRun {
     pub stages: Vec<&'static str>,
 }
 
-/// One stage of a plan with the hashes of its runs in request order.
+/// One stage of a plan with the keys and hashes of its runs in request order.
 #[derive(Clone)]
 pub struct PlannedStage {
     /// The stage.
     pub stage: &'static dyn AnyStage,
-    /// Its runs, in the order its `runs` returned them.
+    /// Its runs' keys, in the order its `runs` returned them.
+    pub keys: Vec<Key>,
+    /// Their hashes, in the same order.
     pub hashes: Vec<RunHash>,
 }
 
@@ -179,15 +181,19 @@ pub fn plan(
     let mut runs: BTreeMap<RunHash, PlannedRun> = BTreeMap::new();
     for &stage in stages {
         let id = stage.id();
-        let configs = stage
+        let set = stage
             .runs_for(profile)
             .with_context(|| format!("stage {id}"))?;
-        let total = configs.len();
+        set.check().map_err(|e| {
+            UserError::new(format!("stage {id} at profile {}: {e:#}", profile.name))
+        })?;
+        let total = set.runs.len();
         let mut hashes = Vec::with_capacity(total);
-        for (i, cfg) in configs.into_iter().enumerate() {
+        let mut keys = Vec::with_capacity(total);
+        for (i, (key, cfg)) in set.runs.into_iter().enumerate() {
             cfg.validate().map_err(|e| {
                 UserError::new(format!(
-                    "stage {id} at profile {}, run {} of {}: {e}",
+                    "stage {id} at profile {}, run {} of {} ({key}): {e}",
                     profile.name,
                     i + 1,
                     total
@@ -204,8 +210,13 @@ pub fn plan(
                 entry.stages.push(id);
             }
             hashes.push(hash);
+            keys.push(key);
         }
-        planned.push(PlannedStage { stage, hashes });
+        planned.push(PlannedStage {
+            stage,
+            keys,
+            hashes,
+        });
     }
     Ok(Plan {
         profile: profile.clone(),
@@ -321,8 +332,9 @@ pub fn analyse(
             },
         }
     }
+    let keyed = Keyed::from_pairs(planned.keys.iter().zip(runs.iter().copied()).collect());
     let out = stage
-        .analyse_for(&plan.profile, &runs)
+        .analyse_for(&plan.profile, &keyed)
         .with_context(|| format!("analysing stage {id}"))?;
     let mut verdicts = Vec::with_capacity(stage.claims().len());
     for claim in stage.claims() {

@@ -6,9 +6,8 @@ use anyhow::{Context, Result};
 use serde::{Deserialize, Serialize};
 
 use super::{Profile, Run};
-use crate::analysis::{ClaimSpec, Verdict};
+use crate::analysis::{ClaimSpec, Keyed, RunSet, Verdict};
 use crate::plot::Figure;
-use crate::scenes::RunConfig;
 
 /// Which scene a stage's runs use.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -88,8 +87,8 @@ pub trait AnyStage: Sync {
     fn scene(&self) -> Scene;
     /// Claims it judges, each exactly once.
     fn claims(&self) -> &'static [ClaimSpec];
-    /// The stage's runs under a profile.
-    fn runs_for(&self, profile: &Profile) -> Result<Vec<RunConfig>>;
-    /// The stage's analysis under a profile, from its runs in the order `runs_for` gave them.
-    fn analyse_for(&self, profile: &Profile, runs: &[&Run]) -> Result<StageOutput>;
+    /// The stage's runs under a profile, each tagged by its key.
+    fn runs_for(&self, profile: &Profile) -> Result<RunSet>;
+    /// The stage's analysis under a profile, from its runs found by key.
+    fn analyse_for(&self, profile: &Profile, runs: &Keyed<'_, Run>) -> Result<StageOutput>;
 }

@@ -6,17 +6,19 @@
 //! share lives in [`crate::analysis`].
 
 pub mod ch2;
+pub mod legacy;
 pub mod validation;
 
 use anyhow::Result;
 use serde::de::DeserializeOwned;
 
 pub use crate::analysis::{fmt_sig, round_sig, ClaimSpec, Estimate, Needs, Outcome, Part, Verdict};
+use crate::analysis::{Keyed, RunSet};
 use crate::pipeline::{AnyStage, Profile, Run};
 pub use crate::pipeline::{Scene, StageOutput};
-use crate::scenes::RunConfig;
 
-/// A stage, written against its own typed parameters.
+/// A stage, written against its own typed parameters: runs planned by key, results found
+/// by key.
 pub trait Stage: Sync {
     /// The stage's block in a profile file.
     type Params: DeserializeOwned;
@@ -31,14 +33,13 @@ pub trait Stage: Sync {
     fn claims(&self) -> &'static [ClaimSpec];
     /// Complete the parameters from parts of the profile outside the stage's own block (the
     /// `shared` map, see [`Profile::shared`]); the default keeps the block as it is.
-    /// Chapter-2 stages take the common channel settings from here (see [`channel::Ch2`]).
     fn with_shared(&self, params: Self::Params, _profile: &Profile) -> Result<Self::Params> {
         Ok(params)
     }
-    /// The runs it needs, in the order `analyse` receives them.
-    fn runs(&self, params: &Self::Params) -> Result<Vec<RunConfig>>;
-    /// Metrics, verdicts and figure from the finished runs (same order as `runs`).
-    fn analyse(&self, params: &Self::Params, runs: &[&Run]) -> Result<StageOutput>;
+    /// The runs it needs, each tagged by its key, and the keys its analysis requires.
+    fn runs(&self, params: &Self::Params) -> Result<RunSet>;
+    /// Metrics, verdicts and figure from the finished runs, found by key.
+    fn analyse(&self, params: &Self::Params, runs: &Keyed<'_, Run>) -> Result<StageOutput>;
 }
 
 impl<S: Stage> AnyStage for S {
@@ -54,11 +55,11 @@ impl<S: Stage> AnyStage for S {
     fn claims(&self) -> &'static [ClaimSpec] {
         Stage::claims(self)
     }
-    fn runs_for(&self, profile: &Profile) -> Result<Vec<RunConfig>> {
+    fn runs_for(&self, profile: &Profile) -> Result<RunSet> {
         let params = profile.params::<S::Params>(Stage::id(self))?;
         self.runs(&self.with_shared(params, profile)?)
     }
-    fn analyse_for(&self, profile: &Profile, runs: &[&Run]) -> Result<StageOutput> {
+    fn analyse_for(&self, profile: &Profile, runs: &Keyed<'_, Run>) -> Result<StageOutput> {
         let params = profile.params::<S::Params>(Stage::id(self))?;
         self.analyse(&self.with_shared(params, profile)?, runs)
     }

@@ -8,7 +8,10 @@ use anyhow::Result;
 use serde::de::DeserializeOwned;
 use serde::Deserialize;
 
+use super::legacy::{Legacy, Ordered};
 use super::{ClaimSpec, Stage};
+use crate::analysis::channel::ChannelStats;
+use crate::analysis::{Keyed, RunSet};
 use crate::pipeline::{AnyStage, Profile, Run, Scene, StageOutput};
 use crate::scenes::RunConfig;
 use channel::{Ch2, ChannelCommon};
@@ -38,24 +41,24 @@ mod tab2_1;
 
 /// The chapter-2 stages, in report order.
 pub static STAGES: &[&dyn AnyStage] = &[
-    &tab2_1::Tab21,
-    &fig2_04::Fig2_04,
-    &fig2_05::Fig2_05,
-    &fig2_06::Fig2_06,
+    &Legacy(tab2_1::Tab21),
+    &Legacy(fig2_04::Fig2_04),
+    &Legacy(fig2_05::Fig2_05),
+    &Legacy(fig2_06::Fig2_06),
     &fig2_07::Fig2_07,
-    &fig2_08::Fig2_08,
-    &fig2_09::Fig2_09,
-    &fig2_10::Fig2_10,
-    &fig2_11::Fig2_11,
-    &fig2_12::Fig2_12,
-    &fig2_13::Fig2_13,
-    &fig2_14::Fig2_14,
-    &fig2_15::Fig2_15,
-    &fig2_16::Fig2_16,
-    &fig2_17::Fig2_17,
-    &fig2_18::Fig2_18,
-    &fig2_19::Fig2_19,
-    &fig2_20::Fig2_20,
+    &Legacy(fig2_08::Fig2_08),
+    &Legacy(fig2_09::Fig2_09),
+    &Legacy(fig2_10::Fig2_10),
+    &Legacy(fig2_11::Fig2_11),
+    &Legacy(fig2_12::Fig2_12),
+    &Legacy(fig2_13::Fig2_13),
+    &Legacy(fig2_14::Fig2_14),
+    &Legacy(fig2_15::Fig2_15),
+    &Legacy(fig2_16::Fig2_16),
+    &Legacy(fig2_17::Fig2_17),
+    &Legacy(fig2_18::Fig2_18),
+    &Legacy(fig2_19::Fig2_19),
+    &Legacy(fig2_20::Fig2_20),
 ];
 
 /// Standard errors a difference, sign or interval must clear in every chapter-2 verdict.
@@ -78,7 +81,7 @@ pub trait Chapter2: Sync {
     fn analyse(&self, p: &Ch2<Self::Own>, runs: &[&Run]) -> Result<StageOutput>;
 }
 
-impl<T: Chapter2> Stage for T {
+impl<T: Chapter2> Ordered for T {
     type Params = Ch2<T::Own>;
 
     fn id(&self) -> &'static str {
@@ -101,6 +104,70 @@ impl<T: Chapter2> Stage for T {
     }
     fn analyse(&self, p: &Self::Params, runs: &[&Run]) -> Result<StageOutput> {
         Chapter2::analyse(self, p, runs)
+    }
+}
+
+/// A chapter-2 stage's view of one finished run: the cached run (for its series) and its
+/// channel statistics.
+pub struct ChRun<'a> {
+    /// The cached run.
+    pub run: &'a Run,
+    /// Its statistics.
+    pub s: ChannelStats,
+}
+
+/// A chapter-2 stage on the keyed layer: its identity, its own profile block, its runs by key
+/// and its analysis of their channel statistics, found by key; the shared channel settings and
+/// the per-run statistics are supplied by the blanket [`Stage`] impl.
+pub trait Channel: Sync {
+    /// The stage's own block in a profile file (`#[serde(deny_unknown_fields)]`).
+    type Own: DeserializeOwned;
+    /// Figure or table id.
+    const ID: &'static str;
+    /// One-line title.
+    const TITLE: &'static str;
+    /// Claims it judges.
+    const CLAIMS: &'static [ClaimSpec];
+    /// See [`Stage::runs`].
+    fn runs(&self, c: &ChannelCommon, p: &Self::Own) -> Result<RunSet>;
+    /// See [`Stage::analyse`].
+    fn analyse(
+        &self,
+        c: &ChannelCommon,
+        p: &Self::Own,
+        r: &Keyed<'_, ChRun<'_>>,
+    ) -> Result<StageOutput>;
+}
+
+impl<T: Channel> Stage for T {
+    type Params = Ch2<T::Own>;
+
+    fn id(&self) -> &'static str {
+        T::ID
+    }
+    fn title(&self) -> &'static str {
+        T::TITLE
+    }
+    fn scene(&self) -> Scene {
+        Scene::Channel2d
+    }
+    fn claims(&self) -> &'static [ClaimSpec] {
+        T::CLAIMS
+    }
+    fn with_shared(&self, p: Self::Params, profile: &Profile) -> Result<Self::Params> {
+        p.load(profile)
+    }
+    fn runs(&self, p: &Self::Params) -> Result<RunSet> {
+        Channel::runs(self, p.common(), &p.own)
+    }
+    fn analyse(&self, p: &Self::Params, runs: &Keyed<'_, Run>) -> Result<StageOutput> {
+        let derived = runs.derive(|_, run| {
+            Ok(ChRun {
+                run,
+                s: channel::analyse(run)?,
+            })
+        })?;
+        Channel::analyse(self, p.common(), &p.own, &derived.keyed())
     }
 }
 

@@ -7,6 +7,7 @@ use anyhow::{Context, Result};
 use serde::{Deserialize, Serialize};
 
 use crate::analysis::channel::{table_row, TABLE_LENGTH};
+use crate::analysis::{key, RunSet};
 use crate::pipeline::Profile;
 use crate::scenes::{CollisionModel, Init, ObserveConfig, RunConfig, RunLength, SceneConfig};
 /// Settings shared by every chapter-2 run at a profile: the profile's `shared` block
@@ -134,6 +135,28 @@ impl ChannelCommon {
             runs.extend(self.table_sweep(beta_w, e_n)?);
         }
         Ok(runs)
+    }
+
+    /// The Kn sweep at (beta_w, e_n) as keyed runs `beta_w, e_n, W` (one per Table 2.1 width
+    /// of the profile).
+    pub fn kn_sweep(&self, beta_w: f64, e_n: f64) -> Result<RunSet> {
+        let mut set = RunSet::new();
+        for (w, n) in self.table_pairs()? {
+            set.push(
+                key!(beta_w = beta_w, e_n = e_n, W = w),
+                channel_run(self, w, n, beta_w, e_n),
+            );
+        }
+        Ok(set)
+    }
+
+    /// One [`ChannelCommon::kn_sweep`] per (beta_w, e_n).
+    pub fn kn_sweeps(&self, cells: impl IntoIterator<Item = (f64, f64)>) -> Result<RunSet> {
+        let mut set = RunSet::new();
+        for (b, e) in cells {
+            set.extend(self.kn_sweep(b, e)?);
+        }
+        Ok(set)
     }
 
     /// For each beta_w in turn, one [`channel_run`] per width of `widths` (Table 2.1 widths,

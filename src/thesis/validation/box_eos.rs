@@ -11,7 +11,8 @@ use crate::pipeline::Run;
 use crate::plot::{Figure, Panel, Series};
 use crate::scenes::{CollisionModel, Init, ObserveConfig, RunConfig, RunLength, SceneConfig};
 use crate::theory::eos::{carnahan_starling_z, disk_virial_z, henderson_z, kolafa_z};
-use crate::thesis::{round_sig, ClaimSpec, Estimate, Outcome, Scene, Stage, StageOutput, Verdict};
+use crate::thesis::legacy::Ordered;
+use crate::thesis::{round_sig, ClaimSpec, Estimate, Outcome, Scene, StageOutput, Verdict};
 
 /// Relative agreement demanded of each point: the reference equations are themselves
 /// approximations of the exact equation of state at about this level in these ranges.
@@ -107,7 +108,7 @@ fn reference(dim: usize, nu: f64) -> f64 {
     }
 }
 
-impl Stage for BoxEos {
+impl Ordered for BoxEos {
     type Params = Params;
 
     fn id(&self) -> &'static str {

@@ -27,8 +27,9 @@ use crate::pipeline::{Profile, Run};
 use crate::plot::{Figure, Panel, Series, Style};
 use crate::scenes::{CollisionModel, Ends, Init, ObserveConfig, RunConfig, RunLength, SceneConfig};
 use crate::thesis::ch2::channel::{self, channel_run, channel_run_exact, ChannelCommon};
+use crate::thesis::legacy::Ordered;
 use crate::thesis::{
-    fmt_sig, round_sig, ClaimSpec, Estimate, Outcome, Scene, Stage, StageOutput, Verdict,
+    fmt_sig, round_sig, ClaimSpec, Estimate, Outcome, Scene, StageOutput, Verdict,
 };
 
 /// Coarse batches for the batch-means error at every cost (the profiles' usual count).
@@ -444,7 +445,7 @@ struct Metrics {
     metrics: Vec<MetricResult>,
 }
 
-impl Stage for Conv {
+impl Ordered for Conv {
     type Params = Params;
 
     fn id(&self) -> &'static str {

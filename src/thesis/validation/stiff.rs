@@ -34,7 +34,8 @@ use crate::scenes::{
     SimError,
 };
 use crate::thesis::ch2::channel::{channel_run_exact, ChannelCommon};
-use crate::thesis::{fmt_sig, ClaimSpec, Estimate, Outcome, Scene, Stage, StageOutput, Verdict};
+use crate::thesis::legacy::Ordered;
+use crate::thesis::{fmt_sig, ClaimSpec, Estimate, Outcome, Scene, StageOutput, Verdict};
 
 /// Relative energy drift allowed in elastic closed systems: each collision conserves energy
 /// to ~1e-16, so even 1e8 collisions of unbiased round-off stay far below this.
@@ -498,7 +499,7 @@ fn radial_checks<const D: usize, S: Streaming<D>, W: Walls<D>>(
     (overlaps, outside, t_max)
 }
 
-impl Stage for Stiff {
+impl Ordered for Stiff {
     type Params = Params;
 
     fn id(&self) -> &'static str {
