@@ -17,8 +17,8 @@ test:
 
 ## Rewrite the snapshots in expected/ from the current code (review the diff before committing).
 bless:
-	rm -f expected/*.snap expected/engine/*.snap
-	INSTA_UPDATE=always INSTA_FORCE_PASS=1 cargo test --test pipeline_snapshots --test engine_trajectories
+	rm -f expected/*.snap expected/*.values.ron expected/engine/*.snap
+	INSTA_UPDATE=always INSTA_FORCE_PASS=1 cargo test --test stage_snapshots --test engine_trajectories
 
 ## Engine throughput benchmark: the published comparison systems and the thesis's own.
 bench:

@@ -48,7 +48,7 @@ pub struct Curve {
 
 /// Bonferroni-corrected threshold for m simultaneous tests at the family-wise level of one
 /// two-sided k-sigma test: alpha = 2 (1 - Phi(k)), k_m = Phi^-1(1 - alpha / (2 m)). For
-/// k = 2: 2.00 at m = 1, 2.64 at m = 5, 2.87 at m = 12.
+/// k = 2: 2.00 at m = 1, 2.61 at m = 5, 2.89 at m = 12.
 pub fn k_family(k: f64, m: usize) -> f64 {
     if m <= 1 {
         return k;

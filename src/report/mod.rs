@@ -31,6 +31,11 @@ pub fn write_figures(report: &StageReport, out: &Path) -> Result<bool> {
 /// A stage's outcome for the report: analysed, or failed with a message.
 pub type StageResult<'a> = (&'static dyn AnyStage, &'a Result<StageReport>);
 
+/// 1 for the project's own checks (validation V, stiff S, convergence K), 0 for thesis claims.
+fn is_check(claim: &str) -> usize {
+    usize::from(!claim.starts_with('C'))
+}
+
 /// Escape text for a Markdown table cell.
 fn cell(text: &str) -> String {
     text.replace('|', "\\|").replace('\n', " ")
@@ -48,13 +53,14 @@ pub fn markdown(
     source: &SourceState,
     stages: &[StageResult<'_>],
 ) -> String {
-    let mut counts = [0usize; 4];
+    // Thesis claims (C...) are counted apart from the project's own checks (V, S, K): rule 8.
+    let mut counts = [[0usize; 4]; 2];
     let mut rows = String::new();
     for (stage, result) in stages {
         match result {
             Ok(r) => {
                 for v in &r.verdicts {
-                    counts[v.verdict as usize] += 1;
+                    counts[is_check(&v.claim)][v.verdict as usize] += 1;
                     let _ = writeln!(
                         rows,
                         "| {} | {} | {} | {} | {} |",
@@ -68,7 +74,7 @@ pub fn markdown(
             }
             Err(e) => {
                 for c in stage.claims() {
-                    counts[3] += 1;
+                    counts[is_check(c.id)][3] += 1;
                     let _ = writeln!(
                         rows,
                         "| {} | {} | not judged | stage failed: {} | |",
@@ -90,17 +96,19 @@ pub fn markdown(
         source.engine_version,
         source.describe()
     );
-    let _ = write!(
-        md,
-        "**{} reproduced, {} not reproduced, {} inconclusive**",
-        counts[Outcome::Reproduced as usize],
-        counts[Outcome::NotReproduced as usize],
-        counts[Outcome::Inconclusive as usize]
-    );
-    if counts[3] > 0 {
-        let _ = write!(md, ", **{} not judged (stage failed)**", counts[3]);
+    for (which, c) in ["Thesis claims", "Engine checks"].iter().zip(&counts) {
+        let _ = write!(
+            md,
+            "{which}: **{} reproduced, {} not reproduced, {} inconclusive**",
+            c[Outcome::Reproduced as usize],
+            c[Outcome::NotReproduced as usize],
+            c[Outcome::Inconclusive as usize]
+        );
+        if c[3] > 0 {
+            let _ = write!(md, ", **{} not judged (stage failed)**", c[3]);
+        }
+        let _ = writeln!(md, " of {}.\n", c.iter().sum::<usize>());
     }
-    let _ = writeln!(md, " of {} claims.\n", counts.iter().sum::<usize>());
     let _ = writeln!(md, "| claim | stage | verdict | measured | thesis |");
     let _ = writeln!(md, "|---|---|---|---|---|");
     md.push_str(&rows);
@@ -143,13 +151,10 @@ fn stage_section(md: &mut String, r: &StageReport) {
     }
     let _ = writeln!(md);
     for v in &r.verdicts {
-        let parts: Vec<String> = [("criterion", &v.criterion), ("measured", &v.detail)]
-            .iter()
-            .filter(|(_, t)| !t.is_empty())
-            .map(|(k, t)| format!("{k}: {t}"))
-            .collect();
-        if !parts.is_empty() {
-            let _ = writeln!(md, "- {}: {}.", v.claim, parts.join(". "));
+        if v.parts.is_empty() {
+            legacy_detail(md, v);
+        } else {
+            parts_section(md, v);
         }
     }
     cost::stage_section(md, r);
@@ -187,4 +192,61 @@ fn stage_section(md: &mut String, r: &StageReport) {
         .map(|x| format!("`{}`", x.hash.short()))
         .collect();
     let _ = writeln!(md, "Config hashes: {}.", hashes.join(" "));
+}
+
+/// A verdict decided without parts: its criterion and details as one line.
+fn legacy_detail(md: &mut String, v: &Verdict) {
+    let parts: Vec<String> = [("criterion", &v.criterion), ("measured", &v.detail)]
+        .iter()
+        .filter(|(_, t)| !t.is_empty())
+        .map(|(k, t)| format!("{k}: {t}"))
+        .collect();
+    if !parts.is_empty() {
+        let _ = writeln!(md, "- {}: {}.", v.claim, parts.join(". "));
+    }
+}
+
+/// A verdict's parts: for each, its outcome and criterion as one sentence, then one table row
+/// per point, step or pair it tested.
+fn parts_section(md: &mut String, v: &Verdict) {
+    let passed = v
+        .parts
+        .iter()
+        .filter(|p| p.test.outcome == Outcome::Reproduced)
+        .count();
+    let _ = writeln!(
+        md,
+        "**{}: {}** ({passed} of {} parts reproduced)\n",
+        v.claim,
+        v.verdict,
+        v.parts.len()
+    );
+    for p in &v.parts {
+        let t = &p.test;
+        let number = match t.value {
+            Some(e) if e.value.is_finite() => format!(" {}: {e}.", t.quantity),
+            _ => String::new(),
+        };
+        let _ = writeln!(
+            md,
+            "- *{}*: **{}**.{number} {}",
+            p.name, t.outcome, t.criterion
+        );
+        if !t.rows.is_empty() {
+            let _ = writeln!(md, "\n  | at | ours ± s.e. | thesis | outcome |");
+            let _ = writeln!(md, "  |---|---|---|---|");
+            for row in &t.rows {
+                let _ = writeln!(
+                    md,
+                    "  | {} | {} | {} | {} |",
+                    cell(&row.at),
+                    row.value,
+                    row.thesis.as_deref().map_or("".to_string(), cell),
+                    row.outcome
+                );
+            }
+            let _ = writeln!(md);
+        }
+    }
+    let _ = writeln!(md);
 }

@@ -1,16 +1,13 @@
-//! End to end with the real engine at the `ci` profile, computing every stage once:
-//! `report` from scratch, one insta snapshot per stage under `expected/` (qualitative metrics
-//! and verdicts, from the cache that run filled), a cache-hit rerun, `--jobs 1` versus
-//! `--jobs 2`, and `show --json`. `make bless` updates the snapshots.
+//! End to end with the real engine at the `ci` profile, computing every stage once through
+//! the binary: `report` from scratch, a cache-hit rerun that changes no byte, `--jobs 1`
+//! versus `--jobs 2`, and `show --json`. (The per-stage snapshots are in stage_snapshots.rs.)
 
 mod common;
 
 use std::path::Path;
 use std::process::{Command, Output};
 
-use grainflow::pipeline::{self, Profile, Run, SourceState};
-use grainflow::registry::REGISTRY;
-use serde_json::json;
+use grainflow::pipeline::Run;
 
 use common::{scratch, tree};
 
@@ -37,57 +34,8 @@ fn physics(bytes: &[u8]) -> Run {
     run
 }
 
-/// Unreferenced snapshots are errors (cargo-insta's `unreferenced: reject`, enforced here for
-/// plain `cargo test` too).
-fn reject_unreferenced(expected: &Path) {
-    let Ok(entries) = std::fs::read_dir(expected) else {
-        return;
-    };
-    for e in entries {
-        let name = e.unwrap().file_name().to_string_lossy().into_owned();
-        if let Some(id) = name.strip_suffix(".snap") {
-            assert!(
-                REGISTRY.iter().any(|s| s.id() == id),
-                "expected/{name} belongs to no registered stage; delete it"
-            );
-        }
-    }
-}
-
-fn check_snapshots(results: &Path) {
-    let expected = Path::new(env!("CARGO_MANIFEST_DIR")).join("expected");
-    reject_unreferenced(&expected);
-    let profile = Profile::resolve("ci").unwrap();
-    let plan = pipeline::plan(
-        &REGISTRY,
-        &grainflow::registry::ids(),
-        &profile,
-        grainflow::cli::DEFAULT_SEED,
-    )
-    .unwrap();
-    let done = pipeline::load_cached(&plan, results);
-    assert_eq!(done.runs.len(), plan.runs.len(), "report cached every run");
-    let source = SourceState::current();
-    let mut settings = insta::Settings::clone_current();
-    settings.set_snapshot_path(&expected);
-    settings.set_prepend_module_to_snapshot(false);
-    settings.set_omit_expression(true);
-    settings.bind(|| {
-        for planned in &plan.stages {
-            let r = pipeline::analyse(&plan, &done, planned, &source).unwrap();
-            let verdicts: Vec<_> = r
-                .verdicts
-                .iter()
-                .map(|v| json!({"claim": v.claim, "verdict": v.verdict}))
-                .collect();
-            let snap = json!({"verdicts": verdicts, "metrics": r.metrics});
-            insta::assert_snapshot!(r.id, serde_json::to_string_pretty(&snap).unwrap());
-        }
-    });
-}
-
 #[test]
-fn report_snapshots_rerun_jobs_and_show() {
+fn report_rerun_jobs_and_show() {
     let a = scratch("e2e-a");
     grainflow(&a, &["report", "--profile", "ci", "--jobs", "2"]);
     let md = std::fs::read_to_string(a.join("REPORT.md")).unwrap();
@@ -100,8 +48,6 @@ fn report_snapshots_rerun_jobs_and_show() {
     for f in ["figures/box_eos.svg", "figures/box_eos.png"] {
         assert!(a.join(f).metadata().unwrap().len() > 1000, "{f}");
     }
-
-    check_snapshots(&a.join("results"));
 
     // Rerun: every run is a cache hit and the output is byte-identical.
     let before = tree(&a);

@@ -1,0 +1,179 @@
+//! One snapshot test per stage at the `ci` profile, all analysing one shared run cache (every
+//! stage's runs are computed once, on first use, with the real engine), so one failing stage
+//! does not hide the others. `expected/<id>.snap` locks, per claim part, one line
+//! `C2.5 | Q max near Kn 2.5 | reproduced`: a change there is a change of verdict. The numbers
+//! behind them (`expected/<id>.values.ron`) are compared within `TOLERANCE` combined standard
+//! errors rather than digit by digit, so a change in round-off passes and a change in physics
+//! does not. `make bless` rewrites both after a deliberate change.
+
+use std::path::{Path, PathBuf};
+use std::sync::OnceLock;
+
+use grainflow::analysis::Verdict;
+use grainflow::pipeline::{self, Executed, Options, Plan, Profile, SourceState};
+use grainflow::registry::{self, REGISTRY};
+use serde::{Deserialize, Serialize};
+
+/// Numbers may move by this many combined standard errors before the test fails: a change of
+/// more than 4 sigma in a deterministic ci run is a change of physics, not noise (the runs are
+/// seeded, so an unchanged engine reproduces them bit for bit; 4 sigma leaves room for
+/// round-off-level changes such as a reordered sum).
+const TOLERANCE: f64 = 4.0;
+
+/// Relative change allowed in a number without a finite standard error (an exact count or
+/// a location on a grid): none beyond round-off.
+const EXACT: f64 = 1e-9;
+
+fn shared() -> &'static (Plan, Executed) {
+    static CACHE: OnceLock<(Plan, Executed)> = OnceLock::new();
+    CACHE.get_or_init(|| {
+        let profile = Profile::resolve("ci").unwrap();
+        let plan = pipeline::plan(
+            &REGISTRY,
+            &registry::ids(),
+            &profile,
+            grainflow::cli::DEFAULT_SEED,
+        )
+        .unwrap();
+        let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("stage-snapshots");
+        let opts = Options {
+            results_dir: dir,
+            jobs: 2,
+            progress: false,
+        };
+        let done = pipeline::execute(&plan, &grainflow::scenes::run, &opts).unwrap();
+        (plan, done)
+    })
+}
+
+/// One judged number: claim, part, value and standard error.
+#[derive(Debug, PartialEq, Serialize, Deserialize)]
+struct Value {
+    claim: String,
+    part: String,
+    value: f64,
+    stderr: f64,
+}
+
+/// The verdict lines and numbers of a stage's verdicts.
+fn lines_and_values(verdicts: &[Verdict]) -> (String, Vec<Value>) {
+    let mut lines = String::new();
+    let mut values = Vec::new();
+    for v in verdicts {
+        lines.push_str(&format!("{} | (claim) | {}\n", v.claim, v.verdict));
+        values.push(Value {
+            claim: v.claim.clone(),
+            part: "(claim)".into(),
+            value: v.measured,
+            stderr: v.error,
+        });
+        for p in &v.parts {
+            lines.push_str(&format!("{} | {} | {}\n", v.claim, p.name, p.test.outcome));
+            if let Some(e) = p.test.value {
+                values.push(Value {
+                    claim: v.claim.clone(),
+                    part: p.name.clone(),
+                    value: e.value,
+                    stderr: e.stderr,
+                });
+            }
+        }
+    }
+    (lines, values)
+}
+
+/// Whether `new` agrees with `old` within [`TOLERANCE`] combined standard errors (or exactly,
+/// for values without a finite error).
+fn agrees(old: &Value, new: &Value) -> bool {
+    if old.value.is_nan() || new.value.is_nan() {
+        return old.value.is_nan() && new.value.is_nan();
+    }
+    let se = old.stderr.hypot(new.stderr);
+    if se.is_finite() && se > 0.0 {
+        (old.value - new.value).abs() <= TOLERANCE * se
+    } else {
+        (old.value - new.value).abs() <= EXACT * old.value.abs().max(1e-300)
+    }
+}
+
+fn check(id: &str) {
+    let (plan, done) = shared();
+    let planned = plan
+        .stages
+        .iter()
+        .find(|s| s.stage.id() == id)
+        .unwrap_or_else(|| panic!("stage {id} is not registered"));
+    let r = pipeline::analyse(plan, done, planned, &SourceState::current()).unwrap();
+    let (lines, values) = lines_and_values(&r.verdicts);
+    let expected = Path::new(env!("CARGO_MANIFEST_DIR")).join("expected");
+    let values_path = expected.join(format!("{id}.values.ron"));
+    let bless = std::env::var("INSTA_UPDATE").is_ok_and(|v| v == "always");
+    if bless {
+        let text = ron::ser::to_string_pretty(&values, ron::ser::PrettyConfig::default()).unwrap();
+        std::fs::write(&values_path, text + "\n").unwrap();
+    } else {
+        let text = std::fs::read_to_string(&values_path)
+            .unwrap_or_else(|_| panic!("{} is missing: run `make bless`", values_path.display()));
+        let old: Vec<Value> = ron::from_str(&text).unwrap();
+        for new in &values {
+            let matching = old
+                .iter()
+                .find(|o| o.claim == new.claim && o.part == new.part);
+            if let Some(o) = matching {
+                assert!(
+                    agrees(o, new),
+                    "{id} {} / {}: {} ± {} moved to {} ± {} (more than {TOLERANCE} combined standard errors)",
+                    new.claim,
+                    new.part,
+                    o.value,
+                    o.stderr,
+                    new.value,
+                    new.stderr
+                );
+            }
+        }
+    }
+    let mut settings = insta::Settings::clone_current();
+    settings.set_snapshot_path(&expected);
+    settings.set_prepend_module_to_snapshot(false);
+    settings.set_omit_expression(true);
+    settings.bind(|| insta::assert_snapshot!(id.to_string(), lines));
+}
+
+macro_rules! stages {
+    ($($id:ident),* $(,)?) => {
+        $(
+            #[test]
+            fn $id() {
+                check(stringify!($id));
+            }
+        )*
+
+        /// Every registered stage has its test here, and every file in expected/ belongs to
+        /// a registered stage.
+        #[test]
+        fn every_stage_has_a_snapshot_test_and_no_snapshot_is_orphaned() {
+            let tested = [$(stringify!($id)),*];
+            let ids = registry::ids();
+            for id in &ids {
+                assert!(tested.contains(id), "stage {id} has no snapshot test: add it to stages!");
+            }
+            for id in tested {
+                assert!(ids.contains(&id), "snapshot test {id} names no registered stage");
+            }
+            let expected = Path::new(env!("CARGO_MANIFEST_DIR")).join("expected");
+            for e in std::fs::read_dir(&expected).unwrap() {
+                let name = e.unwrap().file_name().to_string_lossy().into_owned();
+                let id = name.split('.').next().unwrap_or_default().to_string();
+                if name.ends_with(".snap") || name.ends_with(".values.ron") {
+                    assert!(ids.contains(&id.as_str()), "expected/{name} belongs to no registered stage; delete it");
+                }
+            }
+        }
+    };
+}
+
+stages!(
+    box_eos, tab2_1, fig2_04, fig2_05, fig2_06, fig2_07, fig2_08, fig2_09, fig2_10, fig2_11,
+    fig2_12, fig2_13, fig2_14, fig2_15, fig2_16, fig2_17, fig2_18, fig2_19, fig2_20, stiff, conv,
+);
