@@ -226,7 +226,7 @@ impl Chapter2 for Fig2_10 {
             ));
             profiles.push(ProfileMetrics {
                 e_n: *e,
-                kn: super::fig2_15::rnd(s.kn()),
+                kn: crate::analysis::temperature::rnd(s.kn()),
                 delta_nu: channel::rounded(s.delta_nu, 2),
             });
         }

@@ -10,9 +10,9 @@ use serde::{Deserialize, Serialize};
 
 use super::channel::{self, Ch2, ChannelStats};
 use super::fig2_10::Set;
-use super::fig2_15::rnd;
 use super::sweep::{fmt_parts, refs, relative, with_profiles};
 use super::{Chapter2, K_SIGMA};
+use crate::analysis::temperature::rnd;
 use crate::pipeline::Run;
 use crate::plot::{Figure, Panel};
 use crate::scenes::RunConfig;

@@ -6,9 +6,9 @@ use anyhow::Result;
 use serde::Serialize;
 
 use super::channel::{self, Ch2, ChannelStats, Pt};
-use super::fig2_15::rnd;
 use super::sweep::{fmt_parts, kn_values, refs, relative, Keyed};
 use super::{Chapter2, ENSweeps, K_SIGMA};
+use crate::analysis::temperature::rnd;
 use crate::pipeline::Run;
 use crate::plot::{Figure, Panel};
 use crate::scenes::RunConfig;

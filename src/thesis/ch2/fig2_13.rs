@@ -9,9 +9,9 @@ use serde::{Deserialize, Serialize};
 
 use super::channel::{self, Ch2, Dir, Pt};
 use super::fig2_10::Set;
-use super::fig2_15::rnd;
 use super::sweep::{bulk_mean, fmt_parts, gate_parts, refs, with_profiles};
 use super::{Chapter2, K_SIGMA};
+use crate::analysis::temperature::rnd;
 use crate::pipeline::Run;
 use crate::plot::{Figure, Panel};
 use crate::scenes::RunConfig;

@@ -6,8 +6,8 @@ use anyhow::{bail, Result};
 use serde::{Deserialize, Serialize};
 
 use super::channel::{self, channel_run, Ch2, ChannelStats};
-use super::fig2_15::{rnd, shape, shape_assumption, Modality, Shape};
 use super::{Chapter2, K_SIGMA};
+use crate::analysis::temperature::{rnd, shape, shape_assumption, Modality, Shape};
 use crate::pipeline::Run;
 use crate::plot::{Figure, Panel, Series, Style};
 use crate::scenes::RunConfig;

@@ -20,8 +20,9 @@ use anyhow::Result;
 use serde::Serialize;
 
 use super::channel::{sign_change, Ch2, ChannelStats, Pt};
-use super::fig2_15::{rnd, shape_assumption, sweep_shapes, Modality, Shape};
+use super::sweep::sweep_shapes;
 use super::{Chapter2, ENSweeps, K_SIGMA};
+use crate::analysis::temperature::{rnd, shape_assumption, Modality, Shape};
 use crate::pipeline::Run;
 use crate::plot::{Figure, Panel, Series};
 use crate::scenes::RunConfig;

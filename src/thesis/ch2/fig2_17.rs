@@ -20,8 +20,8 @@ use serde::{Deserialize, Serialize};
 use super::channel::{
     self, channel_run_exact, curve_series, fmt_curve, monotonic, Ch2, ChannelStats, Dir, Pt,
 };
-use super::fig2_15::{rnd, shape, shape_assumption, Shape};
 use super::{Chapter2, K_SIGMA};
+use crate::analysis::temperature::{rnd, shape, shape_assumption, Shape};
 use crate::pipeline::Run;
 use crate::plot::{Figure, Panel, Series, Style};
 use crate::scenes::RunConfig;

@@ -10,9 +10,9 @@ use serde::{Deserialize, Serialize};
 use super::channel::{
     curve_series, extremum, fmt_curve, location_claim, Ch2, ChannelStats, Pt, Turn,
 };
-use super::fig2_15::{rnd, shape_assumption};
 use super::fig2_17::{sweep_runs, sweep_shapes, theory_assumption, theory_ratio, Sweep};
 use super::{Chapter2, K_SIGMA};
+use crate::analysis::temperature::{rnd, shape_assumption};
 use crate::pipeline::Run;
 use crate::plot::{Figure, Panel, Series};
 use crate::scenes::RunConfig;

@@ -19,10 +19,10 @@ use anyhow::{bail, Context, Result};
 use serde::Serialize;
 
 use super::channel::{self, profile_series, Ch2, ChannelStats};
-use super::fig2_15::rnd;
 use super::fig2_17::Own;
 use super::sweep::relative;
 use super::{Chapter2, K_SIGMA};
+use crate::analysis::temperature::rnd;
 use crate::observe::spectrum::ranked_peaks;
 use crate::pipeline::Run;
 use crate::plot::{Figure, Heatmap, Panel, Series, Style};

@@ -14,9 +14,9 @@ use serde::Serialize;
 
 use super::channel::{profile_series, Ch2, ChannelStats};
 use super::fig2_14::Own;
-use super::fig2_15::rnd;
 use super::sweep::{bulk_mean, relative};
 use super::{Chapter2, K_SIGMA};
+use crate::analysis::temperature::rnd;
 use crate::observe::stats::polyfit_even;
 use crate::pipeline::Run;
 use crate::plot::{Figure, Panel};
