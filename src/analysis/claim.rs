@@ -52,6 +52,37 @@ impl Test {
         }
     }
 
+    /// "every point holds": one row per (where, thesis value, test on that point), each decided
+    /// by its own test (an intersection-union test: all must hold, so no multiplicity
+    /// correction). The deciding number is that of the point furthest from holding: the first
+    /// refuted one, else the inconclusive one needing most, else the first.
+    pub fn every(
+        criterion: impl Into<String>,
+        points: Vec<(String, Option<String>, Test)>,
+    ) -> Test {
+        let combined = Part::all_of(points.iter().map(|(_, _, t)| t.part()));
+        let deciding = points
+            .iter()
+            .find(|(_, _, t)| t.outcome == combined.outcome && t.needs == combined.needs)
+            .or(points.first())
+            .map(|(at, _, t)| (format!("{} at {at}", t.quantity), t.value));
+        let rows = points
+            .iter()
+            .map(|(at, thesis, t)| Row {
+                at: at.clone(),
+                value: t.value.unwrap_or(Estimate::new(f64::NAN, f64::NAN)),
+                thesis: thesis.clone(),
+                outcome: t.outcome,
+            })
+            .collect();
+        let mut test = Test::new(combined.outcome, criterion).rows(rows);
+        test.needs = combined.needs;
+        if let Some((quantity, Some(value))) = deciding {
+            test = test.deciding(quantity, value);
+        }
+        test
+    }
+
     /// Set the deciding number.
     pub fn deciding(mut self, quantity: impl Into<String>, value: Estimate) -> Test {
         self.quantity = quantity.into();

@@ -536,9 +536,14 @@ mod tests {
     fn family_thresholds_are_bonferroni_corrected() {
         assert_eq!(k_family(2.0, 1), 2.0);
         assert!(
-            (k_family(2.0, 12) - 2.87).abs() < 0.01,
+            (k_family(2.0, 12) - 2.895).abs() < 0.001,
             "{}",
             k_family(2.0, 12)
+        );
+        assert!(
+            (k_family(2.0, 5) - 2.61).abs() < 0.01,
+            "{}",
+            k_family(2.0, 5)
         );
         assert!(k_family(2.0, 12) > 2.4);
         let mut pts: Vec<(f64, f64, f64)> = (1..=4).map(|i| (i as f64, 1.0, 0.1)).collect();

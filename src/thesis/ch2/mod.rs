@@ -41,7 +41,7 @@ mod tab2_1;
 
 /// The chapter-2 stages, in report order.
 pub static STAGES: &[&dyn AnyStage] = &[
-    &Legacy(tab2_1::Tab21),
+    &tab2_1::Tab21,
     &Legacy(fig2_04::Fig2_04),
     &Legacy(fig2_05::Fig2_05),
     &Legacy(fig2_06::Fig2_06),

@@ -5,14 +5,16 @@
 //! the hard-sphere equation of Kolafa, Labik & Malijevsky (2004).
 
 use anyhow::{Context, Result};
-use serde::{Deserialize, Serialize};
+use serde::Deserialize;
 
+use crate::analysis::curve::matches;
+use crate::analysis::{fmt_sig, key, Claim, ClaimSpec, Estimate, Keyed, Row, RunSet};
 use crate::pipeline::Run;
+use crate::pipeline::{Scene, StageOutput};
 use crate::plot::{Figure, Panel, Series};
 use crate::scenes::{CollisionModel, Init, ObserveConfig, RunConfig, RunLength, SceneConfig};
 use crate::theory::eos::{carnahan_starling_z, disk_virial_z, henderson_z, kolafa_z};
-use crate::thesis::legacy::Ordered;
-use crate::thesis::{round_sig, ClaimSpec, Estimate, Outcome, Scene, StageOutput, Verdict};
+use crate::thesis::Stage;
 
 /// Relative agreement demanded of each point: the reference equations are themselves
 /// approximations of the exact equation of state at about this level in these ranges.
@@ -51,26 +53,7 @@ pub struct Params {
     pub batches: usize,
 }
 
-#[derive(Serialize)]
-struct PointMetrics {
-    dim: usize,
-    n: usize,
-    nu: f64,
-    z: f64,
-    z_ref: f64,
-    within_3_sigma: bool,
-    /// Whether Z lies within 3 combined standard errors (its own and the accurate
-    /// reference's) of the accurate reference.
-    within_3_sigma_of_accurate: bool,
-    verdict: Outcome,
-}
-
-#[derive(Serialize)]
-struct Metrics {
-    points: Vec<PointMetrics>,
-}
-
-const CLAIMS: &[ClaimSpec] = &[
+static CLAIMS: [ClaimSpec; 2] = [
     ClaimSpec {
         id: "V1",
         statement: "hard-disk compressibility factor matches Henderson (1975) Z = (1+nu^2/8)/(1-nu)^2 at nu = 0.1..0.4",
@@ -108,7 +91,7 @@ fn reference(dim: usize, nu: f64) -> f64 {
     }
 }
 
-impl Ordered for BoxEos {
+impl Stage for BoxEos {
     type Params = Params;
 
     fn id(&self) -> &'static str {
@@ -124,13 +107,14 @@ impl Ordered for BoxEos {
     }
 
     fn claims(&self) -> &'static [ClaimSpec] {
-        CLAIMS
+        &CLAIMS
     }
 
-    fn runs(&self, p: &Params) -> Result<Vec<RunConfig>> {
-        let configs = p.points().map(|(dim, n, nu)| {
+    fn runs(&self, p: &Params) -> Result<RunSet> {
+        let mut set = RunSet::new();
+        for (dim, n, nu) in p.points() {
             let lattice = nu >= if dim == 2 { 0.35 } else { 0.25 };
-            RunConfig {
+            let cfg = RunConfig {
                 scene: SceneConfig::Box { dim, n, nu },
                 model: CollisionModel {
                     e_n: 1.0,
@@ -150,76 +134,55 @@ impl Ordered for BoxEos {
                     series: true,
                     ..Default::default()
                 },
-            }
-        });
-        Ok(configs.collect())
+            };
+            set.push(key!(dim = dim, nu = nu), cfg);
+        }
+        Ok(set)
     }
 
-    fn analyse(&self, p: &Params, runs: &[&Run]) -> Result<StageOutput> {
-        let mut points = Vec::new();
+    fn analyse(&self, p: &Params, runs: &Keyed<'_, Run>) -> Result<StageOutput> {
         let mut measured = Vec::new();
-        for ((dim, n, nu), run) in p.points().zip(runs) {
+        for (dim, _, nu) in p.points() {
+            let run = runs.one(&key!(dim = dim, nu = nu))?;
             let z = run
                 .result
                 .pressure_z
                 .as_ref()
                 .with_context(|| format!("box run at dim {dim}, nu {nu} has no pressure_z"))?;
-            let z = Estimate::new(z.mean, z.stderr);
-            let z_ref = reference(dim, nu);
-            let verdict = z.match_test(z_ref, TOLERANCE * z_ref, K_SIGMA);
-            let z_acc = accurate(dim, nu);
-            let off = z.minus(z_acc);
-            let sigmas = off.value / off.stderr;
-            points.push(PointMetrics {
-                dim,
-                n,
-                nu,
-                z: round_sig(z.value, 3),
-                z_ref: round_sig(z_ref, 3),
-                within_3_sigma: (z.value - z_ref).abs() <= K_SIGMA * z.stderr,
-                within_3_sigma_of_accurate: sigmas.abs() <= K_SIGMA,
-                verdict,
-            });
-            measured.push((dim, nu, z, z_ref, verdict, sigmas));
+            measured.push((dim, nu, Estimate::new(z.mean, z.stderr), reference(dim, nu)));
         }
-
-        let mut out = StageOutput::new(&Metrics { points })?;
-        for (claim, dim, name, exact) in [
-            ("V1", 2, "Henderson", "the virial series through B_10"),
-            ("V2", 3, "Carnahan-Starling", "Kolafa et al. (2004)"),
+        let mut out = StageOutput::new(&())?;
+        for (spec, dim, name, exact) in [
+            (&CLAIMS[0], 2, "Henderson", "the virial series through B_10"),
+            (&CLAIMS[1], 3, "Carnahan-Starling", "Kolafa et al. (2004)"),
         ] {
-            let pts: Vec<_> = measured.iter().filter(|m| m.0 == dim).collect();
-            let outcome = Outcome::all_of(pts.iter().map(|m| m.4));
-            let worst = pts
-                .iter()
-                .map(|m| m.2.minus(Estimate::new(m.3, 0.0)).scale(100.0 / m.3))
-                .max_by(|a, b| a.value.abs().total_cmp(&b.value.abs()))
-                .unwrap_or(Estimate::new(f64::NAN, f64::NAN));
-            let detail: Vec<String> = pts
-                .iter()
-                .map(|m| {
-                    format!(
-                        "nu {}: Z = {} (ref {:.4}; {:+.1} sigma from {exact})",
-                        m.1, m.2, m.3, m.5
-                    )
-                })
-                .collect();
-            out = out.verdict(
-                Verdict::new(
-                    claim,
-                    outcome,
-                    "largest deviation (Z - Z_ref)/Z_ref, %",
-                    worst,
-                )
-                .thesis(format!("{name} equation of state (deviation 0 %)"))
-                .criterion(format!(
-                    "every nu: |Z - Z_ref| within {}% of Z_ref with its {K_SIGMA}-sigma interval",
-                    TOLERANCE * 100.0
-                ))
-                .detail(detail.join("; ")),
+            let claim = Claim::new(spec).each(
+                measured.iter().filter(|m| m.0 == dim),
+                |&(_, nu, z, z_ref)| {
+                    let dev = z.minus(Estimate::new(z_ref, 0.0)).scale(100.0 / z_ref);
+                    let off = z.minus(accurate(dim, nu));
+                    let mut test = matches(
+                        &format!("(Z - Z_{name})/Z_{name} in %"),
+                        dev,
+                        0.0,
+                        TOLERANCE * 100.0,
+                        K_SIGMA,
+                    );
+                    test.rows = vec![Row {
+                        at: format!("nu = {nu}"),
+                        value: z,
+                        thesis: Some(format!(
+                            "{name} {}; {:+.1} sigma from {exact}",
+                            fmt_sig(z_ref, 5),
+                            off.value / off.stderr
+                        )),
+                        outcome: test.outcome,
+                    }];
+                    (format!("Z matches {name} at nu = {nu}"), test)
+                },
             );
+            out = out.verdict(claim.verdict());
         }
-
         let top = |dim: usize| {
             measured
                 .iter()

@@ -10,7 +10,7 @@ mod conv;
 mod stiff;
 
 /// The validation stages, in report order (`box_eos` first, `stiff` and `conv` last).
-pub static FIRST: &[&dyn AnyStage] = &[&Legacy(box_eos::BoxEos)];
+pub static FIRST: &[&dyn AnyStage] = &[&box_eos::BoxEos];
 
 /// The engine checks reported after the thesis chapters.
 pub static LAST: &[&dyn AnyStage] = &[&Legacy(stiff::Stiff), &Legacy(conv::Conv)];
