@@ -48,7 +48,7 @@ pub struct Curve {
 
 /// Bonferroni-corrected threshold for m simultaneous tests at the family-wise level of one
 /// two-sided k-sigma test: alpha = 2 (1 - Phi(k)), k_m = Phi^-1(1 - alpha / (2 m)). For
-/// k = 2: 2.00 at m = 1, 2.64 at m = 5, 2.87 at m = 12.
+/// k = 2: 2.00 at m = 1, 2.61 at m = 5, 2.89 at m = 12.
 pub fn k_family(k: f64, m: usize) -> f64 {
     if m <= 1 {
         return k;
@@ -56,6 +56,43 @@ pub fn k_family(k: f64, m: usize) -> f64 {
     let n = Normal::standard();
     let alpha = 2.0 * (1.0 - n.cdf(k));
     n.inverse_cdf(1.0 - alpha / (2.0 * m as f64))
+}
+
+/// The points in [target / factor, target x factor] and the nearest point outside it on each
+/// side (of points sorted by x; at least one point).
+fn window(p: &[CurvePt], target: f64, factor: f64) -> &[CurvePt] {
+    let lo = p.iter().rposition(|q| q.x < target / factor).unwrap_or(0);
+    let hi = p
+        .iter()
+        .position(|q| q.x > target * factor)
+        .unwrap_or(p.len() - 1);
+    &p[lo..=hi]
+}
+
+/// The points of `p` (sorted by x) that [`trend::interp_log`] reads at `x`.
+fn bracket(p: &[CurvePt], x: f64) -> Vec<CurvePt> {
+    match p.windows(2).position(|w| w[0].x <= x && x <= w[1].x) {
+        None => Vec::new(),
+        Some(i) if p[i].x == x => vec![p[i].clone()],
+        Some(i) if p[i + 1].x == x => vec![p[i + 1].clone()],
+        Some(i) => vec![p[i].clone(), p[i + 1].clone()],
+    }
+}
+
+/// Significance of an estimate's value (its distance from zero in standard errors).
+fn z(e: Estimate) -> f64 {
+    signif(Estimate::new(0.0, 0.0), e)
+}
+
+/// Slope dy / d ln x of the step from `a` to `b` (dy / dx where x is not positive), with its
+/// error.
+fn slope(a: &CurvePt, b: &CurvePt) -> Estimate {
+    let dx = if a.x > 0.0 && b.x > 0.0 {
+        (b.x / a.x).ln()
+    } else {
+        b.x - a.x
+    };
+    b.y.minus(a.y).scale(1.0 / dx)
 }
 
 /// Significance (in combined standard errors) of b - a.
@@ -175,6 +212,37 @@ impl Curve {
             ),
             None => format!("{} ({} {})", p.at, self.x_name, fmt_sig(p.x, 3)),
         }
+    }
+
+    /// Rule 2: None when the sampled x reaches beyond `target` on both sides; otherwise the
+    /// inconclusive "out of range at this profile" test, its criterion `base` followed by why
+    /// `feature` (e.g. `an interior minimum`) at `target` cannot be resolved.
+    fn out_of_range(&self, p: &[CurvePt], target: f64, base: &str, feature: &str) -> Option<Test> {
+        let below = p.iter().any(|q| q.x < target * (1.0 - 1e-6));
+        let above = p.iter().any(|q| q.x > target * (1.0 + 1e-6));
+        if below && above {
+            return None;
+        }
+        let range = match (p.first(), p.last()) {
+            (Some(a), Some(b)) => format!("{}-{}", fmt_sig(a.x, 3), fmt_sig(b.x, 3)),
+            _ => "nothing".to_string(),
+        };
+        Some(
+            Test::new(
+                Outcome::Inconclusive,
+                format!(
+                    "{base}out of range at this profile: it samples {} {range}, and {feature} at {} needs points on both sides of it.",
+                    self.x_name,
+                    fmt_sig(target, 3)
+                ),
+            )
+            .needs(Needs::Other(format!(
+                "out of range at this profile: points of {} on both sides of {}",
+                self.x_name,
+                fmt_sig(target, 3)
+            )))
+            .rows(self.point_rows(p, Outcome::Inconclusive)),
+        )
     }
 
     fn point_rows(&self, pts: &[CurvePt], outcome: Outcome) -> Vec<Row> {
@@ -303,27 +371,8 @@ impl Curve {
             fmt_sig(target, 3),
             fmt_sig(factor, 2)
         );
-        let below = p.iter().any(|q| q.x < target * (1.0 - 1e-6));
-        let above = p.iter().any(|q| q.x > target * (1.0 + 1e-6));
-        if !(below && above) {
-            let range = match (p.first(), p.last()) {
-                (Some(a), Some(b)) => format!("{}-{}", fmt_sig(a.x, 3), fmt_sig(b.x, 3)),
-                _ => "nothing".to_string(),
-            };
-            return Test::new(
-                Outcome::Inconclusive,
-                format!(
-                    "{base}out of range at this profile: it samples {} {range}, and an interior {what} at {} needs points on both sides of it.",
-                    self.x_name,
-                    fmt_sig(target, 3)
-                ),
-            )
-            .needs(Needs::Other(format!(
-                "out of range at this profile: points of {} on both sides of {}",
-                self.x_name,
-                fmt_sig(target, 3)
-            )))
-            .rows(self.point_rows(&p, Outcome::Inconclusive));
+        if let Some(t) = self.out_of_range(&p, target, &base, &format!("an interior {what}")) {
+            return t;
         }
         let m = p.len().saturating_sub(2).max(1);
         let km = k_family(k, m);
@@ -354,12 +403,7 @@ impl Curve {
             .rows(self.step_rows(&p, k))
             .gated(&unsteady);
         }
-        let lo = p.iter().rposition(|q| q.x < target / factor).unwrap_or(0);
-        let hi = p
-            .iter()
-            .position(|q| q.x > target * factor)
-            .unwrap_or(p.len() - 1);
-        let window = &p[lo..=hi];
+        let window = window(&p, target, factor);
         let steps: Vec<f64> = window.windows(2).map(|w| signif(w[0].y, w[1].y)).collect();
         let resolved_one_way =
             !steps.is_empty() && (steps.iter().all(|&s| s > k) || steps.iter().all(|&s| s < -k));
@@ -475,6 +519,465 @@ impl Curve {
         }
         test.gated(&unsteady)
     }
+
+    /// The points with lo <= x < hi (a bound may be infinite), the range named in the ordinate
+    /// so that the criteria of tests on the result state it.
+    pub fn between(&self, lo: f64, hi: f64) -> Curve {
+        let x = &self.x_name;
+        let range = match (lo.is_finite(), hi.is_finite()) {
+            (true, true) => format!("{} <= {x} < {}", fmt_sig(lo, 3), fmt_sig(hi, 3)),
+            (true, false) => format!("{x} >= {}", fmt_sig(lo, 3)),
+            (false, true) => format!("{x} < {}", fmt_sig(hi, 3)),
+            (false, false) => return self.clone(),
+        };
+        Curve {
+            y_name: format!("{} at {range}", self.y_name),
+            x_name: x.clone(),
+            pts: self
+                .pts
+                .iter()
+                .filter(|p| p.x >= lo && p.x < hi)
+                .cloned()
+                .collect(),
+        }
+    }
+
+    /// "y is above zero at every point" (below zero when `positive` is false): reproduced when
+    /// every point is on that side beyond k (all must hold), not reproduced when any point is
+    /// beyond k_m on the other side (m = points, rule 5), otherwise inconclusive; with no point
+    /// sampled, out of range at this profile (rule 2). The deciding number is the point least
+    /// on the claimed side, in sigma.
+    pub fn signed(&self, positive: bool, k: f64) -> Test {
+        let p = self.sorted();
+        let side = if positive { "above" } else { "below" };
+        let base = format!("{} {side} zero at every point: ", self.y_name);
+        if p.is_empty() {
+            return Test::new(
+                Outcome::Inconclusive,
+                format!("{base}out of range at this profile: it samples no such point."),
+            )
+            .needs(Needs::Other(format!(
+                "out of range at this profile: points of {}",
+                self.y_name
+            )));
+        }
+        let km = k_family(k, p.len());
+        let toward = |q: &CurvePt| if positive { z(q.y) } else { -z(q.y) };
+        let outcome = if p.iter().any(|q| toward(q) < -km) {
+            Outcome::NotReproduced
+        } else if p.iter().all(|q| toward(q) > k) {
+            Outcome::Reproduced
+        } else {
+            Outcome::Inconclusive
+        };
+        let weakest = p
+            .iter()
+            .min_by(|a, b| toward(a).total_cmp(&toward(b)))
+            .expect("at least one point");
+        Test::new(
+            outcome,
+            format!(
+                "{base}each beyond {} sigma; refuted when any is beyond {} sigma on the other side (k = {} corrected for {} points).",
+                fmt_k(k),
+                fmt_k(km),
+                fmt_k(k),
+                p.len()
+            ),
+        )
+        .deciding(
+            format!("{} at the point least {side} zero, {}", self.y_name, self.where_(weakest)),
+            weakest.y,
+        )
+        .rows(
+            p.iter()
+                .map(|q| Row {
+                    at: self.where_(q),
+                    value: q.y,
+                    thesis: None,
+                    outcome: q.y.sign_test(positive, k),
+                })
+                .collect(),
+        )
+        .gated(&Self::unsteady(&p))
+    }
+
+    /// "this curve equals `other` within `tolerance` at the same x": this curve is interpolated
+    /// in log x at each point of `other` inside its range and each difference is tested as an
+    /// equivalence. Reproduced when every difference's k-sigma interval lies inside
+    /// +-tolerance (all must hold), not reproduced when any difference lies outside the band by
+    /// more than k_m sigma (m = differences, rule 5), otherwise inconclusive; with no common x,
+    /// out of range at this profile (rule 2). Gated on the points it uses: `other`'s and the
+    /// points of this curve that each interpolation reads.
+    pub fn coincides(&self, other: &Curve, tolerance: f64, k: f64) -> Test {
+        let a = self.sorted();
+        let plain = self.plain();
+        let mut unsteady = Vec::new();
+        let mut diffs: Vec<(CurvePt, Estimate)> = Vec::new();
+        for q in other.sorted() {
+            let Some(ya) = trend::interp_log(&plain, q.x) else {
+                continue;
+            };
+            let d = ya.minus(q.y);
+            let mut read = bracket(&a, q.x);
+            read.push(q.clone());
+            unsteady.extend(Self::unsteady(&read));
+            diffs.push((q, d));
+        }
+        unsteady.sort();
+        unsteady.dedup();
+        let base = format!(
+            "{} equals {} within {} at the same {}: ",
+            self.y_name,
+            other.y_name,
+            fmt_sig(tolerance, 3),
+            self.x_name
+        );
+        if diffs.is_empty() {
+            return Test::new(
+                Outcome::Inconclusive,
+                format!(
+                    "{base}out of range at this profile: the curves share no range of {}.",
+                    self.x_name
+                ),
+            )
+            .needs(Needs::Other(format!(
+                "out of range at this profile: {} at the {} of {}",
+                self.y_name, self.x_name, other.y_name
+            )));
+        }
+        let km = k_family(k, diffs.len());
+        let outside = |d: &Estimate| d.value.abs() - km * d.stderr > tolerance;
+        let outcome = if diffs.iter().any(|(_, d)| outside(d)) {
+            Outcome::NotReproduced
+        } else if diffs
+            .iter()
+            .all(|(_, d)| d.value.abs() + k * d.stderr <= tolerance)
+        {
+            Outcome::Reproduced
+        } else {
+            Outcome::Inconclusive
+        };
+        let (q, d) = diffs
+            .iter()
+            .find(|(_, d)| outside(d))
+            .or_else(|| {
+                diffs.iter().max_by(|(_, x), (_, y)| {
+                    (x.value.abs() + k * x.stderr).total_cmp(&(y.value.abs() + k * y.stderr))
+                })
+            })
+            .expect("at least one difference");
+        Test::new(
+            outcome,
+            format!(
+                "{base}every difference's {}-sigma interval inside the band; refuted when any lies outside it by more than {} sigma (k corrected for {} differences).",
+                fmt_k(k),
+                fmt_k(km),
+                diffs.len()
+            ),
+        )
+        .deciding(format!("difference farthest from the band, {}", other.where_(q)), *d)
+        .rows(
+            diffs
+                .iter()
+                .map(|(q, d)| Row {
+                    at: other.where_(q),
+                    value: *d,
+                    thesis: None,
+                    outcome: d.match_test(0.0, tolerance, k),
+                })
+                .collect(),
+        )
+        .gated(&unsteady)
+    }
+
+    /// "y rises somewhere along x": the deciding number is the largest rise, the maximum over
+    /// x_i < x_j of y_j - y_i (e.g. the rise of Q out of a Knudsen minimum; noise biases it
+    /// upward, since it picks extremes). Reproduced when some pair of points rises beyond k_m
+    /// (m = pairs, rule 5); not reproduced when every step falls beyond k (the sampled curve is
+    /// resolved as falling, so no pair rises: rule 4); otherwise inconclusive.
+    pub fn rise(&self, k: f64) -> Test {
+        let p = self.sorted();
+        let m = p.len() * p.len().saturating_sub(1) / 2;
+        let km = k_family(k, m);
+        let mut largest: Option<Estimate> = None;
+        let mut strongest = f64::NEG_INFINITY;
+        for i in 0..p.len() {
+            for j in i + 1..p.len() {
+                let d = p[j].y.minus(p[i].y);
+                if largest.is_none_or(|l| d.value > l.value) {
+                    largest = Some(d);
+                }
+                strongest = strongest.max(signif(p[i].y, p[j].y));
+            }
+        }
+        let falls = p.len() >= 2 && p.windows(2).all(|w| signif(w[0].y, w[1].y) < -k);
+        let outcome = if strongest > km {
+            Outcome::Reproduced
+        } else if falls {
+            Outcome::NotReproduced
+        } else {
+            Outcome::Inconclusive
+        };
+        let (y, x) = (&self.y_name, &self.x_name);
+        let mut test = Test::new(
+            outcome,
+            format!(
+                "{y} rises somewhere along {x}: some pair of points rises beyond {} sigma (k = {} corrected for {m} pairs); refuted when every step falls beyond {} sigma.",
+                fmt_k(km),
+                fmt_k(k),
+                fmt_k(k)
+            ),
+        )
+        .rows(self.step_rows(&p, k));
+        if let Some(l) = largest {
+            test = test.deciding(
+                format!("largest rise of {y}, max over {x}_i < {x}_j of {y}_j - {y}_i"),
+                l,
+            );
+        }
+        test.gated(&Self::unsteady(&p))
+    }
+
+    /// "y changes sign near x = `target`, within a factor `factor`":
+    /// * out of range (rule 2): inconclusive when no sampled point lies beyond the target on
+    ///   one side;
+    /// * over the points in [target / factor, target x factor] and the nearest point outside it
+    ///   on each side: reproduced when one is above zero and another below, each beyond k_m
+    ///   (m = those points, rule 5), with the crossing (interpolated in log x) in the window;
+    ///   not reproduced when the crossing lies outside it, or (a missing feature, rule 4) when
+    ///   every one of those points is beyond k on one side; otherwise inconclusive.
+    pub fn sign_change_near(&self, target: f64, factor: f64, k: f64) -> Test {
+        let p = self.sorted();
+        let base = format!(
+            "{} changes sign near {} {} (within a factor {}): ",
+            self.y_name,
+            self.x_name,
+            fmt_sig(target, 3),
+            fmt_sig(factor, 2)
+        );
+        if let Some(t) = self.out_of_range(&p, target, &base, "a sign change") {
+            return t;
+        }
+        let w = window(&p, target, factor);
+        let km = k_family(k, w.len());
+        let plain: Vec<Pt> = w.iter().map(|q| Pt::new(q.x, q.y)).collect();
+        let (changed, at) = trend::sign_change(&plain, km);
+        let near = |x: f64| x >= target / factor && x <= target * factor;
+        let one_side = w.iter().all(|q| z(q.y) > k) || w.iter().all(|q| z(q.y) < -k);
+        let outcome = match (changed, at) {
+            (Outcome::Reproduced, Some(x)) if near(x) => Outcome::Reproduced,
+            (Outcome::Reproduced, _) => Outcome::NotReproduced,
+            _ if one_side => Outcome::NotReproduced,
+            _ => Outcome::Inconclusive,
+        };
+        let mut test = Test::new(
+            outcome,
+            format!(
+                "{base}over the points in {}-{} and the nearest outside it on each side, one above zero and one below, each beyond {} sigma (k = {} corrected for {} points), with the crossing (log-interpolated) in the window; refuted when the crossing lies outside it, or when every one of those points is beyond {} sigma on one side (a missing feature).",
+                fmt_sig(target / factor, 3),
+                fmt_sig(target * factor, 3),
+                fmt_k(km),
+                fmt_k(k),
+                w.len(),
+                fmt_k(k)
+            ),
+        )
+        .rows(self.point_rows(w, Outcome::Inconclusive));
+        for (row, q) in test.rows.iter_mut().zip(w) {
+            row.outcome = q.y.sign_test(true, k);
+        }
+        test = match at {
+            Some(x) => test.deciding(
+                format!("{} of the sign change", self.x_name),
+                Estimate::new(x, 0.0),
+            ),
+            None => {
+                // The point most against the sign of the most resolved one.
+                let lead = w
+                    .iter()
+                    .map(|q| z(q.y))
+                    .max_by(|a, b| a.abs().total_cmp(&b.abs()))
+                    .unwrap_or(0.0)
+                    .signum();
+                let other = w
+                    .iter()
+                    .min_by(|a, b| (lead * z(a.y)).total_cmp(&(lead * z(b.y))))
+                    .expect("at least one point");
+                test.deciding(
+                    format!(
+                        "{} at the point most against the sign of the rest, {}",
+                        self.y_name,
+                        self.where_(other)
+                    ),
+                    other.y,
+                )
+            }
+        };
+        test.gated(&Self::unsteady(w))
+    }
+
+    /// "y has a plateau near x = `target`" (within a factor `factor`): on a log-x axis, a
+    /// stretch where the curve is flatter than on both sides of it. Each step between
+    /// consecutive points is placed by its log-midpoint in the window [target / factor,
+    /// target x factor], below it or above it, and |dy / d ln x| of each window step is compared
+    /// with that of each step on either side. Per side, the score is the best side step's
+    /// weakest margin (in sigma) over the window steps:
+    /// * reproduced when both sides score beyond k (each side has a step steeper than every
+    ///   window step; all must hold);
+    /// * not reproduced (rule 4) when one side scores below -k_m (m = comparisons, rule 5):
+    ///   every step there is less steep than some window step, so the resolved curve is no
+    ///   flatter in the window than on that side;
+    /// * otherwise inconclusive: out of range at this profile (rule 2) when no step lies in the
+    ///   window or none on one side of it.
+    pub fn plateau_near(&self, target: f64, factor: f64, k: f64) -> Test {
+        let p = self.sorted();
+        let (lo, hi) = (target / factor, target * factor);
+        let (y, x) = (&self.y_name, &self.x_name);
+        let base = format!(
+            "{y} plateau near {x} {} (within a factor {}): flatter in the window {}-{} than on both sides of it, steps between consecutive points placed by their log-midpoint and compared by |d{y} / d ln {x}|; ",
+            fmt_sig(target, 3),
+            fmt_sig(factor, 2),
+            fmt_sig(lo, 3),
+            fmt_sig(hi, 3)
+        );
+        // (region: 0 below, 1 window, 2 above; step index; slope)
+        let steps: Vec<(usize, usize, Estimate)> = p
+            .windows(2)
+            .enumerate()
+            .map(|(i, w)| {
+                let mid = if w[0].x > 0.0 && w[1].x > 0.0 {
+                    (w[0].x * w[1].x).sqrt()
+                } else {
+                    0.5 * (w[0].x + w[1].x)
+                };
+                let region = if mid < lo {
+                    0
+                } else if mid > hi {
+                    2
+                } else {
+                    1
+                };
+                (region, i, slope(&w[0], &w[1]))
+            })
+            .collect();
+        let of = |r: usize| -> Vec<Estimate> {
+            steps.iter().filter(|s| s.0 == r).map(|s| s.2).collect()
+        };
+        let (inside, sides) = (of(1), [of(0), of(2)]);
+        let margin = |o: &Estimate, i: &Estimate| {
+            Estimate::new(o.value.abs() - i.value.abs(), o.stderr.hypot(i.stderr))
+        };
+        // Weakest margin of side step o over the window steps.
+        let weakest = |o: &Estimate| {
+            inside
+                .iter()
+                .map(|i| margin(o, i))
+                .min_by(|a, b| z(*a).total_cmp(&z(*b)))
+        };
+        let score = |side: &[Estimate]| {
+            side.iter()
+                .filter_map(weakest)
+                .max_by(|a, b| z(*a).total_cmp(&z(*b)))
+        };
+        let scores = [score(&sides[0]), score(&sides[1])];
+        let m = inside.len() * (sides[0].len() + sides[1].len());
+        let km = k_family(k, m);
+        let crit = format!(
+            "reproduced when each side has a step steeper than every window step beyond {} sigma; refuted when on one side every step is less steep than some window step beyond {} sigma (k = {} corrected for {m} comparisons).",
+            fmt_k(k),
+            fmt_k(km),
+            fmt_k(k)
+        );
+        let deciding = scores
+            .iter()
+            .flatten()
+            .copied()
+            .min_by(|a, b| z(*a).total_cmp(&z(*b)));
+        // A row's outcome: a window step flatter than some step on each side (reproduced) or
+        // steeper than every step on one side (not); a side step steeper than every window
+        // step (reproduced) or less steep than one (not).
+        let row_outcome = |r: usize, s: &Estimate| {
+            let (ok, bad) = if r == 1 {
+                let vs =
+                    |side: &[Estimate]| side.iter().map(|o| z(margin(o, s))).collect::<Vec<_>>();
+                let v = [vs(&sides[0]), vs(&sides[1])];
+                (
+                    v.iter().all(|m| m.iter().any(|&m| m > k)),
+                    v.iter()
+                        .any(|m| !m.is_empty() && m.iter().all(|&m| m < -km)),
+                )
+            } else {
+                let w = weakest(s).map(z);
+                (w.is_some_and(|w| w > k), w.is_some_and(|w| w < -km))
+            };
+            match (ok, bad) {
+                (true, _) => Outcome::Reproduced,
+                (_, true) => Outcome::NotReproduced,
+                _ => Outcome::Inconclusive,
+            }
+        };
+        let region_name = ["below the window", "in the window", "above the window"];
+        let rows: Vec<Row> = steps
+            .iter()
+            .map(|&(r, i, s)| Row {
+                at: format!(
+                    "{} to {} ({})",
+                    self.where_(&p[i]),
+                    self.where_(&p[i + 1]),
+                    region_name[r]
+                ),
+                value: s,
+                thesis: None,
+                outcome: row_outcome(r, &s),
+            })
+            .collect();
+        let refuted = deciding.is_some_and(|d| z(d) < -km);
+        let (outcome, why) = if inside.is_empty() {
+            let note = if p.iter().all(|q| q.x < lo) || p.iter().all(|q| q.x > hi) {
+                "out of range at this profile"
+            } else {
+                "too coarse at this profile"
+            };
+            (
+                Outcome::Inconclusive,
+                Some(format!("{note}: no step has its midpoint in the window")),
+            )
+        } else if refuted {
+            (Outcome::NotReproduced, None)
+        } else if let Some(r) = scores.iter().position(Option::is_none) {
+            let edge = if r == 0 { lo } else { hi };
+            let dir = if r == 0 { "below" } else { "above" };
+            (
+                Outcome::Inconclusive,
+                Some(format!(
+                    "out of range at this profile: no step {dir} {x} {}",
+                    fmt_sig(edge, 3)
+                )),
+            )
+        } else if deciding.is_some_and(|d| z(d) > k) {
+            (Outcome::Reproduced, None)
+        } else {
+            (Outcome::Inconclusive, None)
+        };
+        let mut test = Test::new(
+            outcome,
+            match &why {
+                Some(w) => format!("{base}{crit} Here {w}."),
+                None => format!("{base}{crit}"),
+            },
+        )
+        .rows(rows);
+        if let Some(w) = why {
+            test = test.needs(Needs::Other(w));
+        }
+        if let Some(d) = deciding {
+            test = test.deciding(
+                format!("weaker side's margin of |d{y} / d ln {x}| over the window steps"),
+                d,
+            );
+        }
+        test.gated(&Self::unsteady(&p))
+    }
 }
 
 /// "the estimate is positive" (or negative): decided beyond k standard errors either way.
@@ -536,7 +1039,7 @@ mod tests {
     fn family_thresholds_are_bonferroni_corrected() {
         assert_eq!(k_family(2.0, 1), 2.0);
         assert!(
-            (k_family(2.0, 12) - 2.87).abs() < 0.01,
+            (k_family(2.0, 12) - 2.89).abs() < 0.01,
             "{}",
             k_family(2.0, 12)
         );
@@ -636,5 +1139,148 @@ mod tests {
             matches("r", Estimate::new(1.0, 0.001), 1.0, 0.01, 2.0).outcome,
             Outcome::Reproduced
         );
+    }
+
+    /// Rules 2 and 4 for plateaus: a flat stretch between resolved falls is one; a curve that
+    /// is flat below the window and falls in it, or a convex decay (steepest below, flattest
+    /// above), is refuted; noise is inconclusive; a side the profile does not sample is out of
+    /// range.
+    #[test]
+    fn a_plateau_is_flatter_than_both_sides_of_it() {
+        let shoulder = curve(&[
+            (0.1, 10.0, 0.05),
+            (0.3, 8.0, 0.05),
+            (1.0, 7.9, 0.05),
+            (3.0, 7.8, 0.05),
+            (10.0, 5.0, 0.05),
+        ]);
+        let t = shoulder.plateau_near(1.0, 3.0, 2.0);
+        assert_eq!(t.outcome, Outcome::Reproduced, "{}", t.criterion);
+        assert_eq!(t.rows.len(), 4);
+        let flat_then_falls = curve(&[(0.17, 8.3, 0.05), (0.44, 8.3, 0.05), (1.7, 7.2, 0.05)]);
+        let t = flat_then_falls.plateau_near(1.0, 3.0, 2.0);
+        assert_eq!(t.outcome, Outcome::NotReproduced, "{}", t.criterion);
+        assert!(t.value.is_some_and(|v| v.value < 0.0));
+        let convex: Vec<(f64, f64, f64)> = [0.1, 0.3, 1.0, 3.0, 10.0]
+            .iter()
+            .map(|&x| (x, 1.0 / x, 0.001))
+            .collect();
+        assert_eq!(
+            curve(&convex).plateau_near(1.0, 3.0, 2.0).outcome,
+            Outcome::NotReproduced
+        );
+        let noisy = curve(&[
+            (0.1, 10.0, 3.0),
+            (0.3, 8.0, 3.0),
+            (1.0, 7.9, 3.0),
+            (3.0, 7.8, 3.0),
+            (10.0, 5.0, 3.0),
+        ]);
+        assert_eq!(
+            noisy.plateau_near(1.0, 3.0, 2.0).outcome,
+            Outcome::Inconclusive
+        );
+        let short = curve(&[
+            (0.1, 10.0, 0.05),
+            (0.3, 8.0, 0.05),
+            (1.0, 7.9, 0.05),
+            (2.0, 7.85, 0.05),
+        ]);
+        let t = short.plateau_near(1.0, 3.0, 2.0);
+        assert_eq!(t.outcome, Outcome::Inconclusive);
+        assert!(t.criterion.contains("out of range"), "{}", t.criterion);
+    }
+
+    /// A sign change is located like an extremum: near the target it is reproduced, far from
+    /// it refuted, absent from a resolved window refuted (rule 4), beyond the sampled range
+    /// out of range (rule 2).
+    #[test]
+    fn a_sign_change_is_located_on_its_window() {
+        let near = curve(&[
+            (0.05, -1.0, 0.1),
+            (0.15, -0.5, 0.1),
+            (0.45, 0.5, 0.1),
+            (1.5, 0.6, 0.1),
+        ]);
+        let t = near.sign_change_near(0.2, 3.0, 2.0);
+        assert_eq!(t.outcome, Outcome::Reproduced, "{}", t.criterion);
+        let x = t.value.unwrap();
+        assert!(x.value > 0.15 && x.value < 0.45 && x.stderr == 0.0);
+        let far = curve(&[
+            (0.005, -1.0, 0.1),
+            (0.01, 1.0, 0.1),
+            (0.2, 1.0, 0.1),
+            (1.5, 1.0, 0.1),
+        ]);
+        assert_eq!(
+            far.sign_change_near(0.2, 3.0, 2.0).outcome,
+            Outcome::NotReproduced
+        );
+        let none = curve(&[
+            (0.005, -1.0, 0.1),
+            (0.05, 1.0, 0.1),
+            (0.2, 1.0, 0.1),
+            (1.5, 1.0, 0.1),
+        ]);
+        assert_eq!(
+            none.sign_change_near(0.2, 3.0, 2.0).outcome,
+            Outcome::NotReproduced,
+            "the window (0.05-1.5) is resolved positive: the change lies outside it"
+        );
+        let open = curve(&[(0.1, -0.1, 0.1), (0.3, 0.1, 0.1), (1.0, 0.2, 0.1)]);
+        let t = open.sign_change_near(0.2, 3.0, 2.0);
+        assert_eq!(t.outcome, Outcome::Inconclusive);
+        assert_eq!(
+            t.value,
+            Some(Estimate::new(-0.1, 0.1)),
+            "the candidate for the other sign decides"
+        );
+        let above = curve(&[(0.3, -1.0, 0.1), (1.0, 1.0, 0.1)]);
+        assert!(above
+            .sign_change_near(0.2, 3.0, 2.0)
+            .criterion
+            .contains("out of range"));
+    }
+
+    /// Signs over a range, coincidence within a band, and the largest rise: each refutable
+    /// and each gated on only the points it reads (rule 3).
+    #[test]
+    fn signs_coincidences_and_rises_decide_both_ways() {
+        let c = curve(&[(0.1, 1.0, 0.1), (0.15, 0.5, 0.1), (0.5, -1.0, 0.1)]);
+        assert_eq!(
+            c.between(0.0, 0.2).signed(true, 2.0).outcome,
+            Outcome::Reproduced
+        );
+        assert!(c.between(0.0, 0.2).y_name.contains("Kn < 0.2"));
+        assert_eq!(c.signed(true, 2.0).outcome, Outcome::NotReproduced);
+        let t = c.between(2.0, f64::INFINITY).signed(true, 2.0);
+        assert!(t.criterion.contains("out of range"), "{}", t.criterion);
+
+        let a = curve(&[(0.1, 1.0, 0.01), (0.4, 2.0, 0.01), (1.0, 3.0, 0.01)]);
+        let same = curve(&[(0.4, 2.01, 0.01), (1.0, 2.99, 0.01)]);
+        assert_eq!(a.coincides(&same, 0.1, 2.0).outcome, Outcome::Reproduced);
+        let off = curve(&[(0.4, 2.5, 0.01), (1.0, 3.0, 0.01)]);
+        assert_eq!(a.coincides(&off, 0.1, 2.0).outcome, Outcome::NotReproduced);
+        let mut gated = a.clone();
+        gated.pts[0].steady = false;
+        assert_eq!(
+            gated.coincides(&same, 0.1, 2.0).outcome,
+            Outcome::Reproduced,
+            "the unsteady point at 0.1 is not read at 0.4 or 1.0"
+        );
+        gated.pts[1].steady = false;
+        assert_eq!(
+            gated.coincides(&same, 0.1, 2.0).outcome,
+            Outcome::Inconclusive
+        );
+
+        let hump = curve(&[(0.1, 7.2, 0.05), (0.4, 7.5, 0.05), (1.0, 6.9, 0.05)]);
+        let t = hump.rise(2.0);
+        assert_eq!(t.outcome, Outcome::Reproduced, "{}", t.criterion);
+        assert!((t.value.unwrap().value - 0.3).abs() < 1e-12);
+        let falling = curve(&[(0.1, 7.9, 0.05), (0.4, 7.5, 0.05), (1.0, 6.9, 0.05)]);
+        assert_eq!(falling.rise(2.0).outcome, Outcome::NotReproduced);
+        let flat = curve(&[(0.1, 7.5, 0.05), (0.4, 7.5, 0.05), (1.0, 6.9, 0.05)]);
+        assert_eq!(flat.rise(2.0).outcome, Outcome::Inconclusive);
     }
 }
