@@ -10,8 +10,9 @@ use serde::Deserialize;
 
 use super::legacy::{Legacy, Ordered};
 use super::{ClaimSpec, Stage};
-use crate::analysis::channel::ChannelStats;
-use crate::analysis::{Keyed, RunSet};
+use crate::analysis::channel::{kn_sweep_curve, ChannelStats};
+use crate::analysis::{Curve, Key, Keyed, RunSet};
+use crate::observe::stats::MeanErr;
 use crate::pipeline::{AnyStage, Profile, Run, Scene, StageOutput};
 use crate::scenes::RunConfig;
 use channel::{Ch2, ChannelCommon};
@@ -46,11 +47,11 @@ pub static STAGES: &[&dyn AnyStage] = &[
     &Legacy(fig2_05::Fig2_05),
     &Legacy(fig2_06::Fig2_06),
     &fig2_07::Fig2_07,
-    &Legacy(fig2_08::Fig2_08),
-    &Legacy(fig2_09::Fig2_09),
+    &fig2_08::Fig2_08,
+    &fig2_09::Fig2_09,
     &Legacy(fig2_10::Fig2_10),
     &Legacy(fig2_11::Fig2_11),
-    &Legacy(fig2_12::Fig2_12),
+    &fig2_12::Fig2_12,
     &Legacy(fig2_13::Fig2_13),
     &Legacy(fig2_14::Fig2_14),
     &Legacy(fig2_15::Fig2_15),
@@ -114,6 +115,17 @@ pub struct ChRun<'a> {
     pub run: &'a Run,
     /// Its statistics.
     pub s: ChannelStats,
+}
+
+/// The curve of `f` against Kn over the runs matching `partial`, one Kn sweep
+/// ([`kn_sweep_curve`]: on Table 2.1's Kn where it has a column), named `name`.
+pub fn sweep_curve(
+    r: &Keyed<'_, ChRun<'_>>,
+    partial: &Key,
+    name: &str,
+    f: fn(&ChannelStats) -> MeanErr,
+) -> Curve {
+    kn_sweep_curve(name, r.select(partial).iter().map(|(_, x)| &x.s), f)
 }
 
 /// A chapter-2 stage on the keyed layer: its identity, its own profile block, its runs by key

@@ -1,11 +1,10 @@
 //! Chapter-2 Kn sweeps grouped by a key (one sweep per e_n or per beta_w, [`Keyed`]) and the
-//! small verdict, metric and figure helpers the chapter-2 stages share: the "curve falls as
-//! the key rises" comparison ([`falls_as_key_rises`]), the steady-state gate over a claim's
-//! parts ([`gate_parts`]), bulk means ([`bulk_mean`]), rescaled profiles ([`relative`]),
-//! profile panels ([`with_profiles`]) and the one-line texts of verdict criteria and details.
+//! small verdict, metric and figure helpers the chapter-2 stages share: the steady-state gate
+//! over a claim's parts ([`gate_parts`]), bulk means ([`bulk_mean`]), rescaled profiles
+//! ([`relative`]), profile panels ([`with_profiles`]) and the one-line texts of verdict
+//! criteria and details.
 
-use super::channel::{self, ChannelStats, Pt};
-use super::K_SIGMA;
+use super::channel::{self, ChannelStats};
 use crate::analysis::{round_sig, Estimate, Outcome, Part};
 use crate::observe::stats::MeanErr;
 use crate::plot::Panel;
@@ -39,38 +38,6 @@ impl<'a> Keyed<'a> {
     pub fn iter(&self) -> impl Iterator<Item = (f64, &'a [ChannelStats])> + '_ {
         self.keys.iter().copied().zip(self.groups.iter().copied())
     }
-
-    /// (key, group) pairs sorted by key (stable).
-    pub fn sorted(&self) -> Vec<(f64, &'a [ChannelStats])> {
-        let mut v: Vec<_> = self.iter().collect();
-        v.sort_by(|a, b| a.0.total_cmp(&b.0));
-        v
-    }
-}
-
-/// Verdict on "the curve falls as the key rises": for each pair of consecutive keys, the
-/// curve of the smaller key lies above that of the larger at every common Kn
-/// ([`channel::above_at_same_x`], beyond [`K_SIGMA`]). Pairs are combined with
-/// [`Outcome::all_of`], which stops at the first contradicted pair; each pair compared adds
-/// the detail `"{what}({key} a) - {what}({key} b) at Kn: ..."`.
-pub fn falls_as_key_rises(
-    sweeps: &Keyed<'_>,
-    curve: impl Fn(&[ChannelStats]) -> Vec<Pt>,
-    what: &str,
-    key: &str,
-    details: &mut Vec<String>,
-) -> Outcome {
-    let sorted = sweeps.sorted();
-    Outcome::all_of(sorted.windows(2).map(|w| {
-        let (o, d) = channel::above_at_same_x(&curve(w[0].1), &curve(w[1].1), K_SIGMA);
-        details.push(format!(
-            "{what}({key} {}) - {what}({key} {}) at Kn: {}",
-            w[0].0,
-            w[1].0,
-            fmt_diffs(&d)
-        ));
-        o
-    }))
 }
 
 /// A claim judged from named parts: all parts must hold ([`Outcome::all_of`]), and every run
