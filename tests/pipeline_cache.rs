@@ -6,7 +6,7 @@ mod common;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use anyhow::Result;
-use grainflow::analysis::{ClaimSpec, Estimate, Outcome, Verdict};
+use grainflow::analysis::{ClaimSpec, Estimate, Keyed, Outcome, RunSet, Verdict};
 use grainflow::observe::result::RunResult;
 use grainflow::pipeline::{self, Options, Plan, Profile, Run, SourceState};
 use grainflow::pipeline::{AnyStage, Scene, StageOutput};
@@ -180,21 +180,21 @@ impl Stage for Twin {
     fn claims(&self) -> &'static [ClaimSpec] {
         TWIN_CLAIMS
     }
-    fn runs(&self, p: &TwinParams) -> anyhow::Result<Vec<RunConfig>> {
-        let base = &stages::find("box_eos")
+    fn runs(&self, p: &TwinParams) -> anyhow::Result<RunSet> {
+        let box_eos = stages::find("box_eos")
             .unwrap()
-            .runs_for(&Profile::resolve("ci")?)?[0];
-        Ok(self
-            .1
-            .iter()
-            .map(|&nu| {
-                let mut c = base.clone();
-                c.scene = grainflow::scenes::SceneConfig::Box { dim: 2, n: p.n, nu };
-                c
-            })
-            .collect())
+            .runs_for(&Profile::resolve("ci")?)?;
+        let base = &box_eos.runs[0].1;
+        let mut set = RunSet::new();
+        for (i, &nu) in self.1.iter().enumerate() {
+            let mut c = base.clone();
+            c.scene = grainflow::scenes::SceneConfig::Box { dim: 2, n: p.n, nu };
+            set.push(grainflow::key!(run = i), c);
+        }
+        Ok(set)
     }
-    fn analyse(&self, _: &TwinParams, runs: &[&Run]) -> anyhow::Result<StageOutput> {
+    fn analyse(&self, _: &TwinParams, runs: &Keyed<'_, Run>) -> anyhow::Result<StageOutput> {
+        let runs = runs.all();
         let z = runs[0].result.pressure_z.as_ref().unwrap();
         let est = Estimate::new(z.mean, z.stderr);
         Ok(StageOutput::new(&runs.len())?.verdict(Verdict::new(
