@@ -171,6 +171,17 @@ impl RunSet {
         self.required.extend(other.required);
     }
 
+    /// The same runs with `name = value` added to every key, e.g. the figure panel they serve
+    /// when a stage uses one run in two roles (a Kn sweep and a profile set may share a run);
+    /// requirements unchanged.
+    pub fn tagged(mut self, name: &'static str, value: impl Into<KeyValue>) -> RunSet {
+        let value = value.into();
+        for (k, _) in &mut self.runs {
+            k.0.push((name, value.clone()));
+        }
+        self
+    }
+
     /// Declare that the analysis needs at least one run matching `partial`.
     pub fn require(mut self, partial: Key) -> RunSet {
         self.required.push(partial);
@@ -385,6 +396,28 @@ mod tests {
             .with(key!(beta_w = -0.95, W = 1.0), cfg())
             .require(key!(beta_w = -0.95));
         ok.check().unwrap();
+    }
+
+    /// One run in two roles: tagged, the two keys differ and each role selects only its own.
+    #[test]
+    fn tagged_runs_are_told_apart_by_their_tag() {
+        let role = |tag: &str| {
+            RunSet::new()
+                .with(key!(b = 1.0, w = 10.0), cfg())
+                .tagged("panel", tag)
+        };
+        let mut set = role("a");
+        set.extend(role("b"));
+        set.check().unwrap();
+        let (keys, vals): (Vec<Key>, Vec<usize>) = set
+            .runs
+            .iter()
+            .enumerate()
+            .map(|(i, (k, _))| (k.clone(), i))
+            .unzip();
+        let r = Keyed::new(&keys, &vals);
+        assert_eq!(*r.one(&key!(panel = "b", b = 1.0)).unwrap(), 1);
+        assert_eq!(r.select(&key!(b = 1.0)).len(), 2);
     }
 
     #[test]

@@ -1,17 +1,18 @@
 //! Fig. 2.4: kinetic energy per particle E(t) (2.15) for smooth (beta_w = -0.95) and rough
 //! (beta_w = 0.95) walls at two Kn each, e_n = 0.9999.
 
-use anyhow::{Context, Result};
-use serde::{Deserialize, Serialize};
+use std::iter::zip;
 
-use super::channel::{self, Ch2};
-use super::sweep::panel_tag;
-use super::{Chapter2, K_SIGMA};
+use anyhow::{bail, Result};
+use serde::Deserialize;
+
+use super::channel::ChannelCommon;
+use super::{ChRun, Channel, K_SIGMA};
+use crate::analysis::curve::matches;
+use crate::analysis::{key, Claim, ClaimSpec, Estimate, Keyed, Needs, Outcome, RunSet, Test};
 use crate::observe::stats::blocked_mean;
-use crate::pipeline::Run;
+use crate::pipeline::StageOutput;
 use crate::plot::{Figure, Panel, Series};
-use crate::scenes::RunConfig;
-use crate::thesis::{round_sig, ClaimSpec, Estimate, Outcome, Part, StageOutput, Verdict};
 
 /// "A few hundred collisions per particle": E is compared over [EARLY_CPP, 2 EARLY_CPP].
 const EARLY_CPP: f64 = 300.0;
@@ -33,133 +34,89 @@ pub struct Own {
     pub e_n: f64,
 }
 
-#[derive(Serialize)]
-struct Case {
-    beta_w: f64,
-    width: f64,
-    transient_cpp: f64,
-    plateau: bool,
-    relative_gap: f64,
-    verdict: Outcome,
-}
+static CLAIMS: [ClaimSpec; 1] = [ClaimSpec {
+    id: "C2.2",
+    statement:
+        "E(t) reaches a statistical steady state after a few hundred collisions per particle",
+}];
 
-#[derive(Serialize)]
-struct Metrics {
-    cases: Vec<Case>,
-}
-
-impl Chapter2 for Fig2_04 {
+impl Channel for Fig2_04 {
     type Own = Own;
     const ID: &'static str = "fig2_04";
     const TITLE: &'static str = "Fig. 2.4: E(t) per particle, smooth and rough walls";
-    const CLAIMS: &'static [ClaimSpec] = &[ClaimSpec {
-        id: "C2.2",
-        statement:
-            "E(t) reaches a statistical steady state after a few hundred collisions per particle",
-    }];
+    const CLAIMS: &'static [ClaimSpec] = &CLAIMS;
 
-    fn runs(&self, p: &Ch2<Own>) -> Result<Vec<RunConfig>> {
-        p.common()
-            .width_runs(&p.own.beta_w, &p.own.widths, p.own.e_n)
+    fn runs(&self, c: &ChannelCommon, p: &Own) -> Result<RunSet> {
+        let mut set = RunSet::new();
+        for &b in &p.beta_w {
+            set.extend(c.width_sweep(b, p.e_n, &p.widths)?);
+        }
+        Ok(set)
     }
-    fn analyse(&self, p: &Ch2<Own>, runs: &[&Run]) -> Result<StageOutput> {
-        let mut cases = Vec::new();
-        let mut panels = Vec::new();
-        let mut details = Vec::new();
-        let mut parts = Vec::new();
-        let mut worst = Estimate::new(f64::NAN, f64::NAN);
-        for (k, chunk) in runs.chunks(p.own.widths.len()).enumerate() {
-            let b = p.own.beta_w[k];
-            let mut panel = Panel::new(
-                format!("({}) beta_w = {b}", panel_tag(k)),
-                "collisions per particle",
-                "E(t) / (g W)",
-            );
-            for run in chunk {
-                let s = channel::analyse(run)?;
-                let series = run
-                    .result
-                    .series
-                    .as_ref()
-                    .context("fig2_04: run has no E(t) series")?;
-                let scale = 1.0 / (p.common().g * s.width);
-                let window = |lo: f64, hi: f64| -> Vec<f64> {
-                    series
-                        .cpp
-                        .iter()
-                        .zip(&series.energy)
-                        .filter(|(c, _)| **c >= lo && **c < hi)
-                        .map(|(_, e)| e * scale)
-                        .collect()
-                };
-                let est = |v: Vec<f64>| {
-                    blocked_mean(&v).map_or(Estimate::new(f64::NAN, f64::NAN), Estimate::from)
-                };
-                let early = est(window(EARLY_CPP, 2.0 * EARLY_CPP));
-                let late = est(window(s.transient_cpp, f64::INFINITY));
-                let gap = early.minus(late).scale(1.0 / late.value);
-                // A window without a blocking plateau (E drifting, or correlated over most of
-                // the window) admits no error bar on its mean.
-                let drifting = !gap.value.is_finite();
-                let part = if !s.plateau_reached {
-                    Part::not_error_limited(
-                        Outcome::Inconclusive,
-                        "a longer transient (no E(t) plateau)",
-                    )
-                } else if drifting {
-                    Part::not_error_limited(
-                        Outcome::Inconclusive,
-                        "an error bar on E over the early window (no blocking plateau: E drifts or is correlated over most of the window); a denser E(t) record there",
-                    )
-                } else {
-                    gap.match_part(0.0, TOLERANCE, K_SIGMA)
-                };
-                let verdict = part.outcome;
-                parts.push(part);
-                if !drifting && (worst.value.is_nan() || gap.value.abs() > worst.value.abs()) {
-                    worst = gap;
-                }
-                let gap_text = if drifting {
-                    "undefined (no blocking plateau in the window: drift or correlations as long as the window)".to_string()
-                } else {
-                    gap.to_string()
-                };
-                details.push(format!(
-                    "W {} beta {b}: plateau {} after {:.0} cpp, (E[{EARLY_CPP}-{}] - E_sample)/E_sample = {gap_text}",
-                    s.width, s.plateau_reached, s.transient_cpp, 2.0 * EARLY_CPP
-                ));
-                cases.push(Case {
-                    beta_w: b,
-                    width: s.width,
-                    transient_cpp: s.transient_cpp,
-                    plateau: s.plateau_reached,
-                    relative_gap: round_sig(gap.value, 1),
-                    verdict,
-                });
-                panel = panel.with(Series::line(
-                    format!("W/d = {} (Kn = {:.3})", s.width, s.kn().value),
-                    series
-                        .cpp
-                        .iter()
-                        .zip(&series.energy)
-                        .map(|(c, e)| (*c, e * scale)),
-                ));
+
+    fn analyse(&self, c: &ChannelCommon, p: &Own, r: &Keyed<'_, ChRun<'_>>) -> Result<StageOutput> {
+        let (mut claim, mut panels) = (Claim::new(&CLAIMS[0]), Vec::new());
+        for (i, &b) in p.beta_w.iter().enumerate() {
+            let title = format!("({}) beta_w = {b}", (b'a' + i as u8) as char);
+            let mut panel = Panel::new(title, "collisions per particle", "E(t) / (g W)");
+            for (_, x) in r.select(&key!(beta_w = b)).iter() {
+                let e = energy(x, c.g)?;
+                let name = format!("E steady at beta_w = {b}, W/d = {}", x.s.width);
+                claim = claim.part(name, steady(&e, x));
+                let label = format!("W/d = {} (Kn = {:.3})", x.s.width, x.s.kn().value);
+                panel = panel.with(Series::line(label, e));
             }
             panels.push(panel);
         }
-        let outcome = Part::all_of(parts);
-        Ok(StageOutput::new(&Metrics { cases })?
-            .verdict(
-                Verdict::of_part("C2.2", outcome, "largest relative gap of E over 300-600 cpp from the sampling mean", worst)
-                    .thesis("steady after a few hundred collisions per particle")
-                    .criterion(format!(
-                        "every run: the E(t) plateau test passed (else inconclusive), and the mean E over {EARLY_CPP}-{} cpp agrees with the sampling-window mean within {}% with its {K_SIGMA}-sigma interval (blocking errors)",
-                        2.0 * EARLY_CPP,
-                        TOLERANCE * 100.0
-                    ))
-                    .detail(details.join("; ")),
-            )
+        Ok(StageOutput::new(&())?
+            .verdict(claim.verdict())
             .figure(Figure::new(panels))
-            .assume("E(t) = sum (c_x^2 + c_y^2)/(2N) in lab frame (2.15), scaled by gW; the steady-state test is the engine's plateau detector (two halves of the last half of E(t) agree) plus the early-window comparison above."))
+            .assume("E(t) = sum (c_x^2 + c_y^2)/(2N) in the lab frame (2.15), scaled by gW. Each run is judged on its own: the engine's plateau detector (two halves of the last half of E(t) agree) gates it, and its mean E over 300-600 collisions per particle must match its sampling-window mean (blocking errors). Every run must hold (an intersection of tests), so no family correction applies (rule 5)."))
     }
+}
+
+/// A run's E(t) (2.15) scaled by gW, against collisions per particle.
+fn energy(x: &ChRun<'_>, g: f64) -> Result<Vec<(f64, f64)>> {
+    let Some(s) = &x.run.result.series else {
+        bail!("fig2_04: run {} has no E(t) series", x.s.label());
+    };
+    let scale = 1.0 / (g * x.s.width);
+    Ok(zip(&s.cpp, &s.energy)
+        .map(|(t, e)| (*t, e * scale))
+        .collect())
+}
+
+/// One run's test on its E(t) record `e`: the early-window mean against the sampling window's
+/// (blocking errors), gated on the run's own plateau.
+fn steady(e: &[(f64, f64)], x: &ChRun<'_>) -> Test {
+    let (lo, hi) = (EARLY_CPP, 2.0 * EARLY_CPP);
+    let what = format!("(E over {lo}-{hi} cpp - E sampled) / E sampled");
+    let window = |a: f64, b: f64| -> Vec<f64> {
+        e.iter()
+            .filter(|p| p.0 >= a && p.0 < b)
+            .map(|p| p.1)
+            .collect()
+    };
+    let (early, late) = (window(lo, hi), window(x.s.transient_cpp, f64::INFINITY));
+    let end = e.last().map_or(0.0, |p| p.0);
+    let test = if end < hi {
+        let why = format!("out of range at this profile: E(t) to {hi} collisions per particle (the run ends at {end:.0})");
+        let crit = format!("{what} within {TOLERANCE} needs {why}.");
+        let recorded = Estimate::new(end.round(), 0.0);
+        Test::new(Outcome::Inconclusive, crit)
+            .deciding("collisions per particle recorded", recorded)
+            .needs(Needs::Other(why))
+    } else if let (Some(a), Some(b)) = (blocked_mean(&early), blocked_mean(&late)) {
+        let gap = Estimate::from(a).minus(b.into()).scale(1.0 / b.mean);
+        matches(&what, gap, 0.0, TOLERANCE, K_SIGMA)
+    } else {
+        let why = "an error bar on both means: a window has no blocking plateau (E drifts, or is correlated over most of it)";
+        let crit = format!("{what} within {TOLERANCE} needs {why}.");
+        let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
+        let gap = Estimate::new(mean(&early) / mean(&late) - 1.0, f64::NAN);
+        Test::new(Outcome::Inconclusive, crit)
+            .deciding(what, gap)
+            .needs(Needs::Other(why.into()))
+    };
+    test.gated(&x.unsteady())
 }

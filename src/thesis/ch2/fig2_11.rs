@@ -9,8 +9,8 @@ use anyhow::{bail, Result};
 use serde::{Deserialize, Serialize};
 
 use super::channel::{self, Ch2, ChannelStats};
-use super::fig2_10::Set;
 use super::fig2_15::rnd;
+use super::runs::Set;
 use super::sweep::{fmt_parts, refs, relative, with_profiles};
 use super::{Chapter2, K_SIGMA};
 use crate::pipeline::Run;

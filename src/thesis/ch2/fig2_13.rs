@@ -8,8 +8,8 @@ use anyhow::Result;
 use serde::{Deserialize, Serialize};
 
 use super::channel::{self, Ch2, Dir, Pt};
-use super::fig2_10::Set;
 use super::fig2_15::rnd;
+use super::runs::Set;
 use super::sweep::{bulk_mean, fmt_parts, gate_parts, refs, with_profiles};
 use super::{Chapter2, K_SIGMA};
 use crate::pipeline::Run;

@@ -11,7 +11,8 @@ use serde::Deserialize;
 use super::legacy::{Legacy, Ordered};
 use super::{ClaimSpec, Stage};
 use crate::analysis::channel::ChannelStats;
-use crate::analysis::{Keyed, RunSet};
+use crate::analysis::{Curve, Key, Keyed, RunSet};
+use crate::observe::stats::MeanErr;
 use crate::pipeline::{AnyStage, Profile, Run, Scene, StageOutput};
 use crate::scenes::RunConfig;
 use channel::{Ch2, ChannelCommon};
@@ -42,13 +43,13 @@ mod tab2_1;
 /// The chapter-2 stages, in report order.
 pub static STAGES: &[&dyn AnyStage] = &[
     &Legacy(tab2_1::Tab21),
-    &Legacy(fig2_04::Fig2_04),
+    &fig2_04::Fig2_04,
     &Legacy(fig2_05::Fig2_05),
-    &Legacy(fig2_06::Fig2_06),
+    &fig2_06::Fig2_06,
     &fig2_07::Fig2_07,
     &Legacy(fig2_08::Fig2_08),
     &Legacy(fig2_09::Fig2_09),
-    &Legacy(fig2_10::Fig2_10),
+    &fig2_10::Fig2_10,
     &Legacy(fig2_11::Fig2_11),
     &Legacy(fig2_12::Fig2_12),
     &Legacy(fig2_13::Fig2_13),
@@ -114,6 +115,28 @@ pub struct ChRun<'a> {
     pub run: &'a Run,
     /// Its statistics.
     pub s: ChannelStats,
+}
+
+impl ChRun<'_> {
+    /// The run's label when it missed the E(t) plateau (for [`crate::analysis::Test::gated`]
+    /// of a part that uses this run alone), else nothing.
+    pub fn unsteady(&self) -> Vec<String> {
+        (!self.s.plateau_reached)
+            .then(|| self.s.label())
+            .into_iter()
+            .collect()
+    }
+}
+
+/// The curve of `f` against Kn over the runs matching `at` (one Kn sweep), on the thesis's
+/// axis where Table 2.1 has a column for it ([`channel::kn_sweep_curve`]).
+pub fn sweep_curve(
+    r: &Keyed<'_, ChRun<'_>>,
+    at: &Key,
+    name: &str,
+    f: fn(&ChannelStats) -> MeanErr,
+) -> Curve {
+    channel::kn_sweep_curve(name, r.select(at).iter().map(|(_, x)| &x.s), f)
 }
 
 /// A chapter-2 stage on the keyed layer: its identity, its own profile block, its runs by key

@@ -159,6 +159,21 @@ impl ChannelCommon {
         Ok(set)
     }
 
+    /// Keyed runs `beta_w, e_n, W` at (beta_w, e_n), one [`channel_run`] per width of `widths`
+    /// (Table 2.1 widths, with their N).
+    pub fn width_sweep(&self, beta_w: f64, e_n: f64, widths: &[f64]) -> Result<RunSet> {
+        let mut set = RunSet::new();
+        for &w in widths {
+            let r =
+                table_row(w).with_context(|| format!("widths: {w} is not a width of Table 2.1"))?;
+            set.push(
+                key!(beta_w = beta_w, e_n = e_n, W = w),
+                channel_run(self, w, r.n, beta_w, e_n),
+            );
+        }
+        Ok(set)
+    }
+
     /// For each beta_w in turn, one [`channel_run`] per width of `widths` (Table 2.1 widths,
     /// with their N), at `e_n`.
     pub fn width_runs(&self, beta_w: &[f64], widths: &[f64], e_n: f64) -> Result<Vec<RunConfig>> {
@@ -171,6 +186,41 @@ impl ChannelCommon {
             }
         }
         Ok(runs)
+    }
+}
+
+/// Profile runs at one (W/d, N_500) for several e_n (the profile block of `fig2_10` panel (b),
+/// `fig2_11` panel (a) and `fig2_13`, which share these runs).
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Set {
+    /// Channel width W/d.
+    pub width: f64,
+    /// Particle number at L/d = 500 (scaled to the profile's L).
+    pub n: usize,
+    /// Restitution coefficients.
+    pub e_n: Vec<f64>,
+}
+
+impl Set {
+    /// Runs of the set, one per e_n, in order.
+    pub fn configs(&self, c: &ChannelCommon, beta_w: f64) -> Vec<RunConfig> {
+        self.e_n
+            .iter()
+            .map(|&e| channel_run(c, self.width, self.n, beta_w, e))
+            .collect()
+    }
+
+    /// The same runs keyed `beta_w, e_n, W`.
+    pub fn runs(&self, c: &ChannelCommon, beta_w: f64) -> RunSet {
+        let mut set = RunSet::new();
+        for &e in &self.e_n {
+            set.push(
+                key!(beta_w = beta_w, e_n = e, W = self.width),
+                channel_run(c, self.width, self.n, beta_w, e),
+            );
+        }
+        set
     }
 }
 
