@@ -9,7 +9,7 @@ use anyhow::{bail, Result};
 use serde::{Deserialize, Serialize};
 
 use super::channel::{self, Ch2, ChannelStats};
-use super::fig2_10::Set;
+use super::runs::Set;
 use super::sweep::{fmt_parts, refs, relative, with_profiles};
 use super::{Chapter2, K_SIGMA};
 use crate::analysis::temperature::rnd;

@@ -1,47 +1,16 @@
-//! Chapter-2 Kn sweeps grouped by a key (one sweep per e_n or per beta_w, [`Keyed`]) and the
-//! small verdict, metric and figure helpers the chapter-2 stages share: the steady-state gate
+//! Helpers of the chapter-2 stages still on the legacy ordered layer: the steady-state gate
 //! over a claim's parts ([`gate_parts`]), bulk means ([`bulk_mean`]), rescaled profiles
-//! ([`relative`]), profile panels ([`with_profiles`]) and the one-line texts of verdict
-//! criteria and details.
+//! ([`relative`]), profile panels ([`with_profiles`]), the one-line texts of verdict criteria,
+//! and the temperature shapes of ordered sweeps ([`sweep_shapes`]). Each goes when its last
+//! user moves onto the keyed layer.
 
 use super::channel::{self, ChannelStats};
 use crate::analysis::temperature::{shape, Shape};
-use crate::analysis::{round_sig, Estimate, Outcome, Part};
+use crate::analysis::{Estimate, Outcome, Part};
 use crate::observe::stats::MeanErr;
 use crate::pipeline::Run;
 use crate::plot::Panel;
 use anyhow::Result;
-
-/// Consecutive groups of runs, one group (a Kn sweep over the profile's widths) per key, in
-/// the order the stage requested them.
-pub struct Keyed<'a> {
-    /// The key of each group (e.g. e_n or beta_w).
-    pub keys: Vec<f64>,
-    /// The runs of each group, in width order.
-    pub groups: Vec<&'a [ChannelStats]>,
-}
-
-impl<'a> Keyed<'a> {
-    /// Split `stats` into groups of `per_group` runs, one per key; runs after the last key's
-    /// group are not part of it.
-    pub fn new(keys: &[f64], stats: &'a [ChannelStats], per_group: usize) -> Self {
-        Keyed {
-            keys: keys.to_vec(),
-            groups: stats.chunks(per_group.max(1)).take(keys.len()).collect(),
-        }
-    }
-
-    /// The group of the first key equal to `key`.
-    pub fn get(&self, key: f64) -> Option<&'a [ChannelStats]> {
-        let i = self.keys.iter().position(|&k| k == key)?;
-        self.groups.get(i).copied()
-    }
-
-    /// (key, group) pairs in request order.
-    pub fn iter(&self) -> impl Iterator<Item = (f64, &'a [ChannelStats])> + '_ {
-        self.keys.iter().copied().zip(self.groups.iter().copied())
-    }
-}
 
 /// A claim judged from named parts: all parts must hold ([`Outcome::all_of`]), and every run
 /// must have reached the E(t) plateau ([`channel::steady_gate_part`]). What would decide the
@@ -64,20 +33,6 @@ pub fn fmt_parts(parts: &[(String, Outcome)]) -> String {
         .map(|(n, o)| format!("{n}: {o}"))
         .collect::<Vec<_>>()
         .join("; ")
-}
-
-/// `Kn: difference, ...` of curve differences (Kn to three decimals), for details.
-pub fn fmt_diffs(diffs: &[(f64, Estimate)]) -> String {
-    diffs
-        .iter()
-        .map(|(x, e)| format!("{x:.3}: {e}"))
-        .collect::<Vec<_>>()
-        .join(", ")
-}
-
-/// Kn (2.7) of each run of a sweep to two significant figures, for snapshot metrics.
-pub fn kn_values(sweep: &[ChannelStats]) -> Vec<f64> {
-    sweep.iter().map(|s| round_sig(s.kn().value, 2)).collect()
 }
 
 /// A profile divided by a constant (e.g. nu(y)/nu_av), errors alike.
