@@ -7,7 +7,9 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 use anyhow::Result;
 use grainflow::observe::result::RunResult;
-use grainflow::pipeline::{self, Options, Plan, Profile, Run, SourceState};
+use grainflow::pipeline::{
+    self, Cache, ConfigHash, Lookup, Options, Plan, Profile, Run, RunHash, SourceState, SOURCE_HASH,
+};
 use grainflow::scenes::{RunConfig, SimError};
 use grainflow::stages::{
     self, AnyStage, ClaimSpec, Estimate, Outcome, Scene, Stage, StageOutput, Verdict,
@@ -106,14 +108,65 @@ fn results_are_byte_identical_for_one_and_two_jobs() {
 }
 
 #[test]
-fn seeds_depend_on_master_seed_and_hash_only() {
+fn seeds_depend_on_master_seed_and_configuration_only() {
     let (p1, p2) = (box_eos_plan(1), box_eos_plan(2));
     for (h, r) in &p1.runs {
-        assert_eq!(r.seed, h.seed(1));
+        assert_eq!(r.seed, ConfigHash::of(&r.config).unwrap().seed(1));
         assert_ne!(r.seed, p2.runs[h].seed);
     }
     let seeds: std::collections::BTreeSet<u64> = p1.runs.values().map(|r| r.seed).collect();
     assert_eq!(seeds.len(), p1.runs.len());
+}
+
+/// Different sources key a run differently (an engine edit recomputes it) but seed it the
+/// same (the edit does not reseed it, so only a change in the physics moves its numbers): a
+/// run recorded as computed by other sources is a valid cache entry under its own key, with
+/// the seed of the current one, and is not served for the current key.
+#[test]
+fn source_hash_changes_the_cache_key_but_not_the_seed() {
+    let dir = scratch("source-key");
+    let plan = box_eos_plan(1);
+    let done = pipeline::execute(&plan, &fake_run, &opts(&dir, 1)).unwrap();
+    let planned = plan.runs.values().next().unwrap();
+    let config = ConfigHash::of(&planned.config).unwrap();
+    assert_eq!(planned.hash, RunHash::keyed(&config, SOURCE_HASH));
+
+    let mut other = (*done.runs[&planned.hash]).clone();
+    other.source.source_hash = "0".repeat(32);
+    other.hash = RunHash::keyed(&config, &other.source.source_hash);
+    assert_ne!(
+        other.hash, planned.hash,
+        "the source hash is part of the key"
+    );
+    assert_eq!(other.seed, planned.seed);
+    let cache = Cache::new(&dir);
+    cache
+        .store(&other)
+        .expect("its seed checks out under its own key");
+    assert!(matches!(cache.lookup(&other.hash, 1), Lookup::Hit(_)));
+    let current = cache.lookup(&planned.hash, 1);
+    assert!(matches!(current, Lookup::Hit(r) if r.source.source_hash == SOURCE_HASH));
+}
+
+/// A run file written before the source hash was recorded still parses (the field defaults
+/// to empty) but no longer keys to its name, so it is recomputed rather than trusted.
+#[test]
+fn run_files_without_a_source_hash_are_recomputed() {
+    let dir = scratch("old-format");
+    let plan = box_eos_plan(1);
+    pipeline::execute(&plan, &fake_run, &opts(&dir, 1)).unwrap();
+    let hash = plan.runs.keys().next().unwrap();
+    let path = Cache::new(&dir).path(hash, 1);
+    let text = std::fs::read_to_string(&path).unwrap();
+    let field = format!("source_hash: \"{SOURCE_HASH}\",");
+    assert!(text.contains(&field), "{text}");
+    std::fs::write(&path, text.replace(&field, "")).unwrap();
+    let old: Run = ron::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    assert!(old.source.source_hash.is_empty());
+
+    let again = pipeline::execute(&plan, &fake_run, &opts(&dir, 1)).unwrap();
+    assert_eq!(again.corrupt, std::slice::from_ref(hash));
+    assert_eq!(again.computed, std::slice::from_ref(hash));
 }
 
 #[test]

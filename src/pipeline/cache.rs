@@ -1,7 +1,7 @@
 //! The result cache: one RON file per run under `<results>/runs/`, named by run hash and
 //! master seed, holding provenance, the configuration and the result. Files are written
-//! atomically; a file that does not parse or whose content does not hash to its name is
-//! reported and treated as missing, so it is recomputed.
+//! atomically; a file that does not parse or whose configuration and recorded source hash do
+//! not key it as its name says is reported and treated as missing, so it is recomputed.
 
 use std::fs;
 use std::path::{Path, PathBuf};
@@ -10,7 +10,7 @@ use anyhow::{Context, Result};
 use serde::{Deserialize, Serialize};
 
 use super::fsutil::write_atomic;
-use super::key::RunHash;
+use super::key::{ConfigHash, RunHash};
 use super::provenance::SourceState;
 use crate::observe::result::RunResult;
 use crate::scenes::RunConfig;
@@ -18,13 +18,13 @@ use crate::scenes::RunConfig;
 /// One finished run as stored on disk and handed to stages.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Run {
-    /// Content hash of `config` (plus engine version); the cache key.
+    /// The cache key: `config`'s hash keyed with `source.source_hash` and the engine version.
     pub hash: RunHash,
     /// Master seed of the invocation that computed it.
     pub master_seed: u64,
-    /// Seed passed to the engine, derived from `master_seed` and `hash`.
+    /// Seed passed to the engine, derived from `master_seed` and `config`'s hash.
     pub seed: u64,
-    /// Git state and engine version when it was computed.
+    /// Commit, dirty flag, source hash and engine version of the binary that computed it.
     pub source: SourceState,
     /// CPU seconds the engine reported.
     pub cpu_seconds: f64,
@@ -106,15 +106,16 @@ fn serialise(run: &Run) -> Result<String> {
 
 fn parse_checked(text: &str, hash: &RunHash, master_seed: u64) -> Result<Run> {
     let run: Run = ron::from_str(text).context("does not parse")?;
-    let actual = RunHash::of(&run.config)?;
+    let config = ConfigHash::of(&run.config)?;
+    let actual = RunHash::keyed(&config, &run.source.source_hash);
     anyhow::ensure!(
         run.hash == *hash && actual == *hash,
-        "hash mismatch: file is for {}, its configuration hashes to {}",
+        "hash mismatch: file is for {}, its configuration and source hash key it as {}",
         run.hash.short(),
         actual.short()
     );
     anyhow::ensure!(
-        run.master_seed == master_seed && run.seed == hash.seed(master_seed),
+        run.master_seed == master_seed && run.seed == config.seed(master_seed),
         "seed mismatch: stored master seed {} / seed {}",
         run.master_seed,
         run.seed

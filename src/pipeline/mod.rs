@@ -17,6 +17,7 @@ pub mod fsutil;
 pub mod key;
 pub mod profile;
 pub mod provenance;
+pub mod source_hash;
 
 use std::collections::BTreeMap;
 use std::path::PathBuf;
@@ -29,7 +30,7 @@ pub use cache::{Cache, Lookup, Run};
 pub use config::{load_run_config, parse_run_config};
 pub use error::{is_user_error, UserError};
 pub use exec::{execute, load_cached};
-pub use key::{engine_version, RunHash};
+pub use key::{engine_version, ConfigHash, RunHash, SOURCE_HASH};
 pub use profile::Profile;
 pub use provenance::SourceState;
 
@@ -188,9 +189,10 @@ pub fn plan(stages: &[&'static dyn AnyStage], profile: &Profile, master_seed: u6
                 ))
             })?;
             let hash = RunHash::of(&cfg)?;
+            let seed = ConfigHash::of(&cfg)?.seed(master_seed);
             let entry = runs.entry(hash.clone()).or_insert_with(|| PlannedRun {
                 hash: hash.clone(),
-                seed: hash.seed(master_seed),
+                seed,
                 config: cfg,
                 stages: Vec::new(),
             });

@@ -4,7 +4,7 @@ use std::process::Command;
 
 use serde::{Deserialize, Serialize};
 
-use super::key::engine_version;
+use super::key::{engine_version, SOURCE_HASH};
 
 /// Source state at the time a run was computed or a report was written.
 #[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -13,6 +13,10 @@ pub struct SourceState {
     pub git_commit: String,
     /// Tracked files differ from the commit (untracked files are ignored).
     pub git_dirty: bool,
+    /// Hash of the sources that decide a run's result ([`SOURCE_HASH`]); empty in run files
+    /// written before it was recorded.
+    #[serde(default)]
+    pub source_hash: String,
     /// Crate version plus `RESULT_FORMAT_VERSION`.
     pub engine_version: String,
 }
@@ -33,6 +37,7 @@ impl SourceState {
         SourceState {
             git_commit: commit.unwrap_or_else(|| "unknown".to_string()),
             git_dirty: dirty,
+            source_hash: SOURCE_HASH.to_string(),
             engine_version: engine_version(),
         }
     }

@@ -187,5 +187,5 @@ fn stage_section(md: &mut String, r: &StageReport) {
         .iter()
         .map(|x| format!("`{}`", x.hash.short()))
         .collect();
-    let _ = writeln!(md, "Config hashes: {}.", hashes.join(" "));
+    let _ = writeln!(md, "Run keys: {}.", hashes.join(" "));
 }
