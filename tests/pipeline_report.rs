@@ -24,12 +24,17 @@ fn report_rows_counts_and_sections() {
     assert!(md.contains("| V1 | box_eos | reproduced |"), "{md}");
     assert!(md.contains("| V2 | box_eos | reproduced |"), "{md}");
     assert!(md.contains("**2 reproduced, 0 not reproduced, 0 inconclusive** of 2 claims."));
+    // Provenance names the binary's commit and the source hash that keys its runs.
+    let sources = format!("sources `{}`", &pipeline::SOURCE_HASH[..12]);
+    let commit = format!("report at commit {};", source.describe());
     for part in [
         "![box_eos](figures/box_eos.svg)",
         "**Assumptions**",
         "**Cost**",
         "**Provenance**",
         "master seed 1",
+        &sources,
+        &commit,
     ] {
         assert!(md.contains(part), "{part} missing in {md}");
     }

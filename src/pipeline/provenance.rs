@@ -1,17 +1,16 @@
-//! Where a result came from: git commit and dirty flag of the working tree, engine version.
-
-use std::process::Command;
+//! Where a result came from: the git commit, dirty flag and source hash this binary was built
+//! from (embedded by `build.rs`), and the engine version.
 
 use serde::{Deserialize, Serialize};
 
 use super::key::{engine_version, SOURCE_HASH};
 
-/// Source state at the time a run was computed or a report was written.
+/// Source state of the binary that computed a run or wrote a report.
 #[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub struct SourceState {
-    /// `git rev-parse HEAD`, or "unknown" outside a git checkout.
+    /// `git rev-parse HEAD` at build time, or "unknown" without git or outside a checkout.
     pub git_commit: String,
-    /// Tracked files differ from the commit (untracked files are ignored).
+    /// Tracked files differed from the commit at build time (untracked files are ignored).
     pub git_dirty: bool,
     /// Hash of the sources that decide a run's result ([`SOURCE_HASH`]); empty in run files
     /// written before it was recorded.
@@ -22,21 +21,11 @@ pub struct SourceState {
 }
 
 impl SourceState {
-    /// Ask git about the current directory's checkout.
+    /// The state this binary was built from.
     pub fn current() -> Self {
-        let git = |args: &[&str]| -> Option<String> {
-            let out = Command::new("git").args(args).output().ok()?;
-            out.status
-                .success()
-                .then(|| String::from_utf8_lossy(&out.stdout).trim().to_string())
-        };
-        let commit = git(&["rev-parse", "HEAD"]);
-        let dirty = commit.is_some()
-            && git(&["status", "--porcelain", "--untracked-files=no"])
-                .is_some_and(|s| !s.is_empty());
         SourceState {
-            git_commit: commit.unwrap_or_else(|| "unknown".to_string()),
-            git_dirty: dirty,
+            git_commit: env!("GRAINFLOW_GIT_COMMIT").to_string(),
+            git_dirty: env!("GRAINFLOW_GIT_DIRTY") == "true",
             source_hash: SOURCE_HASH.to_string(),
             engine_version: engine_version(),
         }
@@ -50,5 +39,39 @@ impl SourceState {
         } else {
             short
         }
+    }
+
+    /// The first 12 hex digits of the source hash, or "unknown" if none was recorded.
+    pub fn short_source_hash(&self) -> &str {
+        match self.source_hash.get(..12) {
+            Some(short) => short,
+            None => "unknown",
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The build script embedded a well-formed state: a full commit id ("unknown" when built
+    /// outside a checkout) and this build's source hash; a run file written before the
+    /// source hash was recorded shows it as unknown.
+    #[test]
+    fn current_state_is_embedded_at_build_time() {
+        let s = SourceState::current();
+        let hex = |t: &str, len| t.len() == len && t.chars().all(|c| c.is_ascii_hexdigit());
+        assert!(
+            s.git_commit == "unknown" || hex(&s.git_commit, 40),
+            "{}",
+            s.git_commit
+        );
+        assert!(hex(&s.source_hash, 32) && s.source_hash == SOURCE_HASH);
+        assert_eq!(s.short_source_hash(), &SOURCE_HASH[..12]);
+        let old = SourceState {
+            source_hash: String::new(),
+            ..s
+        };
+        assert_eq!(old.short_source_hash(), "unknown");
     }
 }

@@ -87,9 +87,10 @@ pub fn markdown(
     let _ = writeln!(
         md,
         "Replication of A. Mahajan (2016), claim by claim. Profile `{profile}`, master seed {master_seed}, \
-         {}, commit {}.\n",
+         {}, commit {}, sources `{}`.\n",
         source.engine_version,
-        source.describe()
+        source.describe(),
+        source.short_source_hash()
     );
     let _ = write!(
         md,
@@ -175,8 +176,9 @@ fn stage_section(md: &mut String, r: &StageReport) {
     computed.dedup();
     let _ = writeln!(
         md,
-        "**Provenance**: report at commit {}; runs computed at {}; profile `{}`; master seed {}; {}.",
+        "**Provenance**: report at commit {}; sources `{}`; runs computed at {}; profile `{}`; master seed {}; {}.",
         p.source.describe(),
+        p.source.short_source_hash(),
         computed.join(", "),
         p.profile,
         p.master_seed,
