@@ -113,12 +113,23 @@ fn every_scene_prints_the_contract_keys() {
 /// Bad arguments and impossible states: exit 2, one line, the option named.
 #[test]
 fn bad_arguments_name_the_option() {
-    let cases: [(&[&str], &str); 5] = [
+    let cases: [(&[&str], &str); 10] = [
         (&["box", "--quadrant"], "--quadrant"),
         (&["channel2d", "--n", "10", "--beta-w", "-3"], "beta_w"),
         (&["channel2d", "--n", "10", "--length", "3"], "length"),
         (&["box", "--e-n", "1.5"], "e_n"),
         (&["box", "--dim", "3", "--n", "1000", "--nu", "0.7"], "nu"),
+        // Inverted or touching radii: named as options, not as the N = 0 that --nu derives
+        // from the (negative) area between them, and likewise with --n given.
+        (&["annulus2d", "--r-in", "10", "--r-out", "5"], "--r-out"),
+        (
+            &["annulus2d", "--r-in", "10", "--r-out", "10.5", "--n", "50"],
+            "--r-out",
+        ),
+        (&["cylinder3d", "--r-in", "10", "--r-out", "5"], "--r-out"),
+        (&["cylinder3d", "--r-in", "0", "--n", "50"], "--r-in"),
+        // A negative length gives N = 0 too; the length is reported.
+        (&["channel2d", "--nu", "0.2", "--length=-3"], "length"),
     ];
     for (args, needle) in cases {
         let out = sim(args);

@@ -138,6 +138,23 @@ fn count(n: Option<usize>, nu: Option<f64>, per_unit_nu: f64, scene: &str) -> Re
 }
 
 impl SimArgs {
+    /// The radii of annulus2d and cylinder3d, checked before N is derived from the area
+    /// between them (a gap of one diameter or less would leave no room and be reported as
+    /// N = 0).
+    fn check_radii(&self) -> Result<()> {
+        if !(self.r_in > 0.0 && self.r_in.is_finite()) {
+            bad!("invalid --r-in {}: allowed > 0", self.r_in);
+        }
+        if !(self.r_out > self.r_in + 1.0 && self.r_out.is_finite()) {
+            bad!(
+                "invalid --r-out {}: must exceed --r-in by more than one diameter (> {})",
+                self.r_out,
+                self.r_in + 1.0
+            );
+        }
+        Ok(())
+    }
+
     /// The run configuration these options describe.
     pub fn config(&self) -> Result<RunConfig> {
         if self.quadrant && !matches!(self.scene, SceneKind::Cylinder3d) {
@@ -168,6 +185,7 @@ impl SimArgs {
                 }
             }
             SceneKind::Annulus2d => {
+                self.check_radii()?;
                 let area = self.r_out * self.r_out - self.r_in * self.r_in;
                 let n = count(self.n, self.nu, 4.0 * area, "annulus2d")?;
                 let outer = match self.outer {
@@ -184,6 +202,7 @@ impl SimArgs {
                 }
             }
             SceneKind::Cylinder3d => {
+                self.check_radii()?;
                 let length = self.length.unwrap_or(100.0);
                 let sector = if self.quadrant { 0.25 } else { 1.0 };
                 let volume = sector * (self.r_out * self.r_out - self.r_in * self.r_in) * length;

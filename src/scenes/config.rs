@@ -254,9 +254,9 @@ impl SceneConfig {
         }
     }
 
+    /// Geometry first, then N: a geometry that leaves no room is reported by its own field
+    /// rather than as the N = 0 a caller derived from it.
     fn validate(&self) -> Result<(), SimError> {
-        let n = self.n();
-        check((1..=50_000_000).contains(&n), "n", n as f64, "1 to 5e7")?;
         match *self {
             SceneConfig::Box { dim, nu, .. } => {
                 check(dim == 2 || dim == 3, "dim", dim as f64, "2 or 3")?;
@@ -310,6 +310,8 @@ impl SceneConfig {
                 check(t_wall > 0.0, "t_wall", t_wall, "> 0")?;
             }
         }
+        let n = self.n();
+        check((1..=50_000_000).contains(&n), "n", n as f64, "1 to 5e7")?;
         let nu = self.nu_av();
         let limit = if self.dim() == 2 { 0.85 } else { 0.6 };
         check(
