@@ -92,9 +92,10 @@ pub fn markdown(
     let _ = writeln!(
         md,
         "Replication of A. Mahajan (2016), claim by claim. Profile `{profile}`, master seed {master_seed}, \
-         {}, commit {}.\n",
+         {}, commit {}, sources `{}`.\n",
         source.engine_version,
-        source.describe()
+        source.describe(),
+        source.short_source_hash()
     );
     for (which, c) in ["Thesis claims", "Engine checks"].iter().zip(&counts) {
         let _ = write!(
@@ -179,8 +180,9 @@ fn stage_section(md: &mut String, r: &StageReport) {
     computed.dedup();
     let _ = writeln!(
         md,
-        "**Provenance**: report at commit {}; runs computed at {}; profile `{}`; master seed {}; {}.",
+        "**Provenance**: report at commit {}; sources `{}`; runs computed at {}; profile `{}`; master seed {}; {}.",
         p.source.describe(),
+        p.source.short_source_hash(),
         computed.join(", "),
         p.profile,
         p.master_seed,
@@ -191,7 +193,7 @@ fn stage_section(md: &mut String, r: &StageReport) {
         .iter()
         .map(|x| format!("`{}`", x.hash.short()))
         .collect();
-    let _ = writeln!(md, "Config hashes: {}.", hashes.join(" "));
+    let _ = writeln!(md, "Run keys: {}.", hashes.join(" "));
 }
 
 /// A verdict decided without parts: its criterion and details as one line.
