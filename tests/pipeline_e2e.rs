@@ -93,7 +93,12 @@ fn report_rerun_jobs_and_show() {
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(v["id"], "box_eos");
     assert_eq!(v["profile"], "ci");
-    assert!(v["metrics"].is_object() && v["cost"]["runs"].as_u64() == Some(7));
+    assert_eq!(v["cost"]["runs"].as_u64(), Some(7));
+    assert!(
+        v["verdicts"][0]["parts"].as_array().is_some_and(|p| !p.is_empty()),
+        "box_eos judges its claims from parts: {}",
+        v["verdicts"][0]
+    );
     for verdict in v["verdicts"].as_array().unwrap() {
         for key in ["claim", "verdict", "measured", "error", "thesis"] {
             assert!(verdict.get(key).is_some(), "{key} in {verdict}");

@@ -30,7 +30,8 @@ fn report_rows_counts_and_sections() {
     let md = grainflow::report::markdown("ci", 1, &source, &[(stage, &ok)]);
     assert!(md.contains("| V1 | box_eos | reproduced |"), "{md}");
     assert!(md.contains("| V2 | box_eos | reproduced |"), "{md}");
-    assert!(md.contains("**2 reproduced, 0 not reproduced, 0 inconclusive** of 2 claims."));
+    assert!(md.contains("Thesis claims: **0 reproduced, 0 not reproduced, 0 inconclusive** of 0."));
+    assert!(md.contains("Engine checks: **2 reproduced, 0 not reproduced, 0 inconclusive** of 2."));
     // Provenance names the binary's commit and the source hash that keys its runs.
     let sources = format!("sources `{}`", &pipeline::SOURCE_HASH[..12]);
     let commit = format!("report at commit {};", source.describe());

@@ -55,18 +55,26 @@ struct Value {
     stderr: f64,
 }
 
+/// Whether a headline is a timing (collisions per CPU second), which no two runs share and
+/// so is not locked.
+fn is_timing(quantity: &str) -> bool {
+    quantity.contains("CPU second")
+}
+
 /// The verdict lines and numbers of a stage's verdicts.
 fn lines_and_values(verdicts: &[Verdict]) -> (String, Vec<Value>) {
     let mut lines = String::new();
     let mut values = Vec::new();
     for v in verdicts {
         lines.push_str(&format!("{} | (claim) | {}\n", v.claim, v.verdict));
-        values.push(Value {
-            claim: v.claim.clone(),
-            part: "(claim)".into(),
-            value: v.measured,
-            stderr: v.error,
-        });
+        if !is_timing(&v.quantity) {
+            values.push(Value {
+                claim: v.claim.clone(),
+                part: "(claim)".into(),
+                value: v.measured,
+                stderr: v.error,
+            });
+        }
         for p in &v.parts {
             lines.push_str(&format!("{} | {} | {}\n", v.claim, p.name, p.test.outcome));
             if let Some(e) = p.test.value {

@@ -136,7 +136,7 @@ fn stage_section(md: &mut String, r: &StageReport) {
     let _ = writeln!(md, "| claim | thesis | measured ± s.e. | verdict |");
     let _ = writeln!(md, "|---|---|---|---|");
     for (c, v) in r.claims.iter().zip(&r.verdicts) {
-        let thesis = if v.thesis.is_empty() {
+        let thesis = if v.thesis.is_empty() || v.thesis == c.statement {
             c.statement.to_string()
         } else {
             format!("{} ({})", c.statement, v.thesis)
