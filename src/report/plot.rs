@@ -1,6 +1,12 @@
 //! Declarative figures. A stage builds a [`Figure`] of [`Panel`]s holding [`Series`] (and
-//! optionally a [`Heatmap`]); this module renders it to SVG and PNG with plotters and the
-//! bundled DejaVu Sans font, so output is byte-identical run to run and needs no system fonts.
+//! optionally a [`Heatmap`] and particle [`Discs`]); this module renders it to SVG and PNG with
+//! plotters and the bundled DejaVu Sans font, so output is byte-identical run to run and needs
+//! no system fonts.
+//!
+//! What a reviewer can rely on: no two layers of a panel share a colour and marker (or dash)
+//! ([`look`]); log-axis ticks sit at exact powers of ten and read `10⁻⁴`, linear ones read as
+//! short decimals ([`ticks`]); a legend covers no data point, going outside the plot area when
+//! every corner is taken ([`legend`]); discs are drawn at their true radius on equal axes.
 //!
 //! ```
 //! use grainflow::report::plot::{Figure, Panel, Series};
@@ -16,12 +22,22 @@ use std::path::Path;
 use std::sync::Once;
 
 use anyhow::{anyhow, Result};
+use plotters::coord::combinators::WithKeyPoints;
 use plotters::coord::ranged1d::{AsRangedCoord, ValueFormatter};
 use plotters::coord::Shift;
+use plotters::element::DashedPathElement;
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 use serde::{Deserialize, Serialize};
 
 use crate::pipeline::fsutil::temp_sibling;
+
+pub mod legend;
+pub mod look;
+pub mod ticks;
+
+use legend::{Corner, Placement};
+use look::{Dash, Look, Marker};
 
 /// Pixel size of one panel.
 pub const PANEL_SIZE: (u32, u32) = (560, 420);
@@ -113,6 +129,18 @@ pub struct Heatmap {
     pub values: Vec<f64>,
 }
 
+/// Particles drawn as discs of their true radius (in data units) at their centres, e.g. a
+/// snapshot of particle positions. A panel holding discs draws equal axes.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Discs {
+    /// Legend text (empty: not in the legend).
+    pub label: String,
+    /// Centres `(x, y)` in data units.
+    pub centres: Vec<(f64, f64)>,
+    /// Radius in data units (d / 2 for particles of diameter d).
+    pub radius: f64,
+}
+
 /// One plot: axes, labels, series and an optional heatmap underneath them.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Panel {
@@ -130,6 +158,12 @@ pub struct Panel {
     pub series: Vec<Series>,
     /// A colour map drawn before the series.
     pub heatmap: Option<Heatmap>,
+    /// Particle snapshots, drawn over the heatmap and under the series.
+    #[serde(default)]
+    pub discs: Vec<Discs>,
+    /// One data unit spans as many pixels along y as along x (linear axes only).
+    #[serde(default)]
+    pub equal_aspect: bool,
 }
 
 impl Panel {
@@ -147,6 +181,8 @@ impl Panel {
             log_y: false,
             series: Vec::new(),
             heatmap: None,
+            discs: Vec::new(),
+            equal_aspect: false,
         }
     }
 
@@ -171,6 +207,29 @@ impl Panel {
     /// Set the heatmap.
     pub fn heatmap(mut self, heatmap: Heatmap) -> Self {
         self.heatmap = Some(heatmap);
+        self
+    }
+
+    /// Add particles of radius `radius` (data units) at `centres`, and make the axes equal so
+    /// they are drawn round and to scale.
+    pub fn discs(
+        mut self,
+        label: impl Into<String>,
+        centres: impl IntoIterator<Item = (f64, f64)>,
+        radius: f64,
+    ) -> Self {
+        self.discs.push(Discs {
+            label: label.into(),
+            centres: centres.into_iter().collect(),
+            radius,
+        });
+        self.equal_aspect = true;
+        self
+    }
+
+    /// Draw one data unit as long along y as along x.
+    pub fn equal_aspect(mut self) -> Self {
+        self.equal_aspect = true;
         self
     }
 }
@@ -251,6 +310,21 @@ fn draw_figure<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, fig: &Figure) 
     Ok(())
 }
 
+/// Blank space around each panel, pixels.
+const MARGIN: i32 = 12;
+/// Height of the x-axis label area, pixels.
+const X_LABEL_AREA: u32 = 48;
+/// Width of the y-axis label area, pixels.
+const Y_LABEL_AREA: u32 = 64;
+/// Legend text size, pixels.
+const LEGEND_FONT: u32 = 14;
+/// Legend padding inside its box, pixels.
+const LEGEND_PAD: i32 = 6;
+/// Width of a legend entry's line or marker sample, pixels.
+const LEGEND_GLYPH: i32 = 28;
+/// Distance of the legend box from the plot area's edges, pixels.
+const LEGEND_INSET: i32 = 6;
+
 /// Data bounds of a panel along one axis, padded; log axes use only positive values.
 fn bounds(values: impl Iterator<Item = f64>, log: bool) -> Range<f64> {
     let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
@@ -285,17 +359,189 @@ fn panel_ranges(panel: &Panel) -> (Range<f64>, Range<f64>) {
         .heatmap
         .iter()
         .flat_map(|h| [h.y_range.0, h.y_range.1]);
-    let x = bounds(pts().map(|p| p.x).chain(hx), panel.log_x);
+    let disc_extent = |along_x: bool| {
+        panel.discs.iter().flat_map(move |d| {
+            d.centres.iter().flat_map(move |&(cx, cy)| {
+                let c = if along_x { cx } else { cy };
+                [c - d.radius, c + d.radius]
+            })
+        })
+    };
+    let x = bounds(
+        pts().map(|p| p.x).chain(hx).chain(disc_extent(true)),
+        panel.log_x,
+    );
     let ys = pts().flat_map(|p| {
         let e = p.yerr.unwrap_or(0.0);
         [p.y - e, p.y, p.y + e]
     });
-    let y = bounds(ys.chain(hy), panel.log_y);
+    let y = bounds(ys.chain(hy).chain(disc_extent(false)), panel.log_y);
+    (x, y)
+}
+
+/// Pixel size of the plot area inside a panel area (title already taken off).
+fn plot_size((w, h): (u32, u32)) -> (u32, u32) {
+    (
+        w.saturating_sub(Y_LABEL_AREA).max(1),
+        h.saturating_sub(X_LABEL_AREA).max(1),
+    )
+}
+
+/// Widen the x or the y range about its centre so that one data unit spans the same number
+/// of pixels along both axes of a `plot`-sized area.
+fn equalise(x: Range<f64>, y: Range<f64>, plot: (u32, u32)) -> (Range<f64>, Range<f64>) {
+    let (w, h) = (f64::from(plot.0), f64::from(plot.1));
+    let per_pixel = ((x.end - x.start) / w).max((y.end - y.start) / h);
+    let widen = |r: Range<f64>, pixels: f64| {
+        let (mid, half) = ((r.start + r.end) / 2.0, per_pixel * pixels / 2.0);
+        mid - half..mid + half
+    };
+    (widen(x, w), widen(y, h))
+}
+
+/// The panel's ranges, equalised for a plot area inside `area` when the panel asks for it.
+fn ranges_for(panel: &Panel, area: (u32, u32)) -> (Range<f64>, Range<f64>) {
+    let (x, y) = panel_ranges(panel);
+    if panel.equal_aspect && !panel.log_x && !panel.log_y {
+        equalise(x, y, plot_size(area))
+    } else {
+        (x, y)
+    }
+}
+
+/// One legend line: its text and how its sample is drawn.
+struct Entry {
+    label: String,
+    look: Look,
+    line: bool,
+    marks: bool,
+}
+
+/// Legend entries of the labelled layers; layer `i` (series first, then discs) has look `i`.
+fn entries(panel: &Panel) -> Vec<Entry> {
+    let series = panel.series.iter().enumerate().map(|(i, s)| Entry {
+        label: s.label.clone(),
+        look: look::look(i),
+        line: matches!(s.style, Style::Line | Style::LinePoints),
+        marks: matches!(s.style, Style::Points | Style::LinePoints),
+    });
+    let n = panel.series.len();
+    let discs = panel.discs.iter().enumerate().map(|(j, d)| Entry {
+        label: d.label.clone(),
+        look: Look {
+            marker: Marker::Circle,
+            ..look::look(n + j)
+        },
+        line: false,
+        marks: true,
+    });
+    series
+        .chain(discs)
+        .filter(|e| !e.label.is_empty())
+        .collect()
+}
+
+/// Pixel size of the legend box and the height of one row.
+fn legend_size<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    entries: &[Entry],
+) -> Result<((i32, i32), i32)> {
+    let font: TextStyle = (FONT, LEGEND_FONT).into();
+    let (mut text_w, mut text_h) = (0u32, 0u32);
+    for e in entries {
+        let (w, h) = area
+            .estimate_text_size(&e.label, &font)
+            .map_err(|e| anyhow!("measuring legend text: {e}"))?;
+        text_w = text_w.max(w);
+        text_h = text_h.max(h);
+    }
+    let row = text_h as i32 + 4;
+    let w = 2 * LEGEND_PAD + LEGEND_GLYPH + LEGEND_PAD + text_w as i32;
+    let h = 2 * LEGEND_PAD + row * entries.len() as i32;
+    Ok(((w, h), row))
+}
+
+/// A marker of shape `m` centred on `at`, for any coordinate system.
+fn marker<'a, DB: DrawingBackend + 'a, C: Clone + 'a>(
+    m: Marker,
+    at: C,
+    style: ShapeStyle,
+) -> DynElement<'a, DB, C> {
+    let anchor = EmptyElement::at(at);
+    match m {
+        Marker::Circle => (anchor + Circle::new((0, 0), 4, style)).into_dyn(),
+        Marker::Triangle => (anchor + TriangleMarker::new((0, 0), 5, style)).into_dyn(),
+        Marker::Square => (anchor + Rectangle::new([(-4, -4), (4, 4)], style)).into_dyn(),
+        Marker::Diamond => {
+            (anchor + Polygon::new(vec![(0, -5), (5, 0), (0, 5), (-5, 0)], style)).into_dyn()
+        }
+    }
+}
+
+/// A line through `points` in the look's dash pattern.
+fn path<'a, DB: DrawingBackend + 'a, C: Clone + 'a>(
+    points: Vec<C>,
+    dash: Dash,
+    style: ShapeStyle,
+) -> DynElement<'a, DB, C> {
+    match dash.pattern() {
+        None => PathElement::new(points, style).into_dyn(),
+        Some((on, off)) => DashedPathElement::new(points, on, off, style).into_dyn(),
+    }
+}
+
+/// Draw the legend box with its top-left corner at `origin` of `area`.
+fn draw_legend<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    origin: (i32, i32),
+    entries: &[Entry],
+    ((w, h), row): ((i32, i32), i32),
+) -> Result<()> {
+    let err = |e: &dyn std::fmt::Display| anyhow!("drawing the legend: {e}");
+    let (x0, y0) = origin;
+    let frame = [(x0, y0), (x0 + w, y0 + h)];
+    area.draw(&Rectangle::new(frame, WHITE.mix(0.85).filled()))
+        .map_err(|e| err(&e))?;
+    area.draw(&Rectangle::new(frame, BLACK.stroke_width(1)))
+        .map_err(|e| err(&e))?;
+    let font = (FONT, LEGEND_FONT).into_font().color(&BLACK);
+    for (i, e) in entries.iter().enumerate() {
+        let cy = y0 + LEGEND_PAD + row * i as i32 + row / 2;
+        let gx = x0 + LEGEND_PAD;
+        let colour = e.look.rgb();
+        if e.line {
+            let sample = vec![(gx, cy), (gx + LEGEND_GLYPH, cy)];
+            area.draw(&path::<DB, _>(sample, e.look.dash, colour.stroke_width(2)))
+                .map_err(|e| err(&e))?;
+        }
+        if e.marks {
+            let at = (gx + LEGEND_GLYPH / 2, cy);
+            area.draw(&marker::<DB, _>(e.look.marker, at, colour.filled()))
+                .map_err(|e| err(&e))?;
+        }
+        let text = font.pos(Pos::new(HPos::Left, VPos::Center));
+        area.draw_text(&e.label, &text, (gx + LEGEND_GLYPH + LEGEND_PAD, cy))
+            .map_err(|e| err(&e))?;
+    }
+    Ok(())
+}
+
+/// Top-left pixel of a `size` legend box in `corner` of a `plot`-sized area.
+fn corner_origin(corner: Corner, (w, h): (i32, i32), plot: (u32, u32)) -> (i32, i32) {
+    let (pw, ph) = (plot.0 as i32, plot.1 as i32);
+    let x = match corner {
+        Corner::UpperLeft | Corner::LowerLeft => LEGEND_INSET,
+        Corner::UpperRight | Corner::LowerRight => pw - LEGEND_INSET - w,
+    };
+    let y = match corner {
+        Corner::UpperLeft | Corner::UpperRight => LEGEND_INSET,
+        Corner::LowerLeft | Corner::LowerRight => ph - LEGEND_INSET - h,
+    };
     (x, y)
 }
 
 fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Panel) -> Result<()> {
-    let (x, y) = panel_ranges(panel);
+    let err = |e: &dyn std::fmt::Display| anyhow!("plotting: {e}");
     let (plot_area, bar_area) = if panel.heatmap.is_some() {
         let (w, _) = area.dim_in_pixel();
         let (a, b) = area.split_horizontally(w.saturating_sub(110));
@@ -303,11 +549,52 @@ fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Panel) 
     } else {
         (area.clone(), None)
     };
-    match (panel.log_x, panel.log_y) {
-        (false, false) => draw_xy(&plot_area, panel, x, y)?,
-        (true, false) => draw_xy(&plot_area, panel, x.log_scale(), y)?,
-        (false, true) => draw_xy(&plot_area, panel, x, y.log_scale())?,
-        (true, true) => draw_xy(&plot_area, panel, x.log_scale(), y.log_scale())?,
+    let inner = plot_area
+        .margin(MARGIN, MARGIN, MARGIN, MARGIN)
+        .titled(&panel.title, (FONT, 20))
+        .map_err(|e| err(&e))?;
+    let entries = entries(panel);
+    let legend = if entries.is_empty() {
+        None
+    } else {
+        let size = legend_size(&inner, &entries)?;
+        let (x, y) = ranges_for(panel, inner.dim_in_pixel());
+        let (pw, ph) = plot_size(inner.dim_in_pixel());
+        let (pw, ph) = (f64::from(pw), f64::from(ph));
+        let fraction = (f64::from(size.0 .0) / pw, f64::from(size.0 .1) / ph);
+        let inset = (f64::from(LEGEND_INSET) / pw, f64::from(LEGEND_INSET) / ph);
+        let points = legend::data_fractions(panel, &x, &y);
+        Some((size, legend::place(&points, fraction, inset)))
+    };
+    let (chart_area, strip) = match legend {
+        Some((((w, _), _), Placement::Outside)) => {
+            let (iw, _) = inner.dim_in_pixel();
+            let keep = iw.saturating_sub((w + 2 * LEGEND_INSET) as u32);
+            let (a, b) = inner.split_horizontally(keep);
+            (a, Some(b))
+        }
+        _ => (inner, None),
+    };
+    let (x, y) = ranges_for(panel, chart_area.dim_in_pixel());
+    let labels = (
+        TickLabels::new(&x, panel.log_x),
+        TickLabels::new(&y, panel.log_y),
+    );
+    let plotting = match (panel.log_x, panel.log_y) {
+        (false, false) => draw_xy(&chart_area, panel, x, y, labels)?,
+        (true, false) => draw_xy(&chart_area, panel, log_axis(x), y, labels)?,
+        (false, true) => draw_xy(&chart_area, panel, x, log_axis(y), labels)?,
+        (true, true) => draw_xy(&chart_area, panel, log_axis(x), log_axis(y), labels)?,
+    };
+    match (legend, strip) {
+        (Some((size, Placement::Inside(corner))), _) => {
+            let origin = corner_origin(corner, size.0, plotting.dim_in_pixel());
+            draw_legend(&plotting, origin, &entries, size)?;
+        }
+        (Some((size, Placement::Outside)), Some(strip)) => {
+            draw_legend(&strip, (LEGEND_INSET, 0), &entries, size)?;
+        }
+        _ => {}
     }
     if let (Some(bar), Some(h)) = (bar_area, &panel.heatmap) {
         draw_colour_bar(&bar, h)?;
@@ -315,16 +602,11 @@ fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Panel) 
     Ok(())
 }
 
-/// Fixed palette (colour-blind friendly, Okabe-Ito order).
-const PALETTE: [RGBColor; 7] = [
-    RGBColor(0, 114, 178),
-    RGBColor(213, 94, 0),
-    RGBColor(0, 158, 115),
-    RGBColor(204, 121, 167),
-    RGBColor(230, 159, 0),
-    RGBColor(86, 180, 233),
-    RGBColor(0, 0, 0),
-];
+/// A log axis over `r` with ticks at exact powers of ten ([`ticks::log_ticks`]).
+fn log_axis(r: Range<f64>) -> WithKeyPoints<LogCoord<f64>> {
+    let (bold, light) = ticks::log_ticks(r.start, r.end);
+    r.log_scale().with_key_points(bold).with_light_points(light)
+}
 
 /// Viridis-like colour map on [0, 1].
 fn colour_map(t: f64) -> RGBColor {
@@ -363,7 +645,41 @@ fn value_range(h: &Heatmap) -> (f64, f64) {
     }
 }
 
-fn draw_xy<DB, X, Y>(area: &DrawingArea<DB, Shift>, panel: &Panel, x: X, y: Y) -> Result<()>
+/// How one axis labels its ticks: [`ticks::log_label`] or [`ticks::linear_label`].
+#[derive(Clone, Copy)]
+struct TickLabels {
+    log: bool,
+    span: f64,
+    decades: bool,
+}
+
+impl TickLabels {
+    fn new(r: &Range<f64>, log: bool) -> Self {
+        TickLabels {
+            log,
+            span: r.end - r.start,
+            decades: log && ticks::labels_decades(r.start, r.end),
+        }
+    }
+
+    fn label(self, v: f64) -> String {
+        if self.log {
+            ticks::log_label(v, self.decades)
+        } else {
+            ticks::linear_label(v, self.span)
+        }
+    }
+}
+
+/// Axes, heatmap, discs and series of one panel; returns the plot area (pixel coordinates)
+/// for the legend.
+fn draw_xy<DB, X, Y>(
+    area: &DrawingArea<DB, Shift>,
+    panel: &Panel,
+    x: X,
+    y: Y,
+    (x_labels, y_labels): (TickLabels, TickLabels),
+) -> Result<DrawingArea<DB, Shift>>
 where
     DB: DrawingBackend,
     X: AsRangedCoord<Value = f64>,
@@ -373,18 +689,20 @@ where
 {
     let err = |e: &dyn std::fmt::Display| anyhow!("plotting: {e}");
     let mut chart = ChartBuilder::on(area)
-        .caption(&panel.title, (FONT, 20))
-        .margin(12)
-        .x_label_area_size(48)
-        .y_label_area_size(64)
+        .x_label_area_size(X_LABEL_AREA)
+        .y_label_area_size(Y_LABEL_AREA)
         .build_cartesian_2d(x, y)
         .map_err(|e| err(&e))?;
+    let x_fmt = |v: &f64| x_labels.label(*v);
+    let y_fmt = |v: &f64| y_labels.label(*v);
     chart
         .configure_mesh()
         .x_desc(&panel.x_label)
         .y_desc(&panel.y_label)
-        .x_labels(if panel.log_x { 6 } else { 10 })
-        .y_labels(if panel.log_y { 6 } else { 10 })
+        .x_labels(10)
+        .y_labels(10)
+        .x_label_formatter(&x_fmt)
+        .y_label_formatter(&y_fmt)
         .label_style((FONT, 14))
         .axis_desc_style((FONT, 16))
         .light_line_style(RGBColor(235, 235, 235))
@@ -409,23 +727,31 @@ where
         chart.draw_series(rects).map_err(|e| err(&e))?;
     }
 
-    let mut legend = false;
+    let n = panel.series.len();
+    for (j, d) in panel.discs.iter().enumerate() {
+        let colour = look::look(n + j).rgb();
+        let (px0, _) = chart.backend_coord(&(0.0, 0.0));
+        let (px1, _) = chart.backend_coord(&(d.radius, 0.0));
+        let r = ((px1 - px0).unsigned_abs()).max(1);
+        let ok = |&&(cx, cy): &&(f64, f64)| ok_x(cx) && ok_y(cy);
+        let discs = d
+            .centres
+            .iter()
+            .filter(ok)
+            .map(|&c| Circle::new(c, r, colour.mix(0.8).filled()));
+        chart.draw_series(discs).map_err(|e| err(&e))?;
+    }
+
     for (i, s) in panel.series.iter().enumerate() {
-        let colour = PALETTE[i % PALETTE.len()];
+        let look = look::look(i);
+        let colour = look.rgb();
         let pts: Vec<&Point> = s.points.iter().filter(|p| ok_x(p.x) && ok_y(p.y)).collect();
-        let line = matches!(s.style, Style::Line | Style::LinePoints);
-        let marks = matches!(s.style, Style::Points | Style::LinePoints);
-        if line {
-            let path = LineSeries::new(pts.iter().map(|p| (p.x, p.y)), colour.stroke_width(2));
-            let anno = chart.draw_series(path).map_err(|e| err(&e))?;
-            if !s.label.is_empty() {
-                legend = true;
-                anno.label(&s.label).legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
-                });
-            }
+        if matches!(s.style, Style::Line | Style::LinePoints) {
+            let line = pts.iter().map(|p| (p.x, p.y)).collect();
+            let element = path::<DB, _>(line, look.dash, colour.stroke_width(2));
+            chart.plotting_area().draw(&element).map_err(|e| err(&e))?;
         }
-        if marks {
+        if matches!(s.style, Style::Points | Style::LinePoints) {
             let bars: Vec<(f64, f64, f64)> = pts
                 .iter()
                 .filter_map(|p| {
@@ -449,28 +775,13 @@ where
                 })
             });
             chart.draw_series(caps).map_err(|e| err(&e))?;
-            let dots = pts
-                .iter()
-                .map(|p| Circle::new((p.x, p.y), 4, colour.filled()));
-            let anno = chart.draw_series(dots).map_err(|e| err(&e))?;
-            if !s.label.is_empty() && !line {
-                legend = true;
-                anno.label(&s.label)
-                    .legend(move |(x, y)| Circle::new((x + 10, y), 4, colour.filled()));
+            for p in &pts {
+                let dot = marker::<DB, _>(look.marker, (p.x, p.y), colour.filled());
+                chart.plotting_area().draw(&dot).map_err(|e| err(&e))?;
             }
         }
     }
-    if legend {
-        chart
-            .configure_series_labels()
-            .label_font((FONT, 14))
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .position(SeriesLabelPosition::UpperLeft)
-            .draw()
-            .map_err(|e| err(&e))?;
-    }
-    Ok(())
+    Ok(chart.plotting_area().strip_coord_spec())
 }
 
 fn draw_colour_bar<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, h: &Heatmap) -> Result<()> {
@@ -484,12 +795,14 @@ fn draw_colour_bar<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, h: &Heatma
         .set_label_area_size(LabelAreaPosition::Right, 72)
         .build_cartesian_2d(0.0..1.0, lo..hi)
         .map_err(|e| err(&e))?;
+    let fmt = |v: &f64| ticks::linear_label(*v, hi - lo);
     chart
         .configure_mesh()
         .disable_x_mesh()
         .disable_y_mesh()
         .disable_x_axis()
         .y_desc(&h.label)
+        .y_label_formatter(&fmt)
         .label_style((FONT, 12))
         .axis_desc_style((FONT, 14))
         .draw()
@@ -543,6 +856,47 @@ mod tests {
         let one = render_svg(&fig).unwrap();
         assert_eq!(one, render_svg(&fig).unwrap());
         assert!(one.contains("(b) log") && one.contains("sweep"));
+    }
+
+    /// Value of attribute `name` in an SVG tag.
+    fn attr(tag: &str, name: &str) -> f64 {
+        let start = tag.find(&format!(" {name}=\"")).unwrap() + name.len() + 3;
+        let len = tag[start..].find('"').unwrap();
+        tag[start..start + len].parse().unwrap()
+    }
+
+    /// Discs are SVG circles scaled from data units on equal axes: one radius for one layer,
+    /// twice the pixels for twice the radius, and the same pixels per unit along x and y.
+    #[test]
+    fn discs_render_as_circles_to_scale() {
+        let panel = Panel::new("(a) snapshot", "x / d", "y / d")
+            .discs("e_n = 0.9", [(1.0, 1.0), (9.0, 1.0), (1.0, 7.0)], 1.0)
+            .discs("", [(6.0, 6.0)], 2.0);
+        assert!(panel.equal_aspect, "discs make the axes equal");
+        let svg = render_svg(&Figure::new(vec![panel])).unwrap();
+        let circles: Vec<&str> = svg
+            .split("<circle")
+            .skip(1)
+            .map(|t| &t[..t.find("/>").unwrap()])
+            .collect();
+        // Three small discs, one large, then the legend's marker for the labelled layer.
+        assert_eq!(circles.len(), 5, "{svg}");
+        let r: Vec<f64> = circles.iter().map(|c| attr(c, "r")).collect();
+        assert!(r[0] > 10.0 && r[0] == r[1] && r[1] == r[2], "{r:?}");
+        assert!((r[3] - 2.0 * r[0]).abs() <= 1.0, "{r:?}");
+        let cx = |i: usize| attr(circles[i], "cx");
+        let cy = |i: usize| attr(circles[i], "cy");
+        let across = cx(1) - cx(0);
+        let up = cy(0) - cy(2);
+        assert!(
+            (across / 8.0 - up / 6.0).abs() <= 1.0,
+            "{across} px / 8, {up} px / 6"
+        );
+        assert!(
+            (across / 8.0 - r[0]).abs() <= 1.0,
+            "radius {} px, {across} px / 8",
+            r[0]
+        );
     }
 
     #[test]
