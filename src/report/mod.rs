@@ -2,6 +2,7 @@
 //! atomically and byte-identical for identical inputs (the cost tables of `cost` include
 //! measured CPU seconds, which vary between machines).
 
+pub mod captions;
 pub mod plot;
 
 use std::fmt::Write as _;
@@ -41,6 +42,9 @@ fn measured(v: &crate::stages::Verdict) -> String {
     let e = Estimate::new(v.measured, v.error);
     format!("{}: {e}", v.quantity)
 }
+
+/// Longest line of a caption paragraph in REPORT.md.
+const CAPTION_WIDTH: usize = 100;
 
 /// The whole `REPORT.md`.
 pub fn markdown(
@@ -123,6 +127,15 @@ fn stage_section(md: &mut String, r: &StageReport) {
     let _ = writeln!(md, "Scene `{}`.\n", r.scene);
     if r.figure.is_some() {
         let _ = writeln!(md, "![{id}](figures/{id}.svg)\n", id = r.id);
+    }
+    if let Some(c) = captions::caption(r.id) {
+        let text = format!("*Thesis {}:* {}", c.source, c.text);
+        for line in captions::wrap(&text, CAPTION_WIDTH) {
+            let _ = writeln!(md, "{line}");
+        }
+        let _ = writeln!(md);
+    }
+    if r.figure.is_some() {
         let _ = writeln!(md, "[PNG](figures/{}.png)\n", r.id);
     }
     let _ = writeln!(md, "| claim | thesis | measured ± s.e. | verdict |");
