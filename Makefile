@@ -4,9 +4,9 @@ JOBS ?=
 BIN := target/release/grainflow
 JOBS_FLAG := $(if $(JOBS),--jobs $(JOBS),)
 
-.PHONY: report test bless bench criterion clean
+.PHONY: report test bless bless-verdicts bench criterion clean
 
-## Build (release), run every stage at $(PROFILE), write figures/ and REPORT.md.
+## Build (release), run every stage at $(PROFILE), write figures/, REPORT.md and verdicts/$(PROFILE).ron.
 report:
 	cargo build --release
 	$(BIN) report --profile $(PROFILE) $(JOBS_FLAG)
@@ -15,10 +15,19 @@ report:
 test:
 	cargo test
 
-## Rewrite the snapshots in expected/ from the current code (review the diff before committing).
-bless:
+## Rewrite the snapshots in expected/ and verdicts/ci.ron from the current code (review the diff
+## before committing).
+bless: bless-verdicts
 	rm -f expected/*.snap expected/engine/*.snap
 	INSTA_UPDATE=always INSTA_FORCE_PASS=1 cargo test --test pipeline_snapshots --test engine_trajectories
+
+## Rewrite the committed ci verdicts (verdicts/ci.ron, what `grainflow diff` compares with) from a
+## ci report written under target/, leaving figures/ and REPORT.md alone.
+bless-verdicts:
+	cargo build --release
+	$(BIN) report --profile ci --quiet --out target/bless-ci
+	mkdir -p verdicts
+	cp target/bless-ci/verdicts/ci.ron verdicts/ci.ron
 
 ## Engine throughput benchmark: the published comparison systems and the thesis's own.
 bench:

@@ -8,12 +8,15 @@ use std::process::{Command, Output};
 
 use common::{scratch, tree};
 
-/// Run the binary in `dir`; `run` and `report` get `--results res --out out` appended.
+/// Run the binary in `dir`; `run` gets `--results res` appended, `report` also `--out out`.
 fn grainflow(dir: &Path, args: &[&str]) -> Output {
     let mut cmd = Command::new(env!("CARGO_BIN_EXE_grainflow"));
     cmd.args(args).current_dir(dir);
     if matches!(args.first(), Some(&"run") | Some(&"report")) {
-        cmd.args(["--results", "res", "--out", "out"]);
+        cmd.args(["--results", "res"]);
+    }
+    if args.first() == Some(&"report") {
+        cmd.args(["--out", "out"]);
     }
     cmd.output().expect("the binary runs")
 }
@@ -140,8 +143,9 @@ fn unwritable_output_folder() {
     let dir = scratch("unwritable");
     std::fs::write(dir.join("file"), b"not a folder").unwrap();
     let before = tree(&dir);
-    let cases: [&[&str]; 2] = [
-        &["run", "box_eos", "--profile", "ci", "--out", "file/sub"],
+    let cases: [&[&str]; 3] = [
+        &["run", "box_eos", "--profile", "ci", "--results", "file/res"],
+        &["report", "--profile", "ci", "--out", "file/sub"],
         &["report", "--profile", "ci", "--results", "file/res"],
     ];
     for args in cases {
@@ -186,7 +190,7 @@ fn list_json_has_every_stage() {
 fn help_describes_subcommands() {
     let out = grainflow(&scratch("help"), &["--help"]);
     let text = String::from_utf8_lossy(&out.stdout);
-    for sub in ["list", "run", "report", "show", "sim", "bench"] {
+    for sub in ["list", "run", "report", "diff", "show", "sim", "bench"] {
         assert!(text.contains(sub), "{sub} in --help: {text}");
     }
     let out = grainflow(&scratch("help-run"), &["run", "--help"]);

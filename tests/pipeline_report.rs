@@ -1,9 +1,12 @@
 //! REPORT.md layout from fake-runner results: summary rows, counts, per-stage sections, the
-//! pipeline and per-claim cost tables, and a failed stage reported as not judged.
+//! pipeline and per-claim cost tables, a failed stage reported as not judged, and the
+//! "Changes" section of `report --against`.
 
 mod common;
 
 use grainflow::pipeline::{self, Options, Profile, SourceState};
+use grainflow::report::diff;
+use grainflow::report::verdicts::{Judgement, VerdictFile};
 use grainflow::stages::{self, fmt_sig, Needs, Outcome};
 
 use common::{fake_run, scratch};
@@ -107,4 +110,46 @@ fn report_costs_the_pipeline_and_each_inconclusive_claim() {
         "{md}"
     );
     assert!(md.contains("1 are not error-limited and for 0 the deciding estimate is unknown"));
+}
+
+/// `report --against <ref>`: the changes since the ref stand after the title and before the
+/// summary, so a reviewer reads what moved first; a failed stage's claims are not judged.
+#[test]
+fn changes_section_precedes_the_summary() {
+    let stage = stages::find("box_eos").unwrap();
+    let plan = pipeline::plan(&[stage], &Profile::resolve("ci").unwrap(), 1).unwrap();
+    let opts = Options {
+        results_dir: scratch("report-changes"),
+        jobs: 1,
+        progress: false,
+    };
+    let done = pipeline::execute(&plan, &fake_run, &opts).unwrap();
+    let source = SourceState::current();
+    let ok = pipeline::analyse(&plan, &done, &plan.stages[0], &source);
+    let results = [(stage, &ok)];
+    let now = VerdictFile::new("ci", 1, &source, &results);
+    assert_eq!(now.claims.len(), 2);
+    assert_eq!(now.claims[0].verdict, Judgement::Reproduced);
+    let mut before = now.clone();
+    before.claims[0].verdict = Judgement::NotReproduced;
+    let changes = diff::compare(&before, &now, "HEAD~1", 3.0);
+    let md = grainflow::report::markdown_with("ci", 1, &source, &results, Some(&changes));
+    let at = |needle: &str| {
+        md.find(needle)
+            .unwrap_or_else(|| panic!("{needle} in {md}"))
+    };
+    assert!(at("# grainflow report") < at("## Changes against `HEAD~1`"));
+    assert!(at("## Changes against `HEAD~1`") < at("## Summary"));
+    assert!(at("## Summary") < at("**2 reproduced"));
+    assert!(
+        md.contains("| V1 | box_eos | verdict not reproduced → reproduced |"),
+        "{md}"
+    );
+
+    let failed: anyhow::Result<_> = Err(anyhow::anyhow!("boom"));
+    let file = VerdictFile::new("ci", 1, &source, &[(stage, &failed)]);
+    assert!(file
+        .claims
+        .iter()
+        .all(|c| c.verdict == Judgement::NotJudged));
 }

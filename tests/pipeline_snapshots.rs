@@ -1,7 +1,8 @@
 //! End to end with the real engine at the `ci` profile, computing every stage once:
-//! `report` from scratch, one insta snapshot per stage under `expected/` (qualitative metrics
-//! and verdicts, from the cache that run filled), a cache-hit rerun, `--jobs 1` versus
-//! `--jobs 2`, and `show --json`. `make bless` updates the snapshots.
+//! `report` from scratch (REPORT.md with captions, figures, the verdict file), one insta
+//! snapshot per stage under `expected/` (qualitative metrics and verdicts, from the cache that
+//! run filled), a cache-hit rerun, `--jobs 1` versus `--jobs 2` (and `run` writing no figures),
+//! and `show --json`. `make bless` updates the snapshots.
 
 mod common;
 
@@ -9,6 +10,7 @@ use std::path::Path;
 use std::process::{Command, Output};
 
 use grainflow::pipeline::{self, Profile, Run, SourceState};
+use grainflow::report::verdicts::VerdictFile;
 use grainflow::stages::REGISTRY;
 use serde_json::json;
 
@@ -94,6 +96,27 @@ fn report_snapshots_rerun_jobs_and_show() {
     for f in ["figures/box_eos.svg", "figures/box_eos.png"] {
         assert!(a.join(f).metadata().unwrap().len() > 1000, "{f}");
     }
+    // Under a replicated figure, the thesis's caption, wrapped into short lines.
+    assert!(
+        md.contains("*Thesis Fig. 2.7:* (a) Effect of wall-roughness"),
+        "{md}"
+    );
+    let caption = md
+        .lines()
+        .skip_while(|l| !l.starts_with("*Thesis Fig. 2.7:*"));
+    assert!(caption.take_while(|l| !l.is_empty()).all(|l| l.len() < 400));
+
+    // Beside REPORT.md, the verdict file: every claim of the summary table, as in the report.
+    let text = std::fs::read_to_string(a.join("verdicts/ci.ron")).unwrap();
+    let file = VerdictFile::parse(&text).unwrap();
+    assert_eq!(file.profile, "ci");
+    let claims: usize = REGISTRY.iter().map(|s| s.claims().len()).sum();
+    assert_eq!(file.claims.len(), claims);
+    let v1 = file.claims.iter().find(|c| c.claim == "V1").unwrap();
+    assert!(
+        md.contains(&format!("| V1 | box_eos | {} |", v1.verdict)),
+        "{md}"
+    );
 
     check_snapshots(&a.join("results"));
 
@@ -106,7 +129,7 @@ fn report_snapshots_rerun_jobs_and_show() {
     assert!(start.elapsed().as_secs() < 60);
     assert!(tree(&a) == before, "rerun changed outputs");
 
-    // box_eos with --jobs 1 in a fresh folder: the same physics and the same figure bytes.
+    // box_eos with --jobs 1 in a fresh folder: the same physics.
     let b = scratch("e2e-b");
     grainflow(
         &b,
@@ -129,12 +152,8 @@ fn report_snapshots_rerun_jobs_and_show() {
             "{name:?} differs between --jobs 1 and 2"
         );
     }
-    for f in ["figures/box_eos.svg", "figures/box_eos.png"] {
-        assert!(
-            std::fs::read(a.join(f)).unwrap() == std::fs::read(b.join(f)).unwrap(),
-            "{f}"
-        );
-    }
+    // `run` writes no figures (only `report` does, for the report's profile).
+    assert!(!b.join("figures").exists(), "run wrote figures");
 
     // show --json from the cache.
     let out = grainflow(&a, &["show", "box_eos", "--profile", "ci", "--json"]);

@@ -3,6 +3,7 @@
 //! allowed range; nothing is computed or written).
 
 pub mod bench;
+mod diff;
 mod list;
 mod report;
 mod run;
@@ -30,7 +31,8 @@ pub const DEFAULT_SEED: u64 = 1;
 #[command(name = "grainflow", version, about, long_about = None)]
 #[command(
     after_help = "Typical use:\n  grainflow list\n  grainflow run box_eos --profile ci\n  \
-grainflow report --profile quick   (runs every stage, writes figures/ and REPORT.md)\n  grainflow show box_eos --json"
+grainflow report --profile quick   (runs every stage, writes figures/, REPORT.md and verdicts/quick.ron)\n  \
+grainflow show box_eos --json\n  grainflow diff HEAD --profile ci   (verdicts changed since the last commit)"
 )]
 pub struct Cli {
     #[command(subcommand)]
@@ -41,10 +43,12 @@ pub struct Cli {
 enum Command {
     /// List every stage: id, title, scene, claims and estimated cost per profile.
     List(list::ListArgs),
-    /// Run stages (computing missing runs into the cache) and write their figures.
+    /// Run stages (computing missing runs into the cache) and print their verdicts.
     Run(run::RunArgs),
-    /// Run every stage and write figures/ and REPORT.md.
+    /// Run every stage and write figures/, REPORT.md and verdicts/<profile>.ron.
     Report(report::ReportArgs),
+    /// List the claims whose verdict flipped or whose number moved since a git ref.
+    Diff(diff::DiffArgs),
     /// Show one stage's verdicts, metrics and cost from cached runs (computes nothing).
     Show(show::ShowArgs),
     /// Run a single simulation from a RON run configuration.
@@ -68,7 +72,7 @@ struct ProfileArgs {
     results: PathBuf,
 }
 
-/// How to execute and where to write.
+/// How to execute.
 #[derive(Debug, Args)]
 struct ExecArgs {
     /// Worker threads (1 to 256); default: all cores.
@@ -77,9 +81,6 @@ struct ExecArgs {
     /// No progress bars or status lines.
     #[arg(long, short)]
     quiet: bool,
-    /// Output folder for figures/ (and REPORT.md).
-    #[arg(long, default_value = ".")]
-    out: PathBuf,
 }
 
 /// Parse the command line, run it, print a one-line error and pick the exit code.
@@ -92,6 +93,7 @@ pub fn main() -> ExitCode {
         Command::List(a) => list::main(a),
         Command::Run(a) => run::main(a),
         Command::Report(a) => report::main(a),
+        Command::Diff(a) => diff::main(a),
         Command::Show(a) => show::main(a),
         Command::Sim(a) => sim::main(a),
         Command::Bench(a) => bench::main(a),
@@ -130,7 +132,7 @@ fn select_stages(names: &[String]) -> Result<Vec<&'static dyn AnyStage>> {
     Ok(out)
 }
 
-/// Everything `run` and `report` share: plan, check folders, execute, analyse, write figures.
+/// Everything `run` and `report` share: plan, check folders, execute, analyse.
 struct Outcome {
     plan: Plan,
     executed: Executed,
@@ -138,13 +140,20 @@ struct Outcome {
     reports: Vec<Result<StageReport>>,
 }
 
-fn run_stages(stages: &[&'static dyn AnyStage], p: &ProfileArgs, x: &ExecArgs) -> Result<Outcome> {
+/// `outputs`: folders that must be writable before anything is computed, with the option
+/// that chose each.
+fn run_stages(
+    stages: &[&'static dyn AnyStage],
+    p: &ProfileArgs,
+    x: &ExecArgs,
+    outputs: &[(&Path, &str)],
+) -> Result<Outcome> {
     let profile = Profile::resolve(&p.profile)?;
     let plan = pipeline::plan(stages, &profile, p.seed)?;
-    fsutil::ensure_writable_dirs(&[
-        (&x.out.join("figures"), "--out"),
-        (&p.results.join("runs"), "--results"),
-    ])?;
+    let runs = p.results.join("runs");
+    let mut dirs = outputs.to_vec();
+    dirs.push((&runs, "--results"));
+    fsutil::ensure_writable_dirs(&dirs)?;
     let jobs = x.jobs.map(usize::from).unwrap_or_else(|| {
         std::thread::available_parallelism()
             .map(|n| n.get())
@@ -169,11 +178,7 @@ fn run_stages(stages: &[&'static dyn AnyStage], p: &ProfileArgs, x: &ExecArgs) -
     let source = SourceState::current();
     let mut reports = Vec::with_capacity(plan.stages.len());
     for planned in &plan.stages {
-        let report = pipeline::analyse(&plan, &executed, planned, &source).and_then(|r| {
-            crate::report::write_figures(&r, &x.out)?;
-            Ok(r)
-        });
-        reports.push(report);
+        reports.push(pipeline::analyse(&plan, &executed, planned, &source));
     }
     Ok(Outcome {
         plan,

@@ -1,10 +1,13 @@
-//! `grainflow report`: every stage, figures and REPORT.md.
+//! `grainflow report`: every stage; figures, REPORT.md and the verdict file.
+
+use std::path::PathBuf;
 
 use anyhow::Result;
 use clap::Args;
 
-use super::{run_stages, shown, ExecArgs, ProfileArgs};
+use super::{diff, run_stages, shown, ExecArgs, ProfileArgs};
 use crate::pipeline::fsutil::write_atomic;
+use crate::report::verdicts::{self, VerdictFile};
 use crate::stages::REGISTRY;
 
 /// Arguments of `grainflow report`.
@@ -14,11 +17,37 @@ pub struct ReportArgs {
     profile: ProfileArgs,
     #[command(flatten)]
     exec: ExecArgs,
+    /// Output folder for figures/, REPORT.md and verdicts/.
+    #[arg(long, default_value = ".")]
+    out: PathBuf,
+    /// Start REPORT.md with the claims changed since this git ref (its committed
+    /// verdicts/<profile>.ron), as `grainflow diff` lists them.
+    #[arg(long, value_name = "REF")]
+    against: Option<String>,
+    /// With --against: the k of "moved by more than k combined standard errors".
+    #[arg(long, default_value_t = diff::DEFAULT_K, value_parser = diff::parse_k)]
+    k: f64,
 }
 
-/// Run every stage, write `figures/` and `REPORT.md` into `--out`.
+/// Run every stage, write `figures/`, `REPORT.md` and `verdicts/<profile>.ron` into `--out`.
 pub fn main(args: ReportArgs) -> Result<()> {
-    let outcome = run_stages(REGISTRY, &args.profile, &args.exec)?;
+    let base = match &args.against {
+        Some(r) => Some(diff::committed(r, &args.profile.profile)?),
+        None => None,
+    };
+    let (figures, verdict_dir) = (args.out.join("figures"), args.out.join("verdicts"));
+    let outputs = [
+        (figures.as_path(), "--out"),
+        (verdict_dir.as_path(), "--out"),
+    ];
+    let mut outcome = run_stages(REGISTRY, &args.profile, &args.exec, &outputs)?;
+    for report in &mut outcome.reports {
+        if let Ok(r) = report {
+            if let Err(e) = crate::report::write_figures(r, &args.out) {
+                *report = Err(e);
+            }
+        }
+    }
     let stages: Vec<_> = outcome
         .plan
         .stages
@@ -26,17 +55,19 @@ pub fn main(args: ReportArgs) -> Result<()> {
         .map(|p| p.stage)
         .zip(outcome.reports.iter())
         .collect();
-    let md = crate::report::markdown(
-        &outcome.plan.profile.name,
-        outcome.plan.master_seed,
-        &outcome.source,
-        &stages,
-    );
-    let path = args.exec.out.join("REPORT.md");
+    let (profile, seed) = (&outcome.plan.profile.name, outcome.plan.master_seed);
+    let file = VerdictFile::new(profile, seed, &outcome.source, &stages);
+    let changes = base
+        .as_ref()
+        .map(|(name, b)| crate::report::diff::compare(b, &file, name, args.k));
+    let md =
+        crate::report::markdown_with(profile, seed, &outcome.source, &stages, changes.as_ref());
+    let path = args.out.join("REPORT.md");
     write_atomic(&path, md.as_bytes())?;
+    let verdict_path = verdicts::write(&file, &args.out)?;
     outcome.print_summary();
     if !args.exec.quiet {
-        eprintln!("wrote {}", shown(&path));
+        eprintln!("wrote {} and {}", shown(&path), shown(&verdict_path));
     }
     outcome.status()
 }

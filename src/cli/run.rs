@@ -1,4 +1,4 @@
-//! `grainflow run <stage>... | all`.
+//! `grainflow run <stage>... | all`: compute and judge, writing only the run cache.
 
 use anyhow::Result;
 use clap::Args;
@@ -17,10 +17,11 @@ pub struct RunArgs {
     exec: ExecArgs,
 }
 
-/// Compute the stages' missing runs, analyse them, write their figures, print verdicts.
+/// Compute the stages' missing runs, analyse them, print verdicts. Writes no figures: those
+/// are written by `grainflow report` only, so the report's figures are always of its profile.
 pub fn main(args: RunArgs) -> Result<()> {
     let stages = select_stages(&args.stages)?;
-    let outcome = run_stages(&stages, &args.profile, &args.exec)?;
+    let outcome = run_stages(&stages, &args.profile, &args.exec, &[])?;
     outcome.print_summary();
     outcome.status()
 }

@@ -1,9 +1,12 @@
-//! Output: figures (`figures/<stage>.svg` and `.png`) and `REPORT.md`, both written
-//! atomically and byte-identical for identical inputs (the cost tables of `cost` include
-//! measured CPU seconds, which vary between machines).
+//! Output of `grainflow report`: figures (`figures/<stage>.svg` and `.png`), `REPORT.md` and
+//! the verdict file `verdicts/<profile>.ron`, all written atomically and byte-identical for
+//! identical inputs (the cost tables of `cost` include measured CPU seconds, which vary
+//! between machines; the verdict file has no timings).
 
 pub mod captions;
+pub mod diff;
 pub mod plot;
+pub mod verdicts;
 
 use std::fmt::Write as _;
 use std::path::Path;
@@ -53,6 +56,18 @@ pub fn markdown(
     source: &SourceState,
     stages: &[StageResult<'_>],
 ) -> String {
+    markdown_with(profile, master_seed, source, stages, None)
+}
+
+/// The whole `REPORT.md`, with a "Changes" section before the summary when `changes` is
+/// given (`grainflow report --against <ref>`).
+pub fn markdown_with(
+    profile: &str,
+    master_seed: u64,
+    source: &SourceState,
+    stages: &[StageResult<'_>],
+    changes: Option<&diff::Comparison>,
+) -> String {
     let mut counts = [0usize; 4];
     let mut rows = String::new();
     for (stage, result) in stages {
@@ -95,6 +110,10 @@ pub fn markdown(
         source.engine_version,
         source.describe()
     );
+    if let Some(c) = changes {
+        md.push_str(&c.markdown());
+        let _ = writeln!(md, "## Summary\n");
+    }
     let _ = write!(
         md,
         "**{} reproduced, {} not reproduced, {} inconclusive**",
