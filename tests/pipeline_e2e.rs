@@ -1,6 +1,7 @@
 //! End to end with the real engine at the `ci` profile, computing every stage once through
-//! the binary: `report` from scratch, a cache-hit rerun that changes no byte, `--jobs 1`
-//! versus `--jobs 2`, and `show --json`. (The per-stage snapshots are in stage_snapshots.rs.)
+//! the binary: `report` from scratch (REPORT.md with captions, figures, the verdict file), a
+//! cache-hit rerun that changes no byte, `--jobs 1` versus `--jobs 2` (and `run` writing no
+//! figures), and `show --json`. (The per-stage snapshots are in stage_snapshots.rs.)
 
 mod common;
 
@@ -8,6 +9,8 @@ use std::path::Path;
 use std::process::{Command, Output};
 
 use grainflow::pipeline::Run;
+use grainflow::registry::REGISTRY;
+use grainflow::report::verdicts::VerdictFile;
 
 use common::{scratch, tree};
 
@@ -48,6 +51,27 @@ fn report_rerun_jobs_and_show() {
     for f in ["figures/box_eos.svg", "figures/box_eos.png"] {
         assert!(a.join(f).metadata().unwrap().len() > 1000, "{f}");
     }
+    // Under a replicated figure, the thesis's caption, wrapped into short lines.
+    assert!(
+        md.contains("*Thesis Fig. 2.7:* (a) Effect of wall-roughness"),
+        "{md}"
+    );
+    let caption = md
+        .lines()
+        .skip_while(|l| !l.starts_with("*Thesis Fig. 2.7:*"));
+    assert!(caption.take_while(|l| !l.is_empty()).all(|l| l.len() < 400));
+
+    // Beside REPORT.md, the verdict file: every claim of the summary table, as in the report.
+    let text = std::fs::read_to_string(a.join("verdicts/ci.ron")).unwrap();
+    let file = VerdictFile::parse(&text).unwrap();
+    assert_eq!(file.profile, "ci");
+    let claims: usize = REGISTRY.iter().map(|s| s.claims().len()).sum();
+    assert_eq!(file.claims.len(), claims);
+    let v1 = file.claims.iter().find(|c| c.claim == "V1").unwrap();
+    assert!(
+        md.contains(&format!("| V1 | box_eos | {} |", v1.verdict)),
+        "{md}"
+    );
 
     // Rerun: every run is a cache hit and the output is byte-identical.
     let before = tree(&a);
@@ -58,7 +82,7 @@ fn report_rerun_jobs_and_show() {
     assert!(start.elapsed().as_secs() < 60);
     assert!(tree(&a) == before, "rerun changed outputs");
 
-    // box_eos with --jobs 1 in a fresh folder: the same physics and the same figure bytes.
+    // box_eos with --jobs 1 in a fresh folder: the same physics.
     let b = scratch("e2e-b");
     grainflow(
         &b,
@@ -81,12 +105,8 @@ fn report_rerun_jobs_and_show() {
             "{name:?} differs between --jobs 1 and 2"
         );
     }
-    for f in ["figures/box_eos.svg", "figures/box_eos.png"] {
-        assert!(
-            std::fs::read(a.join(f)).unwrap() == std::fs::read(b.join(f)).unwrap(),
-            "{f}"
-        );
-    }
+    // `run` writes no figures (only `report` does, for the report's profile).
+    assert!(!b.join("figures").exists(), "run wrote figures");
 
     // show --json from the cache.
     let out = grainflow(&a, &["show", "box_eos", "--profile", "ci", "--json"]);
@@ -95,7 +115,9 @@ fn report_rerun_jobs_and_show() {
     assert_eq!(v["profile"], "ci");
     assert_eq!(v["cost"]["runs"].as_u64(), Some(7));
     assert!(
-        v["verdicts"][0]["parts"].as_array().is_some_and(|p| !p.is_empty()),
+        v["verdicts"][0]["parts"]
+            .as_array()
+            .is_some_and(|p| !p.is_empty()),
         "box_eos judges its claims from parts: {}",
         v["verdicts"][0]
     );

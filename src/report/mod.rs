@@ -1,6 +1,11 @@
-//! Output: figures (`figures/<stage>.svg` and `.png`) and `REPORT.md`, both written
-//! atomically and byte-identical for identical inputs (the cost tables of `cost` include
-//! measured CPU seconds, which vary between machines).
+//! Output of `grainflow report`: figures (`figures/<stage>.svg` and `.png`), `REPORT.md` and
+//! the verdict file `verdicts/<profile>.ron`, all written atomically and byte-identical for
+//! identical inputs (the cost tables of `cost` include measured CPU seconds, which vary
+//! between machines; the verdict file has no timings).
+
+pub mod captions;
+pub mod diff;
+pub mod verdicts;
 
 use std::fmt::Write as _;
 use std::path::Path;
@@ -46,12 +51,27 @@ fn measured(v: &Verdict) -> String {
     format!("{}: {e}", v.quantity)
 }
 
+/// Longest line of a caption paragraph in REPORT.md.
+const CAPTION_WIDTH: usize = 100;
+
 /// The whole `REPORT.md`.
 pub fn markdown(
     profile: &str,
     master_seed: u64,
     source: &SourceState,
     stages: &[StageResult<'_>],
+) -> String {
+    markdown_with(profile, master_seed, source, stages, None)
+}
+
+/// The whole `REPORT.md`, with a "Changes" section before the summary when `changes` is
+/// given (`grainflow report --against <ref>`).
+pub fn markdown_with(
+    profile: &str,
+    master_seed: u64,
+    source: &SourceState,
+    stages: &[StageResult<'_>],
+    changes: Option<&diff::Comparison>,
 ) -> String {
     // Thesis claims (C...) are counted apart from the project's own checks (V, S, K): rule 8.
     let mut counts = [[0usize; 4]; 2];
@@ -97,6 +117,10 @@ pub fn markdown(
         source.describe(),
         source.short_source_hash()
     );
+    if let Some(c) = changes {
+        md.push_str(&c.markdown());
+        let _ = writeln!(md, "## Summary\n");
+    }
     for (which, c) in ["Thesis claims", "Engine checks"].iter().zip(&counts) {
         let _ = write!(
             md,
@@ -131,6 +155,15 @@ fn stage_section(md: &mut String, r: &StageReport) {
     let _ = writeln!(md, "Scene `{}`.\n", r.scene);
     if r.figure.is_some() {
         let _ = writeln!(md, "![{id}](figures/{id}.svg)\n", id = r.id);
+    }
+    if let Some(c) = captions::caption(r.id) {
+        let text = format!("*Thesis {}:* {}", c.source, c.text);
+        for line in captions::wrap(&text, CAPTION_WIDTH) {
+            let _ = writeln!(md, "{line}");
+        }
+        let _ = writeln!(md);
+    }
+    if r.figure.is_some() {
         let _ = writeln!(md, "[PNG](figures/{}.png)\n", r.id);
     }
     let _ = writeln!(md, "| claim | thesis | measured ± s.e. | verdict |");
