@@ -29,7 +29,7 @@ use crate::scenes::{CollisionModel, Ends, Init, ObserveConfig, RunConfig, RunLen
 use crate::thesis::ch2::channel::{self, channel_run, channel_run_exact, ChannelCommon};
 use crate::thesis::legacy::Ordered;
 use crate::thesis::{
-    fmt_sig, round_sig, ClaimSpec, Estimate, Outcome, Scene, StageOutput, Verdict,
+    fmt_sig, round_sig, ClaimSpec, Estimate, Needs, Outcome, Scene, StageOutput, Verdict,
 };
 
 /// Coarse batches for the batch-means error at every cost (the profiles' usual count).
@@ -601,16 +601,31 @@ impl Ordered for Conv {
         })?;
         for r in &results {
             let last = r.curve.last().expect("four prefixes");
+            // The steady-state gate (rule 3): an error-versus-cost exponent measured on runs
+            // that never reached the E(t) plateau measures the transient, not the estimator.
+            let steady = r.replicas_at_plateau == p.replicas;
+            let mut verdict = Verdict::new(
+                r.metric.claim(),
+                if steady {
+                    r.verdict
+                } else {
+                    Outcome::Inconclusive
+                },
+                "fitted exponent of batch-means error against cost",
+                r.exponent,
+            );
+            if !steady {
+                verdict.needs = Some(Needs::Other(format!(
+                    "longer transients (not steady: {} of {} replicas never reached the E(t) plateau)",
+                    p.replicas - r.replicas_at_plateau,
+                    p.replicas
+                )));
+            }
             out = out.verdict(
-                Verdict::new(
-                    r.metric.claim(),
-                    r.verdict,
-                    "fitted exponent of batch-means error against cost",
-                    r.exponent,
-                )
+                verdict
                 .thesis("not a thesis claim: error ~ cost^-1/2 for a converged, correctly batched run")
                 .criterion(format!(
-                    "exponent within {SLOPE_TOL} of -0.5 with its {K_SIGMA}-sigma interval, and seed spread / batch-means error within {RATIO_TOL} of 1 (1 sigma of a {}-sample spread)",
+                    "every replica at the E(t) plateau (else inconclusive: not steady); exponent within {SLOPE_TOL} of -0.5 with its {K_SIGMA}-sigma interval, and seed spread / batch-means error within {RATIO_TOL} of 1 (1 sigma of a {}-sample spread)",
                     p.replicas
                 ))
                 .detail(format!(
