@@ -526,6 +526,49 @@ pub fn kn_sweep_curve<'a>(
     c
 }
 
+/// Batch means of the bulk average of N_1 (2.20): per batch, the mean of N_1 over the bins
+/// with |y| <= `half` W, then batch means of that average, so the correlation of neighbouring
+/// bins is in its error (rule 6), which combining bin errors as independent would drop.
+pub fn bulk_n1(config: &RunConfig, result: &RunResult, half: f64) -> Result<MeanErr> {
+    let SceneConfig::Channel2d {
+        n,
+        width,
+        length,
+        g,
+        ..
+    } = config.scene
+    else {
+        bail!("not a channel2d run: {:?}", config.scene);
+    };
+    let sums = result
+        .channel
+        .as_ref()
+        .context("channel run has no bin sums (observe.channel_bins unset)")?;
+    let geo = Geometry {
+        width,
+        length,
+        n,
+        g,
+    };
+    Ok(bulk_n1_of(&sums.batches, &geo, half))
+}
+
+/// [`bulk_n1`] of the batches' bin sums.
+fn bulk_n1_of(sums: &[ChannelBatch], geo: &Geometry, half: f64) -> MeanErr {
+    let batches: Vec<BatchProfile> = sums.iter().map(|b| batch_profile(b, geo)).collect();
+    let bins = sums.first().map_or(0, |b| b.count.len());
+    let bulk: Vec<usize> = (0..bins)
+        .filter(|&i| ((i as f64 + 0.5) / bins as f64 - 0.5).abs() <= half)
+        .collect();
+    scalar(&batches, |b| {
+        let n1: Vec<f64> = bulk
+            .iter()
+            .map(|&i| 2.0 * (b.pxx[i] - b.pyy[i]) / (b.pxx[i] + b.pyy[i]))
+            .collect();
+        finite_mean(&n1)
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -562,5 +605,36 @@ mod tests {
         assert!((p.kn_pec[0] - (PI / 2.0).sqrt() / 4.0).abs() < 1e-12);
         assert!(p.u[1].is_nan() && p.kn_flight[1].is_nan());
         assert_eq!(p.pxx[0], p.pyy[0]);
+    }
+
+    /// Rule 6: two bulk bins that move together batch by batch give the bulk average the
+    /// error of one bin, not that error over sqrt(2) (bins combined as independent).
+    #[test]
+    fn bulk_n1_takes_batch_means_of_the_bulk_average() {
+        let batch = |cxx: f64| ChannelBatch {
+            snapshots: 1,
+            count: vec![1.0, 1.0],
+            cx: vec![0.0, 0.0],
+            cy: vec![0.0, 0.0],
+            cxx: vec![cxx, cxx],
+            cyy: vec![1.0, 1.0],
+            cxy: vec![0.0, 0.0],
+            flights: vec![0.0, 0.0],
+            flight_len: vec![0.0, 0.0],
+            flight_time: vec![0.0, 0.0],
+            wall_hits: 0,
+        };
+        let geo = Geometry {
+            width: 4.0,
+            length: 10.0,
+            n: 2,
+            g: 1.0,
+        };
+        let sums = [batch(1.0), batch(3.0)];
+        // N_1 per batch: 0, then 2 (3 - 1)/(3 + 1) = 1, in both bins; mean 0.5, stderr 0.5.
+        let m = bulk_n1_of(&sums, &geo, 0.25);
+        assert!((m.mean - 0.5).abs() < 1e-12, "{m:?}");
+        assert!((m.stderr - 0.5).abs() < 1e-12, "{m:?}");
+        assert_eq!(bulk_n1_of(&sums, &geo, 0.1).n, 0, "no bin has |y| <= 0.1 W");
     }
 }

@@ -5,20 +5,19 @@
 //! the central half |y| <= W/4 separately.
 
 use anyhow::Result;
-use serde::{Deserialize, Serialize};
+use serde::Deserialize;
 
-use super::channel::{self, Ch2, Dir, Pt};
-use super::runs::Set;
-use super::sweep::{bulk_mean, fmt_parts, gate_parts, refs, with_profiles};
-use super::{Chapter2, K_SIGMA};
-use crate::analysis::temperature::rnd;
-use crate::pipeline::Run;
+use super::channel::{bulk_n1, profile_series, ChannelCommon, Dir, Set};
+use super::runs::e_n_curve;
+use super::{ChRun, Channel, K_SIGMA};
+use crate::analysis::{key, Claim, ClaimSpec, Keyed, RunSet};
+use crate::pipeline::StageOutput;
 use crate::plot::{Figure, Panel};
-use crate::scenes::RunConfig;
-use crate::thesis::{ClaimSpec, Estimate, Outcome, StageOutput, Verdict};
 
 /// Half-width of the central region, in units of W.
 const BULK: f64 = 0.25;
+/// The thesis's restitution coefficients.
+const E_N: [f64; 3] = [0.8, 0.99, 1.0];
 
 /// The `fig2_13` stage.
 pub struct Fig2_13;
@@ -33,107 +32,53 @@ pub struct Own {
     pub profiles: Set,
 }
 
-#[derive(Serialize)]
-struct RunMetrics {
-    e_n: f64,
-    kn: Estimate,
-    n1_mean: Estimate,
-    n1_bulk: Estimate,
-}
+static CLAIMS: [ClaimSpec; 1] = [ClaimSpec {
+    id: "C2.13",
+    statement: "dissipation (lower e_n) raises N_1 across the channel",
+}];
 
-#[derive(Serialize)]
-struct Metrics {
-    runs: Vec<RunMetrics>,
-    verdicts: Vec<(String, Outcome)>,
-}
-
-impl Chapter2 for Fig2_13 {
+impl Channel for Fig2_13 {
     type Own = Own;
     const ID: &'static str = "fig2_13";
     const TITLE: &'static str =
         "Fig. 2.13: N_1(y) at Kn ~ 0.1 for e_n = 0.8, 0.99, 1 (beta_w = -0.9)";
-    const CLAIMS: &'static [ClaimSpec] = &[ClaimSpec {
-        id: "C2.13",
-        statement: "dissipation (lower e_n) raises N_1 across the channel",
-    }];
+    const CLAIMS: &'static [ClaimSpec] = &CLAIMS;
 
-    fn runs(&self, p: &Ch2<Own>) -> Result<Vec<RunConfig>> {
-        Ok(p.own.profiles.configs(p.common(), p.own.beta_w))
+    fn runs(&self, c: &ChannelCommon, p: &Own) -> Result<RunSet> {
+        let set = p.profiles.runs(c, p.beta_w);
+        Ok(E_N.iter().fold(set, |s, &e| s.require(key!(e_n = e))))
     }
 
-    fn analyse(&self, p: &Ch2<Own>, runs: &[&Run]) -> Result<StageOutput> {
-        let c = p.common();
-        let stats = channel::stats_of(runs)?;
-        // N_1 against e_n: must fall as e_n rises.
-        let mean_pts: Vec<Pt> = stats.iter().map(|s| Pt::new(s.e_n, s.n1_mean)).collect();
-        let bulk_pts: Vec<Pt> = stats
-            .iter()
-            .map(|s| Pt::new(s.e_n, bulk_mean(s, &s.profiles.n1, BULK)))
-            .collect();
-        let parts: Vec<(String, Outcome)> = vec![
-            (
-                "channel-mean N_1 falls as e_n rises".into(),
-                channel::monotonic(&mean_pts, Dir::Decreasing, K_SIGMA),
-            ),
-            (
-                format!("bulk (|y| <= {BULK} W) N_1 falls as e_n rises"),
-                channel::monotonic(&bulk_pts, Dir::Decreasing, K_SIGMA),
-            ),
-        ];
-        let all = refs(&stats);
-        let outcome = gate_parts(&parts, &all);
-        let mut sorted = mean_pts.clone();
-        sorted.sort_by(|a, b| a.x.total_cmp(&b.x));
-        let head = match (sorted.first(), sorted.last()) {
-            (Some(a), Some(b)) if sorted.len() > 1 => a.y.minus(b.y),
-            _ => Estimate::new(f64::NAN, f64::NAN),
-        };
-
-        let panel = with_profiles(
-            Panel::new(
-                format!(
-                    "N_1(y), W/d = {}, beta_w = {}",
-                    p.own.profiles.width, p.own.beta_w
-                ),
-                "y / W",
-                "N_1 (2.20)",
-            ),
-            &stats,
-            |s| format!("e_n = {}, Kn = {:.3}", s.e_n, s.kn().value),
-            |s| &s.profiles.n1,
-        );
-        let details = format!(
-            "channel-mean N_1(e_n): {}; bulk N_1(e_n): {}",
-            channel::fmt_curve(&mean_pts),
-            channel::fmt_curve(&bulk_pts)
-        );
-        Ok(StageOutput::new(&Metrics {
-            runs: stats
-                .iter()
-                .zip(&bulk_pts)
-                .map(|(s, b)| RunMetrics {
-                    e_n: s.e_n,
-                    kn: rnd(s.kn()),
-                    n1_mean: channel::rounded(s.n1_mean, 2),
-                    n1_bulk: rnd(b.y),
-                })
-                .collect(),
-            verdicts: parts.clone(),
-        })?
-        .verdict(
-            Verdict::of_part("C2.13", outcome, "channel-mean N_1(lowest e_n) - N_1(highest e_n)", head)
-                .thesis("N_1(y) larger at every y for lower e_n (0.8 > 0.99 > 1)")
-                .criterion(format!(
-                    "runs at the E(t) plateau (else inconclusive); both the channel-mean N_1 and the bulk N_1 monotonically decreasing in e_n: no reversal and a net fall beyond {K_SIGMA} sigma. {}",
-                    fmt_parts(&parts)
-                ))
-                .detail(details),
-        )
-        .figure(Figure::new(vec![panel]))
-        .assume(format!(
-            "Runs as fig2_10 panel (b) (shared): W/d = {}, N = {} at L/d = 500 scaled to L/d = {}. \"Across the channel\" judged by the channel mean and the central half |y| <= {BULK} W (bins combined as independent), not bin by bin.",
-            p.own.profiles.width, p.own.profiles.n, c.length
-        ))
-        .assume(channel::steady_state_note(&all)))
+    fn analyse(&self, c: &ChannelCommon, p: &Own, r: &Keyed<'_, ChRun<'_>>) -> Result<StageOutput> {
+        let stats = || r.iter().map(|(_, x)| &x.s);
+        let mean = e_n_curve("channel-mean N_1", stats().map(|s| (s, s.n1_mean.into())));
+        let name = format!("bulk (|y| <= {BULK} W) N_1");
+        let bulk = r.iter().map(|(_, x)| {
+            let b = bulk_n1(&x.run.config, &x.run.result, BULK)?;
+            Ok((&x.s, b.into()))
+        });
+        let bulk = e_n_curve(&name, bulk.collect::<Result<Vec<_>>>()?);
+        let claim = Claim::new(&CLAIMS[0])
+            .part(
+                "channel-mean N_1 falls as e_n rises",
+                mean.monotonic(Dir::Decreasing, K_SIGMA),
+            )
+            .part(
+                format!("{name} falls as e_n rises"),
+                bulk.monotonic(Dir::Decreasing, K_SIGMA),
+            );
+        let title = format!("N_1(y), W/d = {}, beta_w = {}", p.profiles.width, p.beta_w);
+        let mut panel = Panel::new(title, "y / W", "N_1 (2.20)");
+        for s in stats() {
+            let label = format!("e_n = {}, Kn = {:.3}", s.e_n, s.kn().value);
+            panel = panel.with(profile_series(label, &s.profiles.y, &s.profiles.n1));
+        }
+        Ok(StageOutput::new(&())?
+            .verdict(claim.verdict())
+            .figure(Figure::new(vec![panel]))
+            .assume(format!(
+                "Runs as fig2_10 panel (b) (shared): W/d = {}, N = {} at L/d = 500 scaled to L/d = {} (the thesis: 549.77, 3500). \"Across the channel\" judged by the channel mean (per batch) and the central half |y| <= {BULK} W (per batch the mean of its bins, then batch means of that average, so the correlation of neighbouring bins is in the error), not bin by bin.",
+                p.profiles.width, p.profiles.n, c.length
+            )))
     }
 }

@@ -44,22 +44,22 @@ mod tab2_1;
 pub static STAGES: &[&dyn AnyStage] = &[
     &tab2_1::Tab21,
     &fig2_04::Fig2_04,
-    &Legacy(fig2_05::Fig2_05),
+    &fig2_05::Fig2_05,
     &fig2_06::Fig2_06,
     &fig2_07::Fig2_07,
     &fig2_08::Fig2_08,
     &fig2_09::Fig2_09,
     &fig2_10::Fig2_10,
-    &Legacy(fig2_11::Fig2_11),
+    &fig2_11::Fig2_11,
     &fig2_12::Fig2_12,
-    &Legacy(fig2_13::Fig2_13),
-    &Legacy(fig2_14::Fig2_14),
+    &fig2_13::Fig2_13,
+    &fig2_14::Fig2_14,
     &Legacy(fig2_15::Fig2_15),
     &Legacy(fig2_16::Fig2_16),
     &Legacy(fig2_17::Fig2_17),
     &Legacy(fig2_18::Fig2_18),
     &Legacy(fig2_19::Fig2_19),
-    &Legacy(fig2_20::Fig2_20),
+    &fig2_20::Fig2_20,
 ];
 
 /// Standard errors a difference, sign or interval must clear in every chapter-2 verdict.

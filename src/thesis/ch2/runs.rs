@@ -3,11 +3,14 @@
 //! runs: every stage asking for the same (W, N, beta_w, e_n, L) builds an identical
 //! [`RunConfig`], so the pipeline computes it once.
 
-use anyhow::{Context, Result};
+use anyhow::{bail, Context, Result};
+
+use super::ChRun;
 use serde::{Deserialize, Serialize};
 
-use crate::analysis::channel::{table_row, TABLE_LENGTH};
-use crate::analysis::{key, RunSet};
+use crate::analysis::channel::{table_row, ChannelStats, TABLE_LENGTH};
+use crate::analysis::curve::CurvePt;
+use crate::analysis::{key, Curve, Estimate, Keyed, RunSet};
 use crate::pipeline::Profile;
 use crate::scenes::{CollisionModel, Init, ObserveConfig, RunConfig, RunLength, SceneConfig};
 /// Settings shared by every chapter-2 run at a profile: the profile's `shared` block
@@ -222,6 +225,107 @@ impl Set {
         }
         set
     }
+}
+
+/// One panel of a [`Panels`] block: a restitution coefficient and its (W/d, N at L/d = 500)
+/// runs.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PanelRuns {
+    /// Normal restitution coefficient.
+    pub e_n: f64,
+    /// (W/d, N at L/d = 500) pairs; N is scaled to the profile's channel length.
+    pub runs: Vec<(f64, usize)>,
+}
+
+/// Profile runs at one wall roughness, per e_n a few (W/d, N_500) systems (the profile block
+/// of `fig2_14` and `fig2_20`, which share these runs).
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Panels {
+    /// Wall roughness (the thesis: 0).
+    pub beta_w: f64,
+    /// Panel (a) e_n = 1 and panel (b) e_n = 0.99, each with two widths.
+    pub panels: Vec<PanelRuns>,
+}
+
+impl Panels {
+    /// Every panel's runs keyed `beta_w, e_n, W`; the thesis's e_n are required.
+    pub fn runs(&self, c: &ChannelCommon) -> RunSet {
+        let mut set = RunSet::new();
+        for pan in &self.panels {
+            for &(w, n) in &pan.runs {
+                let k = key!(beta_w = self.beta_w, e_n = pan.e_n, W = w);
+                set.push(k, channel_run(c, w, n, self.beta_w, pan.e_n));
+            }
+        }
+        Self::THESIS
+            .iter()
+            .fold(set, |s, (e, _)| s.require(key!(e_n = *e)))
+    }
+
+    /// The runs of the panel at `e_n`, lower Kn first (the wider channel: nu_av is common to
+    /// a panel's runs); an error unless there are at least two.
+    pub fn panel<'a, 'b>(r: &Keyed<'a, ChRun<'b>>, e_n: f64) -> Result<Vec<&'a ChRun<'b>>> {
+        let mut runs = r.select(&key!(e_n = e_n)).all();
+        runs.sort_by(|a, b| b.s.width.total_cmp(&a.s.width));
+        if runs.len() < 2 {
+            bail!("the panel at e_n = {e_n} needs at least two widths");
+        }
+        Ok(runs)
+    }
+
+    /// The thesis's systems of Figs. 2.14 and 2.20: per e_n, (W/d, N at L/d = 500, Kn).
+    pub const THESIS: [(f64, [(f64, usize, f64); 2]); 2] = [
+        (1.0, [(1178.09, 7500, 0.012), (235.61, 1500, 0.11)]),
+        (0.99, [(1570.79, 10000, 0.011), (235.61, 1500, 0.12)]),
+    ];
+
+    /// For Assumptions: the runs at this profile against the thesis's systems, saying whether
+    /// they are the thesis's.
+    pub fn versus_thesis(&self, length: f64) -> String {
+        let pan = |p: &PanelRuns| format!("e_n = {}: {:?}", p.e_n, p.runs);
+        let ours = self.panels.iter().map(pan).collect::<Vec<_>>().join("; ");
+        let same = self.panels.len() == 2
+            && Self::THESIS.iter().zip(&self.panels).all(|((e, t), p)| {
+                *e == p.e_n
+                    && p.runs.len() == 2
+                    && t.iter().zip(&p.runs).all(|(a, b)| (a.0, a.1) == *b)
+            });
+        let thesis = Self::THESIS
+            .iter()
+            .map(|(e, t)| {
+                let sys = t.map(|(w, n, kn)| format!("({w}, {n}) at Kn = {kn}"));
+                format!("e_n = {e}: {}", sys.join(", "))
+            })
+            .collect::<Vec<_>>()
+            .join("; ");
+        let verdict = if same {
+            "the thesis's systems".to_string()
+        } else {
+            format!("NOT the thesis's systems ({thesis}): the lower- and higher-Kn runs here stand in for the thesis's, at other Kn")
+        };
+        format!("Runs (W/d, N_500), N scaled to L/d = {length}: {ours}; these are {verdict}. Within a panel the wider channel is the lower Kn (nu_av is common, so Kn ~ 1/W).")
+    }
+}
+
+/// The curve `name` against e_n of (run, value) pairs (one run per e_n, e.g. a [`Set`]); a
+/// point is steady when its run reached the E(t) plateau.
+pub fn e_n_curve<'a>(
+    name: &str,
+    points: impl IntoIterator<Item = (&'a ChannelStats, Estimate)>,
+) -> Curve {
+    let mut c = Curve::new(name, "e_n");
+    for (s, y) in points {
+        c.push(CurvePt {
+            x: s.e_n,
+            ours: None,
+            y,
+            steady: s.plateau_reached,
+            at: format!("e_n = {}", s.e_n),
+        });
+    }
+    c
 }
 
 /// The chapter-2 run at (W/d, N_500, beta_w, e_n) with the profile's length: N = round(N_500
