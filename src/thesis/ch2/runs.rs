@@ -192,6 +192,9 @@ impl ChannelCommon {
     }
 }
 
+/// One of the thesis's systems: (W/d, N at L/d = 500, its Kn).
+pub type ThesisSystem = (f64, usize, f64);
+
 /// Profile runs at one (W/d, N_500) for several e_n (the profile block of `fig2_10` panel (b),
 /// `fig2_11` panel (a) and `fig2_13`, which share these runs).
 #[derive(Clone, Debug, Deserialize)]
@@ -276,7 +279,7 @@ impl Panels {
     }
 
     /// The thesis's systems of Figs. 2.14 and 2.20: per e_n, (W/d, N at L/d = 500, Kn).
-    pub const THESIS: [(f64, [(f64, usize, f64); 2]); 2] = [
+    pub const THESIS: [(f64, [ThesisSystem; 2]); 2] = [
         (1.0, [(1178.09, 7500, 0.012), (235.61, 1500, 0.11)]),
         (0.99, [(1570.79, 10000, 0.011), (235.61, 1500, 0.12)]),
     ];
