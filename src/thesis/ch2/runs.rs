@@ -238,6 +238,9 @@ pub struct PanelRuns {
     pub runs: Vec<(f64, usize)>,
 }
 
+/// One of the thesis's systems: (W/d, N at L/d = 500, the thesis's Kn).
+pub type System = (f64, usize, f64);
+
 /// Profile runs at one wall roughness, per e_n a few (W/d, N_500) systems (the profile block
 /// of `fig2_14` and `fig2_20`, which share these runs).
 #[derive(Clone, Debug, Deserialize)]
@@ -276,7 +279,7 @@ impl Panels {
     }
 
     /// The thesis's systems of Figs. 2.14 and 2.20: per e_n, (W/d, N at L/d = 500, Kn).
-    pub const THESIS: [(f64, [(f64, usize, f64); 2]); 2] = [
+    pub const THESIS: [(f64, [System; 2]); 2] = [
         (1.0, [(1178.09, 7500, 0.012), (235.61, 1500, 0.11)]),
         (0.99, [(1570.79, 10000, 0.011), (235.61, 1500, 0.12)]),
     ];
