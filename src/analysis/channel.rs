@@ -170,6 +170,19 @@ pub struct ChannelStats {
     pub plateau_reached: bool,
     /// Collisions per particle of the sampling window.
     pub sample_cpp: f64,
+    /// The temperature profile T(y)/(gW) of each batch (NaN in a bin empty in that batch), for
+    /// estimators that take batch means of a quantity derived from a whole profile.
+    #[serde(skip)]
+    pub t_batches: Vec<Vec<f64>>,
+    /// The local Kn(y) on the axis definition ([`KN_AXIS`]) of each batch, likewise.
+    #[serde(skip)]
+    pub kn_batches: Vec<Vec<f64>>,
+}
+
+impl AsRef<ChannelStats> for ChannelStats {
+    fn as_ref(&self) -> &ChannelStats {
+        self
+    }
 }
 
 impl ChannelStats {
@@ -405,6 +418,14 @@ pub fn analyse(config: &RunConfig, result: &RunResult) -> Result<ChannelStats> {
         kn_pec: scalar(&batches, |b| finite_mean(&b.kn_pec)),
         kn_lab: scalar(&batches, |b| finite_mean(&b.kn_lab)),
         kn_dilute: 1.0 / (2.0 * 2f64.sqrt() * number_density) / width,
+        t_batches: batches.iter().map(|b| b.t.clone()).collect(),
+        kn_batches: batches
+            .iter()
+            .map(|b| match KN_AXIS {
+                KnDef::Flight => b.kn_flight.clone(),
+                KnDef::Peculiar => b.kn_pec.clone(),
+            })
+            .collect(),
         profiles,
         transient_cpp: result.transient.cpp,
         plateau_reached: result.transient.plateau_reached,
@@ -451,6 +472,16 @@ pub fn steady_state_note(stats: &[&ChannelStats]) -> String {
     note
 }
 
+/// The labels of the runs among `stats` that never reached the E(t) plateau, for
+/// [`super::Test::gated`].
+pub fn unsteady<'a>(stats: impl IntoIterator<Item = &'a ChannelStats>) -> Vec<String> {
+    stats
+        .into_iter()
+        .filter(|s| !s.plateau_reached)
+        .map(|s| s.label())
+        .collect()
+}
+
 /// A claim judged on runs that have not all reached the E(t) plateau is inconclusive: its runs
 /// are too short at this profile (the reason is in [`steady_state_note`]).
 pub fn steady_gate(outcome: Outcome, stats: &[&ChannelStats]) -> Outcome {
@@ -492,16 +523,21 @@ pub fn rounded(m: MeanErr, digits: u32) -> Estimate {
 /// A curve of `f` against Kn over channel runs of one (beta_w, e_n) sweep, located on the
 /// thesis's axis (rule 1): x is Table 2.1's Kn for the run's width where the table has a column
 /// for that (beta_w, e_n) ([`ThesisAxis::table_2_1`]), with our Kn ([`KN_AXIS`]) beside it;
-/// otherwise x is our Kn and the axis is named so. Each point is steady when its run reached the
-/// E(t) plateau.
-pub fn kn_sweep_curve<'a>(
+/// otherwise x is our Kn and the axis is named so. A width the table's column does not list
+/// (beta_w = 0 at W/d = 5497.78) has no thesis Kn: its x is NaN, so the tests on the thesis's
+/// axis leave it out rather than place it there at our Kn, and [`Curve::on_our_axis`] keeps
+/// it. Each point is steady when its run reached the
+/// E(t) plateau. The runs may be anything holding channel statistics (e.g. statistics with a
+/// temperature shape), `f` anything giving an estimate.
+pub fn kn_sweep_curve<'a, R: AsRef<ChannelStats> + 'a, E: Into<Estimate>>(
     name: &str,
-    runs: impl IntoIterator<Item = &'a ChannelStats>,
-    f: impl Fn(&ChannelStats) -> MeanErr,
+    runs: impl IntoIterator<Item = &'a R>,
+    f: impl Fn(&R) -> E,
 ) -> Curve {
-    let runs: Vec<&ChannelStats> = runs.into_iter().collect();
+    let runs: Vec<&R> = runs.into_iter().collect();
     let axis = runs
         .first()
+        .map(|r| r.as_ref())
         .and_then(|s| ThesisAxis::table_2_1(s.beta_w, s.e_n));
     let x_name = if axis.is_some() {
         "Kn (Table 2.1)"
@@ -509,18 +545,40 @@ pub fn kn_sweep_curve<'a>(
         "Kn (ours)"
     };
     let mut c = Curve::new(name, x_name);
-    for s in runs {
+    for r in runs {
+        let s = r.as_ref();
         let ours = s.kn().value;
-        let (x, ours) = match axis.as_ref().and_then(|a| a.at(s.width)) {
-            Some(thesis) => (thesis, Some(ours)),
+        let (x, ours) = match &axis {
+            Some(a) => (a.at(s.width).unwrap_or(f64::NAN), Some(ours)),
             None => (ours, None),
         };
         c.push(CurvePt {
             x,
             ours,
-            y: f(s).into(),
+            y: f(r).into(),
             steady: s.plateau_reached,
             at: format!("W/d = {}", s.width),
+        });
+    }
+    c
+}
+
+/// A curve of `f` against e_n (the thesis's control parameter of sec. 2.5.3-2.5.5, its own
+/// axis) over channel runs of one channel; steady as in [`kn_sweep_curve`].
+pub fn en_curve<'a, R: AsRef<ChannelStats> + 'a, E: Into<Estimate>>(
+    name: &str,
+    runs: impl IntoIterator<Item = &'a R>,
+    f: impl Fn(&R) -> E,
+) -> Curve {
+    let mut c = Curve::new(name, "e_n");
+    for r in runs {
+        let s = r.as_ref();
+        c.push(CurvePt {
+            x: s.e_n,
+            ours: None,
+            y: f(r).into(),
+            steady: s.plateau_reached,
+            at: format!("W/d = {}, e_n = {}", s.width, s.e_n),
         });
     }
     c

@@ -477,6 +477,443 @@ impl Curve {
     }
 }
 
+impl Curve {
+    /// The same curve with `tag` before each point's place (e.g. `e_n = 0.99, W/d = 62.83`),
+    /// for tests over points pooled from several curves.
+    pub fn tagged(mut self, tag: &str) -> Curve {
+        for p in &mut self.pts {
+            p.at = format!("{tag}, {}", p.at);
+        }
+        self
+    }
+
+    /// "y has the sign `positive` at every point": reproduced when every point is beyond k on
+    /// that side (every one must hold: no correction); not reproduced when any point is beyond
+    /// k_m on the other side (m = points, rule 5); otherwise inconclusive. The deciding number is
+    /// the least significant point.
+    pub fn of_sign(&self, positive: bool, k: f64) -> Test {
+        let p = self.sorted();
+        let km = k_family(k, p.len());
+        let s = if positive { 1.0 } else { -1.0 };
+        let z = |q: &CurvePt| s * q.y.value / q.y.stderr;
+        let outcome = if p.is_empty() {
+            Outcome::Inconclusive
+        } else if p.iter().any(|q| z(q) < -km) {
+            Outcome::NotReproduced
+        } else if p.iter().all(|q| z(q) > k) {
+            Outcome::Reproduced
+        } else {
+            Outcome::Inconclusive
+        };
+        let side = if positive { "above" } else { "below" };
+        let mut test = Test::new(
+            outcome,
+            format!(
+                "{} {side} zero at every point: each beyond {} sigma; refuted when any point is beyond {} sigma on the other side (k = {} corrected for {} points).",
+                self.y_name,
+                fmt_k(k),
+                fmt_k(km),
+                fmt_k(k),
+                p.len()
+            ),
+        )
+        .rows(
+            p.iter()
+                .map(|q| Row {
+                    at: self.where_(q),
+                    value: q.y,
+                    thesis: None,
+                    outcome: q.y.sign_test(positive, k),
+                })
+                .collect(),
+        );
+        if let Some(w) = p.iter().min_by(|a, b| z(a).total_cmp(&z(b))) {
+            test = test.deciding(
+                format!("{} at its least significant point ({})", self.y_name, w.at),
+                w.y,
+            );
+        }
+        test.gated(&Self::unsteady(&p))
+    }
+
+    /// "y changes sign near x = `target` (within a factor `factor`), from negative to positive
+    /// as x grows (`Dir::Increasing`) or the reverse":
+    /// * out of range (rule 2): inconclusive when no sampled point lies beyond the target on one
+    ///   side; the deciding number is then the sampled x nearest the target;
+    /// * reproduced when a change that way is resolved (consecutive resolved points of opposite
+    ///   sign, each beyond k_m, m = points, rule 5) and its crossing, interpolated in log x, lies
+    ///   within the factor; not reproduced when it lies outside;
+    /// * a missing feature (rule 4): with none resolved, not reproduced when every point in
+    ///   [target / factor, target x factor] (and the points just outside it) is beyond k and no
+    ///   two consecutive ones change sign that way; otherwise inconclusive.
+    pub fn sign_change_near(&self, dir: Dir, target: f64, factor: f64, k: f64) -> Test {
+        let p = self.sorted();
+        let way = match dir {
+            Dir::Increasing => "from negative to positive",
+            Dir::Decreasing => "from positive to negative",
+        };
+        let base = format!(
+            "{} changes sign {way} near {} {} (within a factor {}): ",
+            self.y_name,
+            self.x_name,
+            fmt_sig(target, 3),
+            fmt_sig(factor, 2)
+        );
+        let rows = |pts: &[CurvePt], k: f64| -> Vec<Row> {
+            pts.iter()
+                .map(|q| Row {
+                    at: self.where_(q),
+                    value: q.y,
+                    thesis: None,
+                    outcome: q.y.sign_test(true, k),
+                })
+                .collect()
+        };
+        let below = p.iter().any(|q| q.x < target * (1.0 - 1e-6));
+        let above = p.iter().any(|q| q.x > target * (1.0 + 1e-6));
+        if !(below && above) {
+            let nearest = p
+                .iter()
+                .map(|q| q.x)
+                .min_by(|a, b| (a / target).ln().abs().total_cmp(&(b / target).ln().abs()));
+            let mut test = Test::new(
+                Outcome::Inconclusive,
+                format!(
+                    "{base}out of range at this profile: a change at {} needs sampled points on both sides of it.",
+                    fmt_sig(target, 3)
+                ),
+            )
+            .needs(Needs::Other(format!(
+                "out of range at this profile: points of {} on both sides of {}",
+                self.x_name,
+                fmt_sig(target, 3)
+            )))
+            .rows(rows(&p, k));
+            if let Some(x) = nearest {
+                test = test.deciding(
+                    format!("{} sampled nearest {}", self.x_name, fmt_sig(target, 3)),
+                    Estimate::new(x, 0.0),
+                );
+            }
+            return test;
+        }
+        let km = k_family(k, p.len());
+        let d = match dir {
+            Dir::Increasing => 1.0,
+            Dir::Decreasing => -1.0,
+        };
+        let sign = |q: &CurvePt, k: f64| {
+            if q.y.value > k * q.y.stderr {
+                1.0
+            } else if q.y.value < -k * q.y.stderr {
+                -1.0
+            } else {
+                0.0
+            }
+        };
+        let resolved: Vec<&CurvePt> = p.iter().filter(|q| sign(q, km) != 0.0).collect();
+        let crossing = resolved
+            .windows(2)
+            .find(|w| sign(w[0], km) == -d && sign(w[1], km) == d)
+            .map(|w| {
+                let (a, b) = (w[0], w[1]);
+                let f = a.y.value / (a.y.value - b.y.value);
+                if a.x > 0.0 && b.x > 0.0 {
+                    (a.x.ln() + f * (b.x.ln() - a.x.ln())).exp()
+                } else {
+                    a.x + f * (b.x - a.x)
+                }
+            });
+        let crit = format!(
+            "{base}consecutive resolved points of opposite sign, each beyond {} sigma (k = {} corrected for {} points), crossing (log-interpolated) within the factor; with none resolved, refuted when every point across the window is beyond {} sigma and none changes sign that way (a missing feature).",
+            fmt_k(km),
+            fmt_k(k),
+            p.len(),
+            fmt_k(k)
+        );
+        let unsteady = Self::unsteady(&p);
+        if let Some(x) = crossing {
+            let near = x >= target / factor && x <= target * factor;
+            return Test::new(
+                if near {
+                    Outcome::Reproduced
+                } else {
+                    Outcome::NotReproduced
+                },
+                crit,
+            )
+            .deciding(
+                format!("{} of the sign change", self.x_name),
+                Estimate::new(x, 0.0),
+            )
+            .rows(rows(&p, km))
+            .gated(&unsteady);
+        }
+        let lo = p.iter().rposition(|q| q.x < target / factor).unwrap_or(0);
+        let hi = p
+            .iter()
+            .position(|q| q.x > target * factor)
+            .unwrap_or(p.len() - 1);
+        let window = &p[lo..=hi];
+        let resolved_all = window.iter().all(|q| sign(q, k) != 0.0);
+        let that_way = window
+            .windows(2)
+            .any(|w| sign(&w[0], k) == -d && sign(&w[1], k) == d);
+        Test::new(
+            if resolved_all && !that_way {
+                Outcome::NotReproduced
+            } else {
+                Outcome::Inconclusive
+            },
+            crit,
+        )
+        .rows(rows(window, k))
+        .gated(&unsteady)
+    }
+
+    /// "this curve and `other` meet at large x": with points paired by place (the same runs'
+    /// parameters), the difference self - other at the largest paired x lies within `fraction`
+    /// of the difference at the smallest, which must itself be resolved beyond k (otherwise
+    /// there is nothing to meet: inconclusive). An equivalence test on one difference: its
+    /// k-sigma interval inside the band reproduces, wholly outside refutes. Out of range
+    /// (rule 2) when the largest paired x is below `at_least`.
+    pub fn meets(&self, other: &Curve, at_least: f64, fraction: f64, k: f64) -> Test {
+        let b = other.sorted();
+        let pairs: Vec<(CurvePt, Estimate)> = self
+            .sorted()
+            .into_iter()
+            .filter_map(|a| {
+                let q = b.iter().find(|q| q.at == a.at)?;
+                let d = a.y.minus(q.y);
+                Some((a, d))
+            })
+            .collect();
+        let base = format!(
+            "{} - {} at the largest {x} within {} of its value at the smallest {x} (which must be resolved beyond {} sigma), with its {}-sigma interval; refuted when wholly outside",
+            self.y_name,
+            other.y_name,
+            fmt_sig(fraction, 2),
+            fmt_k(k),
+            fmt_k(k),
+            x = self.x_name
+        );
+        let (Some((lo_pt, low)), Some((hi_pt, high))) = (pairs.first(), pairs.last()) else {
+            return Test::new(Outcome::Inconclusive, format!("{base}: no paired points."));
+        };
+        let row = |p: &CurvePt, d: Estimate, o: Outcome| Row {
+            at: self.where_(p),
+            value: d,
+            thesis: None,
+            outcome: o,
+        };
+        if hi_pt.x < at_least {
+            return Test::new(
+                Outcome::Inconclusive,
+                format!(
+                    "{base}: out of range at this profile, the largest {} sampled is below {}.",
+                    self.x_name,
+                    fmt_sig(at_least, 2)
+                ),
+            )
+            .needs(Needs::Other(format!(
+                "out of range at this profile: {} of at least {}",
+                self.x_name,
+                fmt_sig(at_least, 2)
+            )))
+            .deciding(
+                format!("largest {} sampled", self.x_name),
+                Estimate::new(hi_pt.x, 0.0),
+            );
+        }
+        let gap = low.sign_test(low.value > 0.0, k);
+        let outcome = if pairs.len() < 2 || gap != Outcome::Reproduced {
+            Outcome::Inconclusive
+        } else {
+            high.match_test(0.0, fraction * low.value.abs(), k)
+        };
+        let mut unsteady = Self::unsteady(&self.sorted());
+        unsteady.extend(Self::unsteady(&b));
+        Test::new(outcome, format!("{base}."))
+            .deciding(
+                format!(
+                    "{} - {} at {}",
+                    self.y_name,
+                    other.y_name,
+                    self.where_(hi_pt)
+                ),
+                *high,
+            )
+            .rows(vec![row(lo_pt, *low, gap), row(hi_pt, *high, outcome)])
+            .gated(&unsteady)
+    }
+
+    /// "y saturates along x": the plateau starts at the first point from which every later
+    /// point (at least one) agrees with it within k combined standard errors while some earlier
+    /// point differs from it beyond k_m (m = points - 1, rule 5), so the curve does vary before
+    /// it saturates. Reproduced when such a start exists; otherwise inconclusive, never refuted:
+    /// a claimed plateau without a location may lie beyond the sampled range (rule 4 needs the
+    /// thesis's location to refute).
+    pub fn saturates(&self, k: f64) -> Test {
+        let p = self.sorted();
+        let km = k_family(k, p.len().saturating_sub(1));
+        let start = (1..p.len().saturating_sub(1)).find(|&i| {
+            let plateau = p[i + 1..].iter().all(|q| signif(p[i].y, q.y).abs() <= k);
+            let varies = p[..i].iter().any(|q| signif(p[i].y, q.y).abs() > km);
+            plateau && varies
+        });
+        let mut test = Test::new(
+            if start.is_some() {
+                Outcome::Reproduced
+            } else {
+                Outcome::Inconclusive
+            },
+            format!(
+                "{} saturates along {}: from some point on, every later point agrees with it within {} sigma and some earlier one differs beyond {} sigma (k = {} corrected for {} comparisons); never refuted without a location to test.",
+                self.y_name,
+                self.x_name,
+                fmt_k(k),
+                fmt_k(km),
+                fmt_k(k),
+                p.len().saturating_sub(1)
+            ),
+        )
+        .rows(self.step_rows(&p, km));
+        if let Some(i) = start {
+            test = test.deciding(
+                format!("{} where {} saturates", self.x_name, self.y_name),
+                Estimate::new(p[i].x, 0.0),
+            );
+        }
+        test.gated(&Self::unsteady(&p))
+    }
+
+    /// "y departs from the reference curve `reference(x)`": each point is outside the band
+    /// reference x (1 +- `band`) when its k_m-sigma interval lies wholly outside it, inside when
+    /// wholly inside (m = points, rule 5); reproduced when most points are outside, not
+    /// reproduced when most are inside, otherwise inconclusive.
+    pub fn departs_from(
+        &self,
+        name: &str,
+        reference: impl Fn(f64) -> f64,
+        band: f64,
+        k: f64,
+    ) -> Test {
+        let p = self.sorted();
+        let km = k_family(k, p.len());
+        let rows: Vec<Row> = p
+            .iter()
+            .map(|q| {
+                let r = reference(q.x);
+                Row {
+                    at: self.where_(q),
+                    value: q.y,
+                    thesis: Some(format!("{name} {}", fmt_sig(r, 3))),
+                    outcome: match q.y.match_test(r, band * r.abs(), km) {
+                        Outcome::Reproduced => Outcome::NotReproduced,
+                        Outcome::NotReproduced => Outcome::Reproduced,
+                        Outcome::Inconclusive => Outcome::Inconclusive,
+                    },
+                }
+            })
+            .collect();
+        let count = |o: Outcome| rows.iter().filter(|r| r.outcome == o).count();
+        let (outside, inside) = (count(Outcome::Reproduced), count(Outcome::NotReproduced));
+        let half = p.len() / 2 + 1;
+        let outcome = if outside >= half {
+            Outcome::Reproduced
+        } else if inside >= half {
+            Outcome::NotReproduced
+        } else {
+            Outcome::Inconclusive
+        };
+        Test::new(
+            outcome,
+            format!(
+                "{} departs from {name}: most of its {} points resolved outside {name} x (1 +- {}) with their {}-sigma intervals (k = {} corrected for {} points); refuted when most are resolved inside.",
+                self.y_name,
+                p.len(),
+                fmt_sig(band, 2),
+                fmt_k(km),
+                fmt_k(k),
+                p.len()
+            ),
+        )
+        .deciding(
+            format!("points resolved outside the band (of {})", p.len()),
+            Estimate::new(outside as f64, 0.0),
+        )
+        .rows(rows)
+        .gated(&Self::unsteady(&p))
+    }
+}
+
+/// "`a` is among the `r` largest of itself and `others`": reproduced when at most r - 1 of the
+/// others are not resolved below it beyond k (every other comparison must hold: no correction);
+/// not reproduced when at least r others are above it beyond k_m (m = others, rule 5);
+/// otherwise inconclusive. The deciding number is a minus the r-th largest other; the rows are
+/// a minus each of the r + 2 largest others, and the criterion counts the rest.
+pub fn among_top(what: &str, a: Estimate, others: &[(String, Estimate)], r: usize, k: f64) -> Test {
+    let km = k_family(k, others.len());
+    let mut sorted: Vec<&(String, Estimate)> = others.iter().collect();
+    sorted.sort_by(|x, y| y.1.value.total_cmp(&x.1.value));
+    let diff = |o: &Estimate| a.minus(*o);
+    let not_below = sorted
+        .iter()
+        .filter(|(_, o)| diff(o).sign_test(true, k) != Outcome::Reproduced)
+        .count();
+    let above = sorted
+        .iter()
+        .filter(|(_, o)| diff(o).sign_test(false, km) == Outcome::Reproduced)
+        .count();
+    let outcome = if not_below < r {
+        Outcome::Reproduced
+    } else if above >= r {
+        Outcome::NotReproduced
+    } else {
+        Outcome::Inconclusive
+    };
+    let rows = sorted
+        .iter()
+        .take(r + 2)
+        .map(|(at, o)| Row {
+            at: at.clone(),
+            value: diff(o),
+            thesis: None,
+            outcome: diff(o).sign_test(true, k),
+        })
+        .collect();
+    let mut test = Test::new(
+        outcome,
+        format!(
+            "{what} among the {r} largest of {} values: at most {} others not resolved below it beyond {} sigma; refuted when {r} or more are above it beyond {} sigma (k = {} corrected for {} comparisons). Here {not_below} others are not resolved below it and {above} are above it; rows: {what} minus each of the {} largest others.",
+            others.len() + 1,
+            r - 1,
+            fmt_k(k),
+            fmt_k(km),
+            fmt_k(k),
+            others.len(),
+            (r + 2).min(others.len())
+        ),
+    )
+    .rows(rows);
+    if let Some((at, o)) = sorted.get(r - 1) {
+        test = test.deciding(format!("{what} minus {at}"), diff(o));
+    }
+    test
+}
+
+/// A part whose thesis value or feature lies outside what this profile runs (rule 2):
+/// inconclusive, "out of range at this profile" with the reason `why`, and the current estimate
+/// `value` of `what` as its number (rule 7).
+pub fn out_of_range(what: &str, value: Estimate, why: &str) -> Test {
+    Test::new(
+        Outcome::Inconclusive,
+        format!("Out of range at this profile: {why}."),
+    )
+    .needs(Needs::Other(format!("out of range at this profile: {why}")))
+    .deciding(what, value)
+}
+
 /// "the estimate is positive" (or negative): decided beyond k standard errors either way.
 pub fn sign(what: &str, e: Estimate, positive: bool, k: f64) -> Test {
     let part = e.sign_part(positive, k);
@@ -536,7 +973,7 @@ mod tests {
     fn family_thresholds_are_bonferroni_corrected() {
         assert_eq!(k_family(2.0, 1), 2.0);
         assert!(
-            (k_family(2.0, 12) - 2.87).abs() < 0.01,
+            (k_family(2.0, 12) - 2.89).abs() < 0.01,
             "{}",
             k_family(2.0, 12)
         );
@@ -636,5 +1073,158 @@ mod tests {
             matches("r", Estimate::new(1.0, 0.001), 1.0, 0.01, 2.0).outcome,
             Outcome::Reproduced
         );
+        let t = out_of_range(
+            "Kn_0",
+            Estimate::new(0.26, 0.01),
+            "the thesis's channel is W/d = 400",
+        );
+        assert_eq!(t.outcome, Outcome::Inconclusive);
+        assert!(matches!(t.needs, Some(Needs::Other(ref s)) if s.starts_with("out of range")));
+        assert_eq!(t.value, Some(Estimate::new(0.26, 0.01)));
+    }
+
+    /// Rule 5 for "every point has this sign": one 2.4-sigma point of the wrong sign among 12
+    /// no longer refutes; a 3.5-sigma one does; all points resolved reproduce.
+    #[test]
+    fn a_sign_at_every_point_is_refuted_only_beyond_the_family_threshold() {
+        let mut v: Vec<(f64, f64, f64)> = (1..=11).map(|i| (i as f64, 1.0, 0.1)).collect();
+        assert_eq!(curve(&v).of_sign(true, 2.0).outcome, Outcome::Reproduced);
+        v.push((12.0, -0.24, 0.1));
+        let t = curve(&v).of_sign(true, 2.0);
+        assert_eq!(t.outcome, Outcome::Inconclusive, "{}", t.criterion);
+        assert_eq!(t.value, Some(Estimate::new(-0.24, 0.1)));
+        v[11].1 = -0.35;
+        assert_eq!(curve(&v).of_sign(true, 2.0).outcome, Outcome::NotReproduced);
+    }
+
+    /// Rules 2 and 4 for a sign change at a location: out of range below the sampled x (with
+    /// the nearest sampled x as its number), reproduced near, refuted far or when the curve
+    /// keeps one resolved sign across the window.
+    #[test]
+    fn a_sign_change_is_located_out_of_range_or_refuted_when_missing() {
+        let c = curve(&[(0.2, -1.0, 0.1), (0.5, 1.0, 0.1), (1.5, 2.0, 0.1)]);
+        let t = c.sign_change_near(Dir::Increasing, 0.01, 3.0, 2.0);
+        assert_eq!(t.outcome, Outcome::Inconclusive);
+        assert!(t.criterion.contains("out of range"), "{}", t.criterion);
+        assert_eq!(t.value, Some(Estimate::new(0.2, 0.0)));
+        let t = c.sign_change_near(Dir::Increasing, 0.3, 3.0, 2.0);
+        assert_eq!(t.outcome, Outcome::Reproduced, "{}", t.criterion);
+        let x = t.value.unwrap().value;
+        assert!((x - (0.2f64.ln() + 0.5 * (0.5f64.ln() - 0.2f64.ln())).exp()).abs() < 1e-12);
+        let far = curve(&[
+            (0.01, -1.0, 0.1),
+            (0.1, -1.0, 0.1),
+            (1.0, 1.0, 0.1),
+            (10.0, 1.0, 0.1),
+        ]);
+        assert_eq!(
+            far.sign_change_near(Dir::Increasing, 0.02, 2.0, 2.0)
+                .outcome,
+            Outcome::NotReproduced
+        );
+        assert_eq!(
+            far.sign_change_near(Dir::Decreasing, 0.3, 2.0, 2.0).outcome,
+            Outcome::NotReproduced,
+            "a resolved change the other way is not the claimed one"
+        );
+        let positive = curve(&[(0.01, 1.0, 0.1), (0.1, 1.0, 0.1), (1.0, 1.0, 0.1)]);
+        assert_eq!(
+            positive
+                .sign_change_near(Dir::Increasing, 0.1, 2.0, 2.0)
+                .outcome,
+            Outcome::NotReproduced
+        );
+        let noisy = curve(&[(0.01, 1.0, 1.0), (0.1, 1.0, 1.0), (1.0, 1.0, 1.0)]);
+        assert_eq!(
+            noisy
+                .sign_change_near(Dir::Increasing, 0.1, 2.0, 2.0)
+                .outcome,
+            Outcome::Inconclusive
+        );
+    }
+
+    #[test]
+    fn curves_meet_only_relative_to_a_resolved_gap_and_in_range() {
+        let base = curve(&[(0.1, 0.0, 0.05), (1.0, 0.0, 0.05)]);
+        let meeting = curve(&[(0.1, 1.0, 0.05), (1.0, 0.05, 0.02)]);
+        assert_eq!(
+            meeting.meets(&base, 0.5, 0.25, 2.0).outcome,
+            Outcome::Reproduced
+        );
+        let apart = curve(&[(0.1, 1.0, 0.05), (1.0, 0.8, 0.05)]);
+        assert_eq!(
+            apart.meets(&base, 0.5, 0.25, 2.0).outcome,
+            Outcome::NotReproduced
+        );
+        let unresolved = curve(&[(0.1, 0.05, 0.05), (1.0, 0.0, 0.01)]);
+        assert_eq!(
+            unresolved.meets(&base, 0.5, 0.25, 2.0).outcome,
+            Outcome::Inconclusive
+        );
+        let t = meeting.meets(&base, 5.0, 0.25, 2.0);
+        assert_eq!(t.outcome, Outcome::Inconclusive);
+        assert!(t.criterion.contains("out of range"), "{}", t.criterion);
+    }
+
+    #[test]
+    fn saturation_is_the_start_of_a_resolved_plateau() {
+        // Falls from 10 to a plateau at 2 (errors 0.5): the plateau starts at x = 0.1.
+        let c = curve(&[
+            (0.01, 10.0, 0.5),
+            (0.1, 2.2, 0.5),
+            (1.0, 2.0, 0.5),
+            (2.0, 1.9, 0.5),
+        ]);
+        let t = c.saturates(2.0);
+        assert_eq!(t.outcome, Outcome::Reproduced);
+        assert_eq!(t.value, Some(Estimate::new(0.1, 0.0)));
+        // A curve that never varies beyond its errors has no saturation to find.
+        let flat = curve(&[(0.01, 2.0, 0.5), (0.1, 2.2, 0.5), (1.0, 1.9, 0.5)]);
+        assert_eq!(flat.saturates(2.0).outcome, Outcome::Inconclusive);
+        // Still changing at the last step: only the last point could start a plateau, which
+        // needs a later point, so none is found (and nothing is refuted).
+        let steep = curve(&[(0.01, 10.0, 0.1), (0.1, 5.0, 0.1), (1.0, 1.0, 0.1)]);
+        assert_eq!(steep.saturates(2.0).outcome, Outcome::Inconclusive);
+    }
+
+    #[test]
+    fn departure_from_a_reference_is_decided_by_the_majority_of_points() {
+        let far = curve(&[(0.2, 3.0, 0.1), (0.6, 3.0, 0.1), (1.0, 1.0, 0.1)]);
+        let t = far.departs_from("theory", |_| 1.0, 0.3, 2.0);
+        assert_eq!(t.outcome, Outcome::Reproduced);
+        assert_eq!(t.value, Some(Estimate::new(2.0, 0.0)));
+        let near = curve(&[(0.2, 1.0, 0.01), (0.6, 1.05, 0.01), (1.0, 3.0, 0.1)]);
+        assert_eq!(
+            near.departs_from("theory", |_| 1.0, 0.3, 2.0).outcome,
+            Outcome::NotReproduced
+        );
+        let noisy = curve(&[(0.2, 1.5, 1.0), (0.6, 1.5, 1.0)]);
+        assert_eq!(
+            noisy.departs_from("theory", |_| 1.0, 0.3, 2.0).outcome,
+            Outcome::Inconclusive
+        );
+    }
+
+    #[test]
+    fn a_value_among_the_largest_is_decided_against_the_rth_competitor() {
+        let others: Vec<(String, Estimate)> = [3.0, 1.0, 0.5, 0.2]
+            .iter()
+            .enumerate()
+            .map(|(i, &v)| (format!("m{i}"), Estimate::new(v, 0.1)))
+            .collect();
+        let t = among_top("P", Estimate::new(5.0, 0.1), &others, 1, 2.0);
+        assert_eq!(t.outcome, Outcome::Reproduced);
+        assert_eq!(t.rows.len(), 3, "the r + 2 largest competitors");
+        // Second of five: below m0, above the rest.
+        let t = among_top("P", Estimate::new(2.0, 0.1), &others, 1, 2.0);
+        assert_eq!(t.outcome, Outcome::NotReproduced);
+        assert_eq!(
+            among_top("P", Estimate::new(2.0, 0.1), &others, 2, 2.0).outcome,
+            Outcome::Reproduced
+        );
+        // Tied with m1 within the errors: among the two largest is undecided.
+        let t = among_top("P", Estimate::new(1.1, 0.1), &others, 2, 2.0);
+        assert_eq!(t.outcome, Outcome::Inconclusive);
+        assert_eq!(t.value.unwrap().value, 1.1 - 1.0);
     }
 }

@@ -7,6 +7,7 @@ pub mod channel;
 pub mod claim;
 pub mod curve;
 pub mod key;
+pub mod spectrum;
 pub mod temperature;
 pub mod trend;
 pub mod verdict;

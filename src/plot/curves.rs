@@ -1,6 +1,7 @@
 //! Curves and profiles with error bars as plot series.
 
-use super::{Series, Style};
+use super::{Heatmap, Panel, Series, Style};
+use crate::analysis::spectrum::Spectrum;
 use crate::analysis::trend::{sorted, Pt};
 use crate::observe::stats::MeanErr;
 
@@ -29,4 +30,48 @@ pub fn profile_series(label: impl Into<String>, y: &[f64], v: &[MeanErr]) -> Ser
 
 fn finite_err(e: f64) -> Option<f64> {
     e.is_finite().then_some(e)
+}
+
+/// A cut through a density spectrum: P at the modes `mode(k)` for k = 1 ..= `kmax` (limited to
+/// the quadrant), with error bars.
+pub fn spectrum_cut(
+    label: impl Into<String>,
+    sp: &Spectrum,
+    kmax: usize,
+    mode: impl Fn(usize) -> (usize, usize),
+) -> Series {
+    let top = kmax.min(sp.nx / 2).min(sp.ny / 2);
+    Series::new(
+        label,
+        Style::LinePoints,
+        (1..=top).map(|k| {
+            let (kx, ky) = mode(k);
+            let e = sp.at(kx, ky);
+            (k as f64, e.value, finite_err(e.stderr))
+        }),
+    )
+}
+
+/// A density spectrum as a heatmap of log10 P over 0 <= k_x, k_y <= `kmax` ((0, 0) blank).
+pub fn spectrum_heatmap(title: &str, sp: &Spectrum, kmax: usize) -> Panel {
+    let top = kmax.min(sp.nx / 2).min(sp.ny / 2);
+    let m = top + 1;
+    let values = (0..m)
+        .flat_map(|kx| (0..m).map(move |ky| (kx, ky)))
+        .map(|(kx, ky)| {
+            if (kx, ky) == (0, 0) {
+                f64::NAN
+            } else {
+                sp.at(kx, ky).value.max(1e-300).log10()
+            }
+        })
+        .collect();
+    Panel::new(title, "k_x", "k_y").heatmap(Heatmap {
+        label: "log10 P(k_x, k_y) / P_ideal".into(),
+        x_range: (-0.5, top as f64 + 0.5),
+        y_range: (-0.5, top as f64 + 0.5),
+        nx: m,
+        ny: m,
+        values,
+    })
 }

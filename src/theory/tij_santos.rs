@@ -145,9 +145,38 @@ pub fn bgk_lambda_over_maxwell(d: usize) -> f64 {
     }
 }
 
+/// Delta T/Fr_0^2 with Fr_0 built on the measured (Maxwell-like) mean free path instead of
+/// v_0/nu_0, as simulations measure it: [`excess_temperature_over_fr0_sq`] times
+/// (lambda_TS/lambda_Maxwell)^2 ([`bgk_lambda_over_maxwell`]; 4/pi for disks).
+pub fn ratio_on_maxwell_lambda(e: f64, d: usize) -> f64 {
+    excess_temperature_over_fr0_sq(e, d) * bgk_lambda_over_maxwell(d).powi(2)
+}
+
+/// The e in (0, 1] (on a 1e-3 grid) where [`excess_temperature_over_fr0_sq`] is smallest.
+pub fn minimum_e(d: usize) -> f64 {
+    let f = |e: f64| excess_temperature_over_fr0_sq(e, d);
+    (1..=1000)
+        .map(|i| i as f64 / 1000.0)
+        .min_by(|a, b| f(*a).total_cmp(&f(*b)))
+        .unwrap_or(f64::NAN)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn on_the_maxwell_mean_free_path_the_ratio_is_four_over_pi_larger_for_disks() {
+        // d = 2, e = 1: A_2 = 5/4, A_4 = 1/24, beta = 1 -> A_2^2/(2 A_4) = 18.75 on
+        // lambda_TS = v_0/nu_0; on the Maxwell mean free path (lambda_TS/lambda_M = 2/sqrt(pi))
+        // Fr_0 is smaller by that factor, so Delta T/Fr_0^2 is larger by 4/pi.
+        let expect = 18.75 * 4.0 / std::f64::consts::PI;
+        assert!((ratio_on_maxwell_lambda(1.0, 2) - expect).abs() < 1e-12);
+        // The reconstruction falls as e_n decreases from 1 (the trend the thesis contradicts).
+        assert!(ratio_on_maxwell_lambda(0.9, 2) < ratio_on_maxwell_lambda(1.0, 2));
+        let e_min = minimum_e(3);
+        assert!((0.4..0.42).contains(&e_min), "d = 3 minimum at {e_min}");
+    }
     use crate::theory::enskog;
 
     #[test]

@@ -174,6 +174,70 @@ impl ChannelCommon {
     }
 }
 
+/// One channel of an e_n sweep (sec. 2.5.3-2.5.5: Fig. 2.17's L/d = 294.5, W/d = 400,
+/// N = 1500), a profile block shared by `fig2_17`, `fig2_18` and `fig2_19`.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct Sweep {
+    /// Channel length L/d.
+    pub length: f64,
+    /// Channel width W/d.
+    pub width: f64,
+    /// Particles (exact, not scaled).
+    pub n: usize,
+    /// Restitution coefficients.
+    pub e_n: Vec<f64>,
+}
+
+impl Sweep {
+    /// Mean area fraction (2.8).
+    pub fn nu_av(&self) -> f64 {
+        std::f64::consts::PI * self.n as f64 / (4.0 * self.length * self.width)
+    }
+
+    /// Whether this is the channel the thesis runs for (L/d, W/d, N) = `thesis`.
+    pub fn is(&self, thesis: (f64, f64, usize)) -> bool {
+        (self.length - thesis.0).abs() < 1e-9
+            && (self.width - thesis.1).abs() < 1e-9
+            && self.n == thesis.2
+    }
+}
+
+/// Own block of `fig2_17` and `fig2_19` (whose e_n are a subset of `fig2_17`'s, so their runs
+/// are shared).
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SweepBlock {
+    /// Wall roughness (the thesis: 0).
+    pub beta_w: f64,
+    /// The channel and its e_n values.
+    pub sweep: Sweep,
+    /// Density-spectrum grid (n_x, n_y), the same in `fig2_17`, `fig2_18` and `fig2_19` so
+    /// identical channels give one run.
+    pub spectrum: (usize, usize),
+}
+
+impl ChannelCommon {
+    /// The runs of an e_n sweep at beta_w, keyed `beta_w, L, W, N, e_n`, with the density
+    /// spectrum on an n_x x n_y grid.
+    pub fn en_sweep(&self, sw: &Sweep, beta_w: f64, spectrum: (usize, usize)) -> RunSet {
+        let mut set = RunSet::new();
+        for &e in &sw.e_n {
+            let mut cfg = channel_run_exact(self, sw.length, sw.width, sw.n, beta_w, e);
+            cfg.observe.spectrum = Some(spectrum);
+            let key = key!(
+                beta_w = beta_w,
+                L = sw.length,
+                W = sw.width,
+                N = sw.n,
+                e_n = e
+            );
+            set.push(key, cfg);
+        }
+        set
+    }
+}
+
 /// The chapter-2 run at (W/d, N_500, beta_w, e_n) with the profile's length: N = round(N_500
 /// L / 500) particles ([`ChannelCommon::scaled_n`]). Use this (never a hand-built config) so
 /// that stages sharing a run share its cache entry.
