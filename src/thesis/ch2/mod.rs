@@ -53,11 +53,11 @@ pub static STAGES: &[&dyn AnyStage] = &[
     &Legacy(fig2_12::Fig2_12),
     &Legacy(fig2_13::Fig2_13),
     &Legacy(fig2_14::Fig2_14),
-    &Legacy(fig2_15::Fig2_15),
-    &Legacy(fig2_16::Fig2_16),
-    &Legacy(fig2_17::Fig2_17),
-    &Legacy(fig2_18::Fig2_18),
-    &Legacy(fig2_19::Fig2_19),
+    &fig2_15::Fig2_15,
+    &fig2_16::Fig2_16,
+    &fig2_17::Fig2_17,
+    &fig2_18::Fig2_18,
+    &fig2_19::Fig2_19,
     &Legacy(fig2_20::Fig2_20),
 ];
 

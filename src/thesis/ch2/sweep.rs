@@ -6,12 +6,9 @@
 
 use super::channel::{self, ChannelStats, Pt};
 use super::K_SIGMA;
-use crate::analysis::temperature::{shape, Shape};
 use crate::analysis::{round_sig, Estimate, Outcome, Part};
 use crate::observe::stats::MeanErr;
-use crate::pipeline::Run;
 use crate::plot::Panel;
-use anyhow::Result;
 
 /// Consecutive groups of runs, one group (a Kn sweep over the profile's widths) per key, in
 /// the order the stage requested them.
@@ -156,25 +153,4 @@ pub fn with_profiles<'a>(
     stats.into_iter().fold(panel, |panel, s| {
         panel.with(channel::profile_series(label(s), &s.profiles.y, field(s)))
     })
-}
-
-/// One e_n curve of the sweep: e_n and the (statistics, shape) of each width, as run.
-pub type Curve = (f64, Vec<(ChannelStats, Shape)>);
-
-/// Shapes of the sweep grouped by e_n (in profile order), each in the run order of widths.
-pub fn sweep_shapes(e_n: &[f64], widths: usize, runs: &[&Run]) -> Result<Vec<Curve>> {
-    e_n.iter()
-        .zip(runs.chunks(widths))
-        .map(|(&e, chunk)| {
-            let rows = chunk
-                .iter()
-                .map(|r| {
-                    let s = channel::analyse(r)?;
-                    let sh = shape(&s)?;
-                    Ok((s, sh))
-                })
-                .collect::<Result<Vec<_>>>()?;
-            Ok((e, rows))
-        })
-        .collect()
 }
