@@ -1,6 +1,7 @@
-//! The skeleton every chapter-2 stage (`tab2_1`, `fig2_04` .. `fig2_20`) shares: the
-//! [`Chapter2`] trait, which gives a [`Stage`] whose parameters are the stage's own profile
-//! block plus the profile's `shared.channel` block ([`Ch2`]), in the `channel2d` scene; the
+//! The chapter-2 stages (`tab2_1`, `fig2_04` .. `fig2_20`, granular Poiseuille flow in the
+//! `channel2d` scene) and the skeleton they share: the [`Channel`] trait, which gives a
+//! [`Stage`] whose parameters are the stage's own profile block plus the profile's
+//! `shared.channel` block ([`Ch2`]) and whose analysis sees each run's [`ChRun`]; the
 //! significance threshold [`K_SIGMA`] of every chapter-2 verdict; and [`ENSweeps`], the own
 //! block of the stages that run the Table 2.1 Kn sweep at one wall roughness for several e_n.
 
@@ -8,7 +9,6 @@ use anyhow::Result;
 use serde::de::DeserializeOwned;
 use serde::Deserialize;
 
-use super::legacy::{Legacy, Ordered};
 use super::{ClaimSpec, Stage};
 use crate::analysis::channel::ChannelStats;
 use crate::analysis::{Curve, Key, Keyed, RunSet};
@@ -54,59 +54,16 @@ pub static STAGES: &[&dyn AnyStage] = &[
     &fig2_12::Fig2_12,
     &fig2_13::Fig2_13,
     &fig2_14::Fig2_14,
-    &Legacy(fig2_15::Fig2_15),
-    &Legacy(fig2_16::Fig2_16),
-    &Legacy(fig2_17::Fig2_17),
-    &Legacy(fig2_18::Fig2_18),
-    &Legacy(fig2_19::Fig2_19),
+    &fig2_15::Fig2_15,
+    &fig2_16::Fig2_16,
+    &fig2_17::Fig2_17,
+    &fig2_18::Fig2_18,
+    &fig2_19::Fig2_19,
     &fig2_20::Fig2_20,
 ];
 
 /// Standard errors a difference, sign or interval must clear in every chapter-2 verdict.
 pub const K_SIGMA: f64 = 2.0;
-
-/// A chapter-2 stage: its identity, its own profile block and its two functions of
-/// [`Stage`]; the shared channel settings are attached by the blanket [`Stage`] impl.
-pub trait Chapter2: Sync {
-    /// The stage's own block in a profile file (`#[serde(deny_unknown_fields)]`).
-    type Own: DeserializeOwned;
-    /// Figure or table id, e.g. `fig2_07`.
-    const ID: &'static str;
-    /// One-line title.
-    const TITLE: &'static str;
-    /// Claims it judges, each exactly once.
-    const CLAIMS: &'static [ClaimSpec];
-    /// See [`Stage::runs`].
-    fn runs(&self, p: &Ch2<Self::Own>) -> Result<Vec<RunConfig>>;
-    /// See [`Stage::analyse`].
-    fn analyse(&self, p: &Ch2<Self::Own>, runs: &[&Run]) -> Result<StageOutput>;
-}
-
-impl<T: Chapter2> Ordered for T {
-    type Params = Ch2<T::Own>;
-
-    fn id(&self) -> &'static str {
-        T::ID
-    }
-    fn title(&self) -> &'static str {
-        T::TITLE
-    }
-    fn scene(&self) -> Scene {
-        Scene::Channel2d
-    }
-    fn claims(&self) -> &'static [ClaimSpec] {
-        T::CLAIMS
-    }
-    fn with_shared(&self, p: Self::Params, profile: &Profile) -> Result<Self::Params> {
-        p.load(profile)
-    }
-    fn runs(&self, p: &Self::Params) -> Result<Vec<RunConfig>> {
-        Chapter2::runs(self, p)
-    }
-    fn analyse(&self, p: &Self::Params, runs: &[&Run]) -> Result<StageOutput> {
-        Chapter2::analyse(self, p, runs)
-    }
-}
 
 /// A chapter-2 stage's view of one finished run: the cached run (for its series) and its
 /// channel statistics.
