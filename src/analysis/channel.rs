@@ -16,7 +16,7 @@ use super::axis::ThesisAxis;
 use super::curve::{Curve, CurvePt};
 use super::trend::Pt;
 use super::{round_sig, Estimate, Outcome, Part};
-use crate::observe::result::{ChannelBatch, RunResult};
+use crate::observe::result::{ChannelBatch, ChannelSums, RunResult};
 use crate::observe::stats::{batch_means, MeanErr};
 use crate::scenes::{RunConfig, SceneConfig};
 
@@ -330,13 +330,16 @@ fn scalar(batches: &[BatchProfile], f: impl Fn(&BatchProfile) -> f64) -> MeanErr
     batch_means(&vals)
 }
 
-/// Derive every chapter-2 observable of a channel run (see [`ChannelStats`]).
-pub fn analyse(config: &RunConfig, result: &RunResult) -> Result<ChannelStats> {
+/// The geometry of a channel run and its bin sums; an error for any other run or one
+/// without bin sums.
+fn geometry_and_sums<'a>(
+    config: &RunConfig,
+    result: &'a RunResult,
+) -> Result<(Geometry, &'a ChannelSums)> {
     let SceneConfig::Channel2d {
         n,
         width,
         length,
-        beta_w,
         g,
         ..
     } = config.scene
@@ -347,11 +350,25 @@ pub fn analyse(config: &RunConfig, result: &RunResult) -> Result<ChannelStats> {
         .channel
         .as_ref()
         .context("channel run has no bin sums (observe.channel_bins unset)")?;
-    let geo = Geometry {
-        width,
-        length,
-        n,
-        g,
+    Ok((
+        Geometry {
+            width,
+            length,
+            n,
+            g,
+        },
+        sums,
+    ))
+}
+
+/// Derive every chapter-2 observable of a channel run (see [`ChannelStats`]).
+pub fn analyse(config: &RunConfig, result: &RunResult) -> Result<ChannelStats> {
+    let (geo, sums) = geometry_and_sums(config, result)?;
+    let Geometry {
+        width, length, n, ..
+    } = geo;
+    let SceneConfig::Channel2d { beta_w, .. } = config.scene else {
+        unreachable!("geometry_and_sums accepts channel2d runs only");
     };
     let nu_av = config.scene.nu_av();
     let batches: Vec<BatchProfile> = sums
@@ -567,26 +584,7 @@ pub fn kn_sweep_curve<'a, R: AsRef<ChannelStats> + 'a, E: Into<Estimate>>(
 /// with |y| <= `half` W, then batch means of that average, so the correlation of neighbouring
 /// bins is in its error (rule 6), which combining bin errors as independent would drop.
 pub fn bulk_n1(config: &RunConfig, result: &RunResult, half: f64) -> Result<MeanErr> {
-    let SceneConfig::Channel2d {
-        n,
-        width,
-        length,
-        g,
-        ..
-    } = config.scene
-    else {
-        bail!("not a channel2d run: {:?}", config.scene);
-    };
-    let sums = result
-        .channel
-        .as_ref()
-        .context("channel run has no bin sums (observe.channel_bins unset)")?;
-    let geo = Geometry {
-        width,
-        length,
-        n,
-        g,
-    };
+    let (geo, sums) = geometry_and_sums(config, result)?;
     Ok(bulk_n1_of(&sums.batches, &geo, half))
 }
 
