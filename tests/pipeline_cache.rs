@@ -106,7 +106,11 @@ fn results_are_byte_identical_for_one_and_two_jobs() {
     let one = pipeline::execute(&plan, &fake_run, &opts(&a, 1)).unwrap();
     let two = pipeline::execute(&plan, &fake_run, &opts(&b, 2)).unwrap();
     let (ta, tb) = (tree(&a), tree(&b));
-    assert_eq!(ta.len(), plan.runs.len());
+    assert_eq!(
+        ta.len(),
+        2 * plan.runs.len(),
+        "one run file and one timing sidecar per run"
+    );
     assert!(
         ta == tb,
         "result files differ between --jobs 1 and --jobs 2"

@@ -8,7 +8,6 @@ mod common;
 use std::path::Path;
 use std::process::{Command, Output};
 
-use grainflow::pipeline::Run;
 use grainflow::registry::REGISTRY;
 use grainflow::report::verdicts::VerdictFile;
 
@@ -26,15 +25,6 @@ fn grainflow(dir: &Path, args: &[&str]) -> Output {
         String::from_utf8_lossy(&out.stderr)
     );
     out
-}
-
-/// A cached run with timing (the only non-deterministic numbers) zeroed.
-fn physics(bytes: &[u8]) -> Run {
-    let mut run: Run = ron::from_str(std::str::from_utf8(bytes).unwrap()).unwrap();
-    run.cpu_seconds = 0.0;
-    run.result.counters.cpu_seconds = 0.0;
-    run.result.counters.collisions_per_second = 0.0;
-    run
 }
 
 #[test]
@@ -96,14 +86,15 @@ fn report_rerun_jobs_and_show() {
             "--quiet",
         ],
     );
-    let runs_b = tree(&b.join("results/runs"));
+    // Run files are byte-identical (their timings live in the sidecars beside them).
+    let all_b = tree(&b.join("results/runs"));
+    let timing = |name: &std::path::Path| name.to_string_lossy().ends_with(".timing.ron");
+    let runs_b: Vec<_> = all_b.iter().filter(|(name, _)| !timing(name)).collect();
     assert_eq!(runs_b.len(), 7);
-    for (name, bytes) in &runs_b {
+    assert_eq!(all_b.len(), 14, "one timing sidecar per run file");
+    for (name, bytes) in runs_b {
         let in_a = std::fs::read(a.join("results/runs").join(name)).unwrap();
-        assert!(
-            physics(bytes) == physics(&in_a),
-            "{name:?} differs between --jobs 1 and 2"
-        );
+        assert!(*bytes == in_a, "{name:?} differs between --jobs 1 and 2");
     }
     // `run` writes no figures (only `report` does, for the report's profile).
     assert!(!b.join("figures").exists(), "run wrote figures");

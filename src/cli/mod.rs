@@ -9,6 +9,7 @@ mod report;
 mod run;
 mod show;
 pub mod sim;
+mod slurm;
 
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -57,6 +58,9 @@ enum Command {
     Sim(crate::cli::sim::SimArgs),
     /// Benchmark the engine.
     Bench(crate::cli::bench::BenchArgs),
+    /// Write (or submit) a Slurm job array computing stages' runs in shards, and a gather job
+    /// writing the report from the cache.
+    Slurm(slurm::SlurmArgs),
 }
 
 /// Which profile, seed and cache to use.
@@ -99,6 +103,7 @@ pub fn main() -> ExitCode {
         Command::Show(a) => show::main(a),
         Command::Sim(a) => sim::main(a),
         Command::Bench(a) => bench::main(a),
+        Command::Slurm(a) => slurm::main(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -142,31 +147,69 @@ struct Outcome {
     reports: Vec<Result<StageReport>>,
 }
 
-/// `outputs`: folders that must be writable before anything is computed, with the option
-/// that chose each.
-fn run_stages(
-    stages: &[&'static dyn AnyStage],
-    p: &ProfileArgs,
-    x: &ExecArgs,
-    outputs: &[(&Path, &str)],
-) -> Result<Outcome> {
+/// Plan `stages` at the profile and seed of `p`.
+fn plan_stages(stages: &[&'static dyn AnyStage], p: &ProfileArgs) -> Result<Plan> {
     let profile = Profile::resolve(&p.profile)?;
-    let plan = pipeline::plan(stages, &registry::ids(), &profile, p.seed)?;
-    let runs = p.results.join("runs");
-    let mut dirs = outputs.to_vec();
-    dirs.push((&runs, "--results"));
-    fsutil::ensure_writable_dirs(&dirs)?;
+    pipeline::plan(stages, &registry::ids(), &profile, p.seed)
+}
+
+/// Execution options from the command line: `--jobs` (default all cores), progress bars
+/// unless `--quiet` or stdout is not a terminal.
+fn options(p: &ProfileArgs, x: &ExecArgs) -> Options {
     let jobs = x.jobs.map(usize::from).unwrap_or_else(|| {
         std::thread::available_parallelism()
             .map(|n| n.get())
             .unwrap_or(1)
     });
-    let opts = Options {
+    Options {
         results_dir: p.results.clone(),
         jobs,
         progress: !x.quiet && std::io::stdout().is_terminal(),
+    }
+}
+
+/// The cached runs of `plan`, or an error naming every run that is not in the cache (a
+/// gather that must not compute).
+fn cached_only(plan: &Plan, results: &Path) -> Result<Executed> {
+    let executed = pipeline::load_cached(plan, results);
+    let missing: Vec<String> = plan
+        .runs
+        .values()
+        .filter(|r| !executed.runs.contains_key(&r.hash))
+        .map(|r| format!("{} ({})", r.hash.short(), r.stages.join(", ")))
+        .collect();
+    anyhow::ensure!(
+        missing.is_empty(),
+        "--no-compute: {} of {} runs at profile {} are not in {}: {}; compute them first (`grainflow run ... --shard i/n` or without --no-compute)",
+        missing.len(),
+        plan.runs.len(),
+        plan.profile.name,
+        results.join("runs").display(),
+        missing.join(", ")
+    );
+    Ok(executed)
+}
+
+/// `outputs`: folders that must be writable before anything is computed, with the option
+/// that chose each. With `no_compute`, nothing is simulated: every run must be cached.
+fn run_stages(
+    stages: &[&'static dyn AnyStage],
+    p: &ProfileArgs,
+    x: &ExecArgs,
+    outputs: &[(&Path, &str)],
+    no_compute: bool,
+) -> Result<Outcome> {
+    let plan = plan_stages(stages, p)?;
+    let profile = &plan.profile;
+    let runs = p.results.join("runs");
+    let mut dirs = outputs.to_vec();
+    dirs.push((&runs, "--results"));
+    fsutil::ensure_writable_dirs(&dirs)?;
+    let executed = if no_compute {
+        cached_only(&plan, &p.results)?
+    } else {
+        pipeline::execute(&plan, &crate::scenes::run, &options(p, x))?
     };
-    let executed = pipeline::execute(&plan, &crate::scenes::run, &opts)?;
     if !x.quiet {
         eprintln!(
             "{} unique runs at profile {}: {} cached, {} computed, {} failed",

@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use anyhow::Result;
 use clap::Args;
 
-use super::{diff, run_stages, shown, ExecArgs, ProfileArgs};
+use super::{diff, run_stages, select_stages, shown, ExecArgs, ProfileArgs};
 use crate::fsutil::write_atomic;
 use crate::registry::REGISTRY;
 use crate::report::verdicts::{self, VerdictFile};
@@ -13,6 +13,9 @@ use crate::report::verdicts::{self, VerdictFile};
 /// Arguments of `grainflow report`.
 #[derive(Debug, Args)]
 pub struct ReportArgs {
+    /// Stage ids to report (default: every stage).
+    #[arg(value_name = "STAGE")]
+    stages: Vec<String>,
     #[command(flatten)]
     profile: ProfileArgs,
     #[command(flatten)]
@@ -27,9 +30,14 @@ pub struct ReportArgs {
     /// With --against: the k of "moved by more than k combined standard errors".
     #[arg(long, default_value_t = diff::DEFAULT_K, value_parser = diff::parse_k)]
     k: f64,
+    /// Compute nothing: write the report from the cache alone, failing (and naming them) if
+    /// any of the stages' runs are missing, as the gather job after sharded runs does.
+    #[arg(long)]
+    no_compute: bool,
 }
 
-/// Run every stage, write `figures/`, `REPORT.md` and `verdicts/<profile>.ron` into `--out`.
+/// Run every stage (or the ones named), write `figures/`, `REPORT.md` and
+/// `verdicts/<profile>.ron` into `--out`.
 pub fn main(args: ReportArgs) -> Result<()> {
     let base = match &args.against {
         Some(r) => Some(diff::committed(r, &args.profile.profile)?),
@@ -40,7 +48,18 @@ pub fn main(args: ReportArgs) -> Result<()> {
         (figures.as_path(), "--out"),
         (verdict_dir.as_path(), "--out"),
     ];
-    let mut outcome = run_stages(&REGISTRY, &args.profile, &args.exec, &outputs)?;
+    let stages = if args.stages.is_empty() {
+        REGISTRY.to_vec()
+    } else {
+        select_stages(&args.stages)?
+    };
+    let mut outcome = run_stages(
+        &stages,
+        &args.profile,
+        &args.exec,
+        &outputs,
+        args.no_compute,
+    )?;
     for report in &mut outcome.reports {
         if let Ok(r) = report {
             if let Err(e) = crate::report::write_figures(r, &args.out) {

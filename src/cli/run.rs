@@ -1,9 +1,12 @@
-//! `grainflow run <stage>... | all`: compute and judge, writing only the run cache.
+//! `grainflow run <stage>... | all`: compute and judge, writing only the run cache; with
+//! `--shard i/n`, compute one shard of the stages' runs and judge nothing.
 
 use anyhow::Result;
 use clap::Args;
 
-use super::{run_stages, select_stages, ExecArgs, ProfileArgs};
+use super::{options, plan_stages, run_stages, select_stages, ExecArgs, ProfileArgs};
+use crate::fsutil;
+use crate::pipeline::{self, Shard};
 
 /// Arguments of `grainflow run`.
 #[derive(Debug, Args)]
@@ -15,13 +18,58 @@ pub struct RunArgs {
     profile: ProfileArgs,
     #[command(flatten)]
     exec: ExecArgs,
+    /// Compute only shard i of n of the stages' unique runs (balanced by estimated cost, the
+    /// same split in every process), skipping those already cached, and judge nothing: gather
+    /// with `grainflow report --no-compute` once every shard has finished. Shards may share
+    /// one results folder.
+    #[arg(long, value_name = "I/N")]
+    shard: Option<Shard>,
 }
 
 /// Compute the stages' missing runs, analyse them, print verdicts. Writes no figures: those
 /// are written by `grainflow report` only, so the report's figures are always of its profile.
 pub fn main(args: RunArgs) -> Result<()> {
     let stages = select_stages(&args.stages)?;
-    let outcome = run_stages(&stages, &args.profile, &args.exec, &[])?;
+    if let Some(shard) = args.shard {
+        return run_shard(&stages, &args, shard);
+    }
+    let outcome = run_stages(&stages, &args.profile, &args.exec, &[], false)?;
     outcome.print_summary();
     outcome.status()
+}
+
+/// Compute one shard's runs into the cache.
+fn run_shard(
+    stages: &[&'static dyn crate::pipeline::AnyStage],
+    args: &RunArgs,
+    shard: Shard,
+) -> Result<()> {
+    let full = plan_stages(stages, &args.profile)?;
+    let plan = full.shard(shard);
+    let runs = args.profile.results.join("runs");
+    fsutil::ensure_writable_dirs(&[(&runs, "--results")])?;
+    let executed = pipeline::execute(
+        &plan,
+        &crate::scenes::run,
+        &options(&args.profile, &args.exec),
+    )?;
+    let (_, est) = plan.estimated_cost();
+    println!(
+        "shard {shard}: {} of {} unique runs at profile {} (estimated {est:.0} CPU s): {} cached, {} computed, {} failed",
+        plan.runs.len(),
+        full.runs.len(),
+        plan.profile.name,
+        executed.runs.len() - executed.computed.len(),
+        executed.computed.len(),
+        executed.failures.len()
+    );
+    for (hash, e) in &executed.failures {
+        println!("run {} failed: {e}", hash.short());
+    }
+    anyhow::ensure!(
+        executed.failures.is_empty(),
+        "{} runs of shard {shard} failed (see above)",
+        executed.failures.len()
+    );
+    Ok(())
 }

@@ -16,7 +16,16 @@ pub trait Walls<const D: usize>: Send {
     fn predict<S: Streaming<D>>(&self, stream: &S, r: &Vect<D>, v: &Vect<D>) -> (f64, u8);
     /// Apply the wall rule of `wall` to a particle at contact.
     fn collide(&mut self, wall: u8, r: &mut Vect<D>, v: &mut Vect<D>, rng: &mut EngineRng);
+    /// Whether a centre at `r` lies beyond a contact surface by more than [`OUTSIDE_SLACK`]:
+    /// a particle the walls let through (checked at snapshots, never in the event loop).
+    fn outside(&self, _r: &Vect<D>) -> bool {
+        false
+    }
 }
+
+/// Distance beyond a contact surface, in d, before a centre counts as outside the walls:
+/// far above the round-off of a contact position, far below any real escape.
+pub const OUTSIDE_SLACK: f64 = 1e-9;
 
 /// Fully periodic systems.
 #[derive(Clone, Copy, Debug, Default)]
@@ -52,6 +61,10 @@ impl Walls<2> for ChannelWalls {
     }
 
     #[inline(always)]
+    fn outside(&self, r: &Vect<2>) -> bool {
+        r[1].abs() > self.y_contact + OUTSIDE_SLACK
+    }
+
     fn collide(&mut self, wall: u8, r: &mut Vect<2>, v: &mut Vect<2>, _: &mut EngineRng) {
         r[1] = if wall == 1 {
             self.y_contact
@@ -144,6 +157,16 @@ impl<const D: usize> Walls<D> for RadialWalls {
             }
         }
         best
+    }
+
+    fn outside(&self, r: &Vect<D>) -> bool {
+        let rho = r[0].hypot(r[1]);
+        let radial = rho < self.a - OUTSIDE_SLACK || rho > self.b + OUTSIDE_SLACK;
+        let axial = D == 3
+            && self
+                .ends
+                .is_some_and(|(lo, hi)| r[2] < lo - OUTSIDE_SLACK || r[2] > hi + OUTSIDE_SLACK);
+        radial || axial
     }
 
     fn collide(&mut self, wall: u8, r: &mut Vect<D>, v: &mut Vect<D>, rng: &mut EngineRng) {

@@ -4,8 +4,10 @@
 
 use serde::{Deserialize, Serialize};
 
-/// Bump when the meaning or layout of a result changes, or the engine changes the physics of
-/// a run (the driver, placement, initial state); part of every run's cache key.
+/// Bump when the meaning or layout of a result changes incompatibly, or the engine changes the
+/// physics of a run (the driver, placement, initial state); part of every run's cache key and
+/// of its seed. A new optional observable is not such a change: its field carries
+/// `#[serde(default)]`, so results keep their format, and runs their seeds.
 pub const RESULT_FORMAT_VERSION: u32 = 4;
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -24,6 +26,31 @@ pub struct RunResult {
     pub spectrum: Option<SpectrumSums>,
     pub radial: Option<RadialSums>,
     pub intervals: Option<IntervalHistogram>,
+    /// The collapse that ended the run, for runs that record it
+    /// ([`crate::scenes::ObserveConfig::collapse`]); such a run's other fields describe the
+    /// system up to that moment.
+    #[serde(default)]
+    pub collapse: Option<CollapseRecord>,
+    /// The checks of a hand-placed run ([`crate::scenes::SceneConfig::Placed2d`]).
+    #[serde(default)]
+    pub placed: Option<PlacedChecks>,
+}
+
+/// An inelastic collapse the engine detected: collisions at intervals below 1e-12 piling up.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct CollapseRecord {
+    pub time: f64,
+    pub collisions: u64,
+    pub why: String,
+}
+
+/// What a hand-placed run measured at its synchronised checks.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PlacedChecks {
+    /// Smallest centre distance (minimum image) of any pair at any check, in d.
+    pub closest_approach: f64,
+    /// Velocities at `t_end`.
+    pub v_final: Vec<[f64; 2]>,
 }
 
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
@@ -40,6 +67,10 @@ pub struct Counters {
     pub tc_activations: u64,
     /// Pairs found overlapping (r < d (1 - 1e-9)) at sampled times.
     pub overlaps: u64,
+    /// Particle centres found beyond a wall's contact surface (by more than 1e-9 d) at
+    /// sampled times: particles a wall let through.
+    #[serde(default)]
+    pub outside_walls: u64,
     /// Smallest time between two successive collisions of one particle.
     pub min_collision_interval: f64,
     pub sim_time: f64,

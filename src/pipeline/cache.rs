@@ -1,7 +1,13 @@
 //! The result cache: one RON file per run under `<results>/runs/`, named by run hash and
-//! master seed, holding provenance, the configuration and the result. Files are written
-//! atomically; a file that does not parse or whose configuration and recorded source hash do
-//! not key it as its name says is reported and treated as missing, so it is recomputed.
+//! master seed, holding provenance, the configuration and the result. The run's timings (CPU
+//! seconds and collision rates, which no two computations share) sit in a sidecar file beside
+//! it (`<name>.timing.ron`), so the run file itself is byte-identical wherever and however the
+//! run was computed: any thread count, shard, cluster task or resume. Files are written
+//! atomically, so concurrent writers sharing one cache folder never leave a partial file, and
+//! two writers storing the same run write the same bytes. A run file that does not parse or
+//! whose configuration and recorded source hash do not key it as its name says is reported
+//! and treated as missing, so it is recomputed; a missing or unreadable sidecar only leaves
+//! the timings unknown (zero).
 
 use std::fs;
 use std::path::{Path, PathBuf};
@@ -26,12 +32,42 @@ pub struct Run {
     pub seed: u64,
     /// Commit, dirty flag, source hash and engine version of the binary that computed it.
     pub source: SourceState,
-    /// CPU seconds the engine reported.
-    pub cpu_seconds: f64,
+    /// How long it took (stored in the sidecar file, not in the run file).
+    #[serde(skip)]
+    pub timing: Timing,
     /// What was simulated.
     pub config: RunConfig,
     /// What came out.
     pub result: RunResult,
+}
+
+/// A run's timings: machine-dependent, so kept apart from its result.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Timing {
+    /// CPU seconds the engine reported for the whole run.
+    pub cpu_seconds: f64,
+    /// Pair collisions per CPU second over the sampling window.
+    pub collisions_per_second: f64,
+}
+
+impl Run {
+    /// The run with its timings taken out of the result (the form stored in the run file).
+    fn without_timing(&self) -> Run {
+        let mut bare = self.clone();
+        bare.result.counters.cpu_seconds = 0.0;
+        bare.result.counters.collisions_per_second = 0.0;
+        bare.timing = Timing::default();
+        bare
+    }
+
+    /// Put timings back into the run and its result's counters.
+    fn with_timing(mut self, timing: Timing) -> Run {
+        self.result.counters.cpu_seconds = timing.cpu_seconds;
+        self.result.counters.collisions_per_second = timing.collisions_per_second;
+        self.timing = timing;
+        self
+    }
 }
 
 /// What looking a run up in the cache found.
@@ -68,6 +104,25 @@ impl Cache {
         self.dir.join(format!("{hash}-seed{master_seed}.ron"))
     }
 
+    /// Timing sidecar of the run file for `hash` at `master_seed`.
+    pub fn timing_path(&self, hash: &RunHash, master_seed: u64) -> PathBuf {
+        self.dir
+            .join(format!("{hash}-seed{master_seed}.timing.ron"))
+    }
+
+    /// The timings stored beside a run file, or zeros when there are none to read.
+    fn timing(&self, hash: &RunHash, master_seed: u64) -> Timing {
+        fs::read_to_string(self.timing_path(hash, master_seed))
+            .ok()
+            .and_then(|t| ron::from_str(&t).ok())
+            .unwrap_or_default()
+    }
+
+    /// Whether a run file exists (without reading it).
+    pub fn contains(&self, hash: &RunHash, master_seed: u64) -> bool {
+        self.path(hash, master_seed).is_file()
+    }
+
     /// Look a run up, checking that the file parses and matches its key.
     pub fn lookup(&self, hash: &RunHash, master_seed: u64) -> Lookup {
         let path = self.path(hash, master_seed);
@@ -77,21 +132,27 @@ impl Cache {
             Err(e) => return Lookup::Corrupt(format!("cannot read: {e}")),
         };
         match parse_checked(&text, hash, master_seed) {
-            Ok(run) => Lookup::Hit(Box::new(run)),
+            Ok(run) => Lookup::Hit(Box::new(run.with_timing(self.timing(hash, master_seed)))),
             Err(e) => Lookup::Corrupt(format!("{e:#}")),
         }
     }
 
-    /// Store a run atomically and return it as read back from its serialised form, so a
-    /// freshly computed run and a cached one are bit-identical inputs to the stages.
+    /// Store a run atomically (its timings in the sidecar, written first, so a run file never
+    /// lacks the sidecar it was computed with) and return it as read back from its serialised
+    /// form, so a freshly computed run and a cached one are bit-identical inputs to the stages.
     pub fn store(&self, run: &Run) -> Result<Run> {
         fs::create_dir_all(&self.dir)
             .with_context(|| format!("creating {}", self.dir.display()))?;
-        let text = serialise(run)?;
+        let text = serialise(&run.without_timing())?;
         let back = parse_checked(&text, &run.hash, run.master_seed)
             .context("re-reading a freshly serialised run")?;
+        let timing = ron::ser::to_string(&run.timing).context("serialising run timing")?;
+        write_atomic(
+            &self.timing_path(&run.hash, run.master_seed),
+            format!("{timing}\n").as_bytes(),
+        )?;
         write_atomic(&self.path(&run.hash, run.master_seed), text.as_bytes())?;
-        Ok(back)
+        Ok(back.with_timing(run.timing))
     }
 }
 

@@ -13,7 +13,7 @@ use rayon::prelude::*;
 use super::{
     estimated_cpu_seconds, Cache, Executed, Lookup, Options, Plan, PlannedRun, Runner, SourceState,
 };
-use crate::pipeline::Run;
+use crate::pipeline::{Run, Timing};
 
 /// Progress resolution: positions per run.
 const TICKS: u64 = 1000;
@@ -133,7 +133,10 @@ fn compute(
         master_seed,
         seed: planned.seed,
         source: source.clone(),
-        cpu_seconds: result.counters.cpu_seconds,
+        timing: Timing {
+            cpu_seconds: result.counters.cpu_seconds,
+            collisions_per_second: result.counters.collisions_per_second,
+        },
         config: planned.config.clone(),
         result,
     };

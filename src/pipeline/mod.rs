@@ -16,6 +16,7 @@ mod exec;
 pub mod key;
 pub mod profile;
 pub mod provenance;
+mod shard;
 pub mod source_hash;
 mod stage;
 
@@ -26,13 +27,14 @@ use std::sync::Arc;
 use anyhow::{Context, Result};
 use serde::Serialize;
 
-pub use cache::{Cache, Lookup, Run};
+pub use cache::{Cache, Lookup, Run, Timing};
 pub use config::{load_run_config, parse_run_config};
 pub use error::{is_user_error, UserError};
 pub use exec::{execute, load_cached};
 pub use key::{engine_version, ConfigHash, RunHash, SOURCE_HASH};
 pub use profile::Profile;
 pub use provenance::SourceState;
+pub use shard::{partition, shard_costs, Shard};
 pub use stage::{AnyStage, Scene, StageOutput};
 
 use crate::analysis::{ClaimSpec, Key, Keyed, Verdict};
@@ -96,7 +98,7 @@ const RATES: [(&str, f64); 5] = [
 /// The assumed rate for a scene, from the table `RATES`.
 pub fn assumed_collisions_per_second(scene: &SceneConfig) -> f64 {
     let row = match scene {
-        SceneConfig::Box { dim: 2, .. } => 0,
+        SceneConfig::Box { dim: 2, .. } | SceneConfig::Placed2d { .. } => 0,
         SceneConfig::Box { .. } => 1,
         SceneConfig::Channel2d { .. } => 2,
         SceneConfig::Annulus2d { .. } => 3,
@@ -360,7 +362,7 @@ pub fn analyse(
         profile: plan.profile.name.clone(),
         runs: unique.len(),
         collisions: unique.iter().map(|r| r.result.counters.collisions).sum(),
-        cpu_seconds: unique.iter().map(|r| r.cpu_seconds).sum(),
+        cpu_seconds: unique.iter().map(|r| r.timing.cpu_seconds).sum(),
     };
     let provenance = Provenance {
         source: source.clone(),
@@ -373,7 +375,7 @@ pub fn analyse(
                 seed: r.seed,
                 computed_at: r.source.describe(),
                 collisions: r.result.counters.collisions,
-                cpu_seconds: r.cpu_seconds,
+                cpu_seconds: r.timing.cpu_seconds,
             })
             .collect(),
     };

@@ -54,6 +54,17 @@ pub enum SceneConfig {
         #[serde(default)]
         quadrant: bool,
     },
+    /// Hand-placed disks in a periodic square of side `side`, positions `r` and velocities
+    /// `v` given, followed to time `t_end` with `checks` synchronised checks of the closest
+    /// pair distance: the engine's round-off cases (grazing and touching pairs). The run ends
+    /// at `t_end`, so its [`RunLength`] must be [`RunLength::NONE`].
+    Placed2d {
+        side: f64,
+        r: Vec<[f64; 2]>,
+        v: Vec<[f64; 2]>,
+        t_end: f64,
+        checks: usize,
+    },
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -103,6 +114,19 @@ pub struct RunLength {
     pub batches: usize,
 }
 
+impl RunLength {
+    /// No transient and no sampling window: the length of a run that ends at its own time
+    /// (a [`SceneConfig::Placed2d`] run).
+    pub const NONE: RunLength = RunLength {
+        transient_cpp: 0.0,
+        detect_plateau: false,
+        max_transient_cpp: 0.0,
+        sample_cpp: 0.0,
+        snapshot_every_cpp: 0.0,
+        batches: 0,
+    };
+}
+
 /// Observables to collect; a stage asks only for what it reports.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, Default)]
 #[serde(deny_unknown_fields, default)]
@@ -120,9 +144,18 @@ pub struct ObserveConfig {
     /// Record every pair-collision interval (time since the particle's previous collision)
     /// into a log-spaced histogram.
     pub collision_intervals: bool,
+    /// Record a detected inelastic collapse as the run's outcome
+    /// ([`crate::observe::result::RunResult::collapse`]), ending the run there, instead of
+    /// failing the run: for runs whose purpose is to show the collapse (the `stiff` stage's
+    /// runs without the TC-rule). Not serialised when off, so other runs keep their hash.
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub collapse: bool,
 }
 
 use super::SimError;
+
+/// Most disks a placed2d scene takes (its checks compare every pair).
+const PLACED_MAX: usize = 64;
 
 fn check(ok: bool, field: &'static str, value: f64, allowed: &'static str) -> Result<(), SimError> {
     if ok && value.is_finite() {
@@ -143,6 +176,18 @@ impl RunConfig {
             check((0.0..0.1).contains(&tol), "dr_tol", tol, "[0, 0.1)")?;
         }
         let l = &self.length;
+        if let SceneConfig::Placed2d { .. } = self.scene {
+            let bare = *l == RunLength::NONE && self.observe == ObserveConfig::default();
+            return if bare {
+                Ok(())
+            } else {
+                Err(SimError::invalid(
+                    "length",
+                    format!("{l:?}, {:?}", self.observe),
+                    "RunLength::NONE and no observables for a placed2d scene (it runs to t_end and records its own checks)",
+                ))
+            };
+        }
         check(
             l.transient_cpp >= 0.0,
             "transient_cpp",
@@ -218,13 +263,16 @@ impl SceneConfig {
             | SceneConfig::Channel2d { n, .. }
             | SceneConfig::Annulus2d { n, .. }
             | SceneConfig::Cylinder3d { n, .. } => n,
+            SceneConfig::Placed2d { ref r, .. } => r.len(),
         }
     }
 
     pub fn dim(&self) -> usize {
         match *self {
             SceneConfig::Box { dim, .. } => dim,
-            SceneConfig::Channel2d { .. } | SceneConfig::Annulus2d { .. } => 2,
+            SceneConfig::Channel2d { .. }
+            | SceneConfig::Annulus2d { .. }
+            | SceneConfig::Placed2d { .. } => 2,
             SceneConfig::Cylinder3d { .. } => 3,
         }
     }
@@ -251,6 +299,7 @@ impl SceneConfig {
                 let sector = if quadrant { 0.25 } else { 1.0 };
                 n as f64 / (6.0 * sector * (r_out * r_out - r_in * r_in) * length)
             }
+            SceneConfig::Placed2d { side, ref r, .. } => PI * r.len() as f64 / (4.0 * side * side),
         }
     }
 
@@ -308,6 +357,43 @@ impl SceneConfig {
                 check(length >= min, "length", length, ">= 5 with periodic ends (five cells of one diameter), >= 2 with reflecting ends")?;
                 check(omega_in.abs() < 1e6, "omega_in", omega_in, "finite")?;
                 check(t_wall > 0.0, "t_wall", t_wall, "> 0")?;
+            }
+            SceneConfig::Placed2d {
+                side,
+                ref r,
+                ref v,
+                t_end,
+                checks,
+            } => {
+                check(
+                    side >= 5.0,
+                    "side",
+                    side,
+                    ">= 5 (five cells of one diameter)",
+                )?;
+                check(
+                    (1..=PLACED_MAX).contains(&r.len()),
+                    "r",
+                    r.len() as f64,
+                    "1 to 64 positions (the checks compare every pair)",
+                )?;
+                check(
+                    v.len() == r.len(),
+                    "v",
+                    v.len() as f64,
+                    "one velocity per position",
+                )?;
+                let inside = r.iter().flatten().all(|x| (0.0..side).contains(x));
+                check(inside, "r", side, "every coordinate in [0, side)")?;
+                let finite = v.iter().flatten().all(|x| x.is_finite());
+                check(finite, "v", v.len() as f64, "finite components")?;
+                check(t_end > 0.0, "t_end", t_end, "> 0")?;
+                check(
+                    (1..=100_000).contains(&checks),
+                    "checks",
+                    checks as f64,
+                    "1 to 1e5",
+                )?;
             }
         }
         let n = self.n();

@@ -10,7 +10,7 @@ use crate::engine::streaming::Streaming;
 use crate::engine::walls::Walls;
 use crate::engine::{Sim, Vect};
 use crate::observe::probe::Probe;
-use crate::observe::result::{Counters, RunResult, Series, Transient};
+use crate::observe::result::{CollapseRecord, Counters, RunResult, Series, Transient};
 use crate::observe::{energy_per_particle, temperature};
 
 /// Whether the E(t) series has reached a plateau: the means of the two halves of its last
@@ -78,131 +78,156 @@ impl Driver<'_> {
         let e0 = sim.energy_per_particle();
         let (mut r_buf, mut v_buf) = (Vec::with_capacity(n), Vec::with_capacity(n));
         let mut series = Series::default();
-        let mut overlaps = 0u64;
+        let (mut overlaps, mut outside) = (0u64, 0u64);
         let cpp = |sim: &Sim<D, S, W>| sim.counters.collisions as f64 / nf;
+        // A detected collapse fails the run, or ends it when the run is there to record one.
         let collapse = |sim: &Sim<D, S, W>| {
-            SimError::Collapse {
+            let record = CollapseRecord {
+                time: sim.time(),
+                collisions: sim.counters.collisions,
+                why: format!(
+                    "{} collisions at intervals below 1e-12 (minimum {:.3e}); enable the TC-rule (--tc)",
+                    sim.counters.tiny_intervals, sim.counters.min_interval
+                ),
+            };
+            if self.cfg.observe.collapse {
+                Ok(record)
+            } else {
+                Err(SimError::Collapse {
+                    time: record.time,
+                    collisions: record.collisions,
+                    why: record.why,
+                })
+            }
+        };
+        let mut collapsed = None;
+        let mut transient = Transient {
+            cpp: 0.0,
             time: sim.time(),
-            collisions: sim.counters.collisions,
-            why: format!(
-                "{} collisions at intervals below 1e-12 (minimum {:.3e}); enable the TC-rule (--tc)",
-                sim.counters.tiny_intervals, sim.counters.min_interval
-            ),
-        }
+            plateau_reached: false,
         };
+        let (mut t_sample0, mut c_sample0, mut e_sample0) = (sim.time(), 0, e0);
+        let (mut t_sum, mut cpu_loop, mut sampled) = (0.0, 0.0, 0usize);
 
-        // Warm-up: measure the collision rate to set the snapshot spacing.
-        probe.set_batch(None);
-        let warm = (0.2 * nf).ceil().max(1.0) as u64;
-        let t_warm_start = sim.time();
-        let mut stop = sim.run_until(f64::INFINITY, warm, &mut probe);
-        if stop == Stop::Collapse {
-            return Err(collapse(&sim));
-        }
-        if stop == Stop::Idle || sim.counters.collisions == 0 {
-            return Err(SimError::invalid(
-                "n",
-                n,
-                "a system whose particles collide (this one never does)",
-            ));
-        }
-        // Cells shaped to the motion: crossings along axis a cost <|v_a|>/w_a, so widths
-        // follow <|v_a|> at fixed volume (the streaming channel gets long, thin cells).
-        let t_now = sim.time();
-        sim.sync(t_now);
-        reshape_cells(&mut sim, n);
-        let rate = |dc: u64, dt: f64| (dc as f64 / dt.max(1e-300)).max(1e-300);
-        let mut dt_snap =
-            len.snapshot_every_cpp * nf / rate(sim.counters.collisions, sim.time() - t_warm_start);
+        'run: {
+            // Warm-up: measure the collision rate to set the snapshot spacing.
+            probe.set_batch(None);
+            let warm = (0.2 * nf).ceil().max(1.0) as u64;
+            let t_warm_start = sim.time();
+            let mut stop = sim.run_until(f64::INFINITY, warm, &mut probe);
+            if stop == Stop::Collapse {
+                collapsed = Some(collapse(&sim)?);
+                break 'run;
+            }
+            if stop == Stop::Idle || sim.counters.collisions == 0 {
+                return Err(SimError::invalid(
+                    "n",
+                    n,
+                    "a system whose particles collide (this one never does)",
+                ));
+            }
+            // Cells shaped to the motion: crossings along axis a cost <|v_a|>/w_a, so widths
+            // follow <|v_a|> at fixed volume (the streaming channel gets long, thin cells).
+            let t_now = sim.time();
+            sim.sync(t_now);
+            reshape_cells(&mut sim, n);
+            let rate = |dc: u64, dt: f64| (dc as f64 / dt.max(1e-300)).max(1e-300);
+            let mut dt_snap = len.snapshot_every_cpp * nf
+                / rate(sim.counters.collisions, sim.time() - t_warm_start);
 
-        let mut snapshot = |sim: &mut Sim<D, S, W>, probe: &mut P, t: f64, series: &mut Series| {
-            sim.sync(t);
-            overlaps += sim.count_overlaps();
-            sim.state_into(&mut r_buf, &mut v_buf);
-            probe.snapshot(&r_buf, &v_buf);
-            series.t.push(sim.time());
-            series.cpp.push(sim.counters.collisions as f64 / nf);
-            series.energy.push(energy_per_particle(&v_buf));
-            series.temperature.push(temperature(&v_buf));
-        };
+            let mut snapshot =
+                |sim: &mut Sim<D, S, W>, probe: &mut P, t: f64, series: &mut Series| {
+                    sim.sync(t);
+                    overlaps += sim.count_overlaps();
+                    sim.state_into(&mut r_buf, &mut v_buf);
+                    outside += r_buf.iter().filter(|p| sim.walls.outside(p)).count() as u64;
+                    probe.snapshot(&r_buf, &v_buf);
+                    series.t.push(sim.time());
+                    series.cpp.push(sim.counters.collisions as f64 / nf);
+                    series.energy.push(energy_per_particle(&v_buf));
+                    series.temperature.push(temperature(&v_buf));
+                };
 
-        // Transient.
-        let mut target = len.transient_cpp;
-        let mut plateau_reached = !len.detect_plateau;
-        loop {
-            while cpp(&sim) < target {
-                let c_before = sim.counters.collisions;
-                let t_next = sim.time() + dt_snap;
+            // Transient.
+            let mut target = len.transient_cpp;
+            let mut plateau_reached = !len.detect_plateau;
+            loop {
+                while cpp(&sim) < target {
+                    let c_before = sim.counters.collisions;
+                    let t_next = sim.time() + dt_snap;
+                    stop = sim.run_until(t_next, u64::MAX, &mut probe);
+                    if stop == Stop::Collapse {
+                        collapsed = Some(collapse(&sim)?);
+                        break 'run;
+                    }
+                    snapshot(&mut sim, &mut probe, t_next, &mut series);
+                    reshape_cells(&mut sim, n);
+                    // Follow the collision rate while the system heats or cools, so transient
+                    // snapshots stay about `snapshot_every_cpp` apart (by at most a factor 4
+                    // per step); the sampling window below uses one fixed spacing.
+                    let dc = sim.counters.collisions - c_before;
+                    if dc > 0 {
+                        let wanted = len.snapshot_every_cpp * nf / rate(dc, dt_snap);
+                        dt_snap = wanted.clamp(0.25 * dt_snap, 4.0 * dt_snap);
+                    }
+                    (self.progress)((cpp(&sim) / total_cpp).min(0.999));
+                }
+                if !len.detect_plateau {
+                    break;
+                }
+                if plateau(&series.energy) {
+                    plateau_reached = true;
+                    break;
+                }
+                if target >= len.max_transient_cpp {
+                    break;
+                }
+                target = (target * 1.25).max(target + 1.0).min(len.max_transient_cpp);
+            }
+            transient = Transient {
+                cpp: cpp(&sim),
+                time: sim.time(),
+                plateau_reached,
+            };
+
+            // Re-measure the rate over the last quarter of the transient series, if any.
+            if series.t.len() >= 4 {
+                let k = series.t.len() * 3 / 4;
+                let dc = (series.cpp[series.t.len() - 1] - series.cpp[k]) * nf;
+                let dt = series.t[series.t.len() - 1] - series.t[k];
+                if dc > 0.0 {
+                    dt_snap = len.snapshot_every_cpp * nf / rate(dc as u64, dt);
+                }
+            }
+
+            // Sampling window: equally spaced snapshots, split evenly into batches.
+            let snapshots = (len.sample_cpp / len.snapshot_every_cpp)
+                .round()
+                .max(len.batches as f64) as usize;
+            t_sample0 = sim.time();
+            c_sample0 = sim.counters.collisions;
+            e_sample0 = sim.energy_per_particle();
+            for k in 0..snapshots {
+                probe.set_batch(Some(k * len.batches / snapshots));
+                let t_next = t_sample0 + (k + 1) as f64 * dt_snap;
+                let t0 = thread_cpu_seconds();
                 stop = sim.run_until(t_next, u64::MAX, &mut probe);
+                cpu_loop += thread_cpu_seconds() - t0;
                 if stop == Stop::Collapse {
-                    return Err(collapse(&sim));
+                    collapsed = Some(collapse(&sim)?);
+                    break 'run;
                 }
                 snapshot(&mut sim, &mut probe, t_next, &mut series);
-                reshape_cells(&mut sim, n);
-                // Follow the collision rate while the system heats or cools, so transient
-                // snapshots stay about `snapshot_every_cpp` apart (by at most a factor 4 per
-                // step); the sampling window below uses one fixed spacing.
-                let dc = sim.counters.collisions - c_before;
-                if dc > 0 {
-                    let wanted = len.snapshot_every_cpp * nf / rate(dc, dt_snap);
-                    dt_snap = wanted.clamp(0.25 * dt_snap, 4.0 * dt_snap);
-                }
+                t_sum += *series.temperature.last().unwrap_or(&0.0);
+                sampled += 1;
                 (self.progress)((cpp(&sim) / total_cpp).min(0.999));
             }
-            if !len.detect_plateau {
-                break;
-            }
-            if plateau(&series.energy) {
-                plateau_reached = true;
-                break;
-            }
-            if target >= len.max_transient_cpp {
-                break;
-            }
-            target = (target * 1.25).max(target + 1.0).min(len.max_transient_cpp);
-        }
-        let transient = Transient {
-            cpp: cpp(&sim),
-            time: sim.time(),
-            plateau_reached,
-        };
-
-        // Re-measure the rate over the last quarter of the transient series, if there is one.
-        if series.t.len() >= 4 {
-            let k = series.t.len() * 3 / 4;
-            let dc = (series.cpp[series.t.len() - 1] - series.cpp[k]) * nf;
-            let dt = series.t[series.t.len() - 1] - series.t[k];
-            if dc > 0.0 {
-                dt_snap = len.snapshot_every_cpp * nf / rate(dc as u64, dt);
-            }
-        }
-
-        // Sampling window: equally spaced snapshots, split evenly into batches.
-        let snapshots = (len.sample_cpp / len.snapshot_every_cpp)
-            .round()
-            .max(len.batches as f64) as usize;
-        let t_sample0 = sim.time();
-        let c_sample0 = sim.counters.collisions;
-        let e_sample0 = sim.energy_per_particle();
-        let mut t_sum = 0.0;
-        let mut cpu_loop = 0.0;
-        for k in 0..snapshots {
-            probe.set_batch(Some(k * len.batches / snapshots));
-            let t_next = t_sample0 + (k + 1) as f64 * dt_snap;
-            let t0 = thread_cpu_seconds();
-            stop = sim.run_until(t_next, u64::MAX, &mut probe);
-            cpu_loop += thread_cpu_seconds() - t0;
-            if stop == Stop::Collapse {
-                return Err(collapse(&sim));
-            }
-            snapshot(&mut sim, &mut probe, t_next, &mut series);
-            t_sum += *series.temperature.last().unwrap_or(&0.0);
-            (self.progress)((cpp(&sim) / total_cpp).min(0.999));
         }
         let sample_time = sim.time() - t_sample0;
         let e_end = sim.energy_per_particle();
         let c = &sim.counters;
         let cpu = thread_cpu_seconds() - start;
+        let last_t = *series.temperature.last().unwrap_or(&0.0);
         let mut result = RunResult {
             counters: Counters {
                 n,
@@ -213,6 +238,7 @@ impl Driver<'_> {
                 events: c.events,
                 tc_activations: c.tc_activations,
                 overlaps,
+                outside_walls: outside,
                 min_collision_interval: if c.min_interval.is_finite() {
                     c.min_interval
                 } else {
@@ -220,12 +246,20 @@ impl Driver<'_> {
                 },
                 sim_time: sim.time(),
                 cpu_seconds: cpu,
-                collisions_per_second: (c.collisions - c_sample0) as f64 / cpu_loop.max(1e-9),
+                collisions_per_second: if sampled > 0 {
+                    (c.collisions - c_sample0) as f64 / cpu_loop.max(1e-9)
+                } else {
+                    0.0
+                },
                 engine_bytes: sim.heap_bytes() as u64,
             },
             transient,
-            temperature: t_sum / snapshots as f64,
-            temperature_final: *series.temperature.last().unwrap_or(&0.0),
+            temperature: if sampled > 0 {
+                t_sum / sampled as f64
+            } else {
+                last_t
+            },
+            temperature_final: last_t,
             energy_drift: self.conservative.then(|| {
                 ((e_end - e0) / e0)
                     .abs()
@@ -237,6 +271,8 @@ impl Driver<'_> {
             spectrum: None,
             radial: None,
             intervals: None,
+            collapse: collapsed,
+            placed: None,
         };
         probe.finish(&mut result, sample_time);
         (self.progress)(1.0);

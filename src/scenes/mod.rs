@@ -5,6 +5,7 @@
 mod config;
 mod driver;
 mod error;
+mod placed;
 pub mod placement;
 
 pub use config::*;
@@ -221,6 +222,13 @@ pub fn run(
                 Both(radial, intervals),
             )
         }
+        SceneConfig::Placed2d {
+            side,
+            ref r,
+            ref v,
+            t_end,
+            checks,
+        } => placed::run(side, r, v, t_end, checks, rule, rng),
     }
 }
 

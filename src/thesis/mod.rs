@@ -6,7 +6,6 @@
 //! share lives in [`crate::analysis`].
 
 pub mod ch2;
-pub mod legacy;
 pub mod validation;
 
 use anyhow::Result;

@@ -92,5 +92,7 @@ pub fn fake_run(
         spectrum: None,
         radial: None,
         intervals: None,
+        collapse: None,
+        placed: None,
     })
 }

@@ -21,15 +21,15 @@ use std::f64::consts::PI;
 use anyhow::{bail, Context, Result};
 use serde::{Deserialize, Serialize};
 
+use crate::analysis::{key, Key, Keyed, RunSet};
 use crate::observe::result::RadialBatch;
 use crate::observe::stats::{batch_means, mean_std, tau_int};
 use crate::pipeline::{Profile, Run};
 use crate::plot::{Figure, Panel, Series, Style};
 use crate::scenes::{CollisionModel, Ends, Init, ObserveConfig, RunConfig, RunLength, SceneConfig};
 use crate::thesis::ch2::channel::{self, channel_run, channel_run_exact, ChannelCommon};
-use crate::thesis::legacy::Ordered;
 use crate::thesis::{
-    fmt_sig, round_sig, ClaimSpec, Estimate, Needs, Outcome, Scene, StageOutput, Verdict,
+    fmt_sig, round_sig, ClaimSpec, Estimate, Needs, Outcome, Scene, Stage, StageOutput, Verdict,
 };
 
 /// Coarse batches for the batch-means error at every cost (the profiles' usual count).
@@ -123,6 +123,16 @@ impl Metric {
             Metric::DeltaT => "K2",
             Metric::Contrast => "K3",
         }
+    }
+    /// The metric's key value.
+    fn key(self) -> Key {
+        key!(
+            metric = match self {
+                Metric::Q => "Q",
+                Metric::DeltaT => "Delta T",
+                Metric::Contrast => "contrast",
+            }
+        )
     }
     fn name(self) -> &'static str {
         match self {
@@ -445,7 +455,7 @@ struct Metrics {
     metrics: Vec<MetricResult>,
 }
 
-impl Ordered for Conv {
+impl Stage for Conv {
     type Params = Params;
 
     fn id(&self) -> &'static str {
@@ -482,25 +492,34 @@ impl Ordered for Conv {
         Ok(p)
     }
 
-    fn runs(&self, p: &Params) -> Result<Vec<RunConfig>> {
+    fn runs(&self, p: &Params) -> Result<RunSet> {
         if p.replicas < 2 || p.batches < 8 * COARSE {
             bail!("conv: replicas >= 2 and batches >= {} needed", 8 * COARSE);
         }
-        let mut v = Vec::new();
+        let mut set = RunSet::new();
         for m in METRICS {
-            v.extend(p.replica_runs(m));
-            v.extend(p.systematic_runs(m));
+            for (r, cfg) in p.replica_runs(m).into_iter().enumerate() {
+                set.push(m.key().with("replica", r as f64), cfg);
+            }
+            for ((name, ..), cfg) in p.others.iter().zip(p.systematic_runs(m)) {
+                set.push(m.key().with("profile", name.as_str()), cfg);
+            }
         }
-        Ok(v)
+        Ok(set)
     }
 
-    fn analyse(&self, p: &Params, runs: &[&Run]) -> Result<StageOutput> {
-        let per_metric = p.replicas + p.others.len();
+    fn analyse(&self, p: &Params, runs: &Keyed<'_, Run>) -> Result<StageOutput> {
         let mut results = Vec::new();
         let mut cpu_curves = Vec::new();
-        for (mi, m) in METRICS.into_iter().enumerate() {
-            let chunk = &runs[mi * per_metric..(mi + 1) * per_metric];
-            let (reps, sys) = chunk.split_at(p.replicas);
+        for m in METRICS {
+            let reps: Vec<&Run> = (0..p.replicas)
+                .map(|r| runs.one(&m.key().with("replica", r as f64)))
+                .collect::<Result<_>>()?;
+            let sys: Vec<&Run> = p
+                .others
+                .iter()
+                .map(|(name, ..)| runs.one(&m.key().with("profile", name.as_str())))
+                .collect::<Result<_>>()?;
             let values: Vec<Vec<f64>> = reps
                 .iter()
                 .map(|r| batch_values(m, r))

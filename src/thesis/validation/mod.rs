@@ -2,7 +2,6 @@
 //! (`box_eos`), numerical stability on stiff and extreme cases (`stiff`), and statistical
 //! error against run time (`conv`).
 
-use super::legacy::Legacy;
 use crate::pipeline::AnyStage;
 
 mod box_eos;
@@ -13,4 +12,4 @@ mod stiff;
 pub static FIRST: &[&dyn AnyStage] = &[&box_eos::BoxEos];
 
 /// The engine checks reported after the thesis chapters.
-pub static LAST: &[&dyn AnyStage] = &[&Legacy(stiff::Stiff), &Legacy(conv::Conv)];
+pub static LAST: &[&dyn AnyStage] = &[&stiff::Stiff, &conv::Conv];

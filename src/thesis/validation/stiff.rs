@@ -2,40 +2,31 @@
 //! cases. Each case is a validation claim: `reproduced` = pass, `not reproduced` = fail, with
 //! its numbers.
 //!
-//! Most cases are ordinary cached runs. Three kinds run inside `analyse` instead, because
-//! their outcome is not a `RunResult` the pipeline could cache:
-//! * runs expected to end in `SimError::Collapse` (the executor records a failed run as a
-//!   stage failure, and failures are not cached), run with `scenes::run` on fixed seeds;
-//! * hand-placed pairs (grazing and touching-after-round-off) and the fast thermal wall, built
-//!   with the engine API as `tests/engine_validation.rs` does, because they inspect particle
-//!   positions at every step, which no observable records;
+//! Every case is a cached run found by its key (`case = "S5"`), judged from its result:
+//! * the runs without the TC-rule that must collapse (S1-S4) record the collapse as their
+//!   outcome ([`ObserveConfig::collapse`]) instead of failing;
+//! * the hand-placed pairs (S14) are `placed2d` runs, which check the closest pair distance
+//!   at synchronised times and keep the final velocities;
+//! * the fast thermal wall (S15) is an annulus2d run whose snapshots count centres found
+//!   outside the walls ([`crate::observe::result::Counters::outside_walls`]).
 //!
-//! All of these are small and deterministic except the speed numbers, which are reported in
-//! the verdict details only. Memory (S16) is the engine's heap footprint recorded in the
-//! cached run (deterministic).
+//! All are small and deterministic except the speed numbers, which are reported in the verdict
+//! details only. Memory (S16) is the engine's heap footprint recorded in the cached run
+//! (deterministic).
 
 use std::f64::consts::PI;
 
-use anyhow::{bail, Result};
+use anyhow::Result;
 use serde::{Deserialize, Serialize};
 
-use crate::engine::cells::CellGrid;
-use crate::engine::pair::PairRule;
-use crate::engine::random::rng_from_seed;
-use crate::engine::streaming::{Free, Streaming};
-use crate::engine::walls::{NoWalls, OuterRule, RadialWalls, Walls};
-use crate::engine::{Sim, Vect};
-use crate::observe::temperature;
+use crate::analysis::{key, Key, Keyed, RunSet};
 use crate::pipeline::{Profile, Run};
 use crate::plot::{Figure, Panel, Series};
-use crate::scenes::placement::{place, velocities, Region};
 use crate::scenes::{
-    self, CollisionModel, Ends, Init, ObserveConfig, OuterWall, RunConfig, RunLength, SceneConfig,
-    SimError,
+    CollisionModel, Ends, Init, ObserveConfig, OuterWall, RunConfig, RunLength, SceneConfig,
 };
 use crate::thesis::ch2::channel::{channel_run_exact, ChannelCommon};
-use crate::thesis::legacy::Ordered;
-use crate::thesis::{fmt_sig, ClaimSpec, Estimate, Outcome, Scene, StageOutput, Verdict};
+use crate::thesis::{fmt_sig, ClaimSpec, Estimate, Outcome, Scene, Stage, StageOutput, Verdict};
 
 /// Relative energy drift allowed in elastic closed systems: each collision conserves energy
 /// to ~1e-16, so even 1e8 collisions of unbiased round-off stay far below this.
@@ -302,204 +293,188 @@ struct Case {
     numbers: serde_json::Value,
 }
 
-/// The no-TC half of a collapse case: `Err(Collapse)` or a completed run with its smallest
-/// collision interval.
-fn without_tc(cfg: &RunConfig) -> (bool, String, serde_json::Value) {
-    match scenes::run(cfg, 7, &|_| {}) {
-        Err(SimError::Collapse {
-            time, collisions, ..
-        }) => (
-            true,
-            format!(
-                "without TC: collapse detected at t = {time:.3e} after {collisions} collisions"
-            ),
-            serde_json::json!({"collapse": true, "collisions": collisions}),
-        ),
-        Err(e) => (
-            false,
-            format!("without TC: unexpected error {e}"),
-            serde_json::json!({"error": e.to_string()}),
-        ),
-        Ok(r) => {
-            let c = &r.counters;
-            let clean = c.min_collision_interval > 1e-12 && c.overlaps == 0;
-            (
-                clean,
-                format!(
-                    "without TC: completed ({} collisions, min interval {:.2e}, {} overlaps)",
-                    c.collisions, c.min_collision_interval, c.overlaps
-                ),
-                serde_json::json!({"collapse": false, "overlaps": c.overlaps}),
-            )
-        }
-    }
+/// A hand-placed round-off case of S14: disks, velocities, tolerance, how long to follow
+/// them, and the pair collisions it must show.
+struct PlacedCase {
+    name: &'static str,
+    r: Vec<[f64; 2]>,
+    v: Vec<[f64; 2]>,
+    dr_tol: Option<f64>,
+    t_end: f64,
+    collisions: u64,
 }
 
-/// Hand-placed two- and three-disk cases in a periodic box of side 12; returns (ok, detail).
-fn round_off_cases(out: &mut Vec<String>) -> bool {
-    let side = 12.0;
-    let build = |r: Vec<Vect<2>>, v: Vec<Vect<2>>, dr_tol: Option<f64>| {
-        let n = r.len();
-        let cells = CellGrid::new(
-            Vect::<2>::zeros(),
-            Vect::<2>::repeat(side),
-            [true; 2],
-            1.5,
-            1.0,
-            n,
-        );
-        Sim::new(
-            r,
-            v,
-            cells,
-            Free,
-            NoWalls,
-            PairRule {
-                e_n: 1.0,
-                tc: 0.0,
-                dr_tol,
-            },
-            rng_from_seed(1),
-        )
+/// Side of the square the S14 pairs sit in.
+const PLACED_SIDE: f64 = 12.0;
+/// Synchronised checks of the closest approach in each S14 run.
+const PLACED_CHECKS: usize = 200;
+/// An approaching pair left overlapping by round-off: separation 1 - 1e-14.
+const ROUND_OFF: f64 = 1e-14;
+
+/// The S14 cases. The strict one (the thesis's check (3.32) with dr_tol = 0 on the
+/// round-off pair) is reported, not judged: it shows why the default has no tolerance.
+fn placed_cases() -> Vec<PlacedCase> {
+    let case = |name, r, v, dr_tol, t_end, collisions| PlacedCase {
+        name,
+        r,
+        v,
+        dr_tol,
+        t_end,
+        collisions,
     };
-    // Step to t_end in small increments, tracking the smallest pair distance seen.
-    let follow = |sim: &mut Sim<2, Free, NoWalls>, t_end: f64| {
-        let mut min_d = f64::INFINITY;
-        let (mut r, mut v) = (Vec::new(), Vec::new());
-        let steps = 200;
-        for k in 1..=steps {
-            let t = t_end * k as f64 / steps as f64;
-            sim.run_until(t, u64::MAX, &mut ());
-            sim.sync(t);
-            sim.state_into(&mut r, &mut v);
-            for i in 0..r.len() {
-                for j in i + 1..r.len() {
-                    min_d = min_d.min(sim.cells.min_image(r[j] - r[i]).norm());
-                }
-            }
-        }
-        (min_d, v)
-    };
-    let v = |x: f64, y: f64| Vect::<2>::new(x, y);
-    let mut ok = true;
-    let mut case = |name: &str, good: bool, text: String| {
-        ok &= good;
-        out.push(format!(
-            "{name}: {text} [{}]",
-            if good { "ok" } else { "FAIL" }
-        ));
-    };
-    // Grazing hit and grazing miss: impact parameter 1 -+ 1e-12 d.
-    for (name, b, expect) in [
-        ("grazing hit", 1.0 - 1e-12, 1),
-        ("grazing miss", 1.0 + 1e-12, 0),
-    ] {
-        let mut sim = build(
-            vec![v(3.0, 6.0), v(6.0, 6.0 + b)],
-            vec![v(1.0, 0.0), v(-1.0, 0.0)],
-            None,
-        );
-        let (min_d, _) = follow(&mut sim, 3.0);
-        let c = sim.counters.collisions;
+    let touching = vec![[5.0, 6.0], [6.0 - ROUND_OFF, 6.0]];
+    let closing = vec![[0.5, 0.0], [-0.5, 0.0]];
+    vec![
+        // Grazing hit and grazing miss: impact parameter 1 -+ 1e-12 d.
         case(
-            name,
-            c == expect && min_d >= 1.0 - 1e-9,
-            format!("{c} collisions (expected {expect}), closest approach {min_d:.15}"),
+            "grazing hit",
+            vec![[3.0, 6.0], [6.0, 6.0 + 1.0 - 1e-12]],
+            vec![[1.0, 0.0], [-1.0, 0.0]],
+            None,
+            3.0,
+            1,
+        ),
+        case(
+            "grazing miss",
+            vec![[3.0, 6.0], [6.0, 6.0 + 1.0 + 1e-12]],
+            vec![[1.0, 0.0], [-1.0, 0.0]],
+            None,
+            3.0,
+            0,
+        ),
+        case(
+            "round-off overlap, approaching",
+            touching.clone(),
+            closing.clone(),
+            None,
+            2.0,
+            1,
+        ),
+        case(
+            "touching, receding",
+            vec![[5.0, 6.0], [6.0, 6.0]],
+            vec![[-0.5, 0.0], [0.5, 0.0]],
+            None,
+            2.0,
+            0,
+        ),
+        // Newton's cradle: A hits the touching pair B-C; B passes the momentum on at once.
+        case(
+            "Newton's cradle",
+            vec![[2.0, 6.0], [4.0, 6.0], [5.0, 6.0]],
+            vec![[1.0, 0.0], [0.0, 0.0], [0.0, 0.0]],
+            None,
+            2.0,
+            2,
+        ),
+        case(
+            "round-off pair with dr_tol = 0 (thesis check)",
+            touching,
+            closing,
+            Some(0.0),
+            0.5,
+            0,
+        ),
+    ]
+}
+
+/// The case the S14 verdict reports without judging.
+const STRICT: &str = "round-off pair with dr_tol = 0 (thesis check)";
+
+impl PlacedCase {
+    fn config(&self) -> RunConfig {
+        RunConfig {
+            scene: SceneConfig::Placed2d {
+                side: PLACED_SIDE,
+                r: self.r.clone(),
+                v: self.v.clone(),
+                t_end: self.t_end,
+                checks: PLACED_CHECKS,
+            },
+            model: model(1.0, 0.0, self.dr_tol, Init::Random),
+            length: RunLength::NONE,
+            observe: ObserveConfig::default(),
+        }
+    }
+
+    /// Whether the run shows what the case requires (exact collision count, closest approach
+    /// never below d (1 - 1e-9) beyond round-off, and the case's final velocities), with the
+    /// line the verdict details show.
+    fn judge(&self, run: &Run) -> (bool, String) {
+        let c = run.result.counters.collisions;
+        let (closest, v) = run
+            .result
+            .placed
+            .as_ref()
+            .map_or((f64::NAN, Vec::new()), |p| {
+                (p.closest_approach, p.v_final.clone())
+            });
+        let text = format!(
+            "{}: {c} collisions (expected {}), closest approach {closest:.15}",
+            self.name, self.collisions
         );
+        let ok = match self.name {
+            "grazing hit" | "grazing miss" => c == self.collisions && closest >= 1.0 - 1e-9,
+            "round-off overlap, approaching" => {
+                c == 1 && closest >= 1.0 - 1e-13 && v.first().is_some_and(|u| u[0] < 0.0)
+            }
+            "touching, receding" => c == 0 && closest >= 1.0 - 1e-15,
+            "Newton's cradle" => {
+                let at_rest = |u: &[f64; 2]| u[0].hypot(u[1]) < 1e-12;
+                let passed = v.len() == 3
+                    && at_rest(&v[0])
+                    && at_rest(&v[1])
+                    && (v[2][0] - 1.0).abs() < 1e-12;
+                c == 2 && passed && closest >= 1.0 - 1e-12
+            }
+            _ => true,
+        };
+        (ok, text)
     }
-    // Approaching pair left overlapping by round-off (separation 1 - 1e-14): collides at once.
-    let touching = || {
-        (
-            vec![v(5.0, 6.0), v(6.0 - 1e-14, 6.0)],
-            vec![v(0.5, 0.0), v(-0.5, 0.0)],
-        )
-    };
-    let (r, vel) = touching();
-    let mut sim = build(r, vel, None);
-    let (min_d, vel) = follow(&mut sim, 2.0);
-    let c = sim.counters.collisions;
-    case(
-        "round-off overlap, approaching",
-        c == 1 && min_d >= 1.0 - 1e-13 && vel[0][0] < 0.0,
-        format!(
-            "{c} collision, closest {min_d:.15}, then v_x = {:.3}",
-            vel[0][0]
-        ),
-    );
-    // Same pair under the thesis's strict check dr_tol = 0: it is not collided (reported).
-    let (r, vel) = touching();
-    let mut strict = build(r, vel, Some(0.0));
-    let (min_strict, _) = follow(&mut strict, 0.5);
-    let strict_line = format!(
-        "same pair with dr_tol = 0 (thesis check): {} collisions, closest {min_strict:.6} (passes through: why the default has no tolerance)",
-        strict.counters.collisions
-    );
-    // Exactly touching, receding: never collides.
-    let mut sim = build(
-        vec![v(5.0, 6.0), v(6.0, 6.0)],
-        vec![v(-0.5, 0.0), v(0.5, 0.0)],
-        None,
-    );
-    let (min_d, _) = follow(&mut sim, 2.0);
-    let c = sim.counters.collisions;
-    case(
-        "touching, receding",
-        c == 0 && min_d >= 1.0 - 1e-15,
-        format!("{c} collisions"),
-    );
-    // Newton's cradle: A hits the touching pair B-C; B passes the momentum on at zero interval.
-    let mut sim = build(
-        vec![v(2.0, 6.0), v(4.0, 6.0), v(5.0, 6.0)],
-        vec![v(1.0, 0.0), v(0.0, 0.0), v(0.0, 0.0)],
-        None,
-    );
-    let (min_d, vel) = follow(&mut sim, 2.0);
-    let c = sim.counters.collisions;
-    let final_ok =
-        vel[0].norm() < 1e-12 && vel[1].norm() < 1e-12 && (vel[2][0] - 1.0).abs() < 1e-12;
-    case(
-        "Newton's cradle",
-        c == 2 && final_ok && min_d >= 1.0 - 1e-12,
-        format!(
-            "{c} collisions, final v_x = ({:.2e}, {:.2e}, {:.6})",
-            vel[0][0], vel[1][0], vel[2][0]
-        ),
-    );
-    out.push(strict_line);
-    ok
 }
 
-/// Run `sim` for `steps` chunks of `per_step` collisions, checking at each sync that every
-/// centre lies within [a, b] of the axis (radial walls) and counting overlaps.
-fn radial_checks<const D: usize, S: Streaming<D>, W: Walls<D>>(
-    sim: &mut Sim<D, S, W>,
-    a: f64,
-    b: f64,
-    steps: usize,
-    per_step: u64,
-) -> (u64, usize, f64) {
-    let (mut r, mut v) = (Vec::new(), Vec::new());
-    let (mut overlaps, mut outside) = (0, 0);
-    let mut t_max: f64 = 0.0;
-    for k in 1..=steps {
-        sim.run_until(f64::INFINITY, per_step * k as u64, &mut ());
-        let t = sim.time();
-        sim.sync(t);
-        overlaps += sim.count_overlaps();
-        sim.state_into(&mut r, &mut v);
-        outside += r
-            .iter()
-            .filter(|p| {
-                let rho = p[0].hypot(p[1]);
-                rho < a - 1e-9 || rho > b + 1e-9
-            })
-            .count();
-        t_max = t_max.max(temperature(&v));
+impl Params {
+    /// The same run without the TC-rule, recording the collapse it is expected to end in.
+    fn without_tc(&self, with_tc: RunConfig) -> RunConfig {
+        let mut cfg = with_tc;
+        cfg.model.tc = 0.0;
+        cfg.observe.collapse = true;
+        cfg
     }
-    (overlaps, outside, t_max)
+
+    /// S15: an annulus whose thermal inner wall moves at 50 thermal speeds, followed for 40
+    /// snapshots of 50 collisions per particle.
+    fn fast_wall(&self) -> RunConfig {
+        let r_in = FAST_WALL_R.0;
+        RunConfig {
+            scene: SceneConfig::Annulus2d {
+                n: FAST_WALL_N,
+                r_in,
+                r_out: FAST_WALL_R.1,
+                omega_in: FAST_WALL / r_in,
+                t_wall: 1.0,
+                outer: OuterWall::Thermal,
+            },
+            model: model(0.9, 1e-9, None, Init::Random),
+            length: length(0.0, 2000.0, 40.0, 4),
+            observe: ObserveConfig {
+                series: true,
+                ..Default::default()
+            },
+        }
+    }
 }
 
-impl Ordered for Stiff {
+/// Radii (R_i, R_o) and particles of the fast-wall annulus.
+const FAST_WALL_R: (f64, f64) = (10.0, 20.0);
+const FAST_WALL_N: usize = 300;
+
+/// A case's key.
+fn case(id: &str) -> Key {
+    key!(case = id)
+}
+
+impl Stage for Stiff {
     type Params = Params;
 
     fn id(&self) -> &'static str {
@@ -523,36 +498,44 @@ impl Ordered for Stiff {
         Ok(p)
     }
 
-    fn runs(&self, p: &Params) -> Result<Vec<RunConfig>> {
-        Ok(vec![
-            p.collapse_box(0.2, 1e-9),
-            p.collapse_box(0.1, 1e-9),
-            p.collapse_channel(0.2, 1e-9),
-            p.collapse_channel(0.1, 1e-9),
-            p.annulus(None),
-            p.annulus(Some(0.0)),
-            p.annulus(Some(1e-8)),
-            box_run(
-                2,
-                p.dense_box_n,
-                0.7,
-                model(0.6, 1e-9, None, Init::Lattice),
-                length(0.0, p.dense_cpp, 20.0, 4),
-            ),
-            p.narrow(),
-            p.wide(),
-            p.slow(),
-            p.elastic(2),
-            p.elastic(3),
-            p.long(),
-            p.big(),
-        ])
+    fn runs(&self, p: &Params) -> Result<RunSet> {
+        let mut set = RunSet::new();
+        let collapse = [
+            ("S1", p.collapse_box(0.2, 1e-9)),
+            ("S2", p.collapse_box(0.1, 1e-9)),
+            ("S3", p.collapse_channel(0.2, 1e-9)),
+            ("S4", p.collapse_channel(0.1, 1e-9)),
+        ];
+        for (id, cfg) in collapse {
+            set.push(case(id).with("tc", "off"), p.without_tc(cfg.clone()));
+            set.push(case(id).with("tc", "on"), cfg);
+        }
+        set.push(case("S5"), p.annulus(None));
+        set.push(case("S6").with("dr_tol", 0.0), p.annulus(Some(0.0)));
+        set.push(case("S6").with("dr_tol", 1e-8), p.annulus(Some(1e-8)));
+        let dense = box_run(
+            2,
+            p.dense_box_n,
+            0.7,
+            model(0.6, 1e-9, None, Init::Lattice),
+            length(0.0, p.dense_cpp, 20.0, 4),
+        );
+        set.push(case("S7"), dense);
+        set.push(case("S8"), p.narrow());
+        set.push(case("S9"), p.wide());
+        set.push(case("S10"), p.slow());
+        set.push(case("S11"), p.elastic(2));
+        set.push(case("S12"), p.elastic(3));
+        set.push(case("S13"), p.long());
+        for c in placed_cases() {
+            set.push(case("S14").with("pair", c.name), c.config());
+        }
+        set.push(case("S15"), p.fast_wall());
+        set.push(case("S16"), p.big());
+        Ok(set)
     }
 
-    fn analyse(&self, p: &Params, runs: &[&Run]) -> Result<StageOutput> {
-        if runs.len() != 15 {
-            bail!("stiff: expected 15 runs, got {}", runs.len());
-        }
+    fn analyse(&self, p: &Params, runs: &Keyed<'_, Run>) -> Result<StageOutput> {
         let mut cases: Vec<(Case, Verdict)> = Vec::new();
         let mut push = |claim: &'static str,
                         ok: bool,
@@ -574,17 +557,30 @@ impl Ordered for Stiff {
                     .detail(detail),
             ));
         };
+        let one = |id: &str| runs.one(&case(id));
         let counters = |r: &Run| r.result.counters.clone();
 
         // S1-S4: collapse with and without the TC-rule.
-        let collapse_cases = [
-            ("S1", p.collapse_box(0.2, 0.0), runs[0]),
-            ("S2", p.collapse_box(0.1, 0.0), runs[1]),
-            ("S3", p.collapse_channel(0.2, 0.0), runs[2]),
-            ("S4", p.collapse_channel(0.1, 0.0), runs[3]),
-        ];
-        for (claim, no_tc, with_tc) in collapse_cases {
-            let (ok_no, text_no, json_no) = without_tc(&no_tc);
+        for claim in ["S1", "S2", "S3", "S4"] {
+            let no_tc = runs.one(&case(claim).with("tc", "off"))?;
+            let with_tc = runs.one(&case(claim).with("tc", "on"))?;
+            let n = counters(no_tc);
+            let (ok_no, text_no) = match &no_tc.result.collapse {
+                Some(c) => (
+                    true,
+                    format!(
+                        "without TC: collapse detected at t = {:.3e} after {} collisions",
+                        c.time, c.collisions
+                    ),
+                ),
+                None => (
+                    n.min_collision_interval > 1e-12 && n.overlaps == 0,
+                    format!(
+                        "without TC: completed ({} collisions, min interval {:.2e}, {} overlaps)",
+                        n.collisions, n.min_collision_interval, n.overlaps
+                    ),
+                ),
+            };
             let c = counters(with_tc);
             let ok_tc = c.overlaps == 0 && with_tc.result.temperature.is_finite();
             push(
@@ -592,17 +588,23 @@ impl Ordered for Stiff {
                 ok_no && ok_tc,
                 "TC activations in the run with the TC-rule",
                 c.tc_activations as f64,
-                "without TC: Err(Collapse) (or a clean completed run); with TC (t_c = 1e-9): completes, zero overlaps, finite T",
+                "without TC: the run ends in a detected collapse (or completes cleanly); with TC (t_c = 1e-9): completes, zero overlaps, finite T",
                 format!(
                     "{text_no}; with TC: {} collisions, {} TC activations, min interval {:.2e}, {} overlaps, T = {}",
                     c.collisions, c.tc_activations, c.min_collision_interval, c.overlaps, fmt_sig(with_tc.result.temperature, 3)
                 ),
-                serde_json::json!({"without_tc": json_no, "tc_activations_positive": c.tc_activations > 0, "overlaps": c.overlaps}),
+                serde_json::json!({
+                    "without_tc": {"collapse": no_tc.result.collapse.is_some(), "overlaps": n.overlaps},
+                    "tc_activations_positive": c.tc_activations > 0,
+                    "overlaps": c.overlaps,
+                }),
             );
         }
 
         // S5-S7: dense packings.
-        let (d0, d_strict, d_tol) = (counters(runs[4]), counters(runs[5]), counters(runs[6]));
+        let d0 = counters(one("S5")?);
+        let d_strict = counters(runs.one(&case("S6").with("dr_tol", 0.0))?);
+        let d_tol = counters(runs.one(&case("S6").with("dr_tol", 1e-8))?);
         push(
             "S5",
             d0.overlaps == 0,
@@ -627,7 +629,8 @@ impl Ordered for Stiff {
             ),
             serde_json::json!({"overlaps_dr_tol_0": d_strict.overlaps, "overlaps_dr_tol_1e-8": d_tol.overlaps}),
         );
-        let db = counters(runs[7]);
+        let dense = one("S7")?;
+        let db = counters(dense);
         push(
             "S7",
             db.overlaps == 0,
@@ -639,35 +642,39 @@ impl Ordered for Stiff {
                 db.n,
                 db.collisions,
                 db.tc_activations,
-                fmt_sig(runs[7].result.temperature_final, 3)
+                fmt_sig(dense.result.temperature_final, 3)
             ),
             serde_json::json!({"overlaps": db.overlaps}),
         );
 
         // S8-S10: Kn extremes and slow approach.
-        let nr = counters(runs[8]);
-        let ok8 = nr.overlaps == 0 && runs[8].result.temperature.is_finite();
+        let narrow = one("S8")?;
+        let nr = counters(narrow);
+        let ok8 =
+            nr.overlaps == 0 && nr.outside_walls == 0 && narrow.result.temperature.is_finite();
         push(
             "S8",
             ok8,
             "wall collisions per pair collision",
             nr.wall_collisions as f64 / nr.collisions.max(1) as f64,
-            "completes, zero overlaps, finite T",
+            "completes, zero overlaps, no centre outside the walls, finite T",
             format!(
-                "{} pair and {} wall collisions, T = {}",
+                "{} pair and {} wall collisions, {} centres outside the walls, T = {}",
                 nr.collisions,
                 nr.wall_collisions,
-                fmt_sig(runs[8].result.temperature, 3)
+                nr.outside_walls,
+                fmt_sig(narrow.result.temperature, 3)
             ),
-            serde_json::json!({"overlaps": nr.overlaps, "mostly_walls": nr.wall_collisions > nr.collisions}),
+            serde_json::json!({"overlaps": nr.overlaps, "outside_walls": nr.outside_walls, "mostly_walls": nr.wall_collisions > nr.collisions}),
         );
-        let wd = counters(runs[9]);
-        let plateau9 = runs[9].result.transient.plateau_reached;
-        push("S9", wd.overlaps == 0 && runs[9].result.temperature.is_finite(), "collisions per CPU second (sampling)", wd.collisions_per_second,
-            "completes, zero overlaps, finite T; plateau flag reported (a few cpp cannot be a steady state)",
-            format!("N = {}, {} collisions, {:.1} CPU s, plateau reached: {plateau9} after {} cpp", wd.n, wd.collisions, wd.cpu_seconds, fmt_sig(runs[9].result.transient.cpp, 3)),
-            serde_json::json!({"overlaps": wd.overlaps, "plateau_reached": plateau9}));
-        let sl = &runs[10].result.transient;
+        let wide = one("S9")?;
+        let wd = counters(wide);
+        let plateau9 = wide.result.transient.plateau_reached;
+        push("S9", wd.overlaps == 0 && wd.outside_walls == 0 && wide.result.temperature.is_finite(), "collisions per CPU second (sampling)", wd.collisions_per_second,
+            "completes, zero overlaps, no centre outside the walls, finite T; plateau flag reported (a few cpp cannot be a steady state)",
+            format!("N = {}, {} collisions, {:.1} CPU s, plateau reached: {plateau9} after {} cpp", wd.n, wd.collisions, wd.cpu_seconds, fmt_sig(wide.result.transient.cpp, 3)),
+            serde_json::json!({"overlaps": wd.overlaps, "outside_walls": wd.outside_walls, "plateau_reached": plateau9}));
+        let sl = &one("S10")?.result.transient;
         push(
             "S10",
             sl.plateau_reached,
@@ -684,7 +691,8 @@ impl Ordered for Stiff {
         );
 
         // S11-S13: elastic closed systems and the long run.
-        for (claim, run) in [("S11", runs[11]), ("S12", runs[12])] {
+        for claim in ["S11", "S12"] {
+            let run = one(claim)?;
             let c = counters(run);
             let drift = run.result.energy_drift.unwrap_or(f64::NAN);
             push(
@@ -700,74 +708,53 @@ impl Ordered for Stiff {
                 serde_json::json!({"collisions_at_least": c.collisions >= p.elastic_collisions as u64, "drift_ok": drift < DRIFT_LIMIT, "overlaps": c.overlaps}),
             );
         }
-        let lr = counters(runs[13]);
-        let drift = runs[13].result.energy_drift.unwrap_or(f64::NAN);
+        let long = one("S13")?;
+        let lr = counters(long);
+        let drift = long.result.energy_drift.unwrap_or(f64::NAN);
         push("S13", lr.sim_time > p.long_time && drift < DRIFT_LIMIT && lr.overlaps == 0, "final simulated time", lr.sim_time,
             "sim_time > long_time, drift < 1e-10, zero overlaps (the clock is rebased at every snapshot)",
             format!("t = {:.3e}, {} collisions, drift {drift:.2e}, {} overlaps", lr.sim_time, lr.collisions, lr.overlaps),
             serde_json::json!({"past_long_time": lr.sim_time > p.long_time, "drift_ok": drift < DRIFT_LIMIT, "overlaps": lr.overlaps}));
 
         // S14: hand-placed pairs.
-        let mut lines = Vec::new();
-        let ok14 = round_off_cases(&mut lines);
+        let (mut ok14, mut passed, mut lines, mut strict) = (true, 0, Vec::new(), String::new());
+        for c in placed_cases() {
+            let run = runs.one(&case("S14").with("pair", c.name))?;
+            let (ok, text) = c.judge(run);
+            if c.name == STRICT {
+                strict = format!("{text} (passes through: why the default has no tolerance)");
+                continue;
+            }
+            ok14 &= ok;
+            passed += ok as usize;
+            lines.push(format!("{text} [{}]", if ok { "ok" } else { "FAIL" }));
+        }
+        let judged = lines.len();
+        lines.push(strict);
         push(
             "S14",
             ok14,
             "cases passed",
-            lines.iter().filter(|l| l.ends_with("[ok]")).count() as f64,
-            "exact collision counts, closest approach >= d (1 - 1e-9), exact momentum transfer",
+            passed as f64,
+            "exact collision counts, closest approach >= d (1 - 1e-9) at 200 checks, exact momentum transfer",
             lines.join("; "),
-            serde_json::json!({"cases": lines.len()}),
+            serde_json::json!({"cases": judged, "passed": passed}),
         );
 
-        // S15: fast thermal inner wall, built directly so positions can be checked.
-        let (r_in, r_out, n) = (10.0, 20.0, 300);
-        let walls = RadialWalls {
-            r_in,
-            r_out,
-            a: r_in + 0.5,
-            b: r_out - 0.5,
-            omega_in: FAST_WALL / r_in,
-            t_wall: 1.0,
-            outer: OuterRule::Thermal,
-            ends: None,
-        };
-        let (a, b) = (walls.a, walls.b);
-        let lo = Vect::<2>::new(-b, -b);
-        let len = Vect::<2>::new(2.0 * b, 2.0 * b);
-        let inside = move |q: &Vect<2>| (a * a..=b * b).contains(&(q[0] * q[0] + q[1] * q[1]));
-        let region = Region {
-            lo,
-            len,
-            periodic: [false, false],
-            inside: &inside,
-        };
-        let mut rng = rng_from_seed(5);
-        let r = place(n, 0.25, Init::Random, &region, &mut rng)?;
-        let v = velocities::<2>(n, 1.0, false, &mut rng);
-        let cells = CellGrid::new(lo, len, [false, false], 1.5, 1.0, n);
-        let mut sim = Sim::new(
-            r,
-            v,
-            cells,
-            Free,
-            walls,
-            PairRule {
-                e_n: 0.9,
-                tc: 1e-9,
-                dr_tol: None,
-            },
-            rng,
-        );
-        let (ov, outside, t_max) = radial_checks(&mut sim, a, b, 40, 50 * n as u64);
-        push("S15", ov == 0 && outside == 0 && t_max.is_finite(), "particles found outside the walls", outside as f64,
-            "zero overlaps, zero centres outside [R_i + d/2, R_o - d/2], finite T, at 40 synchronised checks",
-            format!("annulus R_i = {r_in}, R_o = {r_out}, N = {n}, e_n = 0.9, omega R_i = {FAST_WALL} sqrt(T_w): {} pair and {} wall collisions, {ov} overlaps, max T = {}",
-                sim.counters.collisions, sim.counters.wall_collisions, fmt_sig(t_max, 3)),
-            serde_json::json!({"overlaps": ov, "outside": outside, "t_finite": t_max.is_finite()}));
+        // S15: fast thermal inner wall.
+        let fast = one("S15")?;
+        let fw = counters(fast);
+        let t_max = fast.result.series.as_ref().map_or(f64::NAN, |s| {
+            s.temperature.iter().copied().fold(f64::NAN, f64::max)
+        });
+        push("S15", fw.overlaps == 0 && fw.outside_walls == 0 && t_max.is_finite(), "particles found outside the walls", fw.outside_walls as f64,
+            "zero overlaps, zero centres outside [R_i + d/2, R_o - d/2], finite T, at every snapshot",
+            format!("annulus R_i = {}, R_o = {}, N = {FAST_WALL_N}, e_n = 0.9, omega R_i = {FAST_WALL} sqrt(T_w): {} pair and {} wall collisions, {} overlaps, max T = {}",
+                FAST_WALL_R.0, FAST_WALL_R.1, fw.collisions, fw.wall_collisions, fw.overlaps, fmt_sig(t_max, 3)),
+            serde_json::json!({"overlaps": fw.overlaps, "outside": fw.outside_walls, "t_finite": t_max.is_finite()}));
 
         // S16: the largest system.
-        let big = counters(runs[14]);
+        let big = counters(one("S16")?);
         let n_big = big.n;
         let per_particle = big.engine_bytes as f64 / n_big as f64;
         let mem_ok = per_particle * BIG_N <= BIG_MEMORY_LIMIT;
@@ -786,15 +773,8 @@ impl Ordered for Stiff {
         let bars = Series::points(
             "1 = pass, 0 = fail",
             cases.iter().enumerate().map(|(i, (c, _))| {
-                (
-                    (i + 1) as f64,
-                    if c.verdict == Outcome::Reproduced {
-                        1.0
-                    } else {
-                        0.0
-                    },
-                    None,
-                )
+                let pass = c.verdict == Outcome::Reproduced;
+                ((i + 1) as f64, if pass { 1.0 } else { 0.0 }, None)
             }),
         );
         let (metrics, verdicts): (Vec<Case>, Vec<Verdict>) = cases.into_iter().unzip();
@@ -804,8 +784,8 @@ impl Ordered for Stiff {
         }
         Ok(out
             .figure(Figure::new(vec![Panel::new("stiff cases S1..S16", "case", "pass").with(bars)]))
-            .assume("Runs expected to end in SimError::Collapse (S1-S4 without TC), the hand-placed pairs (S14) and the fast-wall annulus (S15) run inside the analysis on fixed seeds: the pipeline records a failed run as a stage failure and does not cache it, and positions are not in any RunResult.")
-            .assume("Overlaps are pairs closer than d (1 - 1e-9) at synchronised snapshots; a transient overlap between snapshots would not be seen.")
+            .assume("Every case is a cached run with a seed from its configuration: the runs without the TC-rule (S1-S4) record a detected collapse as their outcome; the hand-placed pairs (S14) are placed2d runs in a periodic square of side 12 with 200 synchronised checks of the closest pair distance.")
+            .assume("Overlaps are pairs closer than d (1 - 1e-9), and centres outside the walls those beyond a contact surface by more than 1e-9 d, both at synchronised snapshots; a transient overlap between snapshots would not be seen.")
             .assume("Memory (S16) is the heap the engine holds (particles, pending events, cell lists and neighbour tables, event tree), recorded in the run; the process's peak resident set adds the observables' buffers and the allocator's slack (`grainflow bench` prints it for the cylinder3d system). Speeds come from the cached run."))
     }
 }
