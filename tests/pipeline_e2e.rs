@@ -37,6 +37,18 @@ fn report_rerun_jobs_and_show() {
         "{md}"
     );
     assert!(md.contains("![box_eos](figures/box_eos.svg)"));
+    // A reviewer reads REPORT.md as text too: no line runs past 400 characters, and every
+    // summary link lands on an explicit anchor, which works on any Markdown host.
+    let long: Vec<&str> = md.lines().filter(|l| l.chars().count() > 400).collect();
+    assert!(long.is_empty(), "lines over 400 characters: {long:?}");
+    for link in md.split("](#").skip(1) {
+        let target = &link[..link.find(')').unwrap()];
+        assert!(
+            md.contains(&format!("<a id=\"{target}\"></a>")),
+            "no anchor for #{target}"
+        );
+    }
+    assert!(md.contains("](#stage-box_eos)"), "{md}");
     assert!(md.contains("## Cost") && md.contains("| `ci` (this report) |"));
     for f in ["figures/box_eos.svg", "figures/box_eos.png"] {
         assert!(a.join(f).metadata().unwrap().len() > 1000, "{f}");

@@ -21,6 +21,9 @@ struct Estimate {
     runs: usize,
     collisions: f64,
     cpu_seconds: f64,
+    /// Estimated CPU seconds of the stage's longest single run: the least wall time any
+    /// number of cores (or cluster tasks) can take.
+    longest_run_cpu_seconds: f64,
 }
 
 #[derive(Serialize)]
@@ -44,11 +47,17 @@ pub fn main(args: ListArgs) -> Result<()> {
         for (name, profile) in &profiles {
             let plan = pipeline::plan(&[*stage], &registry::ids(), profile, 0)?;
             let (collisions, cpu_seconds) = plan.estimated_cost();
+            let longest = plan
+                .runs
+                .values()
+                .map(|r| pipeline::estimated_cpu_seconds(&r.config))
+                .fold(0.0, f64::max);
             cost.push(Estimate {
                 profile: name,
                 runs: plan.runs.len(),
                 collisions,
                 cpu_seconds,
+                longest_run_cpu_seconds: longest,
             });
         }
         entries.push(Entry {
@@ -71,18 +80,19 @@ pub fn main(args: ListArgs) -> Result<()> {
             .iter()
             .map(|c| {
                 format!(
-                    "{} {} runs ~{:.1e} coll ~{}",
+                    "{} {} runs ~{:.1e} coll ~{} (longest run ~{})",
                     c.profile,
                     c.runs,
                     c.collisions,
-                    human_seconds(c.cpu_seconds)
+                    human_seconds(c.cpu_seconds),
+                    human_seconds(c.longest_run_cpu_seconds)
                 )
             })
             .collect();
         println!("{:<10} cost: {}", "", costs.join("; "));
     }
     println!(
-        "(cost: estimated pair collisions (N x cpp) and CPU time at {})",
+        "(cost: estimated pair collisions (N x cpp) and CPU time at {}; the longest run bounds the wall time of any sharding)",
         pipeline::assumed_rates()
     );
     Ok(())

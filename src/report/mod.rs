@@ -73,34 +73,41 @@ pub fn markdown_with(
     stages: &[StageResult<'_>],
     changes: Option<&diff::Comparison>,
 ) -> String {
-    // Thesis claims (C...) are counted apart from the project's own checks (V, S, K): rule 8.
+    // Thesis claims (C...) are listed and counted apart from the project's own checks (V, S,
+    // K): rule 8.
     let mut counts = [[0usize; 4]; 2];
-    let mut rows = String::new();
+    let mut rows = [String::new(), String::new()];
     for (stage, result) in stages {
         match result {
             Ok(r) => {
-                for v in &r.verdicts {
-                    counts[is_check(&v.claim)][v.verdict as usize] += 1;
+                for (c, v) in r.claims.iter().zip(&r.verdicts) {
+                    let which = is_check(&v.claim);
+                    counts[which][v.verdict as usize] += 1;
                     let _ = writeln!(
-                        rows,
-                        "| {} | {} | {} | {} | {} |",
+                        rows[which],
+                        "| {} | {} | {} | {} | {} | [{}](#{}) |",
                         v.claim,
                         r.id,
                         v.verdict,
                         cell(&measured(v)),
-                        cell(&v.thesis)
+                        part_count(v),
+                        cell(c.statement),
+                        anchor(r.id)
                     );
                 }
             }
             Err(e) => {
                 for c in stage.claims() {
-                    counts[is_check(c.id)][3] += 1;
+                    let which = is_check(c.id);
+                    counts[which][3] += 1;
                     let _ = writeln!(
-                        rows,
-                        "| {} | {} | not judged | stage failed: {} | |",
+                        rows[which],
+                        "| {} | {} | not judged | stage failed: {} | | [{}](#{}) |",
                         c.id,
                         stage.id(),
-                        cell(&format!("{e:#}"))
+                        cell(&format!("{e:#}")),
+                        cell(c.statement),
+                        anchor(stage.id())
                     );
                 }
             }
@@ -121,7 +128,8 @@ pub fn markdown_with(
         md.push_str(&c.markdown());
         let _ = writeln!(md, "## Summary\n");
     }
-    for (which, c) in ["Thesis claims", "Engine checks"].iter().zip(&counts) {
+    let titles = ["Thesis claims", "Engine checks"];
+    for ((which, c), rows) in titles.iter().zip(&counts).zip(&rows) {
         let _ = write!(
             md,
             "{which}: **{} reproduced, {} not reproduced, {} inconclusive**",
@@ -133,14 +141,26 @@ pub fn markdown_with(
             let _ = write!(md, ", **{} not judged (stage failed)**", c[3]);
         }
         let _ = writeln!(md, " of {}.\n", c.iter().sum::<usize>());
+        if !rows.is_empty() {
+            let _ = writeln!(
+                md,
+                "| claim | stage | verdict | deciding number ± s.e. | parts reproduced | claim (link to its section) |"
+            );
+            let _ = writeln!(md, "|---|---|---|---|---|---|");
+            md.push_str(rows);
+            let _ = writeln!(md);
+        }
     }
-    let _ = writeln!(md, "| claim | stage | verdict | measured | thesis |");
-    let _ = writeln!(md, "|---|---|---|---|---|");
-    md.push_str(&rows);
     cost::pipeline_section(&mut md, profile, stages);
 
     for (stage, result) in stages {
-        let _ = writeln!(md, "\n## {}: {}\n", stage.id(), stage.title());
+        let _ = writeln!(
+            md,
+            "\n<a id=\"{}\"></a>\n\n## {}: {}\n",
+            anchor(stage.id()),
+            stage.id(),
+            stage.title()
+        );
         match result {
             Ok(r) => stage_section(&mut md, r),
             Err(e) => {
@@ -148,7 +168,64 @@ pub fn markdown_with(
             }
         }
     }
-    md
+    wrap_prose(&md)
+}
+
+/// The explicit anchor of a stage's section (an `<a id>` before its heading, so links work
+/// alike on every Markdown host, whatever it makes of headings).
+fn anchor(id: &str) -> String {
+    format!("stage-{id}")
+}
+
+/// "k of n" parts reproduced, or nothing for a verdict decided without parts.
+fn part_count(v: &Verdict) -> String {
+    if v.parts.is_empty() {
+        return String::new();
+    }
+    let passed = v
+        .parts
+        .iter()
+        .filter(|p| p.test.outcome == Outcome::Reproduced)
+        .count();
+    format!("{passed} of {}", v.parts.len())
+}
+
+/// Longest line of prose (paragraphs and list items) in REPORT.md; tables, headings, images
+/// and anchors are left as they are.
+const PROSE_WIDTH: usize = 100;
+
+/// Wrap every prose line longer than [`PROSE_WIDTH`] at word boundaries, list items with a
+/// hanging indent so that Markdown reads the continuation as part of the item.
+fn wrap_prose(md: &str) -> String {
+    let mut out = String::with_capacity(md.len() + md.len() / 50);
+    for line in md.lines() {
+        let body = line.trim_start();
+        let lead = line.len() - body.len();
+        let verbatim = body.starts_with('|')
+            || body.starts_with('#')
+            || body.starts_with("![")
+            || body.starts_with('<')
+            || body.starts_with("```");
+        if verbatim || line.chars().count() <= PROSE_WIDTH {
+            out.push_str(line);
+            out.push('\n');
+            continue;
+        }
+        let hang = if body.starts_with("- ") || body.starts_with("* ") {
+            2
+        } else {
+            0
+        };
+        let first = " ".repeat(lead);
+        let rest = " ".repeat(lead + hang);
+        let wrapped = captions::wrap(body, PROSE_WIDTH.saturating_sub(lead + hang).max(40));
+        for (i, l) in wrapped.iter().enumerate() {
+            out.push_str(if i == 0 { &first } else { &rest });
+            out.push_str(l);
+            out.push('\n');
+        }
+    }
+    out
 }
 
 fn stage_section(md: &mut String, r: &StageReport) {
