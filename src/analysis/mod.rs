@@ -5,8 +5,10 @@
 pub mod axis;
 pub mod channel;
 pub mod claim;
+pub mod clusters;
 pub mod curve;
 pub mod key;
+pub mod radial;
 pub mod spectrum;
 pub mod temperature;
 pub mod trend;

@@ -892,6 +892,14 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
 
     /// Number of pairs closer than d (1 - 1e-9) now (call after [`Sim::sync`]).
     pub fn count_overlaps(&self) -> u64 {
+        self.mark_overlaps(None)
+    }
+
+    /// As [`Sim::count_overlaps`], and with `marks` set `marks[k] = true` for every particle
+    /// of an overlapping pair, `k` its index in the caller's order (as [`Sim::state_into`]);
+    /// marks already set stay set, so that a caller can count the distinct particles found
+    /// overlapping at any of several checks (Table 3.1's N_o).
+    pub fn mark_overlaps(&self, mut marks: Option<&mut [bool]>) -> u64 {
         let limit = (1.0 - 1e-9f64).powi(2);
         let mut n = 0;
         for i in 0..self.n() {
@@ -903,6 +911,10 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
                     let d = self.cells.min_image(rot.apply(self.p[j].r) - self.p[i].r);
                     if d.norm_squared() < limit {
                         n += 1;
+                        if let Some(m) = marks.as_deref_mut() {
+                            m[self.id[i] as usize] = true;
+                            m[self.id[j] as usize] = true;
+                        }
                     }
                 }
             }
@@ -1023,7 +1035,7 @@ mod tests {
     /// The cell-list overlap count equals the all-pairs minimum-image count, on random
     /// (overlapping) points in periodic boxes of 5 to 8 cells a side, 2D and 3D.
     #[test]
-    fn overlap_count_matches_all_pairs() {
+    fn overlap_count_and_marks_match_all_pairs() {
         use super::super::pair::PairRule;
         use super::super::random::rng_from_seed;
         use super::super::streaming::Free;
@@ -1047,15 +1059,22 @@ mod tests {
             let sim = Sim::new(r.clone(), v, cells, Free, NoWalls, rule, rng);
             let limit = (1.0 - 1e-9f64).powi(2);
             let mut brute = 0;
+            let mut overlapped = vec![false; n];
             for i in 0..n {
                 for j in i + 1..n {
                     if sim.cells.min_image(r[j] - r[i]).norm_squared() < limit {
                         brute += 1;
+                        overlapped[i] = true;
+                        overlapped[j] = true;
                     }
                 }
             }
             assert!(brute > 0, "the test needs overlaps");
             assert_eq!(sim.count_overlaps(), brute, "D = {D}, side {side}");
+            // The distinct particles of those pairs, as Table 3.1 counts them.
+            let mut marks = vec![false; n];
+            assert_eq!(sim.mark_overlaps(Some(&mut marks)), brute);
+            assert_eq!(marks, overlapped, "D = {D}, side {side}");
         }
         for (k, side) in [5.0, 6.5, 8.0].into_iter().enumerate() {
             check::<2>(60, side, k as u64);

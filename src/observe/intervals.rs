@@ -1,5 +1,6 @@
 //! Distribution of collision intervals (the thesis's collision times, Figs 3.10-3.11, (3.33)):
-//! the shorter of the two partners' times since their previous collision, log-binned.
+//! the shorter of the two partners' times since their previous collision, log-binned, and the
+//! series of the shortest interval in each block of N consecutive pair collisions.
 
 use super::probe::Probe;
 use super::result::{IntervalHistogram, RunResult};
@@ -8,11 +9,15 @@ use crate::engine::{Observer, Vect};
 pub struct IntervalProbe {
     active: bool,
     hist: IntervalHistogram,
+    /// Collisions so far in the current block, and its shortest interval.
+    in_block: u64,
+    block_min: f64,
 }
 
 impl IntervalProbe {
-    /// 10 bins per decade from 1e-16 over 20 decades.
-    pub fn new() -> Self {
+    /// 10 bins per decade from 1e-16 over 20 decades; blocks of `n` collisions (one per
+    /// particle of an `n`-particle system).
+    pub fn new(n: usize) -> Self {
         IntervalProbe {
             active: false,
             hist: IntervalHistogram {
@@ -22,14 +27,12 @@ impl IntervalProbe {
                 sum: 0.0,
                 sum_sq: 0.0,
                 n: 0,
+                block: n.max(1) as u64,
+                block_min: Vec::new(),
             },
+            in_block: 0,
+            block_min: f64::INFINITY,
         }
-    }
-}
-
-impl Default for IntervalProbe {
-    fn default() -> Self {
-        Self::new()
     }
 }
 
@@ -55,6 +58,13 @@ impl<const D: usize> Observer<D> for IntervalProbe {
         h.sum += interval;
         h.sum_sq += interval * interval;
         h.n += 1;
+        self.block_min = self.block_min.min(interval);
+        self.in_block += 1;
+        if self.in_block == h.block {
+            h.block_min.push(self.block_min);
+            self.in_block = 0;
+            self.block_min = f64::INFINITY;
+        }
     }
 }
 

@@ -24,6 +24,9 @@ pub struct RunResult {
     pub spectrum: Option<SpectrumSums>,
     pub radial: Option<RadialSums>,
     pub intervals: Option<IntervalHistogram>,
+    /// Particle positions at a few sampling snapshots (`observe.frames`).
+    #[serde(default)]
+    pub frames: Option<Frames>,
 }
 
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
@@ -40,6 +43,9 @@ pub struct Counters {
     pub tc_activations: u64,
     /// Pairs found overlapping (r < d (1 - 1e-9)) at sampled times.
     pub overlaps: u64,
+    /// Distinct particles found in an overlapping pair at any sampled time (Table 3.1's N_o).
+    #[serde(default)]
+    pub overlapped_particles: u64,
     /// Smallest time between two successive collisions of one particle.
     pub min_collision_interval: f64,
     pub sim_time: f64,
@@ -156,4 +162,37 @@ pub struct IntervalHistogram {
     pub sum: f64,
     pub sum_sq: f64,
     pub n: u64,
+    /// Collisions per block of the interval series: N, one collision per particle.
+    #[serde(default)]
+    pub block: u64,
+    /// The shortest interval of each block of `block` consecutive pair collisions of the
+    /// sampling window, in order (the collision-time series of Fig. 3.10, decimated).
+    #[serde(default)]
+    pub block_min: Vec<f64>,
+}
+
+/// Particle positions at K equally spaced sampling snapshots: frame k is the last snapshot of
+/// the k-th of K equal parts of the sampling window. Coordinates are stored as f32 (a
+/// precision of 1e-5 d at the radii of the thesis's annuli, enough to draw the particles and
+/// to find their contacts within a contact distance of 1.1 d).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Frames {
+    /// Coordinates per particle (2 or 3).
+    pub dim: usize,
+    /// Time of each frame.
+    pub t: Vec<f64>,
+    /// Collisions per particle at each frame.
+    pub cpp: Vec<f64>,
+    /// Per frame, every particle's coordinates in order, `[x0, y0, x1, y1, ...]`.
+    pub positions: Vec<Vec<f32>>,
+}
+
+impl Frames {
+    /// The (x, y) centres of frame `k`.
+    pub fn xy(&self, k: usize) -> Vec<(f64, f64)> {
+        self.positions[k]
+            .chunks_exact(self.dim)
+            .map(|c| (c[0] as f64, c[1] as f64))
+            .collect()
+    }
 }

@@ -120,6 +120,11 @@ pub struct ObserveConfig {
     /// Record every pair-collision interval (time since the particle's previous collision)
     /// into a log-spaced histogram.
     pub collision_intervals: bool,
+    /// Record the particle positions at this many equally spaced sampling snapshots
+    /// ([`crate::observe::result::Frames`]). Left out of the configuration's text when unset,
+    /// so the runs that do not ask for it keep their hash and seed.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub frames: Option<usize>,
 }
 
 use super::SimError;
@@ -195,6 +200,18 @@ impl RunConfig {
                 "radial_bins",
                 b as f64,
                 ">= 1, annulus2d or cylinder3d only",
+            )?;
+        }
+        if let Some(k) = o.frames {
+            check(
+                (1..=1000).contains(&k)
+                    && (k as f64)
+                        <= (l.sample_cpp / l.snapshot_every_cpp)
+                            .round()
+                            .max(l.batches as f64),
+                "frames",
+                k as f64,
+                "1 to 1000, at most the number of sampling snapshots",
             )?;
         }
         if let Some(b) = o.axial_bins {

@@ -10,7 +10,7 @@ use crate::engine::streaming::Streaming;
 use crate::engine::walls::Walls;
 use crate::engine::{Sim, Vect};
 use crate::observe::probe::Probe;
-use crate::observe::result::{Counters, RunResult, Series, Transient};
+use crate::observe::result::{Counters, Frames, RunResult, Series, Transient};
 use crate::observe::{energy_per_particle, temperature};
 
 /// Whether the E(t) series has reached a plateau: the means of the two halves of its last
@@ -79,6 +79,13 @@ impl Driver<'_> {
         let (mut r_buf, mut v_buf) = (Vec::with_capacity(n), Vec::with_capacity(n));
         let mut series = Series::default();
         let mut overlaps = 0u64;
+        let mut overlapped = vec![false; n];
+        let mut frames = self.cfg.observe.frames.map(|_| Frames {
+            dim: D,
+            t: Vec::new(),
+            cpp: Vec::new(),
+            positions: Vec::new(),
+        });
         let cpp = |sim: &Sim<D, S, W>| sim.counters.collisions as f64 / nf;
         let collapse = |sim: &Sim<D, S, W>| {
             SimError::Collapse {
@@ -115,16 +122,27 @@ impl Driver<'_> {
         let mut dt_snap =
             len.snapshot_every_cpp * nf / rate(sim.counters.collisions, sim.time() - t_warm_start);
 
-        let mut snapshot = |sim: &mut Sim<D, S, W>, probe: &mut P, t: f64, series: &mut Series| {
-            sim.sync(t);
-            overlaps += sim.count_overlaps();
-            sim.state_into(&mut r_buf, &mut v_buf);
-            probe.snapshot(&r_buf, &v_buf);
-            series.t.push(sim.time());
-            series.cpp.push(sim.counters.collisions as f64 / nf);
-            series.energy.push(energy_per_particle(&v_buf));
-            series.temperature.push(temperature(&v_buf));
-        };
+        let mut snapshot =
+            |sim: &mut Sim<D, S, W>, probe: &mut P, t: f64, series: &mut Series, frame: bool| {
+                sim.sync(t);
+                overlaps += sim.mark_overlaps(Some(&mut overlapped));
+                sim.state_into(&mut r_buf, &mut v_buf);
+                probe.snapshot(&r_buf, &v_buf);
+                if let (true, Some(f)) = (frame, frames.as_mut()) {
+                    f.t.push(sim.time());
+                    f.cpp.push(sim.counters.collisions as f64 / nf);
+                    f.positions.push(
+                        r_buf
+                            .iter()
+                            .flat_map(|p| p.iter().map(|&x| x as f32))
+                            .collect(),
+                    );
+                }
+                series.t.push(sim.time());
+                series.cpp.push(sim.counters.collisions as f64 / nf);
+                series.energy.push(energy_per_particle(&v_buf));
+                series.temperature.push(temperature(&v_buf));
+            };
 
         // Transient.
         let mut target = len.transient_cpp;
@@ -137,7 +155,7 @@ impl Driver<'_> {
                 if stop == Stop::Collapse {
                     return Err(collapse(&sim));
                 }
-                snapshot(&mut sim, &mut probe, t_next, &mut series);
+                snapshot(&mut sim, &mut probe, t_next, &mut series, false);
                 reshape_cells(&mut sim, n);
                 // Follow the collision rate while the system heats or cools, so transient
                 // snapshots stay about `snapshot_every_cpp` apart (by at most a factor 4 per
@@ -184,6 +202,13 @@ impl Driver<'_> {
         let t_sample0 = sim.time();
         let c_sample0 = sim.counters.collisions;
         let e_sample0 = sim.energy_per_particle();
+        // Frame j is the last snapshot of the j-th of K equal parts of the window.
+        let frame_at = |k: usize| {
+            self.cfg
+                .observe
+                .frames
+                .is_some_and(|kf| (k + 1) * kf / snapshots > k * kf / snapshots)
+        };
         let mut t_sum = 0.0;
         let mut cpu_loop = 0.0;
         for k in 0..snapshots {
@@ -195,7 +220,7 @@ impl Driver<'_> {
             if stop == Stop::Collapse {
                 return Err(collapse(&sim));
             }
-            snapshot(&mut sim, &mut probe, t_next, &mut series);
+            snapshot(&mut sim, &mut probe, t_next, &mut series, frame_at(k));
             t_sum += *series.temperature.last().unwrap_or(&0.0);
             (self.progress)((cpp(&sim) / total_cpp).min(0.999));
         }
@@ -213,6 +238,7 @@ impl Driver<'_> {
                 events: c.events,
                 tc_activations: c.tc_activations,
                 overlaps,
+                overlapped_particles: overlapped.iter().filter(|&&o| o).count() as u64,
                 min_collision_interval: if c.min_interval.is_finite() {
                     c.min_interval
                 } else {
@@ -237,6 +263,7 @@ impl Driver<'_> {
             spectrum: None,
             radial: None,
             intervals: None,
+            frames,
         };
         probe.finish(&mut result, sample_time);
         (self.progress)(1.0);

@@ -62,7 +62,10 @@ pub fn run(
         conservative,
     };
     let nb = cfg.length.batches;
-    let intervals = cfg.observe.collision_intervals.then(IntervalProbe::new);
+    let intervals = cfg
+        .observe
+        .collision_intervals
+        .then(|| IntervalProbe::new(cfg.scene.n()));
     let nu = cfg.scene.nu_av();
     match cfg.scene {
         SceneConfig::Box { dim: 2, n, .. } => {

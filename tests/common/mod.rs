@@ -92,5 +92,6 @@ pub fn fake_run(
         spectrum: None,
         radial: None,
         intervals: None,
+        frames: None,
     })
 }

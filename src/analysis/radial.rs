@@ -1,0 +1,448 @@
+//! Polar profile analysis of annulus runs (chapters 3 and 4, the `annulus2d` scene): the
+//! azimuthally averaged bin profiles (3.19)-(3.22) of area fraction nu(r), radial and azimuthal
+//! velocity V_r(r), V_theta(r) and granular temperature T(r), the angular velocity omega(r)
+//! (4.1) and angular momentum density l(r) (4.2), each per batch and then combined by batch
+//! means (so every value has a batch-means standard error), on the thesis's scaled axes
+//! (3.23)-(3.26); and band averages of nu over a range of radii, taken per batch as well
+//! (rule 6: batch means of the averaged quantity itself, not of correlated bins).
+
+use std::f64::consts::PI;
+
+use anyhow::{bail, Context, Result};
+use serde::Serialize;
+
+use super::curve::{Curve, CurvePt};
+use super::Estimate;
+use crate::observe::result::{RadialBatch, RadialSums, RunResult};
+use crate::observe::stats::{batch_means, MeanErr};
+use crate::scenes::{RunConfig, SceneConfig};
+
+/// The reference scales of (3.23)-(3.26): length L_r = d_w, time t_r = 1/omega, velocity
+/// U_r = d_w omega, temperature T_r = (d_w omega)^2, omega the inner wall's angular velocity.
+/// A run whose walls are at rest (the Minguito & Meerson variant of chapter 3) has no omega;
+/// its velocity scale is the thermal speed sqrt(T_w) of the wall temperature, as the thesis
+/// scales time in Fig. 3.10 (t_r = d_w / sqrt(T_w)).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Scales {
+    /// L_r = d_w (3.23).
+    pub length: f64,
+    /// U_r (3.25): d_w omega_i, or sqrt(T_w) at rest.
+    pub velocity: f64,
+    /// T_r (3.26): U_r^2.
+    pub temperature: f64,
+    /// t_r (3.24): L_r / U_r (1/omega_i when rotating).
+    pub time: f64,
+    /// Whether U_r is the wall's speed scale d_w omega_i (else the thermal speed).
+    pub rotating: bool,
+}
+
+impl Scales {
+    /// The scales of an annulus of gap `d_w` with inner angular velocity `omega_in` and wall
+    /// temperature `t_wall`.
+    pub fn new(d_w: f64, omega_in: f64, t_wall: f64) -> Scales {
+        let rotating = omega_in != 0.0;
+        let velocity = if rotating {
+            d_w * omega_in.abs()
+        } else {
+            t_wall.sqrt()
+        };
+        Scales {
+            length: d_w,
+            velocity,
+            temperature: velocity * velocity,
+            time: d_w / velocity,
+            rotating,
+        }
+    }
+
+    /// Name of the velocity scale, for axis labels.
+    pub fn velocity_name(&self) -> &'static str {
+        if self.rotating {
+            "d_w omega_i"
+        } else {
+            "sqrt(T_w)"
+        }
+    }
+}
+
+/// Azimuthally averaged profiles, one value per radial bin with its batch-means error.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct RadialProfiles {
+    /// Bin centres r / d_w, the scaled radius (3.23).
+    pub r: Vec<f64>,
+    /// Area fraction nu(r) (3.19), from the number of centres in each ring over the ring's
+    /// own area. (3.19) as printed divides every bin by the mean bin area
+    /// (R_o^2 - R_i^2)/(n_binr n_bintheta) instead, which would weight a ring at radius r by
+    /// r / ((R_i + R_o)/2); the ring's own area makes nu(r) an area fraction.
+    pub nu: Vec<MeanErr>,
+    /// Radial velocity V_r(r) (3.20) over U_r.
+    pub v_r: Vec<MeanErr>,
+    /// Azimuthal velocity V_theta(r) (3.21) over U_r.
+    pub v_theta: Vec<MeanErr>,
+    /// Granular temperature T(r) (3.22) over T_r, peculiar to (V_r, V_theta) of the bin.
+    pub t: Vec<MeanErr>,
+    /// Angular velocity omega(r) = V_theta(r) / r (4.1), times t_r.
+    pub omega: Vec<MeanErr>,
+    /// Angular momentum density l(r) = nu(r) V_theta(r) r (4.2), over U_r L_r.
+    pub l: Vec<MeanErr>,
+}
+
+/// Everything derived from one annulus run's radial bin sums.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct RadialStats {
+    /// Inner radius R_i.
+    pub r_in: f64,
+    /// Outer radius R_o.
+    pub r_out: f64,
+    /// Particles.
+    pub n: usize,
+    /// Mean area fraction (3.3).
+    pub nu_av: f64,
+    /// Normal restitution.
+    pub e_n: f64,
+    /// Reference scales (3.23)-(3.26).
+    pub scales: Scales,
+    /// The profiles.
+    pub profiles: RadialProfiles,
+    /// Whether the run reached its E(t) plateau.
+    pub plateau_reached: bool,
+    /// Per-batch area fractions of each bin, for band averages.
+    #[serde(skip)]
+    nu_batches: Vec<Vec<f64>>,
+    /// Ring areas of the bins.
+    #[serde(skip)]
+    areas: Vec<f64>,
+}
+
+/// Per-bin quantities of one batch, scaled; NaN in an empty bin.
+struct BatchProfile {
+    nu: Vec<f64>,
+    v_r: Vec<f64>,
+    v_theta: Vec<f64>,
+    t: Vec<f64>,
+    omega: Vec<f64>,
+    l: Vec<f64>,
+}
+
+/// Bin edges r_0 = R_i < r_1 < ... < r_bins = R_o of `bins` equal-width rings.
+fn edges(r_in: f64, r_out: f64, bins: usize) -> Vec<f64> {
+    (0..=bins)
+        .map(|i| r_in + (r_out - r_in) * i as f64 / bins as f64)
+        .collect()
+}
+
+fn batch_profile(
+    b: &RadialBatch,
+    sums: &RadialSums,
+    areas: &[f64],
+    scales: &Scales,
+) -> BatchProfile {
+    let snaps = b.snapshots.max(1) as f64;
+    let e = edges(sums.r_in, sums.r_out, sums.bins);
+    let axial = sums.axial_bins.max(1);
+    let mut out = BatchProfile {
+        nu: Vec::with_capacity(sums.bins),
+        v_r: Vec::with_capacity(sums.bins),
+        v_theta: Vec::with_capacity(sums.bins),
+        t: Vec::with_capacity(sums.bins),
+        omega: Vec::with_capacity(sums.bins),
+        l: Vec::with_capacity(sums.bins),
+    };
+    for (i, area) in areas.iter().enumerate() {
+        let sum = |v: &[f64]| v[i * axial..(i + 1) * axial].iter().sum::<f64>();
+        let c = sum(&b.count);
+        // A unit disk covers pi/4.
+        let nu = PI / 4.0 * c / snaps / area;
+        let r_mid = 0.5 * (e[i] + e[i + 1]);
+        let (vr, vt, t) = if c > 0.0 {
+            let (vr, vt) = (sum(&b.vr) / c, sum(&b.vt) / c);
+            // (3.22) in 2D: C = c - (V_r, V_theta) of the bin, T = <C.C> / 2.
+            let var = sum(&b.vrr) / c - vr * vr + sum(&b.vtt) / c - vt * vt;
+            (vr, vt, var / 2.0)
+        } else {
+            (f64::NAN, f64::NAN, f64::NAN)
+        };
+        out.nu.push(nu);
+        out.v_r.push(vr / scales.velocity);
+        out.v_theta.push(vt / scales.velocity);
+        out.t.push(t / scales.temperature);
+        out.omega.push(vt / r_mid * scales.time);
+        out.l
+            .push(nu * vt * r_mid / (scales.velocity * scales.length));
+    }
+    out
+}
+
+fn per_bin(batches: &[BatchProfile], f: impl Fn(&BatchProfile) -> &[f64]) -> Vec<MeanErr> {
+    let bins = batches.first().map_or(0, |b| f(b).len());
+    (0..bins)
+        .map(|i| {
+            let vals: Vec<f64> = batches
+                .iter()
+                .map(|b| f(b)[i])
+                .filter(|x| x.is_finite())
+                .collect();
+            batch_means(&vals)
+        })
+        .collect()
+}
+
+/// The annulus geometry of a run: (n, R_i, R_o, omega_i, T_w); an error for other scenes.
+fn geometry(config: &RunConfig) -> Result<(usize, f64, f64, f64, f64)> {
+    match config.scene {
+        SceneConfig::Annulus2d {
+            n,
+            r_in,
+            r_out,
+            omega_in,
+            t_wall,
+            ..
+        } => Ok((n, r_in, r_out, omega_in, t_wall)),
+        ref other => bail!("not an annulus2d run: {other:?}"),
+    }
+}
+
+/// The radial profiles of an annulus run (see [`RadialStats`]); an error for another scene or
+/// a run without radial bins.
+pub fn analyse(config: &RunConfig, result: &RunResult) -> Result<RadialStats> {
+    let (n, r_in, r_out, omega_in, t_wall) = geometry(config)?;
+    let sums = result
+        .radial
+        .as_ref()
+        .context("annulus run has no radial bin sums (observe.radial_bins unset)")?;
+    let scales = Scales::new(r_out - r_in, omega_in, t_wall);
+    let e = edges(sums.r_in, sums.r_out, sums.bins);
+    let areas: Vec<f64> = e
+        .windows(2)
+        .map(|w| PI * (w[1] * w[1] - w[0] * w[0]) * sums.sector)
+        .collect();
+    let batches: Vec<BatchProfile> = sums
+        .batches
+        .iter()
+        .map(|b| batch_profile(b, sums, &areas, &scales))
+        .collect();
+    let profiles = RadialProfiles {
+        r: e.windows(2)
+            .map(|w| 0.5 * (w[0] + w[1]) / scales.length)
+            .collect(),
+        nu: per_bin(&batches, |b| &b.nu),
+        v_r: per_bin(&batches, |b| &b.v_r),
+        v_theta: per_bin(&batches, |b| &b.v_theta),
+        t: per_bin(&batches, |b| &b.t),
+        omega: per_bin(&batches, |b| &b.omega),
+        l: per_bin(&batches, |b| &b.l),
+    };
+    Ok(RadialStats {
+        r_in,
+        r_out,
+        n,
+        nu_av: config.scene.nu_av(),
+        e_n: config.model.e_n,
+        scales,
+        profiles,
+        plateau_reached: result.transient.plateau_reached,
+        nu_batches: batches.into_iter().map(|b| b.nu).collect(),
+        areas,
+    })
+}
+
+impl RadialStats {
+    /// Area fraction of the ring between the fractions `lo` and `hi` of the gap (0: inner wall,
+    /// 1: outer wall), over the bins whose centres lie in it, in each batch: the particle area
+    /// in those bins over their area.
+    fn band_batches(&self, lo: f64, hi: f64) -> Vec<f64> {
+        let bins = self.areas.len();
+        let inside: Vec<usize> = (0..bins)
+            .filter(|&i| {
+                let f = (i as f64 + 0.5) / bins as f64;
+                f >= lo && f <= hi
+            })
+            .collect();
+        let area: f64 = inside.iter().map(|&i| self.areas[i]).sum();
+        self.nu_batches
+            .iter()
+            .map(|b| inside.iter().map(|&i| b[i] * self.areas[i]).sum::<f64>() / area)
+            .collect()
+    }
+
+    /// Band area fraction (see `band_batches`) by batch means.
+    pub fn band_nu(&self, lo: f64, hi: f64) -> MeanErr {
+        let v: Vec<f64> = self
+            .band_batches(lo, hi)
+            .into_iter()
+            .filter(|x| x.is_finite())
+            .collect();
+        batch_means(&v)
+    }
+
+    /// The difference of two band area fractions, `a` minus `b` (each a (lo, hi) fraction of
+    /// the gap), by batch means of the per-batch difference: the two bands of one batch are
+    /// correlated (particles leaving one fill another), so their errors do not add in
+    /// quadrature.
+    pub fn band_contrast(&self, a: (f64, f64), b: (f64, f64)) -> MeanErr {
+        let v: Vec<f64> = self
+            .band_batches(a.0, a.1)
+            .into_iter()
+            .zip(self.band_batches(b.0, b.1))
+            .map(|(x, y)| x - y)
+            .filter(|x| x.is_finite())
+            .collect();
+        batch_means(&v)
+    }
+
+    /// One-line label `N = 6320, R_i = 22, R_o = 132`.
+    pub fn label(&self) -> String {
+        format!("N = {}, R_i = {}, R_o = {}", self.n, self.r_in, self.r_out)
+    }
+
+    /// A profile as a curve against the scaled radius r/d_w, for the trend tests (every point
+    /// carries the run's steadiness).
+    pub fn curve(&self, name: &str, values: &[MeanErr]) -> Curve {
+        let mut c = Curve::new(name, "r/d_w");
+        for (&r, v) in self.profiles.r.iter().zip(values) {
+            c.push(CurvePt {
+                x: r,
+                ours: None,
+                y: Estimate::from(*v),
+                steady: self.plateau_reached,
+                at: format!("r/d_w = {r:.3} ({})", self.label()),
+            });
+        }
+        c
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::observe::result::{Counters, Transient};
+    use crate::scenes::{CollisionModel, Init, ObserveConfig, OuterWall, RunLength};
+
+    fn config(n: usize) -> RunConfig {
+        RunConfig {
+            scene: SceneConfig::Annulus2d {
+                n,
+                r_in: 10.0,
+                r_out: 20.0,
+                omega_in: 0.5,
+                t_wall: 1.0,
+                outer: OuterWall::Thermal,
+            },
+            model: CollisionModel {
+                e_n: 0.9,
+                tc: 0.0,
+                dr_tol: None,
+                init: Init::Random,
+            },
+            length: RunLength {
+                transient_cpp: 1.0,
+                detect_plateau: false,
+                max_transient_cpp: 1.0,
+                sample_cpp: 1.0,
+                snapshot_every_cpp: 1.0,
+                batches: 2,
+            },
+            observe: ObserveConfig {
+                radial_bins: Some(2),
+                ..Default::default()
+            },
+        }
+    }
+
+    /// Two batches over two rings (10-15, 15-20; areas 125 pi and 175 pi), built so each
+    /// quantity has a value computed by hand below.
+    fn result(count: [[f64; 2]; 2]) -> RunResult {
+        let batch = |c: [f64; 2]| RadialBatch {
+            snapshots: 10,
+            count: c.to_vec(),
+            // V_r = 0.5 and V_theta = 2 in every bin; <V_r^2> = 0.25 + 1, <V_theta^2> = 4 + 3.
+            vr: c.iter().map(|x| 0.5 * x).collect(),
+            vt: c.iter().map(|x| 2.0 * x).collect(),
+            vz: vec![0.0; 2],
+            vrr: c.iter().map(|x| 1.25 * x).collect(),
+            vtt: c.iter().map(|x| 7.0 * x).collect(),
+            vzz: vec![0.0; 2],
+            flights: vec![0.0; 2],
+            flight_len: vec![0.0; 2],
+        };
+        RunResult {
+            counters: Counters::default(),
+            transient: Transient {
+                cpp: 1.0,
+                time: 1.0,
+                plateau_reached: true,
+            },
+            temperature: 1.0,
+            temperature_final: 1.0,
+            energy_drift: None,
+            pressure_z: None,
+            series: None,
+            channel: None,
+            spectrum: None,
+            radial: Some(RadialSums {
+                r_in: 10.0,
+                r_out: 20.0,
+                bins: 2,
+                axial_bins: 1,
+                length: 0.0,
+                sector: 1.0,
+                batches: vec![batch(count[0]), batch(count[1])],
+            }),
+            intervals: None,
+            frames: None,
+        }
+    }
+
+    /// (3.19) with the ring's own area, (3.20)-(3.22) peculiar to the bin's mean velocity,
+    /// (4.1)-(4.2), on the scales (3.23)-(3.26) with omega_i = 0.5, d_w = 10 (U_r = 5).
+    #[test]
+    fn profiles_follow_the_thesis_definitions() {
+        // 125 pi / (pi/4) = 500 centres per snapshot fill the inner ring at nu = 1; ask for
+        // nu = 0.1 there and 0.2 in the outer ring (175 pi * 0.2 * 4 / pi = 140 per snapshot).
+        let s = analyse(&config(190), &result([[500.0, 1400.0], [500.0, 1400.0]])).unwrap();
+        let p = &s.profiles;
+        assert_eq!(p.r, vec![1.25, 1.75]);
+        assert!((p.nu[0].mean - 0.1).abs() < 1e-12 && (p.nu[1].mean - 0.2).abs() < 1e-12);
+        assert_eq!(p.nu[0].stderr, 0.0, "identical batches");
+        assert!((p.v_r[0].mean - 0.1).abs() < 1e-12, "0.5 / U_r");
+        assert!((p.v_theta[1].mean - 0.4).abs() < 1e-12, "2 / U_r");
+        // T = (1 + 3) / 2 = 2, over T_r = 25.
+        assert!((p.t[0].mean - 0.08).abs() < 1e-12);
+        // omega = V_theta / r at r = 12.5, times t_r = 1/omega_i = 2.
+        assert!((p.omega[0].mean - 2.0 / 12.5 * 2.0).abs() < 1e-12);
+        // l = nu V_theta r over U_r L_r = 50.
+        assert!((p.l[1].mean - 0.2 * 2.0 * 17.5 / 50.0).abs() < 1e-12);
+        // The band over the whole gap is the mean area fraction, weighted by ring area.
+        let whole = s.band_nu(0.0, 1.0);
+        assert!((whole.mean - (0.1 * 125.0 + 0.2 * 175.0) / 300.0).abs() < 1e-12);
+        assert!((s.band_nu(0.5, 1.0).mean - 0.2).abs() < 1e-12);
+    }
+
+    /// Batches that differ give the standard error of their mean, and a band average is
+    /// a batch mean of the band itself.
+    #[test]
+    fn errors_are_batch_means() {
+        let s = analyse(&config(190), &result([[500.0, 1400.0], [1000.0, 1400.0]])).unwrap();
+        let nu = s.profiles.nu[0];
+        assert!((nu.mean - 0.15).abs() < 1e-12);
+        assert!((nu.stderr - 0.05).abs() < 1e-12, "s/sqrt(2) of 0.1 and 0.2");
+        let band = s.band_nu(0.0, 1.0);
+        let (b1, b2) = ((12.5 + 35.0) / 300.0, (25.0 + 35.0) / 300.0);
+        assert!((band.mean - 0.5 * (b1 + b2)).abs() < 1e-12);
+        assert!((band.stderr - 0.5 * (b2 - b1)).abs() < 1e-12);
+        // The outer ring is the same in both batches, the inner one is not: the contrast's
+        // error is the inner ring's alone, not the two bands' errors in quadrature.
+        let d = s.band_contrast((0.5, 1.0), (0.0, 0.5));
+        assert!((d.mean - (0.2 - 0.15)).abs() < 1e-12 && (d.stderr - 0.05).abs() < 1e-12);
+    }
+
+    /// At rest the velocity scale is the wall's thermal speed.
+    #[test]
+    fn scales_at_rest_are_thermal() {
+        let s = Scales::new(110.0, 0.0, 4.0);
+        assert_eq!((s.velocity, s.temperature, s.time), (2.0, 4.0, 55.0));
+        assert!(!s.rotating);
+        let r = Scales::new(75.0, 0.1, 1.0);
+        assert!((r.velocity - 7.5).abs() < 1e-12 && (r.time - 10.0).abs() < 1e-12);
+    }
+}
