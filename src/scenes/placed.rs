@@ -101,6 +101,7 @@ pub(super) fn run(
             closest_approach: closest,
             v_final: vb.iter().map(|p| [p[0], p[1]]).collect(),
         }),
+        frames: None,
     })
 }
 

@@ -94,5 +94,6 @@ pub fn fake_run(
         intervals: None,
         collapse: None,
         placed: None,
+        frames: None,
     })
 }
