@@ -128,7 +128,14 @@ fn report_costs_the_pipeline_and_each_inconclusive_claim() {
         )),
         "{md}"
     );
-    assert!(md.contains("1 are not error-limited and for 0 the deciding estimate is unknown"));
+    // Prose is wrapped at 100 characters: read it with line breaks as spaces.
+    let prose = md.split_whitespace().collect::<Vec<_>>().join(" ");
+    assert!(prose.contains("1 are not error-limited and for 0 the deciding estimate is unknown"));
+    // Without the conv stage, the cost^(-1/2) scaling behind these costs is untested.
+    assert!(
+        prose.contains("That scaling is not tested in this report"),
+        "{prose}"
+    );
 }
 
 /// `report --against <ref>`: the changes since the ref stand after the title and before the

@@ -159,11 +159,43 @@ pub(super) fn pipeline_section(md: &mut String, profile: &str, stages: &[StageRe
     );
     let _ = writeln!(
         md,
-        "\nStandard errors fall as cost^(-1/2) (batch means; the `conv` stage measures the \
-         exponent), so an error-limited claim needs its stage's cost times (error / decisive \
-         error)^2. Of the other inconclusive claims, {other} are not error-limited and for \
-         {unknown} the deciding estimate is unknown (per stage below)."
+        "\nAn error-limited claim needs its stage's cost times (error / decisive error)^2 if \
+         standard errors fall as cost^(-1/2). {} Of the other inconclusive claims, {other} are \
+         not error-limited and for {unknown} the deciding estimate is unknown (per stage below).",
+        scaling_tested(stages)
     );
+}
+
+/// Claims of the `conv` stage that test the cost^(-1/2) scaling of batch-means errors.
+const SCALING_CLAIMS: [&str; 3] = ["K1", "K2", "K3"];
+
+/// What this report's `conv` stage says of the cost^(-1/2) scaling the estimates assume.
+fn scaling_tested(stages: &[StageResult<'_>]) -> String {
+    let verdicts: Vec<String> = stages
+        .iter()
+        .filter_map(|(_, r)| r.as_ref().ok())
+        .flat_map(|r| &r.verdicts)
+        .filter(|v| SCALING_CLAIMS.contains(&v.claim.as_str()))
+        .map(|v| format!("{} {}", v.claim, v.verdict))
+        .collect();
+    if verdicts.is_empty() {
+        return "That scaling is not tested in this report (the `conv` stage was not run), so \
+                these costs are indicative only."
+            .to_string();
+    }
+    let all = verdicts.len() == SCALING_CLAIMS.len()
+        && verdicts
+            .iter()
+            .all(|v| v.ends_with(" reproduced") && !v.ends_with("not reproduced"));
+    format!(
+        "The `conv` stage tests that scaling on three metrics ({}): {}",
+        verdicts.join(", "),
+        if all {
+            "it holds on all three."
+        } else {
+            "where it is not reproduced, these costs are indicative only."
+        }
+    )
 }
 
 /// Per stage: the cost each inconclusive claim would need (nothing when none is).
