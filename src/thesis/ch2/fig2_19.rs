@@ -3,18 +3,19 @@
 //! the coarse-grained density, averaged over the sampling snapshots, with the error model of
 //! [`crate::analysis::spectrum`].
 //!
-//! The engine stores no particle positions in a run's result, so the thesis's snapshot panels
-//! are replaced by the density profile nu(y) and by cuts of the spectrum along k_y (k_x = 0)
-//! and along k_x (k_y = 0, 1); the spectra are drawn as heatmaps of log10 P, as in the thesis.
+//! Panels (a, b) are the thesis's snapshots: the particles at the end of the sampling window,
+//! drawn as discs at their positions. Beside them, the density profile nu(y), cuts of the
+//! spectrum along k_y (k_x = 0) and along k_x (k_y = 0, 1), and the spectra as heatmaps of
+//! log10 P, as in the thesis.
 
-use anyhow::Result;
+use anyhow::{Context, Result};
 
 use super::channel::{profile_series, steady_state_note, unsteady, ChannelCommon, SweepBlock};
 use super::sweep::relative;
 use super::{ChRun, Channel, K_SIGMA};
 use crate::analysis::curve::{among_top, sign};
 use crate::analysis::spectrum::Spectrum;
-use crate::analysis::{key, Claim, ClaimSpec, Keyed, RunSet};
+use crate::analysis::{fmt_sig, key, Claim, ClaimSpec, Keyed, RunSet};
 use crate::pipeline::StageOutput;
 use crate::plot::curves::{spectrum_cut, spectrum_heatmap};
 use crate::plot::{Figure, Panel};
@@ -84,16 +85,34 @@ impl Channel for Fig2_19 {
                 );
         }
 
-        let mut pa = Panel::new(
-            "(a) density profiles (replace snapshots)",
-            "y / W",
-            "nu(y) / nu_av",
-        );
-        let mut pb = Panel::new("(b) lateral modes P(0, k_y)", "k_y", "P / P_ideal").log_y();
+        let mut snaps = Vec::new();
+        for (x, tag) in [(plug, 'a'), (slug, 'b')] {
+            let frames = x
+                .run
+                .result
+                .frames
+                .as_ref()
+                .context("fig2_19 run without frames")?;
+            let last = frames.positions.len().checked_sub(1).context("no frame")?;
+            let title = format!(
+                "({tag}) particles at t = {}, e_n = {}",
+                fmt_sig(frames.t[last], 3),
+                x.s.e_n
+            );
+            snaps.push(
+                Panel::new(title, "x / d (flow, gravity along +x)", "y / d").discs(
+                    "",
+                    frames.xy(last),
+                    0.5,
+                ),
+            );
+        }
+        let mut pa = Panel::new("(c) density profiles", "y / W", "nu(y) / nu_av");
+        let mut pb = Panel::new("(d) lateral modes P(0, k_y)", "k_y", "P / P_ideal").log_y();
         let mut pc =
-            Panel::new("(c) axial modes P(k_x, 0), P(k_x, 1)", "k_x", "P / P_ideal").log_y();
+            Panel::new("(e) axial modes P(k_x, 0), P(k_x, 1)", "k_x", "P / P_ideal").log_y();
         let mut maps = Vec::new();
-        for (x, s, tag) in [(plug, &p9, 'd'), (slug, &p2, 'e')] {
+        for (x, s, tag) in [(plug, &p9, 'f'), (slug, &p2, 'g')] {
             let e = x.s.e_n;
             let nu = relative(&x.s.profiles.nu, x.s.nu_av);
             pa = pa.with(profile_series(format!("e_n = {e}"), &x.s.profiles.y, &nu));
@@ -112,7 +131,8 @@ impl Channel for Fig2_19 {
                 PLOT_K,
             ));
         }
-        let mut panels = vec![pa, pb, pc];
+        let mut panels = snaps;
+        panels.extend([pa, pb, pc]);
         panels.extend(maps);
         let (nx, ny) = p.spectrum;
         let sw = &p.sweep;
@@ -127,8 +147,8 @@ impl Channel for Fig2_19 {
                  for modes with a steady part)."
             ))
             .assume(
-                "Particle snapshots are not stored by the engine (a run's result holds bin sums and the spectrum, no positions): \
-                 panel (a) (density profile nu(y)/nu_av) and (b, c) (spectrum cuts) replace the thesis's snapshot pictures.",
+                "Snapshots (a, b): the particles at the last sampling snapshot, one frame per run (positions stored as f32); \
+                 the spectra are averaged over all sampling snapshots.",
             )
             .assume(format!(
                 "Runs: fig2_17's channel (L/d = {}, W/d = {}, N = {}) at e_n = 0.9 and 0.2, shared with fig2_17 and fig2_18.",

@@ -382,6 +382,8 @@ impl ChannelCommon {
         for &e in &sw.e_n {
             let mut cfg = channel_run_exact(self, sw.length, sw.width, sw.n, beta_w, e);
             cfg.observe.spectrum = Some(spectrum);
+            // The particles at the end of the sampling window: Fig. 2.19's snapshots.
+            cfg.observe.frames = Some(1);
             let key = key!(
                 beta_w = beta_w,
                 L = sw.length,
