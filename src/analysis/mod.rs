@@ -6,6 +6,7 @@ pub mod axis;
 pub mod channel;
 pub mod claim;
 pub mod curve;
+pub mod cylinder;
 pub mod key;
 pub mod spectrum;
 pub mod temperature;

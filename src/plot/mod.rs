@@ -32,12 +32,14 @@ use serde::{Deserialize, Serialize};
 
 use crate::fsutil::temp_sibling;
 
+pub mod arrows;
 pub mod curves;
 
 pub mod legend;
 pub mod look;
 pub mod ticks;
 
+use arrows::Arrows;
 use legend::{Corner, Placement};
 use look::{Dash, Look, Marker};
 
@@ -166,6 +168,9 @@ pub struct Panel {
     /// One data unit spans as many pixels along y as along x (linear axes only).
     #[serde(default)]
     pub equal_aspect: bool,
+    /// Vector fields drawn as arrows, over the heatmap and under the series.
+    #[serde(default)]
+    pub arrows: Vec<Arrows>,
 }
 
 impl Panel {
@@ -185,6 +190,7 @@ impl Panel {
             heatmap: None,
             discs: Vec::new(),
             equal_aspect: false,
+            arrows: Vec::new(),
         }
     }
 
@@ -226,6 +232,12 @@ impl Panel {
             radius,
         });
         self.equal_aspect = true;
+        self
+    }
+
+    /// Add a vector field drawn as arrows.
+    pub fn arrows(mut self, arrows: Arrows) -> Self {
+        self.arrows.push(arrows);
         self
     }
 
@@ -369,15 +381,30 @@ fn panel_ranges(panel: &Panel) -> (Range<f64>, Range<f64>) {
             })
         })
     };
+    let ends: Vec<(f64, f64)> = panel
+        .arrows
+        .iter()
+        .flat_map(|a| a.segments())
+        .flat_map(|(t, h)| [t, h])
+        .collect();
     let x = bounds(
-        pts().map(|p| p.x).chain(hx).chain(disc_extent(true)),
+        pts()
+            .map(|p| p.x)
+            .chain(hx)
+            .chain(disc_extent(true))
+            .chain(ends.iter().map(|e| e.0)),
         panel.log_x,
     );
     let ys = pts().flat_map(|p| {
         let e = p.yerr.unwrap_or(0.0);
         [p.y - e, p.y, p.y + e]
     });
-    let y = bounds(ys.chain(hy).chain(disc_extent(false)), panel.log_y);
+    let y = bounds(
+        ys.chain(hy)
+            .chain(disc_extent(false))
+            .chain(ends.iter().map(|e| e.1)),
+        panel.log_y,
+    );
     (x, y)
 }
 
@@ -742,6 +769,35 @@ where
             .filter(ok)
             .map(|&c| Circle::new(c, r, colour.mix(0.8).filled()));
         chart.draw_series(discs).map_err(|e| err(&e))?;
+    }
+
+    for a in &panel.arrows {
+        let style = BLACK.stroke_width(1);
+        for (tail, head) in a.segments() {
+            if !(ok_x(tail.0) && ok_y(tail.1) && ok_x(head.0) && ok_y(head.1)) {
+                continue;
+            }
+            let shaft = PathElement::new(vec![tail, head], style);
+            chart.plotting_area().draw(&shaft).map_err(|e| err(&e))?;
+            let (t, h) = (chart.backend_coord(&tail), chart.backend_coord(&head));
+            let (dx, dy) = (f64::from(h.0 - t.0), f64::from(h.1 - t.1));
+            let len = dx.hypot(dy);
+            if len >= 2.0 {
+                let (ux, uy) = (dx / len, dy / len);
+                let barb = (len * 0.35).min(5.0);
+                let wing = |s: f64| {
+                    let x = -ux * barb + s * -uy * barb * 0.5;
+                    let y = -uy * barb + s * ux * barb * 0.5;
+                    (x.round() as i32, y.round() as i32)
+                };
+                let head_shape = EmptyElement::at(head)
+                    + PathElement::new(vec![wing(1.0), (0, 0), wing(-1.0)], style);
+                chart
+                    .plotting_area()
+                    .draw(&head_shape)
+                    .map_err(|e| err(&e))?;
+            }
+        }
     }
 
     for (i, s) in panel.series.iter().enumerate() {

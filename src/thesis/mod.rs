@@ -6,6 +6,8 @@
 //! share lives in [`crate::analysis`].
 
 pub mod ch2;
+pub mod ch3;
+pub mod ch5;
 pub mod legacy;
 pub mod validation;
 

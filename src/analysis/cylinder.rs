@@ -1,0 +1,810 @@
+//! The (r, z) fields of the 3D Taylor-Couette cylinder (chapters 3 and 5): bin-wise density,
+//! velocities and temperature (3.27)-(3.31), their radial and axial profiles with angular
+//! velocity and angular momentum (5.5)-(5.8), the vortex count and strength read off the
+//! (r, theta)-averaged V_r(z), and the vorticity-band contrasts Delta nu / nu_av and
+//! Delta T / T_av of sec. 5.2.
+//!
+//! Every quantity is computed batch by batch from the run's per-batch bin sums and its error is
+//! the batch-means standard error of that quantity itself (rule 6), so averages over
+//! neighbouring bins carry the bins' correlation. A window of batches gives the running time
+//! average (5.1).
+
+use std::f64::consts::PI;
+use std::ops::Range;
+
+use anyhow::{bail, Context, Result};
+use serde::Serialize;
+
+use super::claim::{Row, Test};
+use super::curve::k_family;
+use super::{fmt_sig, Estimate, Needs, Outcome};
+use crate::observe::result::{RadialBatch, RadialSums};
+use crate::scenes::Ends;
+
+/// A quantity of the (r, z) field.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub enum Quantity {
+    /// Volume fraction (3.27), normalised as the thesis writes it: by the mean bin volume.
+    Nu,
+    /// Volume fraction from each bin's own volume, reported beside (3.27).
+    NuLocal,
+    /// Radial velocity (3.28).
+    Vr,
+    /// Azimuthal velocity (3.29).
+    Vt,
+    /// Axial velocity (3.30).
+    Vz,
+    /// Granular temperature (3.31).
+    T,
+    /// Angular velocity V_theta / r, (5.5)-(5.6).
+    Omega,
+    /// Angular momentum density nu V_theta r, (5.7)-(5.8).
+    L,
+}
+
+impl Quantity {
+    /// Axis label.
+    pub fn label(self) -> &'static str {
+        match self {
+            Quantity::Nu => "nu (3.27)",
+            Quantity::NuLocal => "nu (own bin volume)",
+            Quantity::Vr => "V_r",
+            Quantity::Vt => "V_theta",
+            Quantity::Vz => "V_z",
+            Quantity::T => "T",
+            Quantity::Omega => "omega / omega_i",
+            Quantity::L => "l / (d_w^2 omega_i)",
+        }
+    }
+}
+
+/// One batch's bin values, row-major `[r][z]`; `w` is the bin's particle count (the weight of
+/// the bin in mass-weighted averages), 0 where the bin was empty in that batch.
+#[derive(Clone, Debug)]
+struct BinValues {
+    w: Vec<f64>,
+    nu: Vec<f64>,
+    nu_local: Vec<f64>,
+    vr: Vec<f64>,
+    vt: Vec<f64>,
+    vz: Vec<f64>,
+    t: Vec<f64>,
+}
+
+/// The (r, z) field of one run: its geometry and the bin values of every batch.
+#[derive(Clone, Debug)]
+pub struct Field {
+    /// Inner and outer radius.
+    pub r_in: f64,
+    /// Outer radius.
+    pub r_out: f64,
+    /// Cylinder length.
+    pub length: f64,
+    /// Radial bins.
+    pub nr: usize,
+    /// Axial bins.
+    pub nz: usize,
+    /// Radial bin centres.
+    pub r: Vec<f64>,
+    /// Axial bin centres.
+    pub z: Vec<f64>,
+    /// Inner-wall angular velocity, for omega and l in the thesis's units.
+    pub omega_in: f64,
+    batches: Vec<BinValues>,
+}
+
+fn batch_values(s: &RadialSums, b: &RadialBatch) -> BinValues {
+    let (nr, nz) = (s.bins, s.axial_bins);
+    let dr = (s.r_out - s.r_in) / nr as f64;
+    let dz = s.length / nz as f64;
+    let snaps = b.snapshots.max(1) as f64;
+    let mean_volume =
+        s.sector * PI * (s.r_out * s.r_out - s.r_in * s.r_in) * s.length / (nr * nz) as f64;
+    let mut v = BinValues {
+        w: vec![0.0; nr * nz],
+        nu: vec![f64::NAN; nr * nz],
+        nu_local: vec![f64::NAN; nr * nz],
+        vr: vec![f64::NAN; nr * nz],
+        vt: vec![f64::NAN; nr * nz],
+        vz: vec![f64::NAN; nr * nz],
+        t: vec![f64::NAN; nr * nz],
+    };
+    for ir in 0..nr {
+        let (a, c) = (s.r_in + ir as f64 * dr, s.r_in + (ir + 1) as f64 * dr);
+        let volume = s.sector * PI * (c * c - a * a) * dz;
+        for iz in 0..nz {
+            let i = ir * nz + iz;
+            let n = b.count[i];
+            v.nu[i] = n / snaps * (PI / 6.0) / mean_volume;
+            v.nu_local[i] = n / snaps * (PI / 6.0) / volume;
+            if n <= 0.0 {
+                continue;
+            }
+            v.w[i] = n;
+            v.vr[i] = b.vr[i] / n;
+            v.vt[i] = b.vt[i] / n;
+            v.vz[i] = b.vz[i] / n;
+            let var = |sq: f64, lin: f64| sq - lin * lin / n;
+            v.t[i] = (var(b.vrr[i], b.vr[i]) + var(b.vtt[i], b.vt[i]) + var(b.vzz[i], b.vz[i]))
+                / (3.0 * n);
+        }
+    }
+    v
+}
+
+/// Mean and batch-means standard error of per-batch values, NaN batches left out.
+fn over_batches(values: impl Iterator<Item = f64>) -> Estimate {
+    let v: Vec<f64> = values.filter(|x| x.is_finite()).collect();
+    if v.is_empty() {
+        return Estimate::new(f64::NAN, f64::NAN);
+    }
+    Estimate::from_samples(&v)
+}
+
+/// Weighted mean of `x` with weights `w`, entries with zero weight or NaN left out.
+fn weighted(x: impl Iterator<Item = (f64, f64)>) -> f64 {
+    let (mut s, mut sw) = (0.0, 0.0);
+    for (xi, wi) in x {
+        if wi > 0.0 && xi.is_finite() {
+            s += wi * xi;
+            sw += wi;
+        }
+    }
+    if sw > 0.0 {
+        s / sw
+    } else {
+        f64::NAN
+    }
+}
+
+impl Field {
+    /// The field of a run's (r, z) bin sums; `omega_in` is the inner wall's angular velocity.
+    pub fn from_sums(s: &RadialSums, omega_in: f64) -> Result<Field> {
+        if s.batches.len() < 2 {
+            bail!(
+                "cylinder field: {} batches, batch-means errors need at least 2",
+                s.batches.len()
+            );
+        }
+        if s.length <= 0.0 || s.bins == 0 || s.axial_bins == 0 {
+            bail!(
+                "cylinder field: the run has no (r, z) bins (length {})",
+                s.length
+            );
+        }
+        let dr = (s.r_out - s.r_in) / s.bins as f64;
+        let dz = s.length / s.axial_bins as f64;
+        Ok(Field {
+            r_in: s.r_in,
+            r_out: s.r_out,
+            length: s.length,
+            nr: s.bins,
+            nz: s.axial_bins,
+            r: (0..s.bins)
+                .map(|i| s.r_in + (i as f64 + 0.5) * dr)
+                .collect(),
+            z: (0..s.axial_bins).map(|i| (i as f64 + 0.5) * dz).collect(),
+            omega_in,
+            batches: s.batches.iter().map(|b| batch_values(s, b)).collect(),
+        })
+    }
+
+    /// Gap width d_w = R_o - R_i.
+    pub fn gap(&self) -> f64 {
+        self.r_out - self.r_in
+    }
+
+    /// Number of batches.
+    pub fn batches(&self) -> usize {
+        self.batches.len()
+    }
+
+    /// The same field over the batches `range` only: the running time average (5.1) over the
+    /// window they span.
+    pub fn window(&self, range: Range<usize>) -> Result<Field> {
+        if range.len() < 2 || range.end > self.batches.len() {
+            bail!(
+                "cylinder field: window {range:?} of {} batches (at least 2 needed)",
+                self.batches.len()
+            );
+        }
+        Ok(Field {
+            batches: self.batches[range].to_vec(),
+            r: self.r.clone(),
+            z: self.z.clone(),
+            ..*self
+        })
+    }
+
+    /// The per-bin values of `q` in batch `b` (omega and l at each bin's own radius).
+    fn bin_values(&self, b: &BinValues, q: Quantity) -> Vec<f64> {
+        let scale_l = 1.0 / (self.gap() * self.gap() * self.omega_in);
+        match q {
+            Quantity::Nu => b.nu.clone(),
+            Quantity::NuLocal => b.nu_local.clone(),
+            Quantity::Vr => b.vr.clone(),
+            Quantity::Vt => b.vt.clone(),
+            Quantity::Vz => b.vz.clone(),
+            Quantity::T => b.t.clone(),
+            Quantity::Omega => (0..self.nr * self.nz)
+                .map(|i| b.vt[i] / self.r[i / self.nz] / self.omega_in)
+                .collect(),
+            Quantity::L => (0..self.nr * self.nz)
+                .map(|i| b.nu[i] * b.vt[i] * self.r[i / self.nz] * scale_l)
+                .collect(),
+        }
+    }
+
+    /// Weight of bin `i` of batch `b` in an average of `q`: volume fractions and the angular
+    /// momentum density (a volume density) average over bins, the rest over particles.
+    fn weight(b: &BinValues, q: Quantity, i: usize) -> f64 {
+        match q {
+            Quantity::Nu | Quantity::NuLocal | Quantity::L => 1.0,
+            _ => b.w[i],
+        }
+    }
+
+    /// `q` in every (r, z) bin, row-major `[r][z]`: (3.27)-(3.31) time-averaged over the
+    /// window, with batch-means errors.
+    pub fn map(&self, q: Quantity) -> Vec<Estimate> {
+        let per: Vec<Vec<f64>> = self.batches.iter().map(|b| self.bin_values(b, q)).collect();
+        (0..self.nr * self.nz)
+            .map(|i| over_batches(per.iter().map(|v| v[i])))
+            .collect()
+    }
+
+    /// Average of `q` over the bins `select(ir, iz)` in each batch, then batch means.
+    fn average(&self, q: Quantity, select: impl Fn(usize, usize) -> bool) -> Estimate {
+        over_batches(self.batches.iter().map(|b| {
+            let v = self.bin_values(b, q);
+            weighted((0..self.nr * self.nz).filter_map(|i| {
+                let (ir, iz) = (i / self.nz, i % self.nz);
+                select(ir, iz).then(|| (v[i], Self::weight(b, q, i)))
+            }))
+        }))
+    }
+
+    /// Radial profile q(r), averaged over z (and theta): (5.5), (5.7) for omega and l.
+    pub fn radial(&self, q: Quantity) -> Vec<Estimate> {
+        (0..self.nr)
+            .map(|ir| self.average(q, |j, _| j == ir))
+            .collect()
+    }
+
+    /// Axial profile q(z), averaged over r (and theta): (5.6), (5.8) for omega and l.
+    pub fn axial(&self, q: Quantity) -> Vec<Estimate> {
+        (0..self.nz)
+            .map(|iz| self.average(q, |_, j| j == iz))
+            .collect()
+    }
+
+    /// Average of `q` over the radial bins whose reduced radius (r - R_i)/d_w lies in
+    /// `[lo, hi]`, all z.
+    pub fn band(&self, q: Quantity, lo: f64, hi: f64) -> Estimate {
+        let reduced: Vec<f64> = self
+            .r
+            .iter()
+            .map(|r| (r - self.r_in) / self.gap())
+            .collect();
+        self.average(q, |ir, _| (lo..=hi).contains(&reduced[ir]))
+    }
+
+    /// Delta q = q_max - q_min of the axial profile q(z) (sec. 5.2: Delta nu, Delta T,
+    /// Delta V_r), its bins fixed by the window's mean profile and its error the batch means
+    /// of that difference.
+    pub fn axial_contrast(&self, q: Quantity) -> Contrast {
+        let prof = self.axial(q);
+        let by = |a: &&(usize, &Estimate), b: &&(usize, &Estimate)| a.1.value.total_cmp(&b.1.value);
+        let finite: Vec<(usize, &Estimate)> = prof
+            .iter()
+            .enumerate()
+            .filter(|(_, e)| e.value.is_finite())
+            .collect();
+        let (Some(hi), Some(lo)) = (finite.iter().max_by(by), finite.iter().min_by(by)) else {
+            return Contrast {
+                delta: Estimate::new(f64::NAN, f64::NAN),
+                mean: Estimate::new(f64::NAN, f64::NAN),
+                z_max: f64::NAN,
+                z_min: f64::NAN,
+            };
+        };
+        let (ih, il) = (hi.0, lo.0);
+        let delta = over_batches(self.batches.iter().map(|b| {
+            let v = self.bin_values(b, q);
+            let at = |iz: usize| {
+                weighted((0..self.nr).map(|ir| {
+                    let i = ir * self.nz + iz;
+                    (v[i], Self::weight(b, q, i))
+                }))
+            };
+            at(ih) - at(il)
+        }));
+        let mean = over_batches(self.batches.iter().map(|b| {
+            let v = self.bin_values(b, q);
+            let profile = (0..self.nz).map(|iz| {
+                weighted((0..self.nr).map(|ir| {
+                    let i = ir * self.nz + iz;
+                    (v[i], Self::weight(b, q, i))
+                }))
+            });
+            let vals: Vec<f64> = profile.filter(|x| x.is_finite()).collect();
+            vals.iter().sum::<f64>() / vals.len() as f64
+        }));
+        Contrast {
+            delta,
+            mean,
+            z_max: self.z[ih],
+            z_min: self.z[il],
+        }
+    }
+
+    /// The vortices of the field: the sign changes of the (r, theta)-averaged V_r(z) resolved
+    /// beyond k_m sigma (k corrected for the n_z bins, rule 5), cyclic for periodic ends, each
+    /// checked against the circulation of its cell.
+    pub fn vortices(&self, ends: Ends, k: f64) -> Vortices {
+        let vr = self.axial(Quantity::Vr);
+        let km = k_family(k, self.nz);
+        let sign: Vec<i8> = vr
+            .iter()
+            .map(|e| {
+                if !(e.value.is_finite() && e.stderr.is_finite()) {
+                    0
+                } else if e.value > km * e.stderr {
+                    1
+                } else if e.value < -km * e.stderr {
+                    -1
+                } else {
+                    0
+                }
+            })
+            .collect();
+        let periodic = ends == Ends::Periodic;
+        let resolved: Vec<usize> = (0..self.nz).filter(|&i| sign[i] != 0).collect();
+        let dz = self.length / self.nz as f64;
+        // Consecutive resolved bins (cyclically for periodic ends) of opposite sign: one
+        // crossing each, placed midway between them.
+        let mut crossings = Vec::new();
+        let pairs = resolved.len().saturating_sub(usize::from(!periodic));
+        for j in 0..pairs {
+            let (a, b) = (resolved[j], resolved[(j + 1) % resolved.len()]);
+            if sign[a] != sign[b] {
+                let mut zc = 0.5 * (self.z[a] + self.z[b]);
+                if b < a {
+                    zc = (0.5 * (self.z[a] + self.z[b] + self.length)) % self.length;
+                }
+                crossings.push((a, b, zc));
+            }
+        }
+        // Unresolved stretches long enough to hide a pair of cells (half a gap width, below
+        // the smallest cell the thesis reports, 0.83 d_w at L/d_w = 5) raise the bound by two;
+        // at a reflecting end, by one.
+        let min_hidden = 0.5 * self.gap();
+        let mut hidden = 0;
+        if resolved.is_empty() {
+            hidden = (self.length / min_hidden).floor() as usize;
+        } else if periodic {
+            for j in 0..resolved.len() {
+                let (a, b) = (resolved[j], resolved[(j + 1) % resolved.len()]);
+                let gap_bins = (b + self.nz - a - 1) % self.nz;
+                if gap_bins as f64 * dz >= min_hidden {
+                    hidden += 2;
+                }
+            }
+        } else {
+            for w in resolved.windows(2) {
+                if (w[1] - w[0] - 1) as f64 * dz >= min_hidden {
+                    hidden += 2;
+                }
+            }
+            let first = resolved[0];
+            let last = self.nz - 1 - resolved[resolved.len() - 1];
+            hidden += [first, last]
+                .iter()
+                .filter(|&&m| m as f64 * dz >= min_hidden)
+                .count();
+        }
+        let cells = self.cells(&vr, &crossings, periodic);
+        let circulation = cells.iter().map(|&(a, b)| self.circulation(a, b)).collect();
+        Vortices {
+            count: crossings.len(),
+            max_count: crossings.len() + hidden,
+            crossings: crossings.iter().map(|c| c.2).collect(),
+            cells,
+            circulation,
+            k,
+            km,
+            periodic,
+            resolved: resolved.len(),
+            nz: self.nz,
+        }
+    }
+
+    /// The cells around the crossings: each from the strongest jet (largest |V_r|) before its
+    /// crossing to the strongest after it, the ends' segments included for reflecting ends.
+    fn cells(
+        &self,
+        vr: &[Estimate],
+        crossings: &[(usize, usize, f64)],
+        periodic: bool,
+    ) -> Vec<(usize, usize)> {
+        let n = crossings.len();
+        if n == 0 {
+            return Vec::new();
+        }
+        let strongest = |from: usize, to: usize| {
+            // Bins from..=to, cyclically.
+            let len = (to + self.nz - from) % self.nz + 1;
+            (0..len)
+                .map(|j| (from + j) % self.nz)
+                .max_by(|&a, &b| vr[a].value.abs().total_cmp(&vr[b].value.abs()))
+                .unwrap_or(from)
+        };
+        let mut jets = Vec::new();
+        if periodic {
+            for j in 0..n {
+                jets.push(strongest(crossings[j].1, crossings[(j + 1) % n].0));
+            }
+            (0..n).map(|j| (jets[(j + n - 1) % n], jets[j])).collect()
+        } else {
+            jets.push(strongest(0, crossings[0].0));
+            for j in 0..n - 1 {
+                jets.push(strongest(crossings[j].1, crossings[j + 1].0));
+            }
+            jets.push(strongest(crossings[n - 1].1, self.nz - 1));
+            (0..n).map(|j| (jets[j], jets[j + 1])).collect()
+        }
+    }
+
+    /// Circulation of the velocity (V_r, V_z) around the rectangle from the first to the last
+    /// radial bin and from axial bin `a` up to `b` (cyclically), counter-clockwise in the
+    /// (r, z) plane: sum of V_r dr along z_a, V_z dz up the outer side, -V_r dr along z_b, -V_z
+    /// dz down the inner side. Batch means.
+    pub fn circulation(&self, a: usize, b: usize) -> Estimate {
+        let dr = self.gap() / self.nr as f64;
+        let dz = self.length / self.nz as f64;
+        let len = (b + self.nz - a) % self.nz;
+        over_batches(self.batches.iter().map(|bv| {
+            let at = |v: &[f64], ir: usize, iz: usize| v[ir * self.nz + iz];
+            let mut g = 0.0;
+            for ir in 0..self.nr {
+                g += (at(&bv.vr, ir, a) - at(&bv.vr, ir, b)) * dr;
+            }
+            for j in 0..=len {
+                let iz = (a + j) % self.nz;
+                let edge = if j == 0 || j == len { 0.5 } else { 1.0 };
+                g += edge * (at(&bv.vz, self.nr - 1, iz) - at(&bv.vz, 0, iz)) * dz;
+            }
+            g
+        }))
+    }
+}
+
+/// Delta q of an axial profile and the profile's mean (the thesis's q_av).
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct Contrast {
+    /// q_max - q_min.
+    pub delta: Estimate,
+    /// Mean of the profile over z.
+    pub mean: Estimate,
+    /// Where the maximum is.
+    pub z_max: f64,
+    /// Where the minimum is.
+    pub z_min: f64,
+}
+
+impl Contrast {
+    /// Delta q / q_av with first-order errors (the two share batches; treated as independent,
+    /// which overstates the error of the ratio slightly).
+    pub fn relative(&self) -> Estimate {
+        self.delta.ratio(self.mean)
+    }
+}
+
+/// The vortices read off V_r(z).
+#[derive(Clone, Debug, Serialize)]
+pub struct Vortices {
+    /// Resolved sign changes of V_r(z): the vortex count, a lower bound.
+    pub count: usize,
+    /// Upper bound: the count plus the sign changes unresolved stretches could hide.
+    pub max_count: usize,
+    /// Axial positions of the resolved sign changes (vortex centres).
+    pub crossings: Vec<f64>,
+    /// Each vortex's cell: axial bins of the jets that bound it.
+    pub cells: Vec<(usize, usize)>,
+    /// Each cell's circulation.
+    pub circulation: Vec<Estimate>,
+    /// Significance asked of each cell's circulation.
+    pub k: f64,
+    /// Significance asked of each V_r(z) bin (k corrected for n_z bins).
+    pub km: f64,
+    /// Periodic ends (sign changes counted cyclically).
+    pub periodic: bool,
+    /// Bins resolved beyond km.
+    pub resolved: usize,
+    /// Axial bins.
+    pub nz: usize,
+}
+
+impl Vortices {
+    /// Whether every cell's circulation is resolved beyond k, adjacent cells of opposite sense:
+    /// Some(true) when so, Some(false) when two adjacent cells are resolved with the same
+    /// sense, None when some circulation is not resolved.
+    pub fn alternating(&self) -> Option<bool> {
+        let s: Vec<i8> = self
+            .circulation
+            .iter()
+            .map(|g| match g.sign_test(true, self.k) {
+                Outcome::Reproduced => 1,
+                Outcome::NotReproduced => -1,
+                Outcome::Inconclusive => 0,
+            })
+            .collect();
+        let n = s.len();
+        let adjacent = if self.periodic {
+            n
+        } else {
+            n.saturating_sub(1)
+        };
+        let same = (0..adjacent).any(|j| s[j] != 0 && s[j] == s[(j + 1) % n]);
+        if same && n > 1 {
+            Some(false)
+        } else if s.contains(&0) {
+            None
+        } else {
+            Some(true)
+        }
+    }
+
+    /// The count as the report gives it: `4` when bounded exactly, else `2 to 6`.
+    pub fn range(&self) -> String {
+        if self.count == self.max_count {
+            self.count.to_string()
+        } else {
+            format!("{} to {}", self.count, self.max_count)
+        }
+    }
+
+    fn criterion(&self, what: &str) -> String {
+        format!(
+            "{what}: vortices are the sign changes of the (r, theta)-averaged V_r(z) between bins resolved beyond {} sigma (k = {} corrected for {} bins){}; unresolved stretches of half a gap width or more could hide two more (one at a reflecting end), giving an upper bound; every cell's circulation of (V_r, V_z) must be resolved beyond {} sigma with adjacent cells turning opposite ways.",
+            fmt_sig(self.km, 3),
+            fmt_sig(self.k, 3),
+            self.nz,
+            if self.periodic { ", counted cyclically (periodic ends)" } else { "" },
+            fmt_sig(self.k, 3)
+        )
+    }
+
+    fn rows(&self) -> Vec<Row> {
+        self.crossings
+            .iter()
+            .zip(&self.circulation)
+            .map(|(z, g)| Row {
+                at: format!("vortex centre z = {}", fmt_sig(*z, 3)),
+                value: *g,
+                thesis: None,
+                outcome: if g.sign_test(true, self.k) == Outcome::Inconclusive {
+                    Outcome::Inconclusive
+                } else {
+                    Outcome::Reproduced
+                },
+            })
+            .collect()
+    }
+
+    /// "there are `expected` vortices": reproduced when the count is bounded exactly at
+    /// `expected` and the cells' circulations alternate, resolved; not reproduced when the
+    /// lower bound exceeds it, the upper bound falls short of it, or resolved adjacent cells
+    /// turn the same way; otherwise inconclusive.
+    pub fn count_test(&self, expected: usize) -> Test {
+        self.judge(
+            &format!("{expected} vortices"),
+            |n| n == expected,
+            |lo, hi| lo > expected || hi < expected,
+        )
+    }
+
+    /// "an even number of vortices (at least two)".
+    pub fn even_test(&self) -> Test {
+        self.judge(
+            "an even number of vortices, at least two",
+            |n| n >= 2 && n % 2 == 0,
+            |lo, hi| lo == hi && (lo < 2 || lo % 2 == 1),
+        )
+    }
+
+    /// "at least `n` vortices" (for "V_r(z) periodic", two; for "vortices present", two with
+    /// periodic ends, where sign changes come in pairs, one with reflecting ends); refuted when
+    /// the upper bound is below `n`.
+    pub fn at_least_test(&self, what: &str, n: usize) -> Test {
+        self.judge(
+            &format!("{what} (at least {n} resolved sign changes)"),
+            |m| m >= n,
+            |_, hi| hi < n,
+        )
+    }
+
+    /// The fewest sign changes that make vortices present with these ends.
+    pub fn minimum(&self) -> usize {
+        if self.periodic {
+            2
+        } else {
+            1
+        }
+    }
+
+    fn judge(
+        &self,
+        what: &str,
+        holds: impl Fn(usize) -> bool,
+        refuted: impl Fn(usize, usize) -> bool,
+    ) -> Test {
+        let alternating = self.alternating();
+        let settled = (self.count..=self.max_count).all(&holds);
+        let outcome = if refuted(self.count, self.max_count) || alternating == Some(false) {
+            Outcome::NotReproduced
+        } else if settled && (self.count == 0 || alternating == Some(true)) {
+            Outcome::Reproduced
+        } else {
+            Outcome::Inconclusive
+        };
+        Test::new(outcome, self.criterion(what))
+            .deciding(
+                format!("vortex count (bounded {})", self.range()),
+                Estimate::new(self.count as f64, 0.0),
+            )
+            .needs(Needs::Other(format!(
+                "longer runs: {} of {} V_r(z) bins resolved, count between {}",
+                self.resolved,
+                self.nz,
+                self.range()
+            )))
+            .rows(self.rows())
+    }
+}
+
+/// The (r, z) field of a run result, with context naming the run.
+pub fn field_of(
+    result: &crate::observe::result::RunResult,
+    omega_in: f64,
+    what: &str,
+) -> Result<Field> {
+    let sums = result
+        .radial
+        .as_ref()
+        .with_context(|| format!("{what}: the run has no (r, z) bin sums"))?;
+    Field::from_sums(sums, omega_in).with_context(|| what.to_string())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::observe::result::RadialBatch;
+
+    /// Bin sums of `batches` batches of a field with V_r(z) = amp sin(2 pi m z / L) at every
+    /// radius and V_z(r) antisymmetric so each cell closes, `n` particles per bin, noise of
+    /// standard deviation `noise` per batch added deterministically (a fixed alternating
+    /// pattern times a slowly varying factor).
+    fn sums(nr: usize, nz: usize, m: f64, amp: f64, noise: f64, batches: usize) -> RadialSums {
+        let length = 50.0;
+        let mut out = Vec::new();
+        for b in 0..batches {
+            let mut bt = RadialBatch {
+                snapshots: 10,
+                ..Default::default()
+            };
+            for ir in 0..nr {
+                for iz in 0..nz {
+                    let z = (iz as f64 + 0.5) * length / nz as f64;
+                    let phase = 2.0 * PI * m * z / length;
+                    let eps = noise * if (b + iz) % 2 == 0 { 1.0 } else { -1.0 };
+                    let vr = amp * phase.sin() + eps;
+                    let side = if ir < nr / 2 { -1.0 } else { 1.0 };
+                    let vz = side * amp * phase.cos();
+                    let n = 100.0;
+                    bt.count.push(n);
+                    bt.vr.push(vr * n);
+                    bt.vt.push(1.0 * n);
+                    bt.vz.push(vz * n);
+                    bt.vrr.push((vr * vr + 1.0) * n);
+                    bt.vtt.push(2.0 * n);
+                    bt.vzz.push((vz * vz + 1.0) * n);
+                    bt.flights.push(0.0);
+                    bt.flight_len.push(0.0);
+                }
+            }
+            out.push(bt);
+        }
+        RadialSums {
+            r_in: 50.0,
+            r_out: 75.0,
+            bins: nr,
+            axial_bins: nz,
+            length,
+            sector: 0.25,
+            batches: out,
+        }
+    }
+
+    /// A sinusoidal V_r(z) with m periods over a periodic length has 2m sign changes, i.e. 2m
+    /// Taylor cells, and their circulations alternate: the count the thesis's Fig. 5.5 reads.
+    #[test]
+    fn a_resolved_sine_counts_two_vortices_per_period() {
+        for m in [1.0, 2.0, 3.0] {
+            let f = Field::from_sums(&sums(6, 40, m, 0.3, 0.01, 8), 0.1).unwrap();
+            let v = f.vortices(Ends::Periodic, 2.0);
+            assert_eq!(
+                (v.count, v.max_count),
+                (2 * m as usize, 2 * m as usize),
+                "{v:?}"
+            );
+            assert_eq!(v.alternating(), Some(true), "{v:?}");
+            assert_eq!(v.count_test(2 * m as usize).outcome, Outcome::Reproduced);
+            assert_eq!(
+                v.count_test(2 * m as usize + 2).outcome,
+                Outcome::NotReproduced
+            );
+            assert_eq!(v.even_test().outcome, Outcome::Reproduced);
+        }
+    }
+
+    /// With reflecting ends, half a period of V_r(z) (outflow in the middle, inflow at both
+    /// ends, as in the thesis's Fig. 5.8(h)) is two cells: the count is not cyclic.
+    #[test]
+    fn reflecting_ends_count_sign_changes_along_z_only() {
+        let mut s = sums(6, 36, 1.0, 0.3, 0.01, 8);
+        // Shift to a cosine shape: -cos(2 pi z / L), two sign changes, not cyclic.
+        for b in &mut s.batches {
+            for ir in 0..6 {
+                for iz in 0..36 {
+                    let z = (iz as f64 + 0.5) * 50.0 / 36.0;
+                    let vr = -0.3 * (2.0 * PI * z / 50.0).cos();
+                    b.vr[ir * 36 + iz] = vr * 100.0;
+                }
+            }
+        }
+        let f = Field::from_sums(&s, 0.1).unwrap();
+        let v = f.vortices(Ends::Reflecting, 2.0);
+        assert_eq!(v.count, 2, "{v:?}");
+        assert_eq!(v.count_test(2).outcome, Outcome::Reproduced, "{v:?}");
+    }
+
+    /// Pure noise resolves no sign change; the long unresolved stretch keeps the upper bound
+    /// open, so "two vortices" is inconclusive, not refuted: an unresolved field decides
+    /// nothing.
+    #[test]
+    fn noise_alone_is_inconclusive() {
+        let f = Field::from_sums(&sums(6, 40, 1.0, 0.0, 0.05, 8), 0.1).unwrap();
+        let v = f.vortices(Ends::Periodic, 2.0);
+        assert_eq!(v.count, 0);
+        assert!(v.max_count >= 2);
+        assert_eq!(v.count_test(2).outcome, Outcome::Inconclusive);
+    }
+
+    /// Delta V_r of a sine of amplitude a is 2a, and (3.31) removes the mean velocity: the
+    /// synthetic bins have unit variance in V_r and V_z and none in V_theta, so T = 2/3.
+    #[test]
+    fn contrast_and_temperature_follow_their_definitions() {
+        let f = Field::from_sums(&sums(6, 40, 1.0, 0.3, 0.0, 4), 0.1).unwrap();
+        let c = f.axial_contrast(Quantity::Vr);
+        assert!((c.delta.value - 0.6).abs() < 0.01, "{c:?}");
+        let t = f.radial(Quantity::T);
+        assert!(
+            t.iter().all(|e| (e.value - 2.0 / 3.0).abs() < 1e-9),
+            "{t:?}"
+        );
+    }
+
+    /// (3.27) divides each bin's count by the mean bin volume, the thesis's normalisation:
+    /// a uniform count per equal-width radial bin reads flat there, while the bins' own volumes
+    /// (growing as r) make the local density fall as 1/r.
+    #[test]
+    fn nu_as_the_thesis_normalises_it_and_by_own_volume() {
+        let f = Field::from_sums(&sums(5, 10, 1.0, 0.1, 0.0, 3), 0.1).unwrap();
+        let nu = f.radial(Quantity::Nu);
+        let local = f.radial(Quantity::NuLocal);
+        assert!((nu[0].value - nu[4].value).abs() < 1e-12);
+        let ratio = local[0].value / local[4].value;
+        assert!((ratio - f.r[4] / f.r[0]).abs() < 1e-9, "{ratio}");
+    }
+}

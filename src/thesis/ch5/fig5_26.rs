@@ -1,0 +1,291 @@
+//! Fig. 5.26: the phase diagram of Taylor-like vortices in (omega_i, e_n), computed on a grid
+//! (the thesis only sketches it). At each point Delta V_r and whether vortices are present;
+//! "vanish" is fixed in advance: no sign change of V_r(z) resolved (the count's upper bound
+//! below the minimum, see [`crate::analysis::cylinder::Vortices::at_least_test`]). The critical
+//! omega_i at each e_n lies between the largest omega_i without vortices and the smallest with
+//! them. C5.11: the critical omega_i rises as e_n falls.
+
+use anyhow::Result;
+use serde::{Deserialize, Serialize};
+
+use super::{case, cylinder_stage, ends_of, with_common, Common, Length, Spec, K_SIGMA};
+use crate::analysis::cylinder::{Field, Quantity};
+use crate::analysis::{fmt_sig, Claim, ClaimSpec, Estimate, Keyed, Needs, Outcome, RunSet, Test};
+use crate::pipeline::{Run, StageOutput};
+use crate::plot::{Figure, Heatmap, Panel, Series};
+
+/// The `fig5_26` stage.
+pub struct Fig5_26;
+
+/// Own block of `fig5_26`: the grid and its runs.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Own {
+    /// L/d_w of the grid's runs.
+    pub aspect: f64,
+    /// Periodic axial ends, else reflecting.
+    pub periodic: bool,
+    /// Inner-wall angular velocities.
+    pub omega: Vec<f64>,
+    /// Restitution coefficients.
+    pub e_n: Vec<f64>,
+    /// Run length of every grid point.
+    pub length: Length,
+}
+
+static CLAIMS: [ClaimSpec; 1] = [ClaimSpec {
+    id: "C5.11",
+    statement: "the critical omega_i for Taylor-like vortices rises as e_n falls",
+}];
+
+cylinder_stage!(
+    Fig5_26,
+    "fig5_26",
+    "Fig. 5.26: phase diagram of Taylor-like vortices in (omega_i, e_n), computed",
+    &CLAIMS,
+    Own
+);
+
+/// One grid point's result.
+#[derive(Clone, Debug, Serialize)]
+struct Point {
+    omega: f64,
+    e_n: f64,
+    delta_vr: Estimate,
+    /// Vortices present (Reproduced), absent (NotReproduced) or undecided.
+    present: Outcome,
+    /// The same over the first half of the averaging window.
+    present_half: Outcome,
+}
+
+/// Bounds (lo, hi] on the critical omega_i at one e_n: lo the largest omega_i without vortices
+/// below every omega_i with them, hi the smallest with them; None where the grid does not
+/// bracket it.
+#[derive(Clone, Copy, Debug, Serialize)]
+struct Bracket {
+    lo: Option<f64>,
+    hi: Option<f64>,
+}
+
+fn bracket(points: &[(f64, Outcome)]) -> Bracket {
+    let hi = points
+        .iter()
+        .filter(|p| p.1 == Outcome::Reproduced)
+        .map(|p| p.0)
+        .fold(None, |m: Option<f64>, x| Some(m.map_or(x, |m| m.min(x))));
+    let lo = points
+        .iter()
+        .filter(|p| p.1 == Outcome::NotReproduced && hi.is_none_or(|h| p.0 < h))
+        .map(|p| p.0)
+        .fold(None, |m: Option<f64>, x| Some(m.map_or(x, |m| m.max(x))));
+    Bracket { lo, hi }
+}
+
+fn fmt_bracket(b: Bracket) -> String {
+    match (b.lo, b.hi) {
+        (Some(l), Some(h)) => format!("{} < omega_c <= {}", fmt_sig(l, 3), fmt_sig(h, 3)),
+        (None, Some(h)) => format!(
+            "omega_c <= {} (vortices at every omega_i run)",
+            fmt_sig(h, 3)
+        ),
+        (Some(l), None) => format!(
+            "omega_c > {} (no vortices at any omega_i run)",
+            fmt_sig(l, 3)
+        ),
+        (None, None) => "undecided".into(),
+    }
+}
+
+/// "omega_c(e_low) > omega_c(e_high)": reproduced when the brackets are disjoint that way,
+/// not reproduced when disjoint the other way (or the low-e_n bound lies wholly below),
+/// otherwise inconclusive.
+fn rises(high: Bracket, low: Bracket, e_high: f64, e_low: f64) -> Test {
+    let crit = format!(
+        "The critical omega_i at e_n = {e_low} lies above that at e_n = {e_high}: its lower bound at or above the other's upper bound (brackets from the grid; a point counts as with or without vortices only when decided, see the vortex count)."
+    );
+    let above = matches!((low.lo, high.hi), (Some(l), Some(h)) if l >= h);
+    let below = matches!((low.hi, high.lo), (Some(h), Some(l)) if h <= l);
+    let outcome = if above {
+        Outcome::Reproduced
+    } else if below {
+        Outcome::NotReproduced
+    } else {
+        Outcome::Inconclusive
+    };
+    let value = low.hi.or(low.lo).unwrap_or(f64::NAN);
+    Test::new(outcome, crit)
+        .deciding(
+            format!(
+                "bound on omega_c at e_n = {e_low} ({}; at e_n = {e_high}: {})",
+                fmt_bracket(low),
+                fmt_bracket(high)
+            ),
+            Estimate::new(value, 0.0),
+        )
+        .needs(Needs::Other(
+            "out of range at this profile: a grid whose omega_i values bracket the onset at both e_n, with longer runs where a point is undecided".into(),
+        ))
+}
+
+impl Fig5_26 {
+    fn specs(&self, c: &Common, p: &Own) -> Vec<Spec> {
+        let mut out = Vec::new();
+        for &e in &p.e_n {
+            for &w in &p.omega {
+                out.push(Spec {
+                    omega: w,
+                    ..c.spec(p.aspect, ends_of(p.periodic), e)
+                });
+            }
+        }
+        out
+    }
+
+    fn plan(&self, c: &Common, p: &Own) -> Result<RunSet> {
+        let mut set = RunSet::new();
+        for s in self.specs(c, p) {
+            set.push(s.key(), c.config(&s, &p.length)?);
+        }
+        Ok(set)
+    }
+
+    fn judge(&self, c: &Common, p: &Own, runs: &Keyed<'_, Run>) -> Result<StageOutput> {
+        let present = |f: &Field| {
+            let v = f.vortices(ends_of(p.periodic), K_SIGMA);
+            v.at_least_test("vortices", v.minimum()).outcome
+        };
+        let mut points = Vec::new();
+        let mut unsteady = Vec::new();
+        for s in self.specs(c, p) {
+            let x = case(runs, &s)?;
+            unsteady.extend(x.unsteady());
+            let half = x.field.window(0..x.field.batches() / 2)?;
+            points.push(Point {
+                omega: s.omega,
+                e_n: s.e_n,
+                delta_vr: x.field.axial_contrast(Quantity::Vr).delta,
+                present: present(&x.field),
+                present_half: present(&half),
+            });
+        }
+        let brackets = |half: bool| -> Vec<(f64, Bracket)> {
+            p.e_n
+                .iter()
+                .map(|&e| {
+                    let col: Vec<(f64, Outcome)> = points
+                        .iter()
+                        .filter(|q| q.e_n == e)
+                        .map(|q| (q.omega, if half { q.present_half } else { q.present }))
+                        .collect();
+                    (e, bracket(&col))
+                })
+                .collect()
+        };
+        let (full, half) = (brackets(false), brackets(true));
+        let by_e = |b: &[(f64, Bracket)]| {
+            let hi = b.iter().max_by(|a, c| a.0.total_cmp(&c.0)).copied();
+            let lo = b.iter().min_by(|a, c| a.0.total_cmp(&c.0)).copied();
+            (hi, lo)
+        };
+        let mut claim = Claim::new(&CLAIMS[0]);
+        if let (Some(h), Some(l)) = by_e(&full) {
+            if h.0 != l.0 {
+                claim = claim.part(
+                    format!("omega_c rises from e_n = {} to {}", h.0, l.0),
+                    rises(h.1, l.1, h.0, l.0).gated(&unsteady),
+                );
+            }
+        }
+        let moves: Vec<String> = full
+            .iter()
+            .zip(&half)
+            .map(|((e, b), (_, bh))| {
+                format!(
+                    "e_n = {e}: {} (first half of the window: {})",
+                    fmt_bracket(*b),
+                    fmt_bracket(*bh)
+                )
+            })
+            .collect();
+        let (nw, ne) = (p.omega.len(), p.e_n.len());
+        let values: Vec<f64> = (0..nw)
+            .flat_map(|iw| {
+                let pts = &points;
+                (0..ne).map(move |ie| {
+                    pts.iter()
+                        .find(|q| q.omega == p.omega[iw] && q.e_n == p.e_n[ie])
+                        .map_or(f64::NAN, |q| q.delta_vr.value)
+                })
+            })
+            .collect();
+        let mark = |o: Outcome| {
+            points
+                .iter()
+                .filter(move |q| q.present == o)
+                .map(|q| (q.omega, q.e_n))
+        };
+        let index = |v: &[f64], x: f64| v.iter().position(|&y| y == x).unwrap_or(0) as f64;
+        let cell = |q: (f64, f64)| (index(&p.omega, q.0) + 0.5, index(&p.e_n, q.1) + 0.5, None);
+        let panel = Panel::new(
+            "(a) Delta V_r over the grid: rows e_n, columns omega_i (labels in the table below)",
+            "omega_i index (the grid's values in order)",
+            "e_n index (the grid's values in order)",
+        )
+        .heatmap(Heatmap {
+            label: "Delta V_r".into(),
+            x_range: (0.0, nw as f64),
+            y_range: (0.0, ne as f64),
+            nx: nw,
+            ny: ne,
+            values,
+        })
+        .with(Series::points(
+            "vortices present",
+            mark(Outcome::Reproduced).map(cell),
+        ))
+        .with(Series::points(
+            "vortices absent",
+            mark(Outcome::NotReproduced).map(cell),
+        ))
+        .with(Series::points(
+            "undecided",
+            mark(Outcome::Inconclusive).map(cell),
+        ));
+        let rows: Vec<String> = points
+            .iter()
+            .map(|q| {
+                format!(
+                    "omega_i = {}, e_n = {}: Delta V_r = {}, vortices {}",
+                    q.omega,
+                    q.e_n,
+                    q.delta_vr,
+                    match q.present {
+                        Outcome::Reproduced => "present",
+                        Outcome::NotReproduced => "absent",
+                        Outcome::Inconclusive => "undecided",
+                    }
+                )
+            })
+            .collect();
+        let out = StageOutput::new(&points)?
+            .verdict(claim.verdict())
+            .figure(Figure::new(vec![panel]));
+        Ok(with_common(out, c)
+            .assume(format!(
+                "Grid: L/d_w = {}, {} ends, omega_i in {:?}, e_n in {:?}; each point {} + {} (at most {}) collisions per particle, on the {}.",
+                p.aspect,
+                super::ends_name(ends_of(p.periodic)),
+                p.omega,
+                p.e_n,
+                p.length.transient_cpp,
+                p.length.sample_cpp,
+                p.length.max_transient_cpp,
+                if c.inelastic_quadrant { "quadrant" } else { "quadrant when elastic, full annulus when not" }
+            ))
+            .assume(format!("Grid points: {}.", rows.join("; ")))
+            .assume(format!(
+                "Critical omega_i by e_n, and how it moves with run length (the same test on the first half of the averaging window): {}.",
+                moves.join("; ")
+            )))
+    }
+}

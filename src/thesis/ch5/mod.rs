@@ -1,0 +1,733 @@
+//! The chapter-5 stages (`fig5_02` .. `fig5_26`, 3D Taylor-Couette flow in the `cylinder3d`
+//! scene) and what they share: the profile's `shared.cylinder` block ([`Common`]), the one
+//! constructor of cylinder runs ([`Common::config`], so stages asking for the same case build
+//! the same [`RunConfig`] and the pipeline computes it once), the significance [`K_SIGMA`] of
+//! every chapter-5 verdict, and the panels the figures are drawn from (vortex arrows, (r, z)
+//! contour maps, radial and axial profiles). The sec. 3.5 validation (`fig3_13`, `fig3_14`)
+//! uses the same skeleton with its own geometry ([`Hr`]).
+
+use anyhow::{bail, Result};
+use serde::Deserialize;
+
+use crate::analysis::cylinder::{field_of, Field, Quantity};
+use crate::analysis::{
+    fmt_sig, key, Claim, ClaimSpec, Curve, CurvePt, Estimate, Key, Keyed, RunSet, Test,
+};
+use crate::observe::stats::blocked_mean;
+use crate::pipeline::{AnyStage, Profile, Run};
+use crate::plot::arrows::Arrows;
+use crate::plot::{Heatmap, Panel, Series, Style};
+use crate::scenes::{CollisionModel, Ends, Init, ObserveConfig, RunConfig, RunLength, SceneConfig};
+
+mod fig5_02;
+mod fig5_04;
+mod fig5_05;
+mod fig5_07;
+mod fig5_08;
+mod fig5_12;
+mod fig5_14;
+mod fig5_15;
+mod fig5_19;
+mod fig5_25;
+mod fig5_26;
+mod figures;
+
+/// The chapter-5 stages, in report order.
+pub static STAGES: &[&dyn AnyStage] = &[
+    &fig5_02::Fig5_02,
+    &fig5_04::Fig5_04,
+    &fig5_05::Fig5_05,
+    &fig5_07::Fig5_07,
+    &fig5_08::Fig5_08,
+    &figures::FIG5_09,
+    &figures::FIG5_10,
+    &figures::FIG5_11,
+    &fig5_12::Fig5_12,
+    &figures::FIG5_13,
+    &fig5_14::Fig5_14,
+    &fig5_15::Fig5_15,
+    &figures::FIG5_16,
+    &figures::FIG5_17,
+    &figures::FIG5_18,
+    &fig5_19::Fig5_19,
+    &figures::FIG5_20,
+    &figures::FIG5_21,
+    &figures::FIG5_22,
+    &figures::FIG5_23,
+    &figures::FIG5_24,
+    &fig5_25::Fig5_25,
+    &fig5_26::Fig5_26,
+];
+
+/// Standard errors a difference, sign or bin must clear in every chapter-5 and sec. 3.5
+/// verdict (before the family correction of rule 5 where a test spans several bins).
+pub const K_SIGMA: f64 = 2.0;
+
+/// The aspect ratio L/d_w of sec. 5.2 (the inelastic runs).
+pub const INELASTIC_ASPECT: f64 = 4.0;
+
+/// "Steady" for E(t): the means of the two halves of the sampling window agree within this
+/// fraction (as for fig2_04's C2.2: a drift of 5 % over the window is no steady state).
+pub const STEADY_TOLERANCE: f64 = 0.05;
+
+/// How long a run is, in collisions per particle.
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Length {
+    /// Minimum transient; extended until E(t) has a plateau, up to `max_transient_cpp`.
+    pub transient_cpp: f64,
+    /// Longest transient.
+    pub max_transient_cpp: f64,
+    /// Averaging window.
+    pub sample_cpp: f64,
+    /// Snapshot spacing (the thesis: 20).
+    pub snapshot_every_cpp: f64,
+    /// Batches for batch-means errors.
+    pub batches: usize,
+}
+
+impl Length {
+    fn run_length(&self) -> RunLength {
+        RunLength {
+            transient_cpp: self.transient_cpp,
+            detect_plateau: true,
+            max_transient_cpp: self.max_transient_cpp,
+            sample_cpp: self.sample_cpp,
+            snapshot_every_cpp: self.snapshot_every_cpp,
+            batches: self.batches,
+        }
+    }
+
+    /// Collisions per particle of the whole run, at the longest transient.
+    pub fn total_cpp(&self) -> f64 {
+        self.max_transient_cpp + self.sample_cpp
+    }
+}
+
+/// The Hirshfeld & Rapaport (1998) validation case of sec. 3.5.
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Hr {
+    /// Inner radius (the thesis: 50).
+    pub r_in: f64,
+    /// Outer radius (75).
+    pub r_out: f64,
+    /// Cylinder length (100).
+    pub length: f64,
+    /// Mean volume fraction (3.2) (0.26).
+    pub nu_av: f64,
+    /// Radial and axial bins.
+    pub bins: (usize, usize),
+    /// Periodic axial ends, else reflecting (the thesis does not state them).
+    pub periodic: bool,
+}
+
+/// The ends a profile's `periodic` flag names.
+pub fn ends_of(periodic: bool) -> Ends {
+    if periodic {
+        Ends::Periodic
+    } else {
+        Ends::Reflecting
+    }
+}
+
+/// Settings every chapter-5 run shares at a profile: the profile's `shared` block
+/// `"cylinder"`.
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Common {
+    /// Inner radius R_i (the thesis: 50).
+    pub r_in: f64,
+    /// Outer radius R_o (75).
+    pub r_out: f64,
+    /// Mean volume fraction (3.2) (0.2).
+    pub nu_av: f64,
+    /// Inner-wall angular velocity omega_i (0.1).
+    pub omega_in: f64,
+    /// Temperature of both thermal walls (not stated by the thesis).
+    pub t_wall: f64,
+    /// Radial bins n_binr (15).
+    pub radial_bins: usize,
+    /// (L/d_w, n_binz) of sec. 5.1: (2, 35), (4, 80), (5, 100).
+    pub aspects: Vec<(f64, usize)>,
+    /// The restitution coefficients of sec. 5.2 below 1 (0.99, 0.9).
+    pub e_n: Vec<f64>,
+    /// Inelastic runs on the quadrant (an assumption; the thesis uses the full annulus).
+    pub inelastic_quadrant: bool,
+    /// Run the full annulus beside the quadrant on one elastic case (L/d_w = 4, reflecting).
+    pub annulus_check: bool,
+    /// Elastic run length (the thesis: N x 8000 collisions).
+    pub elastic: Length,
+    /// Inelastic run length (N x 6000).
+    pub inelastic: Length,
+    /// The sec. 3.5 validation case.
+    pub hr: Hr,
+}
+
+/// One case: aspect ratio, ends, e_n, omega_i and domain.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Spec {
+    /// L/d_w.
+    pub aspect: f64,
+    /// Axial ends.
+    pub ends: Ends,
+    /// Restitution coefficient.
+    pub e_n: f64,
+    /// Inner-wall angular velocity.
+    pub omega: f64,
+    /// One quadrant with rotating seams, or the full annulus.
+    pub quadrant: bool,
+}
+
+/// Name of the ends, for keys and labels.
+pub fn ends_name(e: Ends) -> &'static str {
+    match e {
+        Ends::Periodic => "periodic",
+        Ends::Reflecting => "reflecting",
+    }
+}
+
+impl Spec {
+    /// The run's key.
+    pub fn key(&self) -> Key {
+        key!(
+            aspect = self.aspect,
+            ends = ends_name(self.ends),
+            e_n = self.e_n,
+            omega = self.omega,
+            domain = if self.quadrant { "quadrant" } else { "annulus" }
+        )
+    }
+
+    /// Short label, e.g. `L/d_w = 4, reflecting, e_n = 0.99`.
+    pub fn label(&self) -> String {
+        format!(
+            "L/d_w = {}, {}, e_n = {}{}",
+            self.aspect,
+            ends_name(self.ends),
+            self.e_n,
+            if self.quadrant { "" } else { ", full annulus" }
+        )
+    }
+}
+
+impl Common {
+    /// The case at the thesis's omega_i, on the quadrant when elastic (and when inelastic if
+    /// the profile says so).
+    pub fn spec(&self, aspect: f64, ends: Ends, e_n: f64) -> Spec {
+        Spec {
+            aspect,
+            ends,
+            e_n,
+            omega: self.omega_in,
+            quadrant: e_n == 1.0 || self.inelastic_quadrant,
+        }
+    }
+
+    /// The sec. 5.2 cases, elastic first: L/d_w = 4 for e_n = 1 and each inelastic e_n.
+    pub fn inelastic_specs(&self, ends: Ends) -> Vec<Spec> {
+        std::iter::once(1.0)
+            .chain(self.e_n.iter().copied())
+            .map(|e| self.spec(INELASTIC_ASPECT, ends, e))
+            .collect()
+    }
+
+    /// Gap width d_w.
+    pub fn gap(&self) -> f64 {
+        self.r_out - self.r_in
+    }
+
+    /// n_binz for an aspect ratio: the thesis's where listed, else the same bin width as the
+    /// longest listed case.
+    pub fn axial_bins(&self, aspect: f64) -> Result<usize> {
+        if let Some(&(_, n)) = self.aspects.iter().find(|a| a.0 == aspect) {
+            return Ok(n);
+        }
+        let Some(&(a, n)) = self.aspects.last() else {
+            bail!("shared.cylinder.aspects is empty");
+        };
+        Ok(((n as f64 * aspect / a).round() as usize).max(1))
+    }
+
+    /// The run length of a case: elastic or inelastic.
+    pub fn length_of(&self, s: &Spec) -> &Length {
+        if s.e_n == 1.0 {
+            &self.elastic
+        } else {
+            &self.inelastic
+        }
+    }
+
+    /// The configuration of a case, N from nu_av by (3.2) for the simulated sector.
+    pub fn config(&self, s: &Spec, len: &Length) -> Result<RunConfig> {
+        let length = s.aspect * self.gap();
+        let bins = (self.radial_bins, self.axial_bins(s.aspect)?);
+        Ok(cylinder_config(
+            (self.r_in, self.r_out, length, self.nu_av),
+            bins,
+            s,
+            self.t_wall,
+            len,
+        ))
+    }
+
+    /// Add a case with its own run length to a run set.
+    pub fn push(&self, set: &mut RunSet, s: &Spec) -> Result<()> {
+        set.push(s.key(), self.config(s, self.length_of(s))?);
+        Ok(())
+    }
+
+    /// The Hirshfeld & Rapaport case (elastic, quadrant, omega_i of the profile).
+    pub fn hr_spec(&self) -> Spec {
+        Spec {
+            aspect: self.hr.length / (self.hr.r_out - self.hr.r_in),
+            ends: ends_of(self.hr.periodic),
+            e_n: 1.0,
+            omega: self.omega_in,
+            quadrant: true,
+        }
+    }
+
+    /// The Hirshfeld & Rapaport run.
+    pub fn hr_config(&self) -> RunConfig {
+        let h = &self.hr;
+        cylinder_config(
+            (h.r_in, h.r_out, h.length, h.nu_av),
+            h.bins,
+            &self.hr_spec(),
+            self.t_wall,
+            &self.elastic,
+        )
+    }
+}
+
+/// N from nu_av by (3.2), nu = N d^3 / (6 (R_o^2 - R_i^2) L) over the full annulus, a quarter of
+/// it on the quadrant.
+pub fn particles(r_in: f64, r_out: f64, length: f64, nu_av: f64, quadrant: bool) -> usize {
+    let sector = if quadrant { 0.25 } else { 1.0 };
+    (nu_av * 6.0 * (r_out * r_out - r_in * r_in) * length * sector).round() as usize
+}
+
+fn cylinder_config(
+    (r_in, r_out, length, nu_av): (f64, f64, f64, f64),
+    (nr, nz): (usize, usize),
+    s: &Spec,
+    t_wall: f64,
+    len: &Length,
+) -> RunConfig {
+    RunConfig {
+        scene: SceneConfig::Cylinder3d {
+            n: particles(r_in, r_out, length, nu_av, s.quadrant),
+            r_in,
+            r_out,
+            length,
+            omega_in: s.omega,
+            t_wall,
+            ends: s.ends,
+            quadrant: s.quadrant,
+        },
+        model: CollisionModel {
+            e_n: s.e_n,
+            tc: if s.e_n < 1.0 { 1e-9 } else { 0.0 },
+            dr_tol: None,
+            init: Init::Random,
+        },
+        length: len.run_length(),
+        observe: ObserveConfig {
+            series: true,
+            radial_bins: Some(nr),
+            axial_bins: Some(nz),
+            ..Default::default()
+        },
+    }
+}
+
+/// One finished case: its run and its (r, z) field.
+pub struct Case<'a> {
+    /// The case.
+    pub spec: Spec,
+    /// The cached run.
+    pub run: &'a Run,
+    /// Its field over the whole averaging window.
+    pub field: Field,
+}
+
+impl Case<'_> {
+    /// The run's label when it missed the E(t) plateau, for [`Test::gated`].
+    pub fn unsteady(&self) -> Vec<String> {
+        (!self.run.result.transient.plateau_reached)
+            .then(|| self.spec.label())
+            .into_iter()
+            .collect()
+    }
+}
+
+/// The finished case `s` among a stage's runs.
+pub fn case<'a>(runs: &Keyed<'a, Run>, s: &Spec) -> Result<Case<'a>> {
+    let run = runs.one(&s.key())?;
+    let field = field_of(&run.result, s.omega, &s.label())?;
+    Ok(Case {
+        spec: *s,
+        run,
+        field,
+    })
+}
+
+/// A run's E(t) per particle against collisions per particle.
+pub fn energy(c: &Case<'_>) -> Result<Vec<(f64, f64)>> {
+    let Some(s) = &c.run.result.series else {
+        bail!("{}: the run has no E(t) series", c.spec.label());
+    };
+    Ok(s.cpp
+        .iter()
+        .copied()
+        .zip(s.energy.iter().copied())
+        .collect())
+}
+
+/// "E(t) is in a statistical steady state": the mean E over the first half of the averaging
+/// window matches that over the second within [`STEADY_TOLERANCE`] (blocking errors), gated on
+/// the run's own plateau.
+pub fn steady(c: &Case<'_>) -> Result<Test> {
+    let e = energy(c)?;
+    let start = c.run.result.transient.cpp;
+    let sampled: Vec<f64> = e.iter().filter(|p| p.0 >= start).map(|p| p.1).collect();
+    let (a, b) = sampled.split_at(sampled.len() / 2);
+    let what = "(E over the first half of the window - E over the second) / E over the second";
+    let test = match (blocked_mean(a), blocked_mean(b)) {
+        (Some(x), Some(y)) => {
+            let gap = Estimate::from(x).minus(y.into()).scale(1.0 / y.mean);
+            crate::analysis::curve::matches(what, gap, 0.0, STEADY_TOLERANCE, K_SIGMA)
+        }
+        _ => {
+            let why = "an error bar on both halves: a half has no blocking plateau (E drifts, or is correlated over most of it)";
+            Test::new(
+                crate::analysis::Outcome::Inconclusive,
+                format!("{what} within {STEADY_TOLERANCE} needs {why}."),
+            )
+            .needs(crate::analysis::Needs::Other(why.into()))
+        }
+    };
+    Ok(test.gated(&c.unsteady()))
+}
+
+/// Reduced radius (r - R_i)/d_w of the field's radial bins.
+pub fn reduced(f: &Field) -> Vec<f64> {
+    f.r.iter().map(|r| (r - f.r_in) / f.gap()).collect()
+}
+
+/// The vortex field (V_r, V_z) over (r~, z) as arrows, one per bin.
+pub fn vortex_panel(title: &str, f: &Field) -> Panel {
+    let (vr, vz) = (f.map(Quantity::Vr), f.map(Quantity::Vz));
+    let rr = reduced(f);
+    let pts = (0..f.nr * f.nz).map(|i| {
+        let (ir, iz) = (i / f.nz, i % f.nz);
+        (rr[ir], f.z[iz] / f.gap(), vr[i].value, vz[i].value)
+    });
+    let arrows = Arrows::new(pts, 1.2 / f.nr as f64);
+    let top = arrows.max_norm();
+    Panel::new(
+        format!("{title} (longest arrow {})", fmt_sig(top, 2)),
+        "(r - R_i)/d_w",
+        "z / d_w",
+    )
+    .arrows(arrows)
+    .equal_aspect()
+}
+
+/// A contour map of `q` over (r~, z/d_w).
+pub fn map_panel(title: &str, f: &Field, q: Quantity) -> Panel {
+    let v = f.map(q);
+    Panel::new(title, "(r - R_i)/d_w", "z / d_w").heatmap(Heatmap {
+        label: q.label().into(),
+        x_range: (0.0, 1.0),
+        y_range: (0.0, f.length / f.gap()),
+        nx: f.nr,
+        ny: f.nz,
+        values: v.iter().map(|e| e.value).collect(),
+    })
+}
+
+/// A profile as a series with error bars.
+pub fn profile(label: impl Into<String>, x: &[f64], y: &[Estimate]) -> Series {
+    Series::new(
+        label,
+        Style::LinePoints,
+        x.iter().zip(y).map(|(x, e)| (*x, e.value, Some(e.stderr))),
+    )
+}
+
+/// Radial profile q(r~) of a case.
+pub fn radial_series(label: impl Into<String>, f: &Field, q: Quantity) -> Series {
+    profile(label, &reduced(f), &f.radial(q))
+}
+
+/// Axial profile q(z/d_w) of a case.
+pub fn axial_series(label: impl Into<String>, f: &Field, q: Quantity) -> Series {
+    let z: Vec<f64> = f.z.iter().map(|z| z / f.gap()).collect();
+    profile(label, &z, &f.axial(q))
+}
+
+/// Radial profiles q(r~) at `count` axial bins spread over the length (the thesis's "at
+/// different z").
+pub fn radial_at_z(title: &str, f: &Field, q: Quantity, count: usize) -> Panel {
+    let map = f.map(q);
+    let rr = reduced(f);
+    let mut panel = Panel::new(title, "(r - R_i)/d_w", q.label());
+    for j in 0..count {
+        let iz = (j * (f.nz - 1)) / count.saturating_sub(1).max(1);
+        let col: Vec<Estimate> = (0..f.nr).map(|ir| map[ir * f.nz + iz]).collect();
+        panel = panel.with(profile(format!("z = {}", fmt_sig(f.z[iz], 3)), &rr, &col));
+    }
+    panel
+}
+
+/// What every chapter-5 stage states about its setting.
+pub fn common_assumptions(c: &Common) -> Vec<String> {
+    vec![
+        format!(
+            "Spheres between R_i = {} and R_o = {} (d_w = {}), inner wall rotating at omega_i = {}, both radial walls thermal at T_w = {} (the thesis does not state T_w); N from nu_av = {} by (3.2) over the simulated sector: at L/d_w = 4 the quadrant holds {} spheres. The captions' N = 47295 fits L/d_w = 2 only (46875 by (3.2)); it is taken as a misprint for 4 and 5.",
+            c.r_in,
+            c.r_out,
+            c.gap(),
+            c.omega_in,
+            c.t_wall,
+            c.nu_av,
+            particles(c.r_in, c.r_out, 4.0 * c.gap(), c.nu_av, true)
+        ),
+        format!(
+            "Elastic runs: the quadrant with 90-degree rotating seams, a transient of at least {} collisions per particle (extended to at most {} until E(t) has a plateau), then {} averaged over snapshots every {} in {} batches; inelastic runs: {} + {} (at most {}) on the {}{}. The thesis: N x 8000 and N x 6000 collisions.",
+            c.elastic.transient_cpp,
+            c.elastic.max_transient_cpp,
+            c.elastic.sample_cpp,
+            c.elastic.snapshot_every_cpp,
+            c.elastic.batches,
+            c.inelastic.transient_cpp,
+            c.inelastic.sample_cpp,
+            c.inelastic.max_transient_cpp,
+            if c.inelastic_quadrant { "quadrant" } else { "full annulus" },
+            if c.inelastic_quadrant {
+                " (an assumption of this profile: the thesis runs the full annulus because inelastic flow need not stay axisymmetric; the quadrant forces axisymmetry with period 90 degrees)"
+            } else {
+                ""
+            }
+        ),
+        "Profiles average bins over particles (V, T) or over bins (nu, l); every error is the batch-means standard error of the averaged quantity itself, batches assumed longer than the flow's correlation time. nu(r) is (3.27) as written, which divides each bin's count by the mean bin volume; the density from each bin's own volume is drawn beside it.".into(),
+    ]
+}
+
+/// Parameters of a chapter-5 stage: its own block plus the profile's `shared.cylinder`.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(transparent)]
+pub struct Ch5<P> {
+    /// The stage's own block.
+    pub own: P,
+    #[serde(skip)]
+    common: Option<Common>,
+}
+
+impl<P> Ch5<P> {
+    /// Attach the profile's `shared.cylinder` block.
+    pub fn load(self, profile: &Profile) -> Result<Self> {
+        Ok(Ch5 {
+            own: self.own,
+            common: Some(profile.shared("cylinder")?),
+        })
+    }
+
+    /// The shared settings (filled in by [`Ch5::load`]).
+    pub fn common(&self) -> &Common {
+        self.common
+            .as_ref()
+            .expect("Ch5::common before Ch5::load: the stage's with_shared must call load")
+    }
+}
+
+/// The own block of a stage with no settings of its own: `()` in the profile.
+#[derive(Clone, Copy, Debug, Deserialize)]
+pub struct NoOwn;
+
+/// Implement [`crate::thesis::Stage`] for a chapter-5 stage type with inherent
+/// `plan(&self, &Common, &Own) -> Result<RunSet>` and
+/// `judge(&self, &Common, &Own, &Keyed<Run>) -> Result<StageOutput>`.
+macro_rules! cylinder_stage {
+    ($ty:ty, $id:literal, $title:literal, $claims:expr, $own:ty) => {
+        impl $crate::thesis::Stage for $ty {
+            type Params = $crate::thesis::ch5::Ch5<$own>;
+            fn id(&self) -> &'static str {
+                $id
+            }
+            fn title(&self) -> &'static str {
+                $title
+            }
+            fn scene(&self) -> $crate::pipeline::Scene {
+                $crate::pipeline::Scene::Cylinder3d
+            }
+            fn claims(&self) -> &'static [$crate::analysis::ClaimSpec] {
+                $claims
+            }
+            fn with_shared(
+                &self,
+                p: Self::Params,
+                profile: &$crate::pipeline::Profile,
+            ) -> anyhow::Result<Self::Params> {
+                p.load(profile)
+            }
+            fn runs(&self, p: &Self::Params) -> anyhow::Result<$crate::analysis::RunSet> {
+                self.plan(p.common(), &p.own)
+            }
+            fn analyse(
+                &self,
+                p: &Self::Params,
+                runs: &$crate::analysis::Keyed<'_, $crate::pipeline::Run>,
+            ) -> anyhow::Result<$crate::pipeline::StageOutput> {
+                self.judge(p.common(), &p.own, runs)
+            }
+        }
+    };
+}
+pub(crate) use cylinder_stage;
+
+/// The curve `y_name`(x) of a profile, every point carrying its run's steadiness.
+pub fn curve(y_name: &str, x_name: &str, x: &[f64], y: &[Estimate], steady: bool) -> Curve {
+    let mut c = Curve::new(y_name, x_name);
+    for (x, y) in x.iter().zip(y) {
+        c.push(CurvePt {
+            x: *x,
+            ours: None,
+            y: *y,
+            steady,
+            at: format!("{x_name} = {}", fmt_sig(*x, 3)),
+        });
+    }
+    c
+}
+
+/// Add the shared assumptions to a stage's output.
+pub fn with_common(
+    mut out: crate::pipeline::StageOutput,
+    c: &Common,
+) -> crate::pipeline::StageOutput {
+    for a in common_assumptions(c) {
+        out = out.assume(a);
+    }
+    out
+}
+
+/// The thesis's vortex count at each aspect ratio of sec. 5.1.
+pub fn thesis_count(aspect: f64) -> Option<usize> {
+    [(2.0, 2), (4.0, 4), (5.0, 6)]
+        .iter()
+        .find(|a| a.0 == aspect)
+        .map(|a| a.1)
+}
+
+/// The vortex-count claim of Figs. 5.5 and 5.7 at every aspect ratio of the profile, with
+/// its arrow panels.
+pub fn counts(
+    c: &Common,
+    ends: Ends,
+    spec: &'static ClaimSpec,
+    runs: &Keyed<'_, Run>,
+) -> Result<(Claim, Vec<Panel>)> {
+    let mut claim = Claim::new(spec);
+    let mut panels = Vec::new();
+    for (i, &(aspect, _)) in c.aspects.iter().enumerate() {
+        let x = case(runs, &c.spec(aspect, ends, 1.0))?;
+        let v = x.field.vortices(ends, K_SIGMA);
+        if let Some(n) = thesis_count(aspect) {
+            claim = claim.part(
+                format!("{n} vortices at {}", x.spec.label()),
+                v.count_test(n).gated(&x.unsteady()),
+            );
+        }
+        let title = format!(
+            "({}) L/d_w = {aspect}: {} vortices",
+            (b'a' + i as u8) as char,
+            v.range()
+        );
+        panels.push(vortex_panel(&title, &x.field));
+    }
+    Ok((claim, panels))
+}
+
+/// The ten panels of Figs. 5.8 and 5.9: (a, c, e, g, i) radial, (b, d, f, h, j) axial
+/// profiles of nu, T, V_theta, V_r, V_z.
+pub fn profile_panels(x: &Case<'_>) -> Vec<Panel> {
+    let qs = [
+        Quantity::Nu,
+        Quantity::T,
+        Quantity::Vt,
+        Quantity::Vr,
+        Quantity::Vz,
+    ];
+    let mut panels = Vec::new();
+    for (i, q) in qs.iter().enumerate() {
+        let tag = |j: usize| (b'a' + (2 * i + j) as u8) as char;
+        let mut radial = Panel::new(
+            format!("({}) {}(r)", tag(0), q.label()),
+            "(r - R_i)/d_w",
+            q.label(),
+        )
+        .with(radial_series("", &x.field, *q));
+        if *q == Quantity::Nu {
+            radial = radial.with(radial_series("own bin volume", &x.field, Quantity::NuLocal));
+        }
+        panels.push(radial);
+        panels.push(
+            Panel::new(
+                format!("({}) {}(z)", tag(1), q.label()),
+                "z / d_w",
+                q.label(),
+            )
+            .with(axial_series("", &x.field, *q)),
+        );
+    }
+    panels
+}
+
+/// Delta nu/nu_av (nu_av the nominal mean volume fraction, as the thesis divides by 0.2) or
+/// Delta T/T_av (T_av the mean of T(z)) of one case.
+pub fn band(x: &Case<'_>, q: Quantity, nu_av: f64) -> Estimate {
+    let c = x.field.axial_contrast(q);
+    match q {
+        Quantity::Nu => c.delta.scale(1.0 / nu_av),
+        _ => c.relative(),
+    }
+}
+
+/// The curve of a contrast against e_n.
+pub fn band_curve(name: &str, cases: &[Case<'_>], q: Quantity, nu_av: f64) -> Curve {
+    let mut c = Curve::new(name, "e_n");
+    for x in cases {
+        c.push(CurvePt {
+            x: x.spec.e_n,
+            ours: None,
+            y: band(x, q, nu_av),
+            steady: x.unsteady().is_empty(),
+            at: format!("e_n = {}", x.spec.e_n),
+        });
+    }
+    c
+}
+
+/// Panels of q(z) for each e_n and the contrast against e_n.
+pub fn band_panels(cases: &[Case<'_>], q: Quantity, name: &str, nu_av: f64) -> Vec<Panel> {
+    let mut panels = Vec::new();
+    for x in cases {
+        let title = format!(
+            "({}) e_n = {}",
+            (b'a' + panels.len() as u8) as char,
+            x.spec.e_n
+        );
+        panels.push(Panel::new(title, "z / d_w", q.label()).with(axial_series("", &x.field, q)));
+    }
+    let e: Vec<f64> = cases.iter().map(|x| x.spec.e_n).collect();
+    let d: Vec<Estimate> = cases.iter().map(|x| band(x, q, nu_av)).collect();
+    let title = format!(
+        "({}) {name} against e_n",
+        (b'a' + panels.len() as u8) as char
+    );
+    panels.push(Panel::new(title, "e_n", name).with(profile("simulation (± s.e.)", &e, &d)));
+    panels
+}
