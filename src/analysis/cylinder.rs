@@ -781,8 +781,9 @@ mod tests {
         assert_eq!(v.count_test(2).outcome, Outcome::Inconclusive);
     }
 
-    /// Delta V_r of a sine of amplitude a is 2a, and (3.31) removes the mean velocity: the
-    /// synthetic bins have unit variance in V_r and V_z and none in V_theta, so T = 2/3.
+    /// Delta V_r of a sine of amplitude a is 2a (to the bins' sampling of the sine), and (3.31)
+    /// removes each bin's mean velocity: the synthetic bins have unit variance about their mean
+    /// in each of V_r, V_theta and V_z, so T = 1 exactly, whatever the flow.
     #[test]
     fn contrast_and_temperature_follow_their_definitions() {
         let f = Field::from_sums(&sums(6, 40, 1.0, 0.3, 0.0, 4), 0.1).unwrap();
@@ -790,7 +791,7 @@ mod tests {
         assert!((c.delta.value - 0.6).abs() < 0.01, "{c:?}");
         let t = f.radial(Quantity::T);
         assert!(
-            t.iter().all(|e| (e.value - 2.0 / 3.0).abs() < 1e-9),
+            t.iter().all(|e| (e.value - 1.0).abs() < 1e-9),
             "{t:?}"
         );
     }
