@@ -790,10 +790,7 @@ mod tests {
         let c = f.axial_contrast(Quantity::Vr);
         assert!((c.delta.value - 0.6).abs() < 0.01, "{c:?}");
         let t = f.radial(Quantity::T);
-        assert!(
-            t.iter().all(|e| (e.value - 1.0).abs() < 1e-9),
-            "{t:?}"
-        );
+        assert!(t.iter().all(|e| (e.value - 1.0).abs() < 1e-9), "{t:?}");
     }
 
     /// (3.27) divides each bin's count by the mean bin volume, the thesis's normalisation:
