@@ -9,6 +9,10 @@ use crate::pipeline::{Run, StageOutput};
 use crate::plot::Figure;
 use crate::scenes::Ends;
 
+/// Fewest batches in a window of the running average: with fewer, the batch-means error has
+/// too few degrees of freedom for a k-sigma test.
+const MIN_BATCHES: usize = 4;
+
 /// The `fig5_04` stage.
 pub struct Fig5_04;
 
@@ -36,9 +40,10 @@ impl Fig5_04 {
         let x = case(runs, &c.spec(2.0, Ends::Periodic, 1.0))?;
         let nb = x.field.batches();
         let per_batch = c.elastic.sample_cpp / nb as f64;
-        // Windows [0, tau) of 2, a quarter, half and all of the batches.
-        let mut ends: Vec<usize> = vec![2, nb / 4, nb / 2, nb];
-        ends.retain(|&k| k >= 2);
+        // Windows [0, tau) of a quarter, half, three quarters and all of the batches, each of
+        // at least MIN_BATCHES (fewer give no usable batch-means error).
+        let mut ends: Vec<usize> = vec![nb / 4, nb / 2, 3 * nb / 4, nb];
+        ends.retain(|&k| k >= MIN_BATCHES);
         ends.dedup();
         let mut panels = Vec::new();
         let mut rows = Vec::new();
@@ -71,10 +76,7 @@ impl Fig5_04 {
             out = out.assume(a);
         }
         Ok(out.assume(format!(
-            "The running average (5.1) starts when the averaging window starts (after the transient), not at N x 500 collisions as the thesis's does; its stages are the windows of the first 2, {}, {} and {} of {nb} batches. Vortex counts along the way: {}.",
-            nb / 4,
-            nb / 2,
-            nb,
+            "The running average (5.1) starts when the averaging window starts (after the transient), not at N x 500 collisions as the thesis's does; its stages are the windows of the first quarter, half, three quarters and all of the {nb} batches (windows of fewer than {MIN_BATCHES} batches are left out). Vortex counts along the way: {}.",
             rows.join("; ")
         )))
     }
