@@ -5,9 +5,11 @@
 pub mod axis;
 pub mod channel;
 pub mod claim;
+pub mod clusters;
 pub mod curve;
 pub mod cylinder;
 pub mod key;
+pub mod radial;
 pub mod spectrum;
 pub mod temperature;
 pub mod trend;

@@ -5,6 +5,7 @@
 mod config;
 mod driver;
 mod error;
+mod placed;
 pub mod placement;
 
 pub use config::*;
@@ -62,7 +63,10 @@ pub fn run(
         conservative,
     };
     let nb = cfg.length.batches;
-    let intervals = cfg.observe.collision_intervals.then(IntervalProbe::new);
+    let intervals = cfg
+        .observe
+        .collision_intervals
+        .then(|| IntervalProbe::new(cfg.scene.n()));
     let nu = cfg.scene.nu_av();
     match cfg.scene {
         SceneConfig::Box { dim: 2, n, .. } => {
@@ -221,6 +225,13 @@ pub fn run(
                 Both(radial, intervals),
             )
         }
+        SceneConfig::Placed2d {
+            side,
+            ref r,
+            ref v,
+            t_end,
+            checks,
+        } => placed::run(side, r, v, t_end, checks, rule, rng),
     }
 }
 

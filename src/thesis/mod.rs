@@ -8,7 +8,6 @@
 pub mod ch2;
 pub mod ch3;
 pub mod ch5;
-pub mod legacy;
 pub mod validation;
 
 use anyhow::Result;
