@@ -107,7 +107,7 @@ impl Fig3_13 {
             .verdict(claim.verdict())
             .figure(Figure::new(vec![panel]))
             .assume(format!(
-                "R_i = {}, R_o = {}, L = {}, nu_av = {} by (3.2) ({} spheres in the quadrant), e_n = 1, omega_i = {}, thermal radial walls at T_w = {}, {} x {} (r, z) bins. The thesis does not state the axial ends; {} ends are run (the slip ends of Hirshfeld & Rapaport, sec. 3.2).",
+                "R_i = {}, R_o = {}, L = {}, nu_av = {} by (3.2) ({} spheres in the quadrant), e_n = 1, omega_i = {}, thermal radial walls at T_w = {}, {} x {} (r, z) bins. The thesis gives both nu_av = 0.26 and N = 125000, which (3.2) makes nu_av = 0.267 on the quadrant: nu_av is kept and N follows from it. The thesis does not state the axial ends; {} ends are run (the slip ends of Hirshfeld & Rapaport, sec. 3.2).",
                 h.r_in,
                 h.r_out,
                 h.length,
