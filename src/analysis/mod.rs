@@ -7,6 +7,7 @@ pub mod channel;
 pub mod claim;
 pub mod clusters;
 pub mod curve;
+pub mod cylinder;
 pub mod key;
 pub mod radial;
 pub mod spectrum;
