@@ -4,11 +4,18 @@
 use std::sync::LazyLock;
 
 use crate::pipeline::AnyStage;
-use crate::thesis::{ch2, validation};
+use crate::thesis::{ch2, ch3, validation};
 
 /// Every stage, in report order.
-pub static REGISTRY: LazyLock<Vec<&'static dyn AnyStage>> =
-    LazyLock::new(|| [validation::FIRST, ch2::STAGES, validation::LAST].concat());
+pub static REGISTRY: LazyLock<Vec<&'static dyn AnyStage>> = LazyLock::new(|| {
+    [
+        validation::FIRST,
+        ch2::STAGES,
+        ch3::STAGES,
+        validation::LAST,
+    ]
+    .concat()
+});
 
 /// Every stage id, in report order.
 pub fn ids() -> Vec<&'static str> {

@@ -184,4 +184,5 @@ macro_rules! stages {
 stages!(
     box_eos, tab2_1, fig2_04, fig2_05, fig2_06, fig2_07, fig2_08, fig2_09, fig2_10, fig2_11,
     fig2_12, fig2_13, fig2_14, fig2_15, fig2_16, fig2_17, fig2_18, fig2_19, fig2_20, stiff, conv,
+    fig3_06, fig3_08, fig3_09, fig3_10, fig3_11, tab3_1, fig3_12,
 );

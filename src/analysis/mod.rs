@@ -6,6 +6,7 @@ pub mod axis;
 pub mod channel;
 pub mod claim;
 pub mod clusters;
+pub mod collision_times;
 pub mod curve;
 pub mod key;
 pub mod radial;

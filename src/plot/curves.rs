@@ -3,6 +3,7 @@
 use super::{Heatmap, Panel, Series, Style};
 use crate::analysis::spectrum::Spectrum;
 use crate::analysis::trend::{sorted, Pt};
+use crate::observe::result::Frames;
 use crate::observe::stats::MeanErr;
 
 /// A curve as markers joined by lines with error bars, for figures.
@@ -74,4 +75,28 @@ pub fn spectrum_heatmap(title: &str, sp: &Spectrum, kmax: usize) -> Panel {
         ny: m,
         values,
     })
+}
+
+/// A circle of radius `r` about the origin as a line.
+pub fn circle(label: impl Into<String>, r: f64) -> Series {
+    Series::line(
+        label,
+        (0..=180).map(|k| {
+            let a = 2.0 * std::f64::consts::PI * k as f64 / 180.0;
+            (r * a.cos(), r * a.sin())
+        }),
+    )
+}
+
+/// Frame `k` of an annulus run as discs of diameter 1 inside its walls at `r_in` and
+/// `r_out`, the title followed by the frame's collisions per particle.
+pub fn annulus_snapshot(title: String, frames: &Frames, k: usize, r_in: f64, r_out: f64) -> Panel {
+    let title = format!(
+        "{title}, at {:.0} collisions per particle",
+        frames.cpp.get(k).copied().unwrap_or(f64::NAN)
+    );
+    Panel::new(title, "x / d", "y / d")
+        .discs("", frames.xy(k), 0.5)
+        .with(circle("inner wall", r_in))
+        .with(circle("outer wall", r_out))
 }
