@@ -22,7 +22,7 @@ pub fn sigma_tcol(h: &IntervalHistogram) -> f64 {
 pub fn normalised_distribution(h: &IntervalHistogram) -> Vec<(f64, f64)> {
     let sigma = sigma_tcol(h);
     let total: u64 = h.counts.iter().sum();
-    if total == 0 || !(sigma > 0.0) {
+    if total == 0 || sigma.is_nan() || sigma <= 0.0 {
         return Vec::new();
     }
     let edge = |k: usize| 10f64.powf(h.log10_min + k as f64 / h.per_decade as f64) / sigma;

@@ -8,7 +8,7 @@ use super::runs::{tol_name, MmCommon};
 use super::states::unsteady;
 use super::{Annulus, K_SIGMA};
 use crate::analysis::radial::{self, RadialStats};
-use crate::analysis::{fmt_sig, key, Claim, ClaimSpec, Keyed, RunSet};
+use crate::analysis::{fmt_sig, key, Claim, ClaimSpec, Keyed, Needs, Outcome, RunSet};
 use crate::pipeline::{Run, StageOutput};
 use crate::plot::curves::{annulus_snapshot, profile_series};
 use crate::plot::{Figure, Panel};
@@ -66,10 +66,22 @@ impl Annulus for Fig3_12 {
                 K_SIGMA,
             )
             .gated(&gate);
-        let changes = same.clone().negated(format!(
-            "Overlap changes nu(r): the claim holds when the profiles' equality test is refuted, fails when it holds. {}",
+        let overlapped = without.0.result.counters.overlapped_particles;
+        let mut changes = same.clone().negated(format!(
+            "Overlap changes nu(r): the claim holds when the profiles' equality test is refuted, fails when it holds, and needs overlaps in the dr_tol = 0 run to test. {}",
             same.criterion
         ));
+        if overlapped == 0 {
+            changes.outcome = Outcome::Inconclusive;
+            changes.criterion = format!(
+                "{} The dr_tol = 0 run had no overlapped particle, so there is no overlap whose effect could be seen: inconclusive whatever the profiles show.",
+                changes.criterion
+            );
+            changes.needs = Some(Needs::Other(
+                "a dr_tol = 0 run in which particles overlap (longer runs or denser, more dissipative states)"
+                    .to_string(),
+            ));
+        }
         let claim = Claim::new(&CLAIMS[0]).part(
             format!("nu(r) with dr_tol = 0 differs from nu(r) with dr_tol = 1e-8 at {label}"),
             changes,

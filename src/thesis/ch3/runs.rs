@@ -91,7 +91,7 @@ impl<P> Mm<P> {
 pub fn tol_name(dr_tol: Option<f64>) -> String {
     match dr_tol {
         None => "engine default".to_string(),
-        Some(x) if x == 0.0 => "0".to_string(),
+        Some(0.0) => "0".to_string(),
         Some(x) => format!("{x:e}"),
     }
 }
