@@ -92,7 +92,7 @@ pub fn circle(label: impl Into<String>, r: f64) -> Series {
 /// `r_out`, the title followed by the frame's collisions per particle.
 pub fn annulus_snapshot(title: String, frames: &Frames, k: usize, r_in: f64, r_out: f64) -> Panel {
     let title = format!(
-        "{title}, at {:.0} collisions per particle",
+        "{title}, {:.0} coll./particle",
         frames.cpp.get(k).copied().unwrap_or(f64::NAN)
     );
     Panel::new(title, "x / d", "y / d")

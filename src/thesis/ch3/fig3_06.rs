@@ -12,7 +12,7 @@ use super::states::unsteady;
 use super::{Annulus, K_SIGMA};
 use crate::analysis::curve::sign;
 use crate::analysis::radial::{self, RadialStats};
-use crate::analysis::{fmt_sig, Claim, ClaimSpec, Estimate, Keyed, RunSet, Test};
+use crate::analysis::{fmt_sig, Claim, ClaimSpec, Estimate, Keyed, Outcome, RunSet, Test};
 use crate::pipeline::{Run, StageOutput};
 use crate::plot::{Figure, Panel, Series};
 
@@ -137,18 +137,26 @@ impl Annulus for Fig3_06 {
             "nu_av": s.nu_av,
             "outer_minus_inner_fifth": contrast,
             "fifths": FIFTHS.iter().map(|b| Estimate::from(s.band_nu(b.0, b.1))).collect::<Vec<_>>(),
-            "t_wall_check": { "t_wall": p.t_wall_check, "outcome": check.outcome.to_string() },
+            "t_wall_check": { "t_wall": p.t_wall_check, "profiles_agree": check.outcome.to_string(), "largest_difference": check.value },
         });
         Ok(StageOutput::new(&metrics)?
             .verdict(claim.verdict())
             .figure(Figure::new(vec![panel_a, panel_b]))
             .assume(format!(
-                "{}, R_i = {}, e_n = {}, T_w = {} (the thesis gives no T_0; with both walls at rest T_w only sets the time scale), t_c = {}; radial bins {} d wide. Minguito & Meerson's profile is not in the thesis, so 'shape as in' is judged on what the thesis says of it: dense near the outer wall.",
+                "{}, R_i = {}, e_n = {}, T_w = {} (the thesis gives no T_0; with both walls at rest T_w only sets the time scale), t_c = {:e}; radial bins {} d wide. Minguito & Meerson's profile is not in the thesis, so 'shape as in' is judged on what the thesis says of it: dense near the outer wall.",
                 c.label(&p.case), c.r_in, c.e_n, c.t_wall, c.tc, c.bin_width
             ))
             .assume(format!(
-                "What T_w changes: the same annulus at T_w = {} against T_w = {}: {} ({}). Only the TC-rule's t_c and dr_tol are absolute, so the two differ at most through the TC-rule.",
-                p.t_wall_check, c.t_wall, check.outcome, check.criterion
+                "What T_w changes: the same annulus at T_w = {} against T_w = {}: {} ({} Largest difference: {}.) At rest T_w sets only the time scale; the TC-rule's t_c is an absolute time, so the two can differ only through it.",
+                p.t_wall_check,
+                c.t_wall,
+                match check.outcome {
+                    Outcome::Reproduced => "the profiles agree",
+                    Outcome::NotReproduced => "the profiles differ",
+                    Outcome::Inconclusive => "undecided",
+                },
+                check.criterion,
+                check.value.map_or("none".to_string(), |v| v.to_string())
             ))
             .assume(format!(
                 "nu(r) is the area fraction of each ring (its own area, not (3.19)'s mean bin area); n/n_c = 4 nu / (pi n_c), n_c = 2/(sqrt 3 d^2) = {}.",

@@ -169,7 +169,10 @@ impl Annulus for Fig3_08 {
                         t(var, s.angular_variance, ANGULAR_UNIFORM, false),
                     ),
             };
-            panels.push(last_snapshot(format!("({name}) {label}"), run)?);
+            panels.push(last_snapshot(
+                format!("({name}) N = {}, Omega = {}", case.n, case.omega),
+                run,
+            )?);
             summaries.push(s);
         }
         panels.push(share_panel);
@@ -181,7 +184,7 @@ impl Annulus for Fig3_08 {
                 "The states are decided by numbers fixed before any run was looked at (src/thesis/ch3/states.rs): clusters are disks joined by centres closer than {CONTACT} d; the angular density variance is taken on a coarse polar grid of 4 rings by 16 sectors, Poisson part removed, averaged over rings by their share of N; (a) homogeneous: variance below {ANGULAR_UNIFORM}, largest cluster below {SHARE_SMALL} of N; (b) clusters near the outer wall: variance above {ANGULAR_UNIFORM}, the largest cluster's mean radius in the outer half of the gap; (c) dense annulus: largest cluster above {SHARE_ANNULUS} of N, spanning more than {RING_EXTENT} of 2 pi, in the outer half, variance below {ANGULAR_UNIFORM}. Clusters of fewer than {MIN_CLUSTER} disks are not counted in the cluster count."
             ))
             .assume(format!(
-                "Each measure is the mean over the run's {} frames (one at the end of each equal part of the sampling window) with the standard error of that mean; T_w = {}, t_c = {}, engine default collisions (no overlap tolerance).",
+                "Each measure is the mean over the run's {} frames (one at the end of each equal part of the sampling window) with the standard error of that mean; T_w = {}, t_c = {:e}, engine default collisions (no overlap tolerance).",
                 c.frames, c.t_wall, c.tc
             )))
     }

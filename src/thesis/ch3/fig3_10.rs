@@ -69,7 +69,7 @@ impl Annulus for Fig3_10 {
         Ok(StageOutput::new(&metrics)?
             .figure(Figure::new(vec![panel]))
             .assume(format!(
-                "The thesis plots every collision's time; the series here keeps the shortest in each block of N = {} collisions of the sampling window. Shortest scaled interval of the whole run: {} ({} TC-rule activations at t_c = {}, i.e. {} in these units).",
+                "The thesis plots every collision's time; the series here keeps the shortest in each block of N = {} collisions of the sampling window. Shortest scaled interval of the whole run: {} ({} TC-rule activations at t_c = {:e}, i.e. {} in these units).",
                 h.block,
                 fmt_sig(run_min, 3),
                 counters.tc_activations,

@@ -130,8 +130,8 @@ impl Annulus for Fig3_12 {
         Ok(StageOutput::new(&metrics)?
             .verdict(claim.verdict())
             .figure(Figure::new(vec![
-                snap(with_tol.0, "(a) without overlap, dr_tol = 1e-8")?,
-                snap(without.0, "(b) overlap system, dr_tol = 0")?,
+                snap(with_tol.0, "(a) dr_tol = 1e-8")?,
+                snap(without.0, "(b) dr_tol = 0")?,
                 profiles,
             ]))
             .assume(format!(
