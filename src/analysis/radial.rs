@@ -389,6 +389,8 @@ mod tests {
                 batches: vec![batch(count[0]), batch(count[1])],
             }),
             intervals: None,
+            collapse: None,
+            placed: None,
             frames: None,
         }
     }

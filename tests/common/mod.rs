@@ -92,6 +92,8 @@ pub fn fake_run(
         spectrum: None,
         radial: None,
         intervals: None,
+        collapse: None,
+        placed: None,
         frames: None,
     })
 }
