@@ -135,7 +135,7 @@ impl Annulus for Fig3_12 {
                 profiles,
             ]))
             .assume(format!(
-                "{label}, same length and seedless configuration as fig3_08(c) apart from dr_tol; the profiles are judged equal when every bin agrees within {} in area fraction. {}.",
+                "{label}, the configuration of fig3_08(c) apart from dr_tol; the profiles are judged equal when every bin agrees within {} in area fraction. {}.",
                 fmt_sig(SAME_PROFILE, 2),
                 counts.join("; ")
             )))
