@@ -93,8 +93,12 @@ fn bad_options() {
 #[test]
 fn profile_typo_is_named() {
     let dir = scratch("typo");
-    // The first `sample_cpp` of the file is in the shared chapter-2 block.
-    let p = profile_with(&dir, "sample_cpp", "sampel_cpp");
+    // The shared chapter-2 block is the first to write `sample_cpp` on a line of its own.
+    let p = profile_with(
+        &dir,
+        "\n            sample_cpp",
+        "\n            sampel_cpp",
+    );
     rejected_in(
         &dir,
         &["run", "all", "--profile", &p],
