@@ -573,7 +573,7 @@ pub fn kn_sweep_curve<'a, R: AsRef<ChannelStats> + 'a, E: Into<Estimate>>(
             x,
             ours,
             y: f(r).into(),
-            steady: s.plateau_reached,
+            unsteady: (!s.plateau_reached).then(|| s.label()),
             at: format!("W/d = {}", s.width),
         });
     }
@@ -618,7 +618,7 @@ pub fn en_curve<'a, R: AsRef<ChannelStats> + 'a, E: Into<Estimate>>(
             x: s.e_n,
             ours: None,
             y: f(r).into(),
-            steady: s.plateau_reached,
+            unsteady: (!s.plateau_reached).then(|| s.label()),
             at: format!("W/d = {}, e_n = {}", s.width, s.e_n),
         });
     }

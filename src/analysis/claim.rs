@@ -33,6 +33,10 @@ pub struct Test {
     pub quantity: String,
     /// The deciding number (stderr 0 for an exact value such as a location on a grid).
     pub value: Option<Estimate>,
+    /// What the deciding number must do for the part to hold (e.g. `above zero beyond 2
+    /// sigma`, `Kn in 0.0033-0.03`), written by the test beside its criterion.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub threshold: Option<String>,
     /// For an inconclusive part, what would decide it.
     pub needs: Option<Needs>,
     /// The points, steps or pairs tested.
@@ -47,6 +51,7 @@ impl Test {
             criterion: criterion.into(),
             quantity: String::new(),
             value: None,
+            threshold: None,
             needs: None,
             rows: Vec::new(),
         }
@@ -65,7 +70,13 @@ impl Test {
             .iter()
             .find(|(_, _, t)| t.outcome == combined.outcome && t.needs == combined.needs)
             .or(points.first())
-            .map(|(at, _, t)| (format!("{} at {at}", t.quantity), t.value));
+            .map(|(at, _, t)| {
+                (
+                    format!("{} at {at}", t.quantity),
+                    t.value,
+                    t.threshold.clone(),
+                )
+            });
         let rows = points
             .iter()
             .map(|(at, thesis, t)| Row {
@@ -77,8 +88,9 @@ impl Test {
             .collect();
         let mut test = Test::new(combined.outcome, criterion).rows(rows);
         test.needs = combined.needs;
-        if let Some((quantity, Some(value))) = deciding {
+        if let Some((quantity, Some(value), threshold)) = deciding {
             test = test.deciding(quantity, value);
+            test.threshold = threshold;
         }
         test
     }
@@ -87,6 +99,12 @@ impl Test {
     pub fn deciding(mut self, quantity: impl Into<String>, value: Estimate) -> Test {
         self.quantity = quantity.into();
         self.value = Some(value);
+        self
+    }
+
+    /// Set what the deciding number must do for the part to hold.
+    pub fn threshold(mut self, threshold: impl Into<String>) -> Test {
+        self.threshold = Some(threshold.into());
         self
     }
 
@@ -205,7 +223,7 @@ impl Claim {
                     .find(|p| p.test.outcome == combined.outcome)
             })
             .or(self.parts.first());
-        let (quantity, value) = match deciding {
+        let (quantity, value, threshold) = match deciding {
             Some(p) => (
                 if p.test.quantity.is_empty() {
                     p.name.clone()
@@ -213,8 +231,9 @@ impl Claim {
                     format!("{}: {}", p.name, p.test.quantity)
                 },
                 p.test.value,
+                p.test.threshold.clone(),
             ),
-            None => ("no part could be judged".to_string(), None),
+            None => ("no part could be judged".to_string(), None, None),
         };
         let value = value.unwrap_or(Estimate::new(f64::NAN, f64::NAN));
         let n = self.parts.len();
@@ -227,6 +246,7 @@ impl Claim {
             needs: combined.needs,
             criterion: format!("{passed} of {n} parts reproduced; every part must be."),
             thesis: self.spec.statement.to_string(),
+            threshold,
             parts: self.parts,
             ..Verdict::new(self.spec.id, combined.outcome, &quantity, value)
         }

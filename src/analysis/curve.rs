@@ -29,8 +29,9 @@ pub struct CurvePt {
     pub ours: Option<f64>,
     /// Ordinate with its standard error.
     pub y: Estimate,
-    /// Whether the run behind the point reached its steady state.
-    pub steady: bool,
+    /// The run behind the point when it never reached its steady state (its label, for the
+    /// gate of [`Test::gated`]); `None` when steady.
+    pub unsteady: Option<String>,
     /// Where the point is, for tables (e.g. `W/d = 62.83`).
     pub at: String,
 }
@@ -193,12 +194,16 @@ impl Curve {
         self.sorted().iter().map(|p| Pt::new(p.x, p.y)).collect()
     }
 
-    /// The runs behind unsteady points, for [`Test::gated`].
+    /// The runs behind unsteady points, each once (a profile's points share one run), for
+    /// [`Test::gated`].
     fn unsteady(pts: &[CurvePt]) -> Vec<String> {
-        pts.iter()
-            .filter(|p| !p.steady)
-            .map(|p| p.at.clone())
-            .collect()
+        let mut runs: Vec<String> = Vec::new();
+        for r in pts.iter().filter_map(|p| p.unsteady.as_ref()) {
+            if !runs.contains(r) {
+                runs.push(r.clone());
+            }
+        }
+        runs
     }
 
     fn where_(&self, p: &CurvePt) -> String {
@@ -303,6 +308,7 @@ impl Curve {
             ),
         )
         .deciding(format!("{} change over the sampled range", self.y_name), net)
+.threshold(format!("{word} beyond {} sigma, no pair reversing beyond it", fmt_k(km)))
         .rows(self.step_rows(&p, km))
         .gated(&Self::unsteady(&p))
     }
@@ -338,14 +344,19 @@ impl Curve {
         )
         .rows(self.step_rows(&p, k));
         if let Some(e) = found {
-            test = test.deciding(
-                format!(
-                    "{} of the resolved extremum ({} sigma)",
-                    self.x_name,
-                    fmt_sig(e.significance, 2)
-                ),
-                Estimate::new(e.x, 0.0),
-            );
+            test = test
+                .deciding(
+                    format!(
+                        "{} of the resolved extremum ({} sigma)",
+                        self.x_name,
+                        fmt_sig(e.significance, 2)
+                    ),
+                    Estimate::new(e.x, 0.0),
+                )
+                .threshold(format!(
+                    "an interior extremum beyond {} sigma on both sides",
+                    fmt_k(km)
+                ));
         }
         test.gated(&Self::unsteady(&p))
     }
@@ -400,6 +411,12 @@ impl Curve {
                 crit,
             )
             .deciding(quantity, Estimate::new(e.x, 0.0))
+            .threshold(format!(
+                "{} in {}-{}",
+                self.x_name,
+                fmt_sig(target / factor, 3),
+                fmt_sig(target * factor, 3)
+            ))
             .rows(self.step_rows(&p, k))
             .gated(&unsteady);
         }
@@ -456,10 +473,15 @@ impl Curve {
                 .collect(),
         );
         if let Some(x) = x {
-            test = test.deciding(
-                format!("{} of the sign change", self.x_name),
-                Estimate::new(x, 0.0),
-            );
+            test = test
+                .deciding(
+                    format!("{} of the sign change", self.x_name),
+                    Estimate::new(x, 0.0),
+                )
+                .threshold(format!(
+                    "a point beyond {} sigma on each side of zero",
+                    fmt_k(km)
+                ));
         }
         test.gated(&Self::unsteady(&p))
     }
@@ -515,7 +537,12 @@ impl Curve {
                 .collect(),
         );
         if let Some(w) = weakest {
-            test = test.deciding("smallest difference (in sigma)", w);
+            test = test
+                .deciding("smallest difference (in sigma)", w)
+                .threshold(format!(
+                    "every difference above zero beyond {} sigma",
+                    fmt_k(k)
+                ));
         }
         test.gated(&unsteady)
     }
@@ -588,6 +615,7 @@ impl Curve {
             format!("{} at the point least {side} zero, {}", self.y_name, self.where_(weakest)),
             weakest.y,
         )
+.threshold(format!("{side} zero beyond {} sigma", fmt_k(k)))
         .rows(
             p.iter()
                 .map(|q| Row {
@@ -676,6 +704,7 @@ impl Curve {
             ),
         )
         .deciding(format!("difference farthest from the band, {}", other.where_(q)), *d)
+.threshold(format!("|difference| within {} beyond {} sigma", fmt_sig(tolerance, 3), fmt_k(k)))
         .rows(
             diffs
                 .iter()
@@ -730,10 +759,12 @@ impl Curve {
         )
         .rows(self.step_rows(&p, k));
         if let Some(l) = largest {
-            test = test.deciding(
-                format!("largest rise of {y}, max over {x}_i < {x}_j of {y}_j - {y}_i"),
-                l,
-            );
+            test = test
+                .deciding(
+                    format!("largest rise of {y}, max over {x}_i < {x}_j of {y}_j - {y}_i"),
+                    l,
+                )
+                .threshold(format!("above zero beyond {} sigma", fmt_k(km)));
         }
         test.gated(&Self::unsteady(&p))
     }
@@ -787,10 +818,17 @@ impl Curve {
             row.outcome = q.y.sign_test(true, k);
         }
         test = match at {
-            Some(x) => test.deciding(
-                format!("{} of the sign change", self.x_name),
-                Estimate::new(x, 0.0),
-            ),
+            Some(x) => test
+                .deciding(
+                    format!("{} of the sign change", self.x_name),
+                    Estimate::new(x, 0.0),
+                )
+                .threshold(format!(
+                    "{} in {}-{}",
+                    self.x_name,
+                    fmt_sig(target / factor, 3),
+                    fmt_sig(target * factor, 3)
+                )),
             None => {
                 // The point most against the sign of the most resolved one.
                 let lead = w
@@ -811,6 +849,10 @@ impl Curve {
                     ),
                     other.y,
                 )
+                .threshold(format!(
+                    "a point beyond {} sigma on each side of zero",
+                    fmt_k(km)
+                ))
             }
         };
         test.gated(&Self::unsteady(w))
@@ -971,10 +1013,12 @@ impl Curve {
             test = test.needs(Needs::Other(w));
         }
         if let Some(d) = deciding {
-            test = test.deciding(
-                format!("weaker side's margin of |d{y} / d ln {x}| over the window steps"),
-                d,
-            );
+            test = test
+                .deciding(
+                    format!("weaker side's margin of |d{y} / d ln {x}| over the window steps"),
+                    d,
+                )
+                .threshold(format!("above zero beyond {} sigma", fmt_k(k)));
         }
         test.gated(&Self::unsteady(&p))
     }
@@ -1031,10 +1075,16 @@ impl Curve {
                 .collect(),
         );
         if let Some(w) = p.iter().min_by(|a, b| z(a).total_cmp(&z(b))) {
-            test = test.deciding(
-                format!("{} at its least significant point ({})", self.y_name, w.at),
-                w.y,
-            );
+            test = test
+                .deciding(
+                    format!("{} at its least significant point ({})", self.y_name, w.at),
+                    w.y,
+                )
+                .threshold(format!(
+                    "{} zero beyond {} sigma",
+                    if positive { "above" } else { "below" },
+                    fmt_k(k)
+                ));
         }
         test.gated(&Self::unsteady(&p))
     }
@@ -1093,10 +1143,17 @@ impl Curve {
             )))
             .rows(rows(&p, k));
             if let Some(x) = nearest {
-                test = test.deciding(
-                    format!("{} sampled nearest {}", self.x_name, fmt_sig(target, 3)),
-                    Estimate::new(x, 0.0),
-                );
+                test = test
+                    .deciding(
+                        format!("{} sampled nearest {}", self.x_name, fmt_sig(target, 3)),
+                        Estimate::new(x, 0.0),
+                    )
+                    .threshold(format!(
+                        "{} in {}-{}",
+                        self.x_name,
+                        fmt_sig(target / factor, 3),
+                        fmt_sig(target * factor, 3)
+                    ));
             }
             return test;
         }
@@ -1149,6 +1206,12 @@ impl Curve {
                 format!("{} of the sign change", self.x_name),
                 Estimate::new(x, 0.0),
             )
+            .threshold(format!(
+                "{} in {}-{}",
+                self.x_name,
+                fmt_sig(target / factor, 3),
+                fmt_sig(target * factor, 3)
+            ))
             .rows(rows(&p, km))
             .gated(&unsteady);
         }
@@ -1282,10 +1345,12 @@ impl Curve {
         )
         .rows(self.step_rows(&p, km));
         if let Some(i) = start {
-            test = test.deciding(
-                format!("{} where {} saturates", self.x_name, self.y_name),
-                Estimate::new(p[i].x, 0.0),
-            );
+            test = test
+                .deciding(
+                    format!("{} where {} saturates", self.x_name, self.y_name),
+                    Estimate::new(p[i].x, 0.0),
+                )
+                .threshold(format!("no later point differs beyond {} sigma", fmt_k(k)));
         }
         test.gated(&Self::unsteady(&p))
     }
@@ -1345,6 +1410,7 @@ impl Curve {
             format!("points resolved outside the band (of {})", p.len()),
             Estimate::new(outside as f64, 0.0),
         )
+.threshold(format!("more than half of {} points", p.len()))
         .rows(rows)
         .gated(&Self::unsteady(&p))
     }
@@ -1400,7 +1466,9 @@ pub fn among_top(what: &str, a: Estimate, others: &[(String, Estimate)], r: usiz
     )
     .rows(rows);
     if let Some((at, o)) = sorted.get(r - 1) {
-        test = test.deciding(format!("{what} minus {at}"), diff(o));
+        test = test
+            .deciding(format!("{what} minus {at}"), diff(o))
+            .threshold(format!("above zero beyond {} sigma", fmt_k(km)));
     }
     test
 }
@@ -1429,7 +1497,12 @@ pub fn sign(what: &str, e: Estimate, positive: bool, k: f64) -> Test {
             fmt_k(k)
         ),
     )
-    .deciding(what, e);
+    .deciding(what, e)
+    .threshold(format!(
+        "{} zero beyond {} sigma",
+        if positive { "above" } else { "below" },
+        fmt_k(k)
+    ));
     t.needs = part.needs;
     t
 }
@@ -1447,7 +1520,8 @@ pub fn matches(what: &str, e: Estimate, reference: f64, tolerance: f64, k: f64) 
             fmt_k(k)
         ),
     )
-    .deciding(what, e);
+    .deciding(what, e)
+.threshold(format!("{} +- {} with its {}-sigma interval", fmt_sig(reference, 4), fmt_sig(tolerance, 3), fmt_k(k)));
     t.needs = part.needs;
     t
 }
@@ -1463,7 +1537,7 @@ mod tests {
                 x,
                 ours: None,
                 y: Estimate::new(y, e),
-                steady: true,
+                unsteady: None,
                 at: format!("x = {x}"),
             });
         }
@@ -1557,7 +1631,7 @@ mod tests {
             c.monotonic(Dir::Increasing, 2.0).outcome,
             Outcome::Reproduced
         );
-        c.pts[1].steady = false;
+        c.pts[1].unsteady = Some("run 1".into());
         let t = c.monotonic(Dir::Increasing, 2.0);
         assert_eq!(t.outcome, Outcome::Inconclusive);
         assert!(t.criterion.contains("not steady"));
@@ -1858,13 +1932,13 @@ mod tests {
         let off = curve(&[(0.4, 2.5, 0.01), (1.0, 3.0, 0.01)]);
         assert_eq!(a.coincides(&off, 0.1, 2.0).outcome, Outcome::NotReproduced);
         let mut gated = a.clone();
-        gated.pts[0].steady = false;
+        gated.pts[0].unsteady = Some("run 0".into());
         assert_eq!(
             gated.coincides(&same, 0.1, 2.0).outcome,
             Outcome::Reproduced,
             "the unsteady point at 0.1 is not read at 0.4 or 1.0"
         );
-        gated.pts[1].steady = false;
+        gated.pts[1].unsteady = Some("run 1".into());
         assert_eq!(
             gated.coincides(&same, 0.1, 2.0).outcome,
             Outcome::Inconclusive

@@ -11,6 +11,7 @@ pub mod curve;
 pub mod cylinder;
 pub mod key;
 pub mod radial;
+pub mod relaxation;
 pub mod spectrum;
 pub mod temperature;
 pub mod trend;

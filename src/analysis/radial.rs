@@ -304,7 +304,7 @@ impl RadialStats {
                 x: r,
                 ours: None,
                 y: Estimate::from(*v),
-                steady: self.plateau_reached,
+                unsteady: (!self.plateau_reached).then(|| self.label()),
                 at: format!("r/d_w = {r:.3} ({})", self.label()),
             });
         }

@@ -369,6 +369,9 @@ pub struct Verdict {
     /// For an inconclusive verdict, what would decide it (None: unknown, or decided).
     #[serde(default)]
     pub needs: Option<Needs>,
+    /// What the deciding part's number must do for that part to hold.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub threshold: Option<String>,
     /// The judged parts, each with its own criterion and tested rows (empty for verdicts
     /// decided without parts).
     #[serde(default)]
@@ -388,6 +391,7 @@ impl Verdict {
             criterion: String::new(),
             detail: String::new(),
             needs: None,
+            threshold: None,
             parts: Vec::new(),
         }
     }

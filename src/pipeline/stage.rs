@@ -70,9 +70,12 @@ impl StageOutput {
         self
     }
 
-    /// Record an assumption.
+    /// Record an assumption (empty text records nothing).
     pub fn assume(mut self, text: impl Into<String>) -> Self {
-        self.assumptions.push(text.into());
+        let text = text.into();
+        if !text.is_empty() {
+            self.assumptions.push(text);
+        }
         self
     }
 }

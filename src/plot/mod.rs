@@ -171,7 +171,16 @@ pub struct Panel {
     /// Vector fields drawn as arrows, over the heatmap and under the series.
     #[serde(default)]
     pub arrows: Vec<Arrows>,
+    /// Named ticks `(x positions, y positions)`, each `(position, label)`, replacing the
+    /// numeric ticks of both (linear) axes: e.g. the parameter values of a heatmap's columns and
+    /// rows when the grid is drawn by index. Positions must be integers (cell centres at
+    /// 0, 1, ...): the axis asks for one tick per name, which puts them on the integers.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub named_ticks: Option<NamedTicks>,
 }
+
+/// Named ticks of a panel's x and y axes ([`Panel::named_ticks`]).
+pub type NamedTicks = (Vec<(f64, String)>, Vec<(f64, String)>);
 
 impl Panel {
     /// An empty panel with linear axes.
@@ -191,7 +200,14 @@ impl Panel {
             discs: Vec::new(),
             equal_aspect: false,
             arrows: Vec::new(),
+            named_ticks: None,
         }
+    }
+
+    /// Label both axes by name at the given positions instead of by number (linear axes).
+    pub fn named_ticks(mut self, x: Vec<(f64, String)>, y: Vec<(f64, String)>) -> Self {
+        self.named_ticks = Some((x, y));
+        self
     }
 
     /// Use a logarithmic x axis.
@@ -605,9 +621,10 @@ fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Panel) 
         _ => (inner, None),
     };
     let (x, y) = ranges_for(panel, chart_area.dim_in_pixel());
+    let named = panel.named_ticks.as_ref();
     let labels = (
-        TickLabels::new(&x, panel.log_x),
-        TickLabels::new(&y, panel.log_y),
+        TickLabels::new(&x, panel.log_x, named.map(|n| &n.0[..])),
+        TickLabels::new(&y, panel.log_y, named.map(|n| &n.1[..])),
     );
     let plotting = match (panel.log_x, panel.log_y) {
         (false, false) => draw_xy(&chart_area, panel, x, y, labels)?,
@@ -674,24 +691,38 @@ fn value_range(h: &Heatmap) -> (f64, f64) {
     }
 }
 
-/// How one axis labels its ticks: [`ticks::log_label`] or [`ticks::linear_label`].
+/// How one axis labels its ticks: by name ([`Panel::named_ticks`]), [`ticks::log_label`] or
+/// [`ticks::linear_label`].
 #[derive(Clone, Copy)]
-struct TickLabels {
+struct TickLabels<'a> {
     log: bool,
     span: f64,
     decades: bool,
+    names: Option<&'a [(f64, String)]>,
 }
 
-impl TickLabels {
-    fn new(r: &Range<f64>, log: bool) -> Self {
+impl<'a> TickLabels<'a> {
+    fn new(r: &Range<f64>, log: bool, names: Option<&'a [(f64, String)]>) -> Self {
         TickLabels {
             log,
             span: r.end - r.start,
             decades: log && ticks::labels_decades(r.start, r.end),
+            names: names.filter(|_| !log),
         }
     }
 
+    /// Ticks to ask for: one per name, else about ten.
+    fn count(self) -> usize {
+        self.names.map_or(10, |n| n.len().max(2))
+    }
+
     fn label(self, v: f64) -> String {
+        if let Some(names) = self.names {
+            let near = names
+                .iter()
+                .find(|(p, _)| (p - v).abs() <= 1e-9 * self.span.abs().max(1.0));
+            return near.map_or_else(String::new, |(_, name)| name.clone());
+        }
         if self.log {
             ticks::log_label(v, self.decades)
         } else {
@@ -707,7 +738,7 @@ fn draw_xy<DB, X, Y>(
     panel: &Panel,
     x: X,
     y: Y,
-    (x_labels, y_labels): (TickLabels, TickLabels),
+    (x_labels, y_labels): (TickLabels<'_>, TickLabels<'_>),
 ) -> Result<DrawingArea<DB, Shift>>
 where
     DB: DrawingBackend,
@@ -728,8 +759,8 @@ where
         .configure_mesh()
         .x_desc(&panel.x_label)
         .y_desc(&panel.y_label)
-        .x_labels(10)
-        .y_labels(10)
+        .x_labels(x_labels.count())
+        .y_labels(y_labels.count())
         .x_label_formatter(&x_fmt)
         .y_label_formatter(&y_fmt)
         .label_style((FONT, 14))

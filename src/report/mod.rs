@@ -12,7 +12,7 @@ use std::path::Path;
 
 use anyhow::Result;
 
-use crate::analysis::{fmt_sig, Estimate, Outcome, Verdict};
+use crate::analysis::{fmt_sig, Estimate, Needs, Outcome, Verdict};
 use crate::fsutil::write_atomic;
 use crate::pipeline::AnyStage;
 use crate::pipeline::{SourceState, StageReport};
@@ -48,7 +48,14 @@ fn cell(text: &str) -> String {
 
 fn measured(v: &Verdict) -> String {
     let e = Estimate::new(v.measured, v.error);
-    format!("{}: {e}", v.quantity)
+    let mut s = format!("{}: {e}", v.quantity);
+    if let Some(t) = &v.threshold {
+        s += &format!(" (holds if {t})");
+    }
+    if let (true, Some(Needs::Other(what))) = (v.measured.is_nan(), &v.needs) {
+        s += &format!(" ({what})");
+    }
+    s
 }
 
 /// Longest line of a caption paragraph in REPORT.md.
@@ -144,7 +151,7 @@ pub fn markdown_with(
         if !rows.is_empty() {
             let _ = writeln!(
                 md,
-                "| claim | stage | verdict | deciding number ± s.e. | parts reproduced | claim (link to its section) |"
+                "| claim | stage | verdict | deciding number ± s.e. (threshold) | parts reproduced | claim (link to its section) |"
             );
             let _ = writeln!(md, "|---|---|---|---|---|---|");
             md.push_str(rows);

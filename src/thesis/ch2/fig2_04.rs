@@ -4,11 +4,12 @@
 use std::iter::zip;
 
 use anyhow::{bail, Result};
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 
 use super::channel::ChannelCommon;
 use super::{ChRun, Channel, K_SIGMA};
 use crate::analysis::curve::matches;
+use crate::analysis::relaxation::settling;
 use crate::analysis::{key, Claim, ClaimSpec, Estimate, Keyed, Needs, Outcome, RunSet, Test};
 use crate::observe::stats::blocked_mean;
 use crate::pipeline::StageOutput;
@@ -34,6 +35,19 @@ pub struct Own {
     pub e_n: f64,
 }
 
+/// Band about the plateau E(t) must stay in to count as settled (the relaxation metric).
+const SETTLED: f64 = 0.05;
+
+/// One run's relaxation: where E(t) settles on its plateau.
+#[derive(Serialize)]
+struct Relaxation {
+    beta_w: f64,
+    width: f64,
+    /// Collisions per particle after which E stays within 5 % of its plateau (None: not
+    /// settled within the record).
+    settled_cpp: Option<f64>,
+}
+
 static CLAIMS: [ClaimSpec; 1] = [ClaimSpec {
     id: "C2.2",
     statement:
@@ -56,11 +70,17 @@ impl Channel for Fig2_04 {
 
     fn analyse(&self, c: &ChannelCommon, p: &Own, r: &Keyed<'_, ChRun<'_>>) -> Result<StageOutput> {
         let (mut claim, mut panels) = (Claim::new(&CLAIMS[0]), Vec::new());
+        let mut relaxation = Vec::new();
         for (i, &b) in p.beta_w.iter().enumerate() {
             let title = format!("({}) beta_w = {b}", (b'a' + i as u8) as char);
             let mut panel = Panel::new(title, "collisions per particle", "E(t) / (g W)");
             for (_, x) in r.select(&key!(beta_w = b)).iter() {
                 let e = energy(x, c.g)?;
+                relaxation.push(Relaxation {
+                    beta_w: b,
+                    width: x.s.width,
+                    settled_cpp: settling(&e, SETTLED).map(|t| t.round()),
+                });
                 let name = format!("E steady at beta_w = {b}, W/d = {}", x.s.width);
                 claim = claim.part(name, steady(&e, x));
                 let label = format!("W/d = {} (Kn = {:.3})", x.s.width, x.s.kn().value);
@@ -68,9 +88,10 @@ impl Channel for Fig2_04 {
             }
             panels.push(panel);
         }
-        Ok(StageOutput::new(&())?
+        Ok(StageOutput::new(&relaxation)?
             .verdict(claim.verdict())
             .figure(Figure::new(panels))
+            .assume("Metrics: each run's relaxation, the collisions per particle after which every one of 100 block means of E(t) stays within 5 % of E_inf, the mean of the last 15 % of the record (wide channels overshoot their plateau before settling). It is what sets each width's transient.")
             .assume("E(t) = sum (c_x^2 + c_y^2)/(2N) in the lab frame (2.15), scaled by gW. Each run is judged on its own: the engine's plateau detector (two halves of the last half of E(t) agree) gates it, and its mean E over 300-600 collisions per particle must match its sampling-window mean (blocking errors). Every run must hold (an intersection of tests), so no family correction applies (rule 5)."))
     }
 }

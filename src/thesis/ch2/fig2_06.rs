@@ -96,8 +96,8 @@ impl Channel for Fig2_06 {
             .figure(Figure::new(panels))
             .assume("Slip is judged by U_slip (2.18) itself, the thesis's quantity (rule 1); U_slip/U_0 is reported beside it (metrics) and decides nothing.")
             .assume(format!(
-                "Growth and fall are located on W/d through Table 2.1's Kn; smooth and rough walls are compared at the same Kn on our Kn, since Table 2.1 lists different Kn for them (see tab2_1). Widths {:?} at L/d = {}, e_n = {} (runs shared with fig2_07).",
-                c.table_widths, c.length, p.e_n
+                "Growth and fall are located on W/d through Table 2.1's Kn; smooth and rough walls are compared at the same Kn on our Kn, since Table 2.1 lists different Kn for them (see tab2_1). Widths {} at L/d = {}, e_n = {} (runs shared with fig2_07).",
+                c.widths_note(), c.length, p.e_n
             )))
     }
 }

@@ -6,13 +6,14 @@ use anyhow::Result;
 use serde::Deserialize;
 
 use super::channel::{
-    channel_run_scaled, kn_sweep_curve, table_row, ChannelCommon, ChannelStats, Dir, Turn,
+    channel_run, channel_run_scaled, kn_sweep_curve, table_row, ChannelCommon, ChannelStats, Dir,
+    Turn,
 };
 use super::{ChRun, Channel, K_SIGMA};
 use crate::analysis::curve::matches;
-use crate::analysis::{key, Claim, ClaimSpec, Curve, Estimate, Keyed, RunSet};
+use crate::analysis::{fmt_sig, key, Claim, ClaimSpec, Curve, Estimate, Keyed, RunSet};
 use crate::observe::stats::MeanErr;
-use crate::pipeline::StageOutput;
+use crate::pipeline::{estimated_collisions, estimated_cpu_seconds, StageOutput};
 use crate::plot::curves::curve_series;
 use crate::plot::{Figure, Panel};
 
@@ -23,6 +24,12 @@ const NEAR: f64 = 3.0;
 const L_TOLERANCE: f64 = 0.1;
 /// The roughness whose extrema the thesis locates.
 const SMOOTH: f64 = -0.95;
+/// Table 2.1's widest channel, the one point below the thesis's Kn ~ 0.01 minimum.
+const WIDEST: f64 = 5497.78;
+/// Collisions per particle W/d = 5497.78 takes to settle from rest: E(t) overshoots its plateau
+/// by 10-15 % and stays within 5 % of it after 7000 (beta_w = -0.9) to 27000 (-0.8) collisions
+/// per particle (profiles/measure/relax-5497.78.ron, L/d = 20).
+const WIDEST_SETTLING_CPP: f64 = 15000.0;
 
 /// The `fig2_07` stage.
 pub struct Fig2_07;
@@ -169,17 +176,38 @@ impl Channel for Fig2_07 {
             "U_0 (inset in the thesis)",
             &u0.on_our_axis("Kn").plain(),
         ));
-        let smallest = table_row(c.table_widths.iter().copied().fold(0.0, f64::max))
-            .map_or(f64::NAN, |r| r.kn_smooth);
+        let widest = c
+            .sweep_pairs(SMOOTH, p.e_n)?
+            .into_iter()
+            .fold(0.0, |a, (w, _)| f64::max(a, w));
+        let smallest = table_row(widest).map_or(f64::NAN, |r| r.kn_smooth);
+        let widest_needed = match table_row(WIDEST) {
+            Some(row) if widest < WIDEST => {
+                let mut cfg = channel_run(c, WIDEST, row.n, SMOOTH, p.e_n);
+                cfg.length.transient_cpp = cfg.length.transient_cpp.max(WIDEST_SETTLING_CPP);
+                let q_here = q95.sorted().first().map(|pt| pt.y);
+                format!(
+                    "The Kn ~ 0.01 minimum of Q at beta_w = -0.95 (C2.5) is out of range here: it needs W/d = {WIDEST} (Table 2.1 Kn {}) beside the widest run. At L/d = {} that run has N = {} and settles after ~{WIDEST_SETTLING_CPP} collisions per particle (measured), so it costs ~{:.1e} collisions, ~{:.0} CPU s at the assumed rate; the minimum must then be resolved beyond {K_SIGMA} sigma on both sides, against a standard error of Q of {} at the widest run here. The paper profile runs it.",
+                    row.kn_smooth,
+                    c.length,
+                    cfg.scene.n(),
+                    estimated_collisions(&cfg),
+                    estimated_cpu_seconds(&cfg),
+                    q_here.map_or("unknown".to_string(), |e| fmt_sig(e.stderr, 2))
+                )
+            }
+            _ => String::new(),
+        };
         Ok(StageOutput::new(&())?
             .verdict(c25.verdict())
             .verdict(c26.verdict())
             .figure(Figure::new(vec![panel_a, panel_b]))
             .assume(format!(
-                "Extrema are located on W/d and read on Table 2.1's Kn for beta_w = -0.95 (rule 1); comparisons between roughnesses use our Kn (see tab2_1). Widths {:?} at L/d = {} (N scaled from Table 2.1); the thesis's L/d = 500 and 1000 elastic check is run at L/d = {:?}. The widest channel run here has Table 2.1 Kn = {smallest} at beta_w = -0.95.",
-                c.table_widths, c.length, p.elastic_lengths
+                "Extrema are located on W/d and read on Table 2.1's Kn for beta_w = -0.95 (rule 1); comparisons between roughnesses use our Kn (see tab2_1). Widths {} at L/d = {} (N scaled from Table 2.1); the thesis's L/d = 500 and 1000 elastic check is run at L/d = {:?}. The widest channel run here has Table 2.1 Kn = {smallest} at beta_w = -0.95.",
+                c.widths_note(), c.length, p.elastic_lengths
             ))
-            .assume("beta_w = -0.6 is the thesis's boundary and is plotted but not judged."))
+            .assume("beta_w = -0.6 is the thesis's boundary and is plotted but not judged.")
+            .assume(widest_needed))
     }
 }
 

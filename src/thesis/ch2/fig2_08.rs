@@ -73,8 +73,8 @@ impl Channel for Fig2_08 {
             .verdict(claim.verdict())
             .figure(Figure::new(vec![panel]))
             .assume(format!(
-                "Widths {:?} at L/d = {} (N scaled from Table 2.1). Table 2.1 has no Kn column for beta_w = {}, so every feature is located on our Kn; where Table 2.1 has a column, its Kn is up to 5 times ours at the same width (tab2_1), so a feature at the thesis's Kn ~ 1 may lie near our Kn ~ 0.2.",
-                c.table_widths, c.length, p.beta_w
+                "Widths {} at L/d = {} (N scaled from Table 2.1). Table 2.1 has no Kn column for beta_w = {}, so every feature is located on our Kn; where Table 2.1 has a column, its Kn is up to 5 times ours at the same width (tab2_1), so a feature at the thesis's Kn ~ 1 may lie near our Kn ~ 0.2.",
+                c.widths_note(), c.length, p.beta_w
             ))
             .assume(format!(
                 "The thesis gives no width for its plateau: it is read as a stretch of Q(Kn) flatter than on both sides of it within a factor {NEAR} of Kn = {PLATEAU_KN} (Kn = O(1)), with no tolerance on flatness."

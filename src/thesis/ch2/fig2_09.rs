@@ -98,8 +98,8 @@ impl Channel for Fig2_09 {
             .verdict(claim.verdict())
             .figure(Figure::new(vec![phase, inset]))
             .assume(format!(
-                "Grid beta_w {:?} x e_n {:?}, widths {:?} at L/d = {}. Delta Q (2.17) is the rise of Q(Kn) out of its (local) Knudsen minimum, estimated on the sampled curve as the largest rise, max over Kn_i < Kn_j of Q_j - Q_i: a lower bound where the minimum or maximum lies outside the sampled Kn, and biased upward by noise (it picks extremes), so Delta Q > 0 is decided by the most significant rising pair and Delta Q = 0 by every step falling.",
-                p.beta_w, p.e_n, c.table_widths, c.length
+                "Grid beta_w {:?} x e_n {:?}, widths {} at L/d = {}. Delta Q (2.17) is the rise of Q(Kn) out of its (local) Knudsen minimum, estimated on the sampled curve as the largest rise, max over Kn_i < Kn_j of Q_j - Q_i: a lower bound where the minimum or maximum lies outside the sampled Kn, and biased upward by noise (it picks extremes), so Delta Q > 0 is decided by the most significant rising pair and Delta Q = 0 by every step falling.",
+                p.beta_w, p.e_n, c.widths_note(), c.length
             ))
             .assume(format!("Cells on the thesis's approximate boundaries (beta_w = {BETA_EDGE} or e_n = {E_N_EDGE}) are plotted but not judged.")))
     }

@@ -108,10 +108,10 @@ impl Channel for Fig2_15 {
             .figure(Figure::new(vec![pa, pb]))
             .assume(shape_assumption())
             .assume(format!(
-                "Kn sweep: the Table 2.1 widths {:?} with N scaled to L/d = {} (nu_av = 0.01 kept), beta_w = {}; features \
+                "Kn sweep: the Table 2.1 widths {} with N scaled to L/d = {} (nu_av = 0.01 kept), beta_w = {}; features \
                  are located on Table 2.1's Kn (rule 1; its e_n = 0.99 column for e_n = 0.99), the figure uses our Kn. \
                  The curves meet at the largest Kn sampled, which must lie within a factor {ORDER_ONE} of 1.",
-                c.table_widths, c.length, p.beta_w
+                c.widths_note(), c.length, p.beta_w
             ))
             .assume(steady_state_note(&stats)))
     }

@@ -107,12 +107,12 @@ impl Channel for Fig2_16 {
             .figure(Figure::new(vec![panel]))
             .assume(shape_assumption())
             .assume(format!(
-                "Grid: e_n = {:?} on the Table 2.1 widths {:?} (L/d = {}). Table 2.1's smallest beta_w = 0 Kn is 0.0085, above \
+                "Grid: e_n = {:?} on the Table 2.1 widths {} (L/d = {}). Table 2.1's smallest beta_w = 0 Kn is 0.0085, above \
                  the thesis's Kn_c ~ 0.007 at e_n = 0.9997, so no profile samples both sides of it. Kn_s never refutes: the thesis \
                  gives no location for it, and a saturation beyond the sweep cannot be seen. e_n = 1 is drawn at 1 - e_n = \
                  {ELASTIC_PLOT_GAP}; its bimodal points count as rarefaction-driven (no dissipation); bimodal points of a curve \
                  without a resolved Kn_s count as dissipation-driven.",
-                p.e_n, c.table_widths, c.length
+                p.e_n, c.widths_note(), c.length
             ))
             .assume(steady_state_note(&stats)))
     }

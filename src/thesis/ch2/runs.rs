@@ -47,6 +47,28 @@ pub struct ChannelCommon {
     pub bin_width_narrow: f64,
     /// Width below which the narrow bins are used (Table 2.1: between 23.56 and 62.83).
     pub narrow_below: f64,
+    /// Widths with their own transient: wide channels relax over ~(W/lambda)^2 collisions per
+    /// particle, so one transient for every width either wastes the narrow runs or leaves the
+    /// wide ones unsteady. A width listed here may also join only some Kn sweeps.
+    #[serde(default)]
+    pub wide: Vec<WideWidth>,
+}
+
+/// One width with its own transient ([`ChannelCommon::wide`]).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WideWidth {
+    /// Channel width W/d. Every run at this width gets the transient below, whichever stage
+    /// asks for it (Kn sweeps and profile runs alike).
+    pub width: f64,
+    /// The (beta_w, e_n) Kn sweeps that add this width beside `table_widths` (it must then be
+    /// a Table 2.1 width, run with its N); empty: only the transient is set.
+    #[serde(default)]
+    pub sweeps: Vec<(f64, f64)>,
+    /// Minimum transient, collisions per particle.
+    pub transient_cpp: f64,
+    /// Longest transient, collisions per particle.
+    pub max_transient_cpp: f64,
 }
 
 /// A chapter-2 stage's parameters: its own profile block `own` plus the profile's shared
@@ -63,9 +85,11 @@ pub struct Ch2<P> {
 impl<P> Ch2<P> {
     /// Attach the profile's `shared.channel` block.
     pub fn load(self, profile: &Profile) -> Result<Self> {
+        let common: ChannelCommon = profile.shared("channel")?;
+        common.validate()?;
         Ok(Ch2 {
             own: self.own,
-            common: Some(profile.shared("channel")?),
+            common: Some(common),
         })
     }
 
@@ -78,7 +102,55 @@ impl<P> Ch2<P> {
 }
 
 impl ChannelCommon {
-    /// The shared chapter-2 run length.
+    /// The run length at width W/d: the shared one, with the transient of a
+    /// [`ChannelCommon::wide`] entry for that width.
+    pub fn run_length_at(&self, width: f64) -> RunLength {
+        let base = self.run_length();
+        match self.wide_entry(width) {
+            Some(w) => RunLength {
+                transient_cpp: w.transient_cpp,
+                max_transient_cpp: w.max_transient_cpp,
+                ..base
+            },
+            None => base,
+        }
+    }
+
+    fn wide_entry(&self, width: f64) -> Option<&WideWidth> {
+        self.wide
+            .iter()
+            .find(|w| (w.width - width).abs() <= 1e-9 * width.abs())
+    }
+
+    /// Check the `wide` entries: positive, ordered transients; sweep widths from Table 2.1 and
+    /// not already in `table_widths` (the run would be planned twice); no width twice.
+    pub fn validate(&self) -> Result<()> {
+        for (i, w) in self.wide.iter().enumerate() {
+            let at = format!("channel.wide[{i}] (width {})", w.width);
+            if !(w.transient_cpp > 0.0 && w.max_transient_cpp >= w.transient_cpp) {
+                bail!(
+                    "{at}: needs 0 < transient_cpp <= max_transient_cpp, got {} and {}",
+                    w.transient_cpp,
+                    w.max_transient_cpp
+                );
+            }
+            if self.wide[..i].iter().any(|o| o.width == w.width) {
+                bail!("{at}: the width is listed twice");
+            }
+            if !w.sweeps.is_empty() {
+                if table_row(w.width).is_none() {
+                    bail!("{at}: a width joining Kn sweeps must be a width of Table 2.1");
+                }
+                if self.table_widths.contains(&w.width) {
+                    bail!("{at}: already in table_widths, so every sweep runs it; leave its sweeps empty");
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// The shared chapter-2 run length (for every width without a [`ChannelCommon::wide`]
+    /// entry).
     pub fn run_length(&self) -> RunLength {
         RunLength {
             transient_cpp: self.transient_cpp,
@@ -119,10 +191,50 @@ impl ChannelCommon {
             .collect()
     }
 
-    /// The Kn sweep at (beta_w, e_n): one [`channel_run`] per Table 2.1 width of the profile.
+    /// The (W/d, N at L/d = 500) pairs of the Kn sweep at (beta_w, e_n): `table_widths`, then
+    /// the [`ChannelCommon::wide`] widths that join this sweep.
+    pub fn sweep_pairs(&self, beta_w: f64, e_n: f64) -> Result<Vec<(f64, usize)>> {
+        self.validate()?;
+        let mut pairs = self.table_pairs()?;
+        for w in &self.wide {
+            if w.sweeps.contains(&(beta_w, e_n)) {
+                let r = table_row(w.width).with_context(|| {
+                    format!("channel.wide: {} is not a width of Table 2.1", w.width)
+                })?;
+                pairs.push((r.width, r.n));
+            }
+        }
+        Ok(pairs)
+    }
+
+    /// For Assumptions: the widths of the Kn sweeps, naming the sweeps that add a wide width
+    /// and the transients of the wide widths.
+    pub fn widths_note(&self) -> String {
+        let mut s = format!("{:?}", self.table_widths);
+        for w in &self.wide {
+            if !w.sweeps.is_empty() {
+                let cells: Vec<String> = w
+                    .sweeps
+                    .iter()
+                    .map(|(b, e)| format!("({b}, {e})"))
+                    .collect();
+                s += &format!(", and {} for (beta_w, e_n) = {}", w.width, cells.join(", "));
+            }
+        }
+        for w in &self.wide {
+            s += &format!(
+                "; W/d = {} has a transient of {} to {} collisions per particle",
+                w.width, w.transient_cpp, w.max_transient_cpp
+            );
+        }
+        s
+    }
+
+    /// The Kn sweep at (beta_w, e_n): one [`channel_run`] per width of
+    /// [`ChannelCommon::sweep_pairs`].
     pub fn table_sweep(&self, beta_w: f64, e_n: f64) -> Result<Vec<RunConfig>> {
         Ok(self
-            .table_pairs()?
+            .sweep_pairs(beta_w, e_n)?
             .into_iter()
             .map(|(w, n)| channel_run(self, w, n, beta_w, e_n))
             .collect())
@@ -140,11 +252,11 @@ impl ChannelCommon {
         Ok(runs)
     }
 
-    /// The Kn sweep at (beta_w, e_n) as keyed runs `beta_w, e_n, W` (one per Table 2.1 width
-    /// of the profile).
+    /// The Kn sweep at (beta_w, e_n) as keyed runs `beta_w, e_n, W` (one per width of
+    /// [`ChannelCommon::sweep_pairs`]).
     pub fn kn_sweep(&self, beta_w: f64, e_n: f64) -> Result<RunSet> {
         let mut set = RunSet::new();
-        for (w, n) in self.table_pairs()? {
+        for (w, n) in self.sweep_pairs(beta_w, e_n)? {
             set.push(
                 key!(beta_w = beta_w, e_n = e_n, W = w),
                 channel_run(self, w, n, beta_w, e_n),
@@ -324,7 +436,7 @@ pub fn e_n_curve<'a>(
             x: s.e_n,
             ours: None,
             y,
-            steady: s.plateau_reached,
+            unsteady: (!s.plateau_reached).then(|| s.label()),
             at: format!("e_n = {}", s.e_n),
         });
     }
@@ -450,7 +562,7 @@ pub fn channel_run_exact(
             dr_tol: None,
             init: Init::Random,
         },
-        length: common.run_length(),
+        length: common.run_length_at(width),
         observe: ObserveConfig {
             series: true,
             channel_bins: Some(common.bins(width)),
@@ -480,6 +592,7 @@ mod tests {
             bin_width_wide: 4.0,
             bin_width_narrow: 1.2,
             narrow_below: 60.0,
+            wide: vec![],
         }
     }
 
@@ -510,5 +623,44 @@ mod tests {
         let mut bad = c.clone();
         bad.table_widths = vec![100.0];
         assert!(bad.table_pairs().is_err());
+    }
+
+    #[test]
+    fn a_wide_width_joins_only_its_sweeps_and_has_its_own_transient_everywhere() {
+        let mut c = common();
+        c.wide = vec![WideWidth {
+            width: 1413.71,
+            sweeps: vec![(-0.95, 0.9999)],
+            transient_cpp: 3000.0,
+            max_transient_cpp: 9000.0,
+        }];
+        let smooth = c.sweep_pairs(-0.95, 0.9999).unwrap();
+        assert_eq!(smooth, vec![(62.83, 400), (15.71, 100), (1413.71, 9000)]);
+        assert_eq!(c.sweep_pairs(0.0, 0.9999).unwrap().len(), 2);
+        let wide = channel_run(&c, 1413.71, 9000, 0.0, 1.0);
+        assert_eq!(wide.length.transient_cpp, 3000.0);
+        assert_eq!(wide.length.max_transient_cpp, 9000.0);
+        assert_eq!(channel_run(&c, 62.83, 400, 0.0, 1.0).length, c.run_length());
+
+        let mut twice = c.clone();
+        twice.table_widths.push(1413.71);
+        let err = twice.sweep_pairs(-0.95, 0.9999).unwrap_err().to_string();
+        assert!(
+            err.contains("channel.wide[0]") && err.contains("table_widths"),
+            "{err}"
+        );
+        let mut not_table = c.clone();
+        not_table.wide[0].width = 1178.09;
+        let err = not_table
+            .sweep_pairs(-0.95, 0.9999)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.contains("not a width of Table 2.1") || err.contains("must be a width"),
+            "{err}"
+        );
+        let mut backwards = c;
+        backwards.wide[0].max_transient_cpp = 100.0;
+        assert!(backwards.validate().is_err());
     }
 }

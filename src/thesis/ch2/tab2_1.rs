@@ -148,9 +148,9 @@ impl Channel for Tab21 {
             ))
             .assume(format!(
                 "Runs at L/d = {} with N = round(N_500 L/500) so nu_av = 0.01 is kept (the thesis reports that Q curves do not depend on L); \
-                 widths at this profile: {:?}. Bins: floor(W/w), w = 4d for W/d >= 60 and 1.2d below; this reproduces Table 2.1's n_bin \
+                 widths at this profile: {}. Bins: floor(W/w), w = 4d for W/d >= 60 and 1.2d below; this reproduces Table 2.1's n_bin \
                  except 325 for W/d = 942.48, which does not match its own w = 4d (235 is used).",
-                c.length, c.table_widths
+                c.length, c.widths_note()
             ))
             .assume("Pressure is kinetic only (rho <C_i C_j>); at nu_av = 0.01 the collisional part is O(nu) and neglected.")
             .assume(steady))

@@ -44,7 +44,7 @@ impl Fig5_08 {
         let mut figure = None;
         for a in [2.0, 4.0] {
             let x = case(runs, &c.spec(a, Ends::Reflecting, 1.0))?;
-            let steady = x.unsteady().is_empty();
+            let unsteady = x.unsteady_label();
             let rr = reduced(&x.field);
             let at = format!("L/d_w = {a}");
             let nu = curve(
@@ -52,21 +52,21 @@ impl Fig5_08 {
                 "(r - R_i)/d_w",
                 &rr,
                 &x.field.radial(Quantity::Nu),
-                steady,
+                unsteady.clone(),
             );
             let t = curve(
                 "T(r)",
                 "(r - R_i)/d_w",
                 &rr,
                 &x.field.radial(Quantity::T),
-                steady,
+                unsteady.clone(),
             );
             let vt = curve(
                 "V_theta(r)",
                 "(r - R_i)/d_w",
                 &rr,
                 &x.field.radial(Quantity::Vt),
-                steady,
+                unsteady.clone(),
             );
             let v = x.field.vortices(Ends::Reflecting, K_SIGMA);
             claim = claim

@@ -66,8 +66,7 @@ fn interior_max(c: &Curve, k: f64) -> Test {
     test.gated(
         &c.pts
             .iter()
-            .filter(|p| !p.steady)
-            .map(|p| p.at.clone())
+            .filter_map(|p| p.unsteady.clone())
             .take(1)
             .collect::<Vec<_>>(),
     )
@@ -112,7 +111,7 @@ impl Fig5_15 {
                 "(r - R_i)/d_w",
                 &reduced(&x.field),
                 &x.field.radial(Quantity::Nu),
-                x.unsteady().is_empty(),
+                x.unsteady_label(),
             );
             claim = claim.part("radial cluster at e_n = 0.9", interior_max(&nu, K_SIGMA));
         }

@@ -225,16 +225,23 @@ impl Fig5_26 {
                 .map(|q| (q.omega, q.e_n))
         };
         let index = |v: &[f64], x: f64| v.iter().position(|&y| y == x).unwrap_or(0) as f64;
-        let cell = |q: (f64, f64)| (index(&p.omega, q.0) + 0.5, index(&p.e_n, q.1) + 0.5, None);
+        let cell = |q: (f64, f64)| (index(&p.omega, q.0), index(&p.e_n, q.1), None);
+        let names = |v: &[f64]| -> Vec<(f64, String)> {
+            v.iter()
+                .enumerate()
+                .map(|(i, x)| (i as f64, x.to_string()))
+                .collect()
+        };
         let panel = Panel::new(
-            "(a) Delta V_r over the grid: rows e_n, columns omega_i (labels in the table below)",
-            "omega_i index (the grid's values in order)",
-            "e_n index (the grid's values in order)",
+            "(a) Delta V_r over the (omega_i, e_n) grid",
+            "omega_i (inner-wall angular velocity; one column per grid value)",
+            "e_n (one row per grid value)",
         )
+        .named_ticks(names(&p.omega), names(&p.e_n))
         .heatmap(Heatmap {
             label: "Delta V_r".into(),
-            x_range: (0.0, nw as f64),
-            y_range: (0.0, ne as f64),
+            x_range: (-0.5, nw as f64 - 0.5),
+            y_range: (-0.5, ne as f64 - 0.5),
             nx: nw,
             ny: ne,
             values,

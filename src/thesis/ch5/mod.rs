@@ -355,10 +355,12 @@ pub struct Case<'a> {
 impl Case<'_> {
     /// The run's label when it missed the E(t) plateau, for [`Test::gated`].
     pub fn unsteady(&self) -> Vec<String> {
-        (!self.run.result.transient.plateau_reached)
-            .then(|| self.spec.label())
-            .into_iter()
-            .collect()
+        self.unsteady_label().into_iter().collect()
+    }
+
+    /// The run's label when it missed the E(t) plateau, for a curve's points.
+    pub fn unsteady_label(&self) -> Option<String> {
+        (!self.run.result.transient.plateau_reached).then(|| self.spec.label())
     }
 }
 
@@ -588,15 +590,22 @@ macro_rules! cylinder_stage {
 }
 pub(crate) use cylinder_stage;
 
-/// The curve `y_name`(x) of a profile, every point carrying its run's steadiness.
-pub fn curve(y_name: &str, x_name: &str, x: &[f64], y: &[Estimate], steady: bool) -> Curve {
+/// The curve `y_name`(x) of a profile, every point carrying its run's steadiness (`unsteady`:
+/// the run's label when it never reached its plateau, as [`Case::unsteady_label`]).
+pub fn curve(
+    y_name: &str,
+    x_name: &str,
+    x: &[f64],
+    y: &[Estimate],
+    unsteady: Option<String>,
+) -> Curve {
     let mut c = Curve::new(y_name, x_name);
     for (x, y) in x.iter().zip(y) {
         c.push(CurvePt {
             x: *x,
             ours: None,
             y: *y,
-            steady,
+            unsteady: unsteady.clone(),
             at: format!("{x_name} = {}", fmt_sig(*x, 3)),
         });
     }
@@ -704,7 +713,7 @@ pub fn band_curve(name: &str, cases: &[Case<'_>], q: Quantity, nu_av: f64) -> Cu
             x: x.spec.e_n,
             ours: None,
             y: band(x, q, nu_av),
-            steady: x.unsteady().is_empty(),
+            unsteady: x.unsteady_label(),
             at: format!("e_n = {}", x.spec.e_n),
         });
     }
