@@ -94,11 +94,7 @@ fn bad_options() {
 fn profile_typo_is_named() {
     let dir = scratch("typo");
     // The shared chapter-2 block is the first to write `sample_cpp` on a line of its own.
-    let p = profile_with(
-        &dir,
-        "\n            sample_cpp",
-        "\n            sampel_cpp",
-    );
+    let p = profile_with(&dir, "\n            sample_cpp", "\n            sampel_cpp");
     rejected_in(
         &dir,
         &["run", "all", "--profile", &p],

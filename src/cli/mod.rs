@@ -87,6 +87,11 @@ struct ExecArgs {
     /// No progress bars or status lines.
     #[arg(long, short)]
     quiet: bool,
+    /// Checkpoint each run every this many collisions per particle, in the cache folder, and
+    /// resume a run from its newest checkpoint; 0: no checkpoints. Results are the same either
+    /// way.
+    #[arg(long, value_name = "CPP", default_value_t = 500.0)]
+    checkpoint_every: f64,
 }
 
 /// Parse the command line, run it, print a one-line error and pick the exit code.
@@ -165,6 +170,7 @@ fn options(p: &ProfileArgs, x: &ExecArgs) -> Options {
         results_dir: p.results.clone(),
         jobs,
         progress: !x.quiet && std::io::stdout().is_terminal(),
+        checkpoint_every_cpp: (x.checkpoint_every > 0.0).then_some(x.checkpoint_every),
     }
 }
 
@@ -208,7 +214,7 @@ fn run_stages(
     let executed = if no_compute {
         cached_only(&plan, &p.results)?
     } else {
-        pipeline::execute(&plan, &crate::scenes::run, &options(p, x))?
+        pipeline::execute(&plan, &pipeline::SceneRunner, &options(p, x))?
     };
     if !x.quiet {
         eprintln!(

@@ -50,7 +50,7 @@ fn run_shard(
     fsutil::ensure_writable_dirs(&[(&runs, "--results")])?;
     let executed = pipeline::execute(
         &plan,
-        &crate::scenes::run,
+        &crate::pipeline::SceneRunner,
         &options(&args.profile, &args.exec),
     )?;
     let (_, est) = plan.estimated_cost();

@@ -8,11 +8,13 @@
 
 use super::cells::CellGrid;
 use super::{vec_bytes, Vect};
+use serde::{Deserialize, Serialize};
 
 /// The bit of a list's first word that marks an interior centre cell.
 const INTERIOR: u32 = 1 << 31;
 
-#[derive(Clone, Debug)]
+/// Serialisable for checkpoints: the re-link scratch (`old`, `fresh`) is not kept.
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct NeighbourLists<const D: usize> {
     /// Shell width s: lists reach 1 + s, a particle rebuilds on moving s / 2 from its centre.
     pub shell: f64,
@@ -23,7 +25,9 @@ pub struct NeighbourLists<const D: usize> {
     pub centre: Vec<Vect<D>>,
     /// During a re-link: the particle's old neighbours not yet found in reach again, and
     /// the particles newly in reach, whose lists it joins at the end.
+    #[serde(skip)]
     old: Vec<u32>,
+    #[serde(skip)]
     fresh: Vec<u32>,
 }
 
@@ -208,6 +212,14 @@ impl<const D: usize> NeighbourLists<D> {
         }
         self.nbr = nbr;
         self.centre = order.iter().map(|&o| self.centre[o as usize]).collect();
+    }
+
+    /// The same lists with allocations no larger than their contents (as every build and
+    /// permutation leaves them), for lists read back from a checkpoint.
+    pub fn compacted(mut self) -> Self {
+        self.nbr.shrink_to_fit();
+        self.centre.shrink_to_fit();
+        self
     }
 
     /// Heap memory of the lists and centres, in bytes.

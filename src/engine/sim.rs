@@ -16,6 +16,10 @@ use super::streaming::{Free, Streaming};
 use super::walls::{NoWalls, Walls};
 use super::{prefetch, vec_bytes, Vect};
 
+mod saved;
+
+pub use saved::EngineState;
+
 const NONE: u32 = u32::MAX;
 const NO_WALL: u8 = u8::MAX;
 
@@ -153,7 +157,7 @@ impl Schedule {
 }
 
 /// Per-run engine counters.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug, Default, serde::Serialize, serde::Deserialize)]
 pub struct EngineCounters {
     pub collisions: u64,
     pub wall_collisions: u64,

@@ -7,6 +7,7 @@ use super::result::{ChannelBatch, ChannelSums, RunResult, SpectrumSums};
 use super::spectrum::{coarse_density, SpectrumPlanner};
 use crate::engine::{Observer, Vect};
 
+#[derive(serde::Serialize, serde::Deserialize)]
 pub struct ChannelProbe {
     bins: usize,
     width: f64,

@@ -6,6 +6,7 @@ use super::probe::Probe;
 use super::result::{IntervalHistogram, RunResult};
 use crate::engine::{Observer, Vect};
 
+#[derive(serde::Serialize, serde::Deserialize)]
 pub struct IntervalProbe {
     active: bool,
     hist: IntervalHistogram,

@@ -1,10 +1,14 @@
 //! A probe is an observer that also samples snapshots; the run driver switches it between the
 //! transient (no batch: nothing recorded) and the sampling batches.
 
+use serde::de::DeserializeOwned;
+use serde::{Deserialize, Serialize};
+
 use crate::engine::{Observer, Vect};
 use crate::observe::result::RunResult;
 
-pub trait Probe<const D: usize>: Observer<D> {
+/// Serialisable whole: a checkpoint holds every accumulator.
+pub trait Probe<const D: usize>: Observer<D> + Serialize + DeserializeOwned {
     /// Batch now being sampled, or `None` during the transient.
     fn set_batch(&mut self, batch: Option<usize>);
     /// A snapshot with every particle at the same time.
@@ -14,6 +18,7 @@ pub trait Probe<const D: usize>: Observer<D> {
 }
 
 /// Two probes side by side.
+#[derive(Serialize, Deserialize)]
 pub struct Both<A, B>(pub A, pub B);
 
 impl<const D: usize, A: Observer<D>, B: Observer<D>> Observer<D> for Both<A, B> {
@@ -57,6 +62,7 @@ impl<const D: usize, A: Probe<D>, B: Probe<D>> Probe<D> for Both<A, B> {
 }
 
 /// Records nothing.
+#[derive(Serialize, Deserialize)]
 pub struct NoProbe;
 
 impl<const D: usize> Observer<D> for NoProbe {}

@@ -7,6 +7,8 @@ use super::result::{RadialBatch, RadialSums, RunResult};
 use crate::engine::cells::Rotation;
 use crate::engine::{Observer, Vect};
 
+#[derive(serde::Serialize, serde::Deserialize)]
+#[serde(bound = "")]
 pub struct RadialProbe<const D: usize> {
     r_in: f64,
     r_out: f64,

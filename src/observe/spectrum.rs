@@ -62,6 +62,26 @@ pub struct SpectrumPlanner {
     scratch: Vec<Complex<f64>>,
 }
 
+/// A planner is saved (in checkpoints) as its grid size and planned afresh when read back:
+/// its buffers are scratch, refilled by every spectrum.
+impl serde::Serialize for SpectrumPlanner {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        (self.nx, self.ny).serialize(s)
+    }
+}
+
+impl<'de> serde::Deserialize<'de> for SpectrumPlanner {
+    fn deserialize<De: serde::Deserializer<'de>>(d: De) -> Result<Self, De::Error> {
+        let (nx, ny) = <(usize, usize)>::deserialize(d)?;
+        if nx == 0 || ny == 0 {
+            return Err(serde::de::Error::custom(format!(
+                "spectrum grid {nx} x {ny}: expected both sides at least 1"
+            )));
+        }
+        Ok(SpectrumPlanner::new(nx, ny))
+    }
+}
+
 impl SpectrumPlanner {
     pub fn new(nx: usize, ny: usize) -> Self {
         assert!(nx > 0 && ny > 0, "SpectrumPlanner: empty grid {nx} x {ny}");

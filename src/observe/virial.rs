@@ -7,6 +7,7 @@ use super::result::{PressureZ, RunResult};
 use super::stats::batch_means;
 use crate::engine::{Observer, Vect};
 
+#[derive(serde::Serialize, serde::Deserialize)]
 pub struct VirialProbe {
     n: usize,
     batch: Option<usize>,

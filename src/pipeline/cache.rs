@@ -104,6 +104,12 @@ impl Cache {
         self.dir.join(format!("{hash}-seed{master_seed}.ron"))
     }
 
+    /// Path stem of the checkpoints of the run for `hash` at `master_seed` (they are named
+    /// `<stem>.ckpt.<k>`).
+    pub fn checkpoint_stem(&self, hash: &RunHash, master_seed: u64) -> PathBuf {
+        self.dir.join(format!("{hash}-seed{master_seed}"))
+    }
+
     /// Timing sidecar of the run file for `hash` at `master_seed`.
     pub fn timing_path(&self, hash: &RunHash, master_seed: u64) -> PathBuf {
         self.dir

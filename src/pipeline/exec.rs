@@ -14,6 +14,7 @@ use super::{
     estimated_cpu_seconds, Cache, Executed, Lookup, Options, Plan, PlannedRun, Runner, SourceState,
 };
 use crate::pipeline::{Run, Timing};
+use crate::scenes::Checkpoints;
 
 /// Progress resolution: positions per run.
 const TICKS: u64 = 1000;
@@ -70,7 +71,16 @@ pub fn execute(plan: &Plan, runner: &dyn Runner, opts: &Options) -> Result<Execu
     let outcomes = Mutex::new(Vec::with_capacity(todo.len()));
     pool.install(|| {
         todo.par_iter().enumerate().for_each(|(i, planned)| {
-            let outcome = compute(planned, runner, &cache, plan.master_seed, &source, &bars, i);
+            let outcome = compute(
+                planned,
+                runner,
+                &cache,
+                plan.master_seed,
+                &source,
+                &bars,
+                i,
+                opts.checkpoint_every_cpp,
+            );
             outcomes
                 .lock()
                 .unwrap_or_else(|e| e.into_inner())
@@ -98,6 +108,7 @@ pub fn execute(plan: &Plan, runner: &dyn Runner, opts: &Options) -> Result<Execu
 
 type Outcome = Result<Result<Run, crate::scenes::SimError>>;
 
+#[allow(clippy::too_many_arguments)]
 fn compute(
     planned: &PlannedRun,
     runner: &dyn Runner,
@@ -106,6 +117,7 @@ fn compute(
     source: &SourceState,
     bars: &Bars,
     index: usize,
+    checkpoint_every_cpp: Option<f64>,
 ) -> Outcome {
     let bar = bars.start(planned, index);
     let last = AtomicU64::new(0);
@@ -118,7 +130,16 @@ fn compute(
             bars.overall.inc((pos - prev) * weight);
         }
     };
-    let result = runner.run(&planned.config, planned.seed, &report);
+    let stem = cache.checkpoint_stem(&planned.hash, master_seed);
+    let checkpoints = checkpoint_every_cpp.map(|every_cpp| Checkpoints {
+        stem: &stem,
+        every_cpp,
+        after: None,
+    });
+    let result = match checkpoints {
+        Some(c) => runner.run_checkpointed(&planned.config, planned.seed, &report, c),
+        None => runner.run(&planned.config, planned.seed, &report),
+    };
     report(1.0);
     bar.finish_and_clear();
     let result = match result {
@@ -140,7 +161,11 @@ fn compute(
         config: planned.config.clone(),
         result,
     };
-    cache.store(&run).map(Ok)
+    let stored = cache.store(&run)?;
+    if let Some(c) = checkpoints {
+        c.remove_all()?;
+    }
+    Ok(Ok(stored))
 }
 
 /// Overall and per-run progress bars; all hidden when progress is off.

@@ -40,7 +40,7 @@ pub use stage::{AnyStage, Scene, StageOutput};
 use crate::analysis::{ClaimSpec, Key, Keyed, Verdict};
 use crate::observe::result::RunResult;
 use crate::plot::Figure;
-use crate::scenes::{RunConfig, SceneConfig, SimError};
+use crate::scenes::{Checkpoints, RunConfig, SceneConfig, SimError};
 
 /// Anything that can run one simulation: `scenes::run` in production, a fake in tests.
 pub trait Runner: Sync {
@@ -51,6 +51,18 @@ pub trait Runner: Sync {
         seed: u64,
         progress: &(dyn Fn(f64) + Sync),
     ) -> Result<RunResult, SimError>;
+
+    /// As [`Runner::run`], writing and resuming from `checkpoints`; the result must be the
+    /// same. Runners without checkpoint support (the default) just run.
+    fn run_checkpointed(
+        &self,
+        cfg: &RunConfig,
+        seed: u64,
+        progress: &(dyn Fn(f64) + Sync),
+        _checkpoints: Checkpoints<'_>,
+    ) -> Result<RunResult, SimError> {
+        self.run(cfg, seed, progress)
+    }
 }
 
 impl<F> Runner for F
@@ -67,6 +79,31 @@ where
     }
 }
 
+/// The production runner: [`crate::scenes::run`], with checkpoints when the options ask
+/// for them.
+pub struct SceneRunner;
+
+impl Runner for SceneRunner {
+    fn run(
+        &self,
+        cfg: &RunConfig,
+        seed: u64,
+        progress: &(dyn Fn(f64) + Sync),
+    ) -> Result<RunResult, SimError> {
+        crate::scenes::run(cfg, seed, progress)
+    }
+
+    fn run_checkpointed(
+        &self,
+        cfg: &RunConfig,
+        seed: u64,
+        progress: &(dyn Fn(f64) + Sync),
+        checkpoints: Checkpoints<'_>,
+    ) -> Result<RunResult, SimError> {
+        crate::scenes::run_checkpointed(cfg, seed, progress, Some(checkpoints))
+    }
+}
+
 /// How to execute a plan.
 #[derive(Clone, Debug)]
 pub struct Options {
@@ -76,6 +113,9 @@ pub struct Options {
     pub jobs: usize,
     /// Draw progress bars (callers pass false for `--quiet` or a non-terminal stdout).
     pub progress: bool,
+    /// Collisions per particle between checkpoints of a long run (`None`: no checkpoints).
+    /// Checkpoints never change a result, so this is no part of any run's key.
+    pub checkpoint_every_cpp: Option<f64>,
 }
 
 /// Rough pair-collision count of a run, for cost estimates and scheduling: N x cpp.

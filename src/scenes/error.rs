@@ -18,6 +18,10 @@ pub enum SimError {
         init: &'static str,
         why: String,
     },
+    /// The run stopped on request right after writing checkpoint `checkpoint` (a test's
+    /// stand-in for a kill); rerunning resumes from it.
+    #[error("run stopped after writing checkpoint {checkpoint}")]
+    Interrupted { checkpoint: u64 },
     #[error("inelastic collapse detected at t = {time:.6e} after {collisions} collisions: {why}")]
     Collapse {
         time: f64,

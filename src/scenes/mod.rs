@@ -2,12 +2,14 @@
 //! and runs the engine under the run driver. [`run`] is the single entry point the pipeline
 //! calls.
 
+pub mod checkpoint;
 mod config;
 mod driver;
 mod error;
 mod placed;
 pub mod placement;
 
+pub use checkpoint::Checkpoints;
 pub use config::*;
 pub use error::SimError;
 
@@ -49,6 +51,18 @@ pub fn run(
     seed: u64,
     progress: &(dyn Fn(f64) + Sync),
 ) -> Result<RunResult, SimError> {
+    run_checkpointed(cfg, seed, progress, None)
+}
+
+/// [`run`], writing checkpoints as `checkpoints` says and continuing from the newest readable
+/// one it finds. The result is the same bit for bit with or without checkpoints, and whether
+/// or not the run was resumed.
+pub fn run_checkpointed(
+    cfg: &RunConfig,
+    seed: u64,
+    progress: &(dyn Fn(f64) + Sync),
+    checkpoints: Option<Checkpoints<'_>>,
+) -> Result<RunResult, SimError> {
     cfg.validate()?;
     let mut rng = rng_from_seed(seed);
     let rule = PairRule {
@@ -59,8 +73,10 @@ pub fn run(
     let conservative = cfg.model.e_n == 1.0 && matches!(cfg.scene, SceneConfig::Box { .. });
     let driver = Driver {
         cfg,
+        seed,
         progress,
         conservative,
+        checkpoints,
     };
     let nb = cfg.length.batches;
     let intervals = cfg
