@@ -6,9 +6,15 @@
 //! `sbatch`. Rerunning after a failure submits only the shards with runs still missing.
 //!
 //! Requests come from the cost estimates: the time limit is the longest submitted shard's
-//! estimated CPU time with a margin, never below its longest single run (runs do not
-//! checkpoint, so a task cut off by its limit loses its unfinished run); memory from the
-//! largest run's particle count.
+//! estimated CPU time with a margin; memory from the largest run's particle count.
+//!
+//! Tasks checkpoint their runs (`--checkpoint-every`, in collisions per particle) and are
+//! submitted with `--requeue`: Slurm signals the batch shell [`SIGNAL_LEAD_SECONDS`] before
+//! the time limit, the script requeues its task, and the task starts again later, resuming
+//! each unfinished run from its newest checkpoint (a preempted task is requeued by Slurm
+//! itself). So `--time` may be shorter than the longest run: it need only leave room for two
+//! checkpoint intervals of the slowest run. With `--checkpoint-every 0` a task cut off by its
+//! limit loses its unfinished run, and `--time` must exceed twice the longest run's estimate.
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -19,7 +25,7 @@ use clap::Args;
 
 use super::{plan_stages, select_stages, ProfileArgs};
 use crate::fsutil::write_atomic;
-use crate::pipeline::{partition, shard_costs, Cache, UserError};
+use crate::pipeline::{estimated_cpu_seconds, partition, shard_costs, Cache, UserError};
 
 /// Margin on the estimated CPU time of a shard for its time request: the estimates come
 /// from assumed rates per scene (`grainflow list`), good to a factor of about 2.
@@ -31,6 +37,8 @@ const TIME_SLACK_SECONDS: f64 = 600.0;
 /// allocator slack take the rest).
 const MEMORY_BASE_MIB: f64 = 512.0;
 const MEMORY_PER_PARTICLE: f64 = 2048.0;
+/// How long before its time limit Slurm signals a task's batch shell to requeue it.
+const SIGNAL_LEAD_SECONDS: u32 = 120;
 
 /// Arguments of `grainflow slurm`.
 #[derive(Debug, Args)]
@@ -47,10 +55,15 @@ pub struct SlurmArgs {
     /// At most this many array tasks at once (sbatch `--array=...%K`).
     #[arg(long, value_name = "K", value_parser = clap::value_parser!(u16).range(1..=10000))]
     array_parallel: Option<u16>,
-    /// Time limit per array task, HH:MM:SS; default: from the cost estimates. It must exceed
-    /// the longest run's estimate.
+    /// Time limit per array task, HH:MM:SS; default: from the cost estimates. With
+    /// checkpoints it must leave room for two checkpoint intervals of the slowest run (tasks
+    /// requeue at their limit and resume); without, it must exceed twice the longest run's
+    /// estimate.
     #[arg(long, value_name = "HH:MM:SS")]
     time: Option<String>,
+    /// Checkpoint every this many collisions per particle (0: no checkpoints, no requeue).
+    #[arg(long, value_name = "CPP", default_value_t = 500.0)]
+    checkpoint_every: f64,
     /// Slurm partition.
     #[arg(long, value_name = "NAME")]
     partition: Option<String>,
@@ -133,10 +146,29 @@ pub fn main(args: SlurmArgs) -> Result<()> {
     let costs = shard_costs(&shards);
     let longest_run = missing.iter().map(|&k| costs[k].1).fold(0.0, f64::max);
     let longest_shard = missing.iter().map(|&k| costs[k].0).fold(0.0, f64::max);
+    let checkpoints = args.checkpoint_every > 0.0;
+    // Estimated CPU time between two checkpoints of the run where it is longest.
+    let longest_interval = missing
+        .iter()
+        .flat_map(|&k| shards[k].iter())
+        .map(|r| {
+            let cpp = r.config.length.max_transient_cpp + r.config.length.sample_cpp;
+            estimated_cpu_seconds(&r.config) * (args.checkpoint_every / cpp.max(1e-9)).min(1.0)
+        })
+        .fold(0.0, f64::max);
+    let needed = longest_interval * TIME_MARGIN + f64::from(SIGNAL_LEAD_SECONDS);
     let time = match limit {
-        Some(t) if t < longest_run * TIME_MARGIN => {
+        Some(t) if checkpoints && t < needed => {
             return Err(UserError::new(format!(
-                "--time {} is shorter than twice the longest run's estimate ({}): runs do not checkpoint, so a task stopped at its limit loses its run; raise --time, or leave it out to use the estimate",
+                "--time {} is shorter than two checkpoint intervals of the slowest run plus the {SIGNAL_LEAD_SECONDS} s requeue notice ({}): a task would requeue before its next checkpoint; raise --time or lower --checkpoint-every",
+                args.time.as_deref().unwrap_or_default(),
+                hms(needed)
+            ))
+            .into())
+        }
+        Some(t) if !checkpoints && t < longest_run * TIME_MARGIN => {
+            return Err(UserError::new(format!(
+                "--time {} is shorter than twice the longest run's estimate ({}): with --checkpoint-every 0 runs do not checkpoint, so a task stopped at its limit loses its run; raise --time, turn checkpoints on, or leave --time out to use the estimate",
                 args.time.as_deref().unwrap_or_default(),
                 hms(longest_run)
             ))
@@ -203,14 +235,32 @@ pub fn main(args: SlurmArgs) -> Result<()> {
         shards.len(),
         missing.len()
     );
-    let _ = writeln!(array, "set -euo pipefail");
-    let _ = writeln!(
-        array,
-        "exec {} run {} {run_args} --shard \"${{SLURM_ARRAY_TASK_ID}}/{}\" --jobs 1 --quiet",
+    let command = format!(
+        "{} run {} {run_args} --shard \"${{SLURM_ARRAY_TASK_ID}}/{}\" --jobs 1 --quiet --checkpoint-every {}",
         sh(&bin.to_string_lossy()),
         ids.join(" "),
-        shards.len()
+        shards.len(),
+        args.checkpoint_every.max(0.0)
     );
+    if checkpoints {
+        let _ = writeln!(
+            array,
+            "#SBATCH --requeue\n#SBATCH --signal=B:USR1@{SIGNAL_LEAD_SECONDS}"
+        );
+        let _ = writeln!(array, "set -euo pipefail");
+        let _ = writeln!(
+            array,
+            "# Near the time limit: stop the run and requeue this task; it resumes from the checkpoints."
+        );
+        let _ = writeln!(
+            array,
+            "trap 'kill -TERM \"$pid\" 2>/dev/null || true; scontrol requeue \"${{SLURM_ARRAY_JOB_ID}}_${{SLURM_ARRAY_TASK_ID}}\"; exit 0' USR1"
+        );
+        let _ = writeln!(array, "{command} &\npid=$!\nwait \"$pid\"");
+    } else {
+        let _ = writeln!(array, "set -euo pipefail");
+        let _ = writeln!(array, "exec {command}");
+    }
 
     let mut gather = String::new();
     common("gather", &mut gather);

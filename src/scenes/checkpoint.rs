@@ -17,7 +17,7 @@ const FORMAT: &str = "grainflow checkpoint 1";
 
 /// Called with k after the k-th checkpoint of a run has been written; returning false stops
 /// the run there with [`super::SimError::Interrupted`] (tests stand in for a kill with it).
-pub type AfterCheckpoint = dyn Fn(u64) -> bool + Sync;
+pub type AfterCheckpoint<'a> = dyn Fn(u64) -> bool + Sync + 'a;
 
 /// Where and how often one run writes checkpoints.
 #[derive(Clone, Copy)]
@@ -27,7 +27,7 @@ pub struct Checkpoints<'a> {
     /// Collisions per particle between checkpoints (at least; each is taken at the first
     /// re-sorting snapshot after that many).
     pub every_cpp: f64,
-    pub after: Option<&'a AfterCheckpoint>,
+    pub after: Option<&'a AfterCheckpoint<'a>>,
 }
 
 impl Checkpoints<'_> {
@@ -74,7 +74,7 @@ impl Checkpoints<'_> {
         write_atomic(&path, file.as_bytes())?;
         for (old, p) in self.existing() {
             if old + 1 < k {
-                fs::remove_file(&p).with_context(|| format!("removing {}", p.display()))?;
+                remove(&p)?;
             }
         }
         Ok(())
@@ -82,10 +82,18 @@ impl Checkpoints<'_> {
 
     /// Remove every checkpoint of the run (once its result is stored).
     pub fn remove_all(&self) -> Result<()> {
-        for (_, p) in self.existing() {
-            fs::remove_file(&p).with_context(|| format!("removing {}", p.display()))?;
+        self.existing().iter().try_for_each(|(_, p)| remove(p))
+    }
+}
+
+/// Remove a checkpoint file; one already gone (another process computing the same run in a
+/// shared cache removed it) is no error.
+fn remove(path: &Path) -> Result<()> {
+    match fs::remove_file(path) {
+        Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+            Err(anyhow::Error::new(e).context(format!("removing {}", path.display())))
         }
-        Ok(())
+        _ => Ok(()),
     }
 }
 
