@@ -92,7 +92,10 @@ fn dense_box() -> RunConfig {
             n: 500,
             nu: 0.45,
         },
-        model: model(1.0),
+        model: CollisionModel {
+            init: Init::Lattice,
+            ..model(1.0)
+        },
         length: length(12.0, 40.0, false),
         observe: ObserveConfig {
             collision_intervals: true,
