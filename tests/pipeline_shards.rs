@@ -180,7 +180,7 @@ fn slurm_scripts_cover_only_shards_with_missing_runs() {
     slurm(&["--array-parallel", "2"]);
     let array = std::fs::read_to_string(dir.join("sl/ci-shards.sbatch")).unwrap();
     assert!(array.contains("#SBATCH --array=1,3%2\n"), "{array}");
-    // A time limit below the longest run's estimate is refused (runs do not checkpoint).
+    // A time limit below two checkpoint intervals plus the requeue notice is refused.
     let out = grainflow(
         &dir,
         &[
@@ -198,6 +198,41 @@ fn slurm_scripts_cover_only_shards_with_missing_runs() {
     assert_eq!(out.status.code(), Some(2), "{stderr}");
     assert!(stderr.contains("--time 00:01:00"), "{stderr}");
     assert!(!dir.join("sl2").exists());
+    // With checkpoints (the default) a limit shorter than the longest run (5 h estimated) is
+    // accepted, and its tasks requeue at their limit; without, it is refused.
+    let half_hour = |extra: &[&'static str]| {
+        let mut args = vec![
+            "slurm",
+            "fig2_07",
+            "--profile",
+            "paper",
+            "--time",
+            "00:30:00",
+            "--dir",
+            "sl3",
+        ];
+        args.extend_from_slice(extra);
+        grainflow(&dir, &args)
+    };
+    let out = half_hour(&["--checkpoint-every", "0"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--checkpoint-every 0"));
+    let out = half_hour(&[]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let array = std::fs::read_to_string(dir.join("sl3/paper-shards.sbatch")).unwrap();
+    for line in [
+        "#SBATCH --time=00:30:00\n",
+        "#SBATCH --requeue\n",
+        "#SBATCH --signal=B:USR1@120\n",
+        "--checkpoint-every 500 &\n",
+        "scontrol requeue",
+    ] {
+        assert!(array.contains(line), "{line:?} not in {array}");
+    }
 }
 
 /// Job ids `grainflow slurm --submit` printed.

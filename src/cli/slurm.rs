@@ -228,6 +228,12 @@ pub fn main(args: SlurmArgs) -> Result<()> {
         "#SBATCH --output={}",
         sh(&logs.join("shard-%A_%a.out").to_string_lossy())
     );
+    if checkpoints {
+        let _ = writeln!(
+            array,
+            "#SBATCH --requeue\n#SBATCH --signal=B:USR1@{SIGNAL_LEAD_SECONDS}"
+        );
+    }
     let _ = writeln!(
         array,
         "# {} runs in {} shards; this array computes the {} shards with runs missing from the cache.",
@@ -243,10 +249,6 @@ pub fn main(args: SlurmArgs) -> Result<()> {
         args.checkpoint_every.max(0.0)
     );
     if checkpoints {
-        let _ = writeln!(
-            array,
-            "#SBATCH --requeue\n#SBATCH --signal=B:USR1@{SIGNAL_LEAD_SECONDS}"
-        );
         let _ = writeln!(array, "set -euo pipefail");
         let _ = writeln!(
             array,
