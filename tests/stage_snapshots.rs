@@ -185,8 +185,8 @@ macro_rules! stages {
 stages!(
     box_eos, tab2_1, fig2_04, fig2_05, fig2_06, fig2_07, fig2_08, fig2_09, fig2_10, fig2_11,
     fig2_12, fig2_13, fig2_14, fig2_15, fig2_16, fig2_17, fig2_18, fig2_19, fig2_20, stiff, conv,
-    fig3_06, fig3_08, fig3_09, fig3_10, fig3_11, tab3_1, fig3_12, fig3_13, fig3_14, fig5_02,
-    fig5_04, fig5_05, fig5_07, fig5_08, fig5_09, fig5_10, fig5_11, fig5_12, fig5_13, fig5_14,
-    fig5_15, fig5_16, fig5_17, fig5_18, fig5_19, fig5_20, fig5_21, fig5_22, fig5_23, fig5_24,
-    fig5_25, fig5_26,
+    fig3_06, fig3_08, fig3_09, fig3_10, fig3_11, tab3_1, fig3_12,
+    fig3_13, fig3_14, fig5_02, fig5_04, fig5_05, fig5_07, fig5_08, fig5_09, fig5_10, fig5_11,
+    fig5_12, fig5_13, fig5_14, fig5_15, fig5_16, fig5_17, fig5_18, fig5_19, fig5_20, fig5_21,
+    fig5_22, fig5_23, fig5_24, fig5_25, fig5_26,
 );
