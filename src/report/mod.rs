@@ -268,12 +268,14 @@ fn stage_section(md: &mut String, r: &StageReport) {
         );
     }
     let _ = writeln!(md);
-    for v in &r.verdicts {
-        if v.parts.is_empty() {
-            legacy_detail(md, v);
-        } else {
-            parts_section(md, v);
-        }
+    let unparted: Vec<&Verdict> = r
+        .verdicts
+        .iter()
+        .filter(|v| v.parts.is_empty() && !(v.criterion.is_empty() && v.detail.is_empty()))
+        .collect();
+    detail_table(md, &unparted);
+    for v in r.verdicts.iter().filter(|v| !v.parts.is_empty()) {
+        parts_section(md, v);
     }
     cost::stage_section(md, r);
     if !r.assumptions.is_empty() {
@@ -313,16 +315,24 @@ fn stage_section(md: &mut String, r: &StageReport) {
     let _ = writeln!(md, "Run keys: {}.", hashes.join(" "));
 }
 
-/// A verdict decided without parts: its criterion and details as one line.
-fn legacy_detail(md: &mut String, v: &Verdict) {
-    let parts: Vec<String> = [("criterion", &v.criterion), ("measured", &v.detail)]
-        .iter()
-        .filter(|(_, t)| !t.is_empty())
-        .map(|(k, t)| format!("{k}: {t}"))
-        .collect();
-    if !parts.is_empty() {
-        let _ = writeln!(md, "- {}: {}.", v.claim, parts.join(". "));
+/// The verdicts decided without parts (the engine checks): one table row each, with criterion
+/// and measured details.
+fn detail_table(md: &mut String, verdicts: &[&Verdict]) {
+    if verdicts.is_empty() {
+        return;
     }
+    let _ = writeln!(md, "| claim | criterion | measured | verdict |\n|---|---|---|---|");
+    for v in verdicts {
+        let _ = writeln!(
+            md,
+            "| {} | {} | {} | {} |",
+            v.claim,
+            cell(&v.criterion),
+            cell(&v.detail),
+            v.verdict
+        );
+    }
+    let _ = writeln!(md);
 }
 
 /// A verdict's parts: for each, its outcome and criterion as one sentence, then one table row

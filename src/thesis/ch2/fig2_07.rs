@@ -27,8 +27,8 @@ const SMOOTH: f64 = -0.95;
 /// Table 2.1's widest channel, the one point below the thesis's Kn ~ 0.01 minimum.
 const WIDEST: f64 = 5497.78;
 /// Collisions per particle W/d = 5497.78 takes to settle from rest: E(t) overshoots its plateau
-/// by 10-15 % and stays within 5 % of it after 7000 (beta_w = -0.9) to 27000 (-0.8) collisions
-/// per particle (profiles/measure/relax-5497.78.ron, L/d = 20).
+/// by 19 % and stays within 5 % of it after ~11000 collisions per particle at beta_w = -0.95
+/// (7000 at -0.9; profiles/measure/relax-5497.78.ron, L/d = 20).
 const WIDEST_SETTLING_CPP: f64 = 15000.0;
 
 /// The `fig2_07` stage.
