@@ -4,7 +4,7 @@
 use std::sync::LazyLock;
 
 use crate::pipeline::AnyStage;
-use crate::thesis::{ch2, ch3, ch5, validation};
+use crate::thesis::{ch2, ch3, ch4, ch5, validation};
 
 /// Every stage, in report order.
 pub static REGISTRY: LazyLock<Vec<&'static dyn AnyStage>> = LazyLock::new(|| {
@@ -12,6 +12,7 @@ pub static REGISTRY: LazyLock<Vec<&'static dyn AnyStage>> = LazyLock::new(|| {
         validation::FIRST,
         ch2::STAGES,
         ch3::STAGES,
+        ch4::STAGES,
         ch5::STAGES,
         validation::LAST,
     ]

@@ -5,6 +5,7 @@
 pub mod axis;
 pub mod channel;
 pub mod claim;
+pub mod centre_of_mass;
 pub mod clusters;
 pub mod collision_times;
 pub mod curve;

@@ -290,6 +290,28 @@ impl RadialStats {
         batch_means(&v)
     }
 
+    /// Mean radial position of the particles as a fraction of the gap (0: inner wall, 1: outer
+    /// wall), by batch means of the per-batch value sum_i nu_i A_i f_i / sum_i nu_i A_i over the
+    /// bins (f_i the bin centre's fraction of the gap): where the density sits, without locating
+    /// a noisy maximum (chapter 4's peak that moves outward with omega_i).
+    pub fn mean_radius(&self) -> MeanErr {
+        let bins = self.areas.len() as f64;
+        let v: Vec<f64> = self
+            .nu_batches
+            .iter()
+            .map(|b| {
+                let (mut w, mut wf) = (0.0, 0.0);
+                for (i, (&nu, &a)) in b.iter().zip(&self.areas).enumerate() {
+                    w += nu * a;
+                    wf += nu * a * (i as f64 + 0.5) / bins;
+                }
+                wf / w
+            })
+            .filter(|x| x.is_finite())
+            .collect();
+        batch_means(&v)
+    }
+
     /// One-line label `N = 6320, R_i = 22, R_o = 132`.
     pub fn label(&self) -> String {
         format!("N = {}, R_i = {}, R_o = {}", self.n, self.r_in, self.r_out)
@@ -392,6 +414,7 @@ mod tests {
             collapse: None,
             placed: None,
             frames: None,
+            centre_of_mass: None,
         }
     }
 

@@ -37,6 +37,22 @@ pub struct RunResult {
     /// Particle positions at a few sampling snapshots (`observe.frames`).
     #[serde(default)]
     pub frames: Option<Frames>,
+    /// Centre of mass (4.3) at every snapshot, transient included (`observe.centre_of_mass`).
+    #[serde(default)]
+    pub centre_of_mass: Option<CentreOfMass>,
+}
+
+/// The centre of mass (4.3) of all particles (equal masses) at every snapshot time.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct CentreOfMass {
+    /// Time of each point.
+    pub t: Vec<f64>,
+    /// Collisions per particle at each point.
+    pub cpp: Vec<f64>,
+    /// x_cm (4.3), in d.
+    pub x: Vec<f64>,
+    /// y_cm (4.3), in d.
+    pub y: Vec<f64>,
 }
 
 /// An inelastic collapse the engine detected: collisions at intervals below 1e-12 piling up.

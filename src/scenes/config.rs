@@ -155,6 +155,11 @@ pub struct ObserveConfig {
     /// so the runs that do not ask for it keep their hash and seed.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub frames: Option<usize>,
+    /// Record the centre of mass (4.3) at every snapshot, transient included
+    /// ([`crate::observe::result::CentreOfMass`]). Not serialised when off, so other runs keep
+    /// their hash and seed.
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub centre_of_mass: bool,
 }
 
 use super::SimError;

@@ -10,7 +10,9 @@ use crate::engine::streaming::Streaming;
 use crate::engine::walls::Walls;
 use crate::engine::{Sim, Vect};
 use crate::observe::probe::Probe;
-use crate::observe::result::{CollapseRecord, Counters, Frames, RunResult, Series, Transient};
+use crate::observe::result::{
+    CentreOfMass, CollapseRecord, Counters, Frames, RunResult, Series, Transient,
+};
 use crate::observe::{energy_per_particle, temperature};
 
 /// Whether the E(t) series has reached a plateau: the means of the two halves of its last
@@ -86,6 +88,11 @@ impl Driver<'_> {
             cpp: Vec::new(),
             positions: Vec::new(),
         });
+        let mut cm = self
+            .cfg
+            .observe
+            .centre_of_mass
+            .then(CentreOfMass::default);
         let cpp = |sim: &Sim<D, S, W>| sim.counters.collisions as f64 / nf;
         // A detected collapse fails the run, or ends it when the run is there to record one.
         let collapse = |sim: &Sim<D, S, W>| {
@@ -161,6 +168,12 @@ impl Driver<'_> {
                             .flat_map(|p| p.iter().map(|&x| x as f32))
                             .collect(),
                     );
+                }
+                if let Some(c) = cm.as_mut() {
+                    c.t.push(sim.time());
+                    c.cpp.push(sim.counters.collisions as f64 / nf);
+                    c.x.push(r_buf.iter().map(|p| p[0]).sum::<f64>() / nf);
+                    c.y.push(r_buf.iter().map(|p| p[1]).sum::<f64>() / nf);
                 }
                 series.t.push(sim.time());
                 series.cpp.push(sim.counters.collisions as f64 / nf);
@@ -302,6 +315,7 @@ impl Driver<'_> {
             collapse: collapsed,
             placed: None,
             frames,
+            centre_of_mass: cm,
         };
         probe.finish(&mut result, sample_time);
         (self.progress)(1.0);

@@ -1,12 +1,13 @@
 //! The thesis stages: one per simulated figure or table of the thesis (plus validation
 //! stages), one folder per chapter, each with its own list of stages ([`validation::STAGES`],
-//! [`ch2::STAGES`], [`ch3::STAGES`]). A stage is a pure function of run results: it declares
+//! [`ch2::STAGES`], [`ch3::STAGES`], [`ch4::STAGES`], [`ch5::STAGES`]). A stage is a pure function of run results: it declares
 //! the runs it needs from its profile parameters, and turns their results into metrics, claim
 //! verdicts and a figure. Re-plotting never re-simulates. No stage imports another stage: what
 //! two stages share lives in [`crate::analysis`].
 
 pub mod ch2;
 pub mod ch3;
+pub mod ch4;
 pub mod ch5;
 pub mod validation;
 

@@ -95,5 +95,6 @@ pub fn fake_run(
         collapse: None,
         placed: None,
         frames: None,
+        centre_of_mass: None,
     })
 }

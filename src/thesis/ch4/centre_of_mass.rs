@@ -1,0 +1,182 @@
+//! The centre-of-mass series (4.3)-(4.4) at nu_av = 0.4, d_w = 75: r_cm(t) and theta_cm(t)
+//! for e_n = 0.6 at omega_i = 0.1 (Fig. 4.17) and 1 (Fig. 4.19), e_n = 0.99 at 0.1 (Fig. 4.21)
+//! and 1 (Fig. 4.23), each from the initial state over the profile's run length (the thesis:
+//! N x 40000 collisions).
+//!
+//! `fig4_17` owns claim C4.9, judged on all four series by the difference of the mean r_cm
+//! over the two halves of a stretch of the series ([`halves_drift`]): e_n = 0.6,
+//! omega_i = 0.1: r_cm drifts (rises); e_n = 0.6, omega_i = 1: quasi-steady after t = 150;
+//! e_n = 0.99: fluctuates about a mean (after the first [`SKIP`] of the series).
+
+use anyhow::{Context, Result};
+
+use super::runs::{Case, TcCommon, DISSIPATIVE, MILD, WIDE};
+use super::{Couette, K_SIGMA};
+use crate::analysis::centre_of_mass::{halves_drift, polar, BLOCKS};
+use crate::analysis::curve::{matches, out_of_range, sign};
+use crate::analysis::{Claim, ClaimSpec, Estimate, Keyed, RunSet, Test};
+use crate::pipeline::{Run, StageOutput};
+use crate::plot::{Figure, Panel, Series, Style};
+
+/// The thesis's "quasi-steady state after t = 150" (e_n = 0.6, omega_i = 1).
+const QUASI_T: f64 = 150.0;
+/// Steady: the halves' mean r_cm within this many particle diameters (a symmetric state
+/// has r_cm of order R_o / sqrt(N) ~ 1 d; a cluster off-centre moves it by tens of d).
+const STILL: f64 = 2.0;
+/// Fraction of the series (by time) left out as the start-up before "fluctuates about a mean".
+const SKIP: f64 = 0.2;
+
+/// One centre-of-mass figure.
+pub struct CmFigure {
+    id: &'static str,
+    title: &'static str,
+    e: usize,
+    high: bool,
+    owns: bool,
+}
+
+pub const FIG4_17: CmFigure = CmFigure {
+    id: "fig4_17",
+    title: "Fig. 4.17: r_cm(t), theta_cm(t), nu_av = 0.4, e_n = 0.6, omega_i = 0.1",
+    e: DISSIPATIVE,
+    high: false,
+    owns: true,
+};
+pub const FIG4_19: CmFigure = CmFigure {
+    id: "fig4_19",
+    title: "Fig. 4.19: r_cm(t), theta_cm(t), nu_av = 0.4, e_n = 0.6, omega_i = 1",
+    e: DISSIPATIVE,
+    high: true,
+    owns: false,
+};
+pub const FIG4_21: CmFigure = CmFigure {
+    id: "fig4_21",
+    title: "Fig. 4.21: r_cm(t), theta_cm(t), nu_av = 0.4, e_n = 0.99, omega_i = 0.1",
+    e: MILD,
+    high: false,
+    owns: false,
+};
+pub const FIG4_23: CmFigure = CmFigure {
+    id: "fig4_23",
+    title: "Fig. 4.23: r_cm(t), theta_cm(t), nu_av = 0.4, e_n = 0.99, omega_i = 1",
+    e: MILD,
+    high: true,
+    owns: false,
+};
+
+static CLAIMS: [ClaimSpec; 1] = [ClaimSpec {
+    id: "C4.9",
+    statement: "e_n = 0.6, omega_i = 0.1: r_cm drifts; omega_i = 1: quasi-steady after t ~ 150; e_n = 0.99: r_cm fluctuates about a mean (nu_av = 0.4, d_w = 75)",
+}];
+
+fn case(c: &TcCommon, e: usize, high: bool) -> Case {
+    let w = if high { c.cm.omega[1] } else { c.cm.omega[0] };
+    c.case(2, WIDE, c.e_n[e], w)
+}
+
+fn series(c: &TcCommon, r: &Keyed<'_, Run>, k: &Case) -> Result<Vec<(f64, f64, f64)>> {
+    let run = r.one(&c.cm_run(k).0)?;
+    let cm = run
+        .result
+        .centre_of_mass
+        .as_ref()
+        .context("centre-of-mass run has no centre-of-mass series")?;
+    Ok(polar(cm))
+}
+
+fn steady(what: &str, d: Option<Estimate>, why: &str) -> Test {
+    match d {
+        Some(d) => matches(what, d, 0.0, STILL, K_SIGMA),
+        None => out_of_range(what, Estimate::new(f64::NAN, f64::NAN), why),
+    }
+}
+
+fn claim(c: &TcCommon, r: &Keyed<'_, Run>) -> Result<Claim> {
+    let what = "mean r_cm, second half - first half (d)";
+    let a = series(c, r, &case(c, DISSIPATIVE, false))?;
+    let drift = match halves_drift(&a, 0.0) {
+        Some(d) => sign(what, d, true, K_SIGMA),
+        None => out_of_range(what, Estimate::new(f64::NAN, f64::NAN), "too few points"),
+    };
+    let b = series(c, r, &case(c, DISSIPATIVE, true))?;
+    let t_end = b.last().map_or(0.0, |p| p.0);
+    let quasi = steady(
+        what,
+        halves_drift(&b, QUASI_T).filter(|_| t_end >= 2.0 * QUASI_T),
+        &format!("the series ends at t = {t_end:.1}, before 2 x {QUASI_T}"),
+    );
+    let mut claim = Claim::new(&CLAIMS[0])
+        .part(format!("e_n = {}, omega_i = {}: r_cm drifts outward", c.e_n[DISSIPATIVE], c.cm.omega[0]), drift)
+        .part(format!("e_n = {}, omega_i = {}: quasi-steady after t = {QUASI_T}", c.e_n[DISSIPATIVE], c.cm.omega[1]), quasi);
+    for high in [false, true] {
+        let k = case(c, MILD, high);
+        let s = series(c, r, &k)?;
+        let from = SKIP * s.last().map_or(0.0, |p| p.0);
+        claim = claim.part(
+            format!("e_n = {}, omega_i = {}: r_cm fluctuates about a mean", k.e_n, k.omega),
+            steady(what, halves_drift(&s, from), "too few points"),
+        );
+    }
+    Ok(claim)
+}
+
+impl Couette for CmFigure {
+    fn id(&self) -> &'static str {
+        self.id
+    }
+    fn title(&self) -> &'static str {
+        self.title
+    }
+    fn claims(&self) -> &'static [ClaimSpec] {
+        if self.owns {
+            &CLAIMS
+        } else {
+            &[]
+        }
+    }
+
+    fn runs(&self, c: &TcCommon) -> Result<RunSet> {
+        let mut set = RunSet::new();
+        let all = [(DISSIPATIVE, false), (DISSIPATIVE, true), (MILD, false), (MILD, true)];
+        for (e, high) in all {
+            if self.owns || (e, high) == (self.e, self.high) {
+                let (k, cfg) = c.cm_run(&case(c, e, high));
+                set.push(k, cfg);
+            }
+        }
+        Ok(set)
+    }
+
+    fn analyse(&self, c: &TcCommon, r: &Keyed<'_, Run>) -> Result<StageOutput> {
+        let k = case(c, self.e, self.high);
+        let p = series(c, r, &k)?;
+        let panels = vec![
+            Panel::new("(a) radial", "t", "r_cm / d").with(Series::new(
+                "simulation",
+                Style::Line,
+                p.iter().map(|q| (q.0, q.1, None)),
+            )),
+            Panel::new("(b) azimuthal", "t", "theta_cm").with(Series::new(
+                "simulation",
+                Style::Line,
+                p.iter().map(|q| (q.0, q.2, None)),
+            )),
+        ];
+        let metrics = serde_json::json!({
+            "case": c.label(&k),
+            "points": p.len(),
+            "t_end": p.last().map(|q| q.0),
+            "drift_whole_series": halves_drift(&p, 0.0),
+        });
+        let mut out = StageOutput::new(&metrics)?.figure(Figure::new(panels)).assume(format!(
+            "{}: the centre of mass (4.3) of all disks (equal masses) at every snapshot from the initial state, every {} collisions per particle, over {} collisions per particle (the thesis: N x 40000 collisions; a shorter profile reduces that, which is stated in the run length). t in the engine's units (d = 1, T_w = {}).",
+            c.label(&k), c.cm.snapshot_every_cpp, c.cm.sample_cpp, c.t_wall
+        ));
+        if self.owns {
+            out = out.verdict(claim(c, r)?.verdict()).assume(format!(
+                "C4.9's numbers, fixed before the runs: the mean r_cm over the second half of a stretch of the series minus over its first half ({BLOCKS} blocks per half for the errors). Drift = that difference above zero beyond {K_SIGMA} sigma over the whole series; quasi-steady (after t = {QUASI_T}) and fluctuating about a mean (after the first {SKIP} of the series) = within {STILL} d of zero."
+            ));
+        }
+        Ok(out)
+    }
+}

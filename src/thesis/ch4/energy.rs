@@ -1,0 +1,113 @@
+//! Fig. 4.1: the kinetic energy per particle E(t) = sum (c_x^2 + c_y^2) / 2N, nu_av = 0.4,
+//! d_w = 75, (a) e_n = 0.6 and (b) e_n = 1 (omega_i not given: the snapshot omega_i), transient
+//! included. Claim C4.2: a statistical steady state after a few hundred collisions per particle,
+//! judged by the engine's E(t) plateau test and by the flatness of E over the sampling window.
+
+use anyhow::{Context, Result};
+
+use super::runs::{TcCommon, DISSIPATIVE, ELASTIC, WIDE};
+use super::{Couette, K_SIGMA};
+use crate::analysis::centre_of_mass::{blocked_mean, BLOCKS};
+use crate::analysis::curve::matches;
+use crate::analysis::{Claim, ClaimSpec, Estimate, Keyed, Needs, Outcome, RunSet, Test};
+use crate::pipeline::{Run, StageOutput};
+use crate::plot::{Figure, Panel, Series, Style};
+
+/// "A few hundred collisions per particle": a plateau by this many.
+const FEW_HUNDRED: f64 = 1000.0;
+/// The sampling window's second-half mean E over its first-half mean within this of 1.
+const FLAT: f64 = 0.1;
+/// The `fig4_01` stage.
+pub struct Fig4_01;
+
+static CLAIMS: [ClaimSpec; 1] = [ClaimSpec {
+    id: "C4.2",
+    statement: "steady state after a few hundred collisions per particle (E(t), nu_av = 0.4, d_w = 75, e_n = 0.6 and 1)",
+}];
+
+fn plateau(run: &Run, max_transient: f64) -> Test {
+    let t = &run.result.transient;
+    let (outcome, why) = match (t.plateau_reached, t.cpp <= FEW_HUNDRED) {
+        (true, true) => (Outcome::Reproduced, "plateau reached within"),
+        (true, false) => (Outcome::NotReproduced, "plateau reached only after"),
+        (false, _) if max_transient >= FEW_HUNDRED => (Outcome::NotReproduced, "no plateau by"),
+        (false, _) => (Outcome::Inconclusive, "no plateau within the transient allowed, shorter than"),
+    };
+    Test::new(
+        outcome,
+        format!("E(t) plateau test of the engine: {why} {FEW_HUNDRED} collisions per particle."),
+    )
+    .deciding("transient, collisions per particle", Estimate::new(t.cpp, 0.0))
+    .needs(Needs::Other(format!(
+        "a transient of at least {FEW_HUNDRED} collisions per particle"
+    )))
+}
+
+impl Couette for Fig4_01 {
+    fn id(&self) -> &'static str {
+        "fig4_01"
+    }
+    fn title(&self) -> &'static str {
+        "Fig. 4.1: E(t), nu_av = 0.4, d_w = 75, e_n = 0.6 and 1"
+    }
+    fn claims(&self) -> &'static [ClaimSpec] {
+        &CLAIMS
+    }
+
+    fn runs(&self, c: &TcCommon) -> Result<RunSet> {
+        let mut set = RunSet::new();
+        for e in [c.e_n[DISSIPATIVE], c.e_n[ELASTIC]] {
+            let (k, cfg) = c.run(&c.case(2, WIDE, e, c.snapshot_omega));
+            set.push(k, cfg);
+        }
+        Ok(set)
+    }
+
+    fn analyse(&self, c: &TcCommon, r: &Keyed<'_, Run>) -> Result<StageOutput> {
+        let mut claim = Claim::new(&CLAIMS[0]);
+        let mut panels = Vec::new();
+        let mut metrics = Vec::new();
+        for (letter, e) in [("a", c.e_n[DISSIPATIVE]), ("b", c.e_n[ELASTIC])] {
+            let case = c.case(2, WIDE, e, c.snapshot_omega);
+            let run = c.get(r, &case)?;
+            let label = c.label(&case);
+            let s = run.result.series.as_ref().context("grid run has no E(t) series")?;
+            let t0 = run.result.transient.cpp;
+            let window: Vec<f64> = s
+                .cpp
+                .iter()
+                .zip(&s.energy)
+                .filter(|(&x, _)| x >= t0)
+                .map(|(_, &e)| e)
+                .collect();
+            let half = window.len() / 2;
+            let ratio = blocked_mean(&window[half..]).ratio(blocked_mean(&window[..half]));
+            claim = claim
+                .part(format!("({letter}) {label}: E(t) plateau"), plateau(run, c.max_transient_cpp))
+                .part(
+                    format!("({letter}) {label}: E flat over the sampling window"),
+                    matches("mean E, second half / first half of the window", ratio, 1.0, FLAT, K_SIGMA),
+                );
+            panels.push(
+                Panel::new(format!("({letter}) e_n = {e}"), "t", "E(t)").with(Series::new(
+                    "simulation",
+                    Style::Line,
+                    s.t.iter().zip(&s.energy).map(|(&t, &e)| (t, e, None)),
+                )),
+            );
+            metrics.push(serde_json::json!({
+                "e_n": e,
+                "transient_cpp": t0,
+                "plateau_reached": run.result.transient.plateau_reached,
+                "halves_ratio": ratio,
+            }));
+        }
+        Ok(StageOutput::new(&metrics)?
+            .verdict(claim.verdict())
+            .figure(Figure::new(panels))
+            .assume(format!(
+                "omega_i is not given for Fig. 4.1: omega_i = {} (the snapshot runs'). Steady = the engine's E(t) plateau test passed within {FEW_HUNDRED} collisions per particle, and the window's second-half mean E within {FLAT} of its first-half mean ({BLOCKS} blocks per half for the errors). T_w = {}.",
+                c.snapshot_omega, c.t_wall
+            )))
+    }
+}
