@@ -612,3 +612,55 @@ fn quadrant_reproduces_the_full_annulus() {
         );
     }
 }
+
+/// The centre-of-mass observable (4.3): recorded at every snapshot only when asked for, and
+/// left out of the configuration's text otherwise (so the runs that do not ask keep their
+/// hash and seed). At each frame time it is the mean of that frame's positions: the frames
+/// store f32 coordinates, so the two agree to f32 rounding of |r| <= R_o = 12 (1e-4 d), not
+/// to round-off.
+#[test]
+fn centre_of_mass_is_the_mean_position_and_costs_nothing_when_off() {
+    let mut cfg = RunConfig {
+        scene: SceneConfig::Annulus2d {
+            n: 60,
+            r_in: 4.0,
+            r_out: 12.0,
+            omega_in: 0.5,
+            t_wall: 1.0,
+            outer: OuterWall::Thermal,
+        },
+        model: CollisionModel {
+            e_n: 0.9,
+            tc: 1e-9,
+            dr_tol: None,
+            init: Init::Random,
+        },
+        length: length(10.0, 20.0, 1.0),
+        observe: ObserveConfig {
+            frames: Some(4),
+            ..Default::default()
+        },
+    };
+    let off = ron::to_string(&cfg).unwrap();
+    assert!(!off.contains("centre_of_mass"), "{off}");
+    assert!(run(&cfg, 7, &|_| ()).unwrap().centre_of_mass.is_none());
+    cfg.observe.centre_of_mass = true;
+    let r = run(&cfg, 7, &|_| ()).unwrap();
+    let cm = r.centre_of_mass.expect("asked for the centre of mass");
+    let frames = r.frames.expect("asked for frames");
+    assert!(
+        cm.t.len() >= 30,
+        "a point per snapshot, transient included: {}",
+        cm.t.len()
+    );
+    for (k, &t) in frames.t.iter().enumerate() {
+        let i =
+            cm.t.iter()
+                .position(|&s| s == t)
+                .expect("frame time among the snapshots");
+        let xy = frames.xy(k);
+        let x = xy.iter().map(|p| p.0).sum::<f64>() / xy.len() as f64;
+        let y = xy.iter().map(|p| p.1).sum::<f64>() / xy.len() as f64;
+        assert!((cm.x[i] - x).abs() < 1e-4 && (cm.y[i] - y).abs() < 1e-4);
+    }
+}

@@ -3,9 +3,9 @@
 //! scenes) and the thesis stages, and knows nothing of the pipeline or of plots.
 
 pub mod axis;
+pub mod centre_of_mass;
 pub mod channel;
 pub mod claim;
-pub mod centre_of_mass;
 pub mod clusters;
 pub mod collision_times;
 pub mod curve;

@@ -461,6 +461,16 @@ mod tests {
         assert!((d.mean - (0.2 - 0.15)).abs() < 1e-12 && (d.stderr - 0.05).abs() < 1e-12);
     }
 
+    /// The mean radius weights each ring by its particles: 12.5 pi and 35 pi disk areas at gap
+    /// fractions 0.25 and 0.75 put it at (0.25 x 12.5 + 0.75 x 35) / 47.5 (exact by hand).
+    #[test]
+    fn mean_radius_weights_rings_by_their_particles() {
+        let s = analyse(&config(190), &result([[500.0, 1400.0], [500.0, 1400.0]])).unwrap();
+        let m = s.mean_radius();
+        assert!((m.mean - (0.25 * 12.5 + 0.75 * 35.0) / 47.5).abs() < 1e-12);
+        assert_eq!(m.stderr, 0.0, "identical batches");
+    }
+
     /// At rest the velocity scale is the wall's thermal speed.
     #[test]
     fn scales_at_rest_are_thermal() {

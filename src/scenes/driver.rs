@@ -88,11 +88,7 @@ impl Driver<'_> {
             cpp: Vec::new(),
             positions: Vec::new(),
         });
-        let mut cm = self
-            .cfg
-            .observe
-            .centre_of_mass
-            .then(CentreOfMass::default);
+        let mut cm = self.cfg.observe.centre_of_mass.then(CentreOfMass::default);
         let cpp = |sim: &Sim<D, S, W>| sim.counters.collisions as f64 / nf;
         // A detected collapse fails the run, or ends it when the run is there to record one.
         let collapse = |sim: &Sim<D, S, W>| {

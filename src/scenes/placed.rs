@@ -102,7 +102,7 @@ pub(super) fn run(
             v_final: vb.iter().map(|p| [p[0], p[1]]).collect(),
         }),
         frames: None,
-            centre_of_mass: None,
+        centre_of_mass: None,
     })
 }
 

@@ -106,14 +106,29 @@ fn claim(c: &TcCommon, r: &Keyed<'_, Run>) -> Result<Claim> {
         &format!("the series ends at t = {t_end:.1}, before 2 x {QUASI_T}"),
     );
     let mut claim = Claim::new(&CLAIMS[0])
-        .part(format!("e_n = {}, omega_i = {}: r_cm drifts outward", c.e_n[DISSIPATIVE], c.cm.omega[0]), drift)
-        .part(format!("e_n = {}, omega_i = {}: quasi-steady after t = {QUASI_T}", c.e_n[DISSIPATIVE], c.cm.omega[1]), quasi);
+        .part(
+            format!(
+                "e_n = {}, omega_i = {}: r_cm drifts outward",
+                c.e_n[DISSIPATIVE], c.cm.omega[0]
+            ),
+            drift,
+        )
+        .part(
+            format!(
+                "e_n = {}, omega_i = {}: quasi-steady after t = {QUASI_T}",
+                c.e_n[DISSIPATIVE], c.cm.omega[1]
+            ),
+            quasi,
+        );
     for high in [false, true] {
         let k = case(c, MILD, high);
         let s = series(c, r, &k)?;
         let from = SKIP * s.last().map_or(0.0, |p| p.0);
         claim = claim.part(
-            format!("e_n = {}, omega_i = {}: r_cm fluctuates about a mean", k.e_n, k.omega),
+            format!(
+                "e_n = {}, omega_i = {}: r_cm fluctuates about a mean",
+                k.e_n, k.omega
+            ),
             steady(what, halves_drift(&s, from), "too few points"),
         );
     }
@@ -137,7 +152,12 @@ impl Couette for CmFigure {
 
     fn runs(&self, c: &TcCommon) -> Result<RunSet> {
         let mut set = RunSet::new();
-        let all = [(DISSIPATIVE, false), (DISSIPATIVE, true), (MILD, false), (MILD, true)];
+        let all = [
+            (DISSIPATIVE, false),
+            (DISSIPATIVE, true),
+            (MILD, false),
+            (MILD, true),
+        ];
         for (e, high) in all {
             if self.owns || (e, high) == (self.e, self.high) {
                 let (k, cfg) = c.cm_run(&case(c, e, high));

@@ -31,13 +31,19 @@ fn plateau(run: &Run, max_transient: f64) -> Test {
         (true, true) => (Outcome::Reproduced, "plateau reached within"),
         (true, false) => (Outcome::NotReproduced, "plateau reached only after"),
         (false, _) if max_transient >= FEW_HUNDRED => (Outcome::NotReproduced, "no plateau by"),
-        (false, _) => (Outcome::Inconclusive, "no plateau within the transient allowed, shorter than"),
+        (false, _) => (
+            Outcome::Inconclusive,
+            "no plateau within the transient allowed, shorter than",
+        ),
     };
     Test::new(
         outcome,
         format!("E(t) plateau test of the engine: {why} {FEW_HUNDRED} collisions per particle."),
     )
-    .deciding("transient, collisions per particle", Estimate::new(t.cpp, 0.0))
+    .deciding(
+        "transient, collisions per particle",
+        Estimate::new(t.cpp, 0.0),
+    )
     .needs(Needs::Other(format!(
         "a transient of at least {FEW_HUNDRED} collisions per particle"
     )))
@@ -71,7 +77,11 @@ impl Couette for Fig4_01 {
             let case = c.case(2, WIDE, e, c.snapshot_omega);
             let run = c.get(r, &case)?;
             let label = c.label(&case);
-            let s = run.result.series.as_ref().context("grid run has no E(t) series")?;
+            let s = run
+                .result
+                .series
+                .as_ref()
+                .context("grid run has no E(t) series")?;
             let t0 = run.result.transient.cpp;
             let window: Vec<f64> = s
                 .cpp
@@ -83,10 +93,19 @@ impl Couette for Fig4_01 {
             let half = window.len() / 2;
             let ratio = blocked_mean(&window[half..]).ratio(blocked_mean(&window[..half]));
             claim = claim
-                .part(format!("({letter}) {label}: E(t) plateau"), plateau(run, c.max_transient_cpp))
+                .part(
+                    format!("({letter}) {label}: E(t) plateau"),
+                    plateau(run, c.max_transient_cpp),
+                )
                 .part(
                     format!("({letter}) {label}: E flat over the sampling window"),
-                    matches("mean E, second half / first half of the window", ratio, 1.0, FLAT, K_SIGMA),
+                    matches(
+                        "mean E, second half / first half of the window",
+                        ratio,
+                        1.0,
+                        FLAT,
+                        K_SIGMA,
+                    ),
                 );
             panels.push(
                 Panel::new(format!("({letter}) e_n = {e}"), "t", "E(t)").with(Series::new(

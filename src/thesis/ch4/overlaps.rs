@@ -73,20 +73,31 @@ fn stiffest(c: &TcCommon) -> Vec<Case> {
 fn count(what: &str, n: u64, want_zero: bool) -> Test {
     let ok = (n == 0) == want_zero;
     Test::new(
-        if ok { Outcome::Reproduced } else { Outcome::NotReproduced },
+        if ok {
+            Outcome::Reproduced
+        } else {
+            Outcome::NotReproduced
+        },
         format!(
             "{what}: {} overlapped particles (an exact count).",
             if want_zero { "no" } else { "some" }
         ),
     )
-    .deciding("distinct particles found overlapping", Estimate::new(n as f64, 0.0))
+    .deciding(
+        "distinct particles found overlapping",
+        Estimate::new(n as f64, 0.0),
+    )
 }
 
 impl Overlap {
     fn times(&self, c: &TcCommon, r: &Keyed<'_, Run>) -> Result<StageOutput> {
         let k = case(c, None);
         let run = c.get(r, &k)?;
-        let h = run.result.intervals.as_ref().context("run has no collision intervals")?;
+        let h = run
+            .result
+            .intervals
+            .as_ref()
+            .context("run has no collision intervals")?;
         let scale = k.omega;
         let sigma = sigma_tcol(h) * scale;
         let series: Vec<(f64, f64, Option<f64>)> = h
@@ -98,13 +109,25 @@ impl Overlap {
             .collect();
         let dist = normalised_distribution(h);
         let panels = vec![
-            Panel::new("(a) collision time", "pair collisions in the sampling window", "shortest t_col omega_i per N collisions")
-                .log_y()
-                .with(Series::new("simulation (block minima)", Style::Points, series)),
+            Panel::new(
+                "(a) collision time",
+                "pair collisions in the sampling window",
+                "shortest t_col omega_i per N collisions",
+            )
+            .log_y()
+            .with(Series::new(
+                "simulation (block minima)",
+                Style::Points,
+                series,
+            )),
             Panel::new("(b) distribution", "t_col / sigma_col", "P")
                 .log_x()
                 .log_y()
-                .with(Series::new("simulation", Style::LinePoints, dist.iter().map(|&(x, y)| (x, y, None)))),
+                .with(Series::new(
+                    "simulation",
+                    Style::LinePoints,
+                    dist.iter().map(|&(x, y)| (x, y, None)),
+                )),
         ];
         let mut rows = Vec::new();
         for s in stiffest(c) {
@@ -156,21 +179,34 @@ impl Overlap {
             let k = case(c, tol);
             let run = c.get(r, &k)?;
             let s = radial::analyse(&run.config, &run.result)?;
-            density = density.with(profile_series(format!("dr_tol = {}", tol_name(tol)), &r_tilde(&s), &s.profiles.nu));
+            density = density.with(profile_series(
+                format!("dr_tol = {}", tol_name(tol)),
+                &r_tilde(&s),
+                &s.profiles.nu,
+            ));
             if tol.is_some() {
                 let SceneConfig::Annulus2d { r_in, r_out, .. } = run.config.scene else {
                     anyhow::bail!("not an annulus2d run");
                 };
                 let f = run.result.frames.as_ref().context("run has no frames")?;
                 let last = f.positions.len().saturating_sub(1);
-                let which = if tol == Some(0.0) { "(b) with overlap, dr_tol = 0" } else { "(c) without overlap, dr_tol = 1e-12" };
+                let which = if tol == Some(0.0) {
+                    "(b) with overlap, dr_tol = 0"
+                } else {
+                    "(c) without overlap, dr_tol = 1e-12"
+                };
                 snaps.push(annulus_snapshot(which.to_string(), f, last, r_in, r_out));
             }
             counts.push((tol, run.result.counters.overlapped_particles));
             profiles.push((tol, s, !run.result.transient.plateau_reached));
         }
         let n_of = |t: Option<f64>| counts.iter().find(|x| x.0 == t).map_or(0, |x| x.1);
-        let nu_of = |t: Option<f64>| profiles.iter().find(|x| x.0 == t).context("missing tolerance run");
+        let nu_of = |t: Option<f64>| {
+            profiles
+                .iter()
+                .find(|x| x.0 == t)
+                .context("missing tolerance run")
+        };
         let (_, zero, g0) = nu_of(Some(0.0))?;
         let (_, tol, g1) = nu_of(Some(c.dr_tol))?;
         let gate: Vec<String> = [(*g0, "dr_tol = 0"), (*g1, "dr_tol = 1e-12")]
@@ -183,9 +219,18 @@ impl Overlap {
             .negated(format!("nu(r) with dr_tol = 0 and with 1e-12 differ: they do not coincide within {SAME_NU} (the coincidence test, reversed)"))
             .gated(&gate);
         let claim = Claim::new(&CLAIMS[0])
-            .part("dr_tol = 0: overlaps appear", count("dr_tol = 0", n_of(Some(0.0)), false))
-            .part("dr_tol = 1e-12: no overlaps", count("dr_tol = 1e-12", n_of(Some(c.dr_tol)), true))
-            .part("engine default: no overlaps", count("engine default", n_of(None), true))
+            .part(
+                "dr_tol = 0: overlaps appear",
+                count("dr_tol = 0", n_of(Some(0.0)), false),
+            )
+            .part(
+                "dr_tol = 1e-12: no overlaps",
+                count("dr_tol = 1e-12", n_of(Some(c.dr_tol)), true),
+            )
+            .part(
+                "engine default: no overlaps",
+                count("engine default", n_of(None), true),
+            )
             .part("overlap changes nu(r)", changes);
         let mut panels = vec![density];
         panels.extend(snaps);

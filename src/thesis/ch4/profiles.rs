@@ -79,28 +79,102 @@ const fn grid(id: &'static str, title: &'static str, nu: usize, f: Field, owns: 
     }
 }
 
-pub const FIG4_02: Profiles = grid("fig4_02", "Fig. 4.2: radial density, nu_av = 0.05", 0, Field::Density, Owns::Nothing);
-pub const FIG4_06: Profiles = grid("fig4_06", "Fig. 4.6: azimuthal velocity, nu_av = 0.05", 0, Field::Velocity, Owns::Velocity);
-pub const FIG4_07: Profiles = grid("fig4_07", "Fig. 4.7: angular momentum and angular velocity, nu_av = 0.05", 0, Field::Momentum, Owns::Momentum);
-pub const FIG4_08: Profiles = grid("fig4_08", "Fig. 4.8: granular temperature, nu_av = 0.05", 0, Field::Temperature, Owns::Nothing);
-pub const FIG4_09: Profiles = grid("fig4_09", "Fig. 4.9: radial density, nu_av = 0.1", 1, Field::Density, Owns::Nothing);
-pub const FIG4_12: Profiles = grid("fig4_12", "Fig. 4.12: azimuthal velocity, nu_av = 0.1", 1, Field::Velocity, Owns::Nothing);
-pub const FIG4_13: Profiles = grid("fig4_13", "Fig. 4.13: angular momentum and angular velocity, nu_av = 0.1", 1, Field::Momentum, Owns::Nothing);
-pub const FIG4_14: Profiles = grid("fig4_14", "Fig. 4.14: granular temperature, nu_av = 0.1", 1, Field::Temperature, Owns::Nothing);
+pub const FIG4_02: Profiles = grid(
+    "fig4_02",
+    "Fig. 4.2: radial density, nu_av = 0.05",
+    0,
+    Field::Density,
+    Owns::Nothing,
+);
+pub const FIG4_06: Profiles = grid(
+    "fig4_06",
+    "Fig. 4.6: azimuthal velocity, nu_av = 0.05",
+    0,
+    Field::Velocity,
+    Owns::Velocity,
+);
+pub const FIG4_07: Profiles = grid(
+    "fig4_07",
+    "Fig. 4.7: angular momentum and angular velocity, nu_av = 0.05",
+    0,
+    Field::Momentum,
+    Owns::Momentum,
+);
+pub const FIG4_08: Profiles = grid(
+    "fig4_08",
+    "Fig. 4.8: granular temperature, nu_av = 0.05",
+    0,
+    Field::Temperature,
+    Owns::Nothing,
+);
+pub const FIG4_09: Profiles = grid(
+    "fig4_09",
+    "Fig. 4.9: radial density, nu_av = 0.1",
+    1,
+    Field::Density,
+    Owns::Nothing,
+);
+pub const FIG4_12: Profiles = grid(
+    "fig4_12",
+    "Fig. 4.12: azimuthal velocity, nu_av = 0.1",
+    1,
+    Field::Velocity,
+    Owns::Nothing,
+);
+pub const FIG4_13: Profiles = grid(
+    "fig4_13",
+    "Fig. 4.13: angular momentum and angular velocity, nu_av = 0.1",
+    1,
+    Field::Momentum,
+    Owns::Nothing,
+);
+pub const FIG4_14: Profiles = grid(
+    "fig4_14",
+    "Fig. 4.14: granular temperature, nu_av = 0.1",
+    1,
+    Field::Temperature,
+    Owns::Nothing,
+);
 pub const FIG4_15: Profiles = Profiles {
     id: "fig4_15",
-    title: "Fig. 4.15: density and temperature at e_n = 0.99, nu_av = 0.1, lowest and highest omega_i",
+    title:
+        "Fig. 4.15: density and temperature at e_n = 0.99, nu_av = 0.1, lowest and highest omega_i",
     nu: 1,
     kind: Kind::Pair,
     owns: Owns::Nothing,
 };
-pub const FIG4_16: Profiles = grid("fig4_16", "Fig. 4.16: radial density, nu_av = 0.4", 2, Field::Density, Owns::Density);
-pub const FIG4_25: Profiles = grid("fig4_25", "Fig. 4.25: azimuthal velocity, nu_av = 0.4", 2, Field::Velocity, Owns::Nothing);
-pub const FIG4_26: Profiles = grid("fig4_26", "Fig. 4.26: angular momentum and angular velocity, nu_av = 0.4", 2, Field::Momentum, Owns::Nothing);
-pub const FIG4_27: Profiles = grid("fig4_27", "Fig. 4.27: granular temperature, nu_av = 0.4", 2, Field::Temperature, Owns::Temperature);
+pub const FIG4_16: Profiles = grid(
+    "fig4_16",
+    "Fig. 4.16: radial density, nu_av = 0.4",
+    2,
+    Field::Density,
+    Owns::Density,
+);
+pub const FIG4_25: Profiles = grid(
+    "fig4_25",
+    "Fig. 4.25: azimuthal velocity, nu_av = 0.4",
+    2,
+    Field::Velocity,
+    Owns::Nothing,
+);
+pub const FIG4_26: Profiles = grid(
+    "fig4_26",
+    "Fig. 4.26: angular momentum and angular velocity, nu_av = 0.4",
+    2,
+    Field::Momentum,
+    Owns::Nothing,
+);
+pub const FIG4_27: Profiles = grid(
+    "fig4_27",
+    "Fig. 4.27: granular temperature, nu_av = 0.4",
+    2,
+    Field::Temperature,
+    Owns::Temperature,
+);
 pub const FIG4_28: Profiles = Profiles {
     id: "fig4_28",
-    title: "Fig. 4.28: density and temperature at e_n = 0.99, nu_av = 0.4, lowest and highest omega_i",
+    title:
+        "Fig. 4.28: density and temperature at e_n = 0.99, nu_av = 0.4, lowest and highest omega_i",
     nu: 2,
     kind: Kind::Pair,
     owns: Owns::Minimum,
@@ -244,8 +318,16 @@ impl Profiles {
                     let g = got(c, r, &c.case(self.nu, WIDE, c.e_n[MILD], w))?;
                     let x = r_tilde(&g.s);
                     panels.push(
-                        Panel::new(format!("({}) density, {}", letters[2 * i], g.label), "r~", "nu(r)")
-                            .with(profile_series("simulation", &x, &g.s.profiles.nu)),
+                        Panel::new(
+                            format!("({}) density, {}", letters[2 * i], g.label),
+                            "r~",
+                            "nu(r)",
+                        )
+                        .with(profile_series(
+                            "simulation",
+                            &x,
+                            &g.s.profiles.nu,
+                        )),
                     );
                     panels.push(
                         Panel::new(
@@ -253,7 +335,11 @@ impl Profiles {
                             "r~",
                             "T / (d_w omega_i)^2",
                         )
-                        .with(profile_series("simulation", &x, &g.s.profiles.t)),
+                        .with(profile_series(
+                            "simulation",
+                            &x,
+                            &g.s.profiles.t,
+                        )),
                     );
                 }
             }
@@ -276,7 +362,10 @@ impl Profiles {
                     at: g.label,
                 });
             }
-            outward.push((format!("e_n = {e}"), cur.monotonic(Dir::Increasing, K_SIGMA)));
+            outward.push((
+                format!("e_n = {e}"),
+                cur.monotonic(Dir::Increasing, K_SIGMA),
+            ));
         }
         let low = got(c, r, &c.case(0, WIDE, c.e_n[DISSIPATIVE], c.omega[0]))?;
         let band = |g: &Got, b: (f64, f64)| Estimate::from(g.s.band_nu(b.0, b.1));
@@ -331,8 +420,13 @@ impl Profiles {
             let diff = Estimate::from(m.s.mean_radius()).minus(Estimate::from(d.s.mean_radius()));
             inward.push((
                 format!("omega_i = {w}"),
-                sign("mean radius(e_n = 0.99) - mean radius(e_n = 0.6)", diff, true, K_SIGMA)
-                    .gated(&[d.gate, m.gate].concat()),
+                sign(
+                    "mean radius(e_n = 0.99) - mean radius(e_n = 0.6)",
+                    diff,
+                    true,
+                    K_SIGMA,
+                )
+                .gated(&[d.gate, m.gate].concat()),
             ));
         }
         Ok(Claim::new(&C4_3[0])
@@ -376,15 +470,26 @@ impl Profiles {
                     if gap == WIDE {
                         convex.push((
                             at.clone(),
-                            sign("V(0.2) + V(0.8) - 2 V(0.5) over omega_i R_i", second, true, K_SIGMA)
-                                .gated(&g.gate),
+                            sign(
+                                "V(0.2) + V(0.8) - 2 V(0.5) over omega_i R_i",
+                                second,
+                                true,
+                                K_SIGMA,
+                            )
+                            .gated(&g.gate),
                         ));
                         let slip = at_fraction(v, 1.0).scale(per_wall);
                         if e == c.e_n[ELASTIC] {
                             still.push((
                                 at,
-                                matches("outer-bin V_theta / (omega_i R_i)", slip, 0.0, SLIP, K_SIGMA)
-                                    .gated(&g.gate),
+                                matches(
+                                    "outer-bin V_theta / (omega_i R_i)",
+                                    slip,
+                                    0.0,
+                                    SLIP,
+                                    K_SIGMA,
+                                )
+                                .gated(&g.gate),
                             ));
                         } else if e == c.e_n[DISSIPATIVE] {
                             slips.push((
@@ -401,8 +506,14 @@ impl Profiles {
                     } else {
                         linear.push((
                             at,
-                            matches("V(0.2) + V(0.8) - 2 V(0.5) over omega_i R_i", second, 0.0, LINEAR, K_SIGMA)
-                                .gated(&g.gate),
+                            matches(
+                                "V(0.2) + V(0.8) - 2 V(0.5) over omega_i R_i",
+                                second,
+                                0.0,
+                                LINEAR,
+                                K_SIGMA,
+                            )
+                            .gated(&g.gate),
                         ));
                     }
                 }
@@ -444,18 +555,21 @@ impl Profiles {
             }
             let a = got(c, r, &c.case(0, NARROW, c.e_n[DISSIPATIVE], w))?;
             let b = got(c, r, &c.case(0, NARROW, c.e_n[ELASTIC], w))?;
-            let scale = b
-                .s
-                .profiles
-                .l
-                .iter()
-                .filter(|m| m.mean.is_finite())
-                .map(|m| m.mean.abs())
-                .fold(0.0, f64::max);
+            let scale =
+                b.s.profiles
+                    .l
+                    .iter()
+                    .filter(|m| m.mean.is_finite())
+                    .map(|m| m.mean.abs())
+                    .fold(0.0, f64::max);
             same.push((
                 format!("omega_i = {w}"),
                 curve(&a.s, "l(r), e_n = 0.6", &a.s.profiles.l)
-                    .coincides(&curve(&b.s, "l(r), e_n = 1", &b.s.profiles.l), SAME_L * scale, K_SIGMA)
+                    .coincides(
+                        &curve(&b.s, "l(r), e_n = 1", &b.s.profiles.l),
+                        SAME_L * scale,
+                        K_SIGMA,
+                    )
                     .gated(&[a.gate, b.gate].concat()),
             ));
         }
@@ -488,8 +602,14 @@ impl Profiles {
                 let ratio = profile_mean(&m.s.profiles.t).ratio(profile_mean(&el.s.profiles.t));
                 close.push((
                     format!("d_w = {}, omega_i = {w}", c.gaps[gap]),
-                    matches("mean T(e_n = 0.99) / mean T(e_n = 1)", ratio, 1.0, CLOSE_T, K_SIGMA)
-                        .gated(&[m.gate, el.gate].concat()),
+                    matches(
+                        "mean T(e_n = 0.99) / mean T(e_n = 1)",
+                        ratio,
+                        1.0,
+                        CLOSE_T,
+                        K_SIGMA,
+                    )
+                    .gated(&[m.gate, el.gate].concat()),
                 ));
             }
         }
@@ -515,15 +635,30 @@ impl Profiles {
         );
         Ok(Claim::new(&C4_7[0])
             .part(
-                format!("d_w = {}, nu_av = {}: T lower at e_n = 0.6 than at e_n = 1", c.gaps[WIDE], c.nu_av(0)),
-                every("mean T over the bins lower at e_n = 0.6, beyond K sigma, at every omega_i", lower),
+                format!(
+                    "d_w = {}, nu_av = {}: T lower at e_n = 0.6 than at e_n = 1",
+                    c.gaps[WIDE],
+                    c.nu_av(0)
+                ),
+                every(
+                    "mean T over the bins lower at e_n = 0.6, beyond K sigma, at every omega_i",
+                    lower,
+                ),
             )
             .part(
                 format!("nu_av = {}: e_n = 0.99 close to elastic", c.nu_av(0)),
-                every(&format!("mean T ratio within {CLOSE_T} of 1, both gaps, every omega_i"), close),
+                every(
+                    &format!("mean T ratio within {CLOSE_T} of 1, both gaps, every omega_i"),
+                    close,
+                ),
             )
             .part(
-                format!("nu_av = {}, d_w = {}, e_n = 0.99, omega_i = {}: bimodal T(r)", c.nu_av(2), c.gaps[WIDE], c.omega[0]),
+                format!(
+                    "nu_av = {}, d_w = {}, e_n = 0.99, omega_i = {}: bimodal T(r)",
+                    c.nu_av(2),
+                    c.gaps[WIDE],
+                    c.omega[0]
+                ),
                 bimodal,
             ))
     }
@@ -566,7 +701,10 @@ impl Profiles {
             }
         }
         Ok(Claim::new(&C4_8[0]).part(
-            format!("d_w = {}, e_n = 0.99: T minimum at the density maximum", c.gaps[WIDE]),
+            format!(
+                "d_w = {}, e_n = 0.99: T minimum at the density maximum",
+                c.gaps[WIDE]
+            ),
             every("at nu_av = 0.1 and 0.4, lowest and highest omega_i", pts),
         ))
     }
@@ -643,12 +781,23 @@ impl Couette for Profiles {
             let x = r_tilde(&a.s);
             panels.push(
                 Panel::new(
-                    format!("(g) T_w check, d_w = {}, e_n = {}", c.gaps[WIDE], c.e_n[MILD]),
+                    format!(
+                        "(g) T_w check, d_w = {}, e_n = {}",
+                        c.gaps[WIDE], c.e_n[MILD]
+                    ),
                     "r~",
                     "nu(r)",
                 )
-                .with(profile_series(format!("T_w = {}, omega_i = {}", hot.t_wall, hot.omega), &x, &a.s.profiles.nu))
-                .with(profile_series(format!("T_w = {}, omega_i = {}", same.t_wall, same.omega), &r_tilde(&b.s), &b.s.profiles.nu)),
+                .with(profile_series(
+                    format!("T_w = {}, omega_i = {}", hot.t_wall, hot.omega),
+                    &x,
+                    &a.s.profiles.nu,
+                ))
+                .with(profile_series(
+                    format!("T_w = {}, omega_i = {}", same.t_wall, same.omega),
+                    &r_tilde(&b.s),
+                    &b.s.profiles.nu,
+                )),
             );
             metrics.insert(
                 "t_wall_check".into(),

@@ -60,15 +60,65 @@ const fn cm(id: &'static str, title: &'static str, e: usize, high: bool) -> Snap
     }
 }
 
-pub const FIG4_03: Snapshots = grid("fig4_03", "Fig. 4.3: cluster stages, nu_av = 0.05, e_n = 0.6, d_w = 75, omega_i = 0.1", 0, DISSIPATIVE, true);
-pub const FIG4_04: Snapshots = grid("fig4_04", "Fig. 4.4: snapshots, nu_av = 0.05, e_n = 0.99, d_w = 75, omega_i = 0.1", 0, MILD, false);
-pub const FIG4_05: Snapshots = grid("fig4_05", "Fig. 4.5: snapshots, nu_av = 0.05, e_n = 1, d_w = 75, omega_i = 0.1", 0, ELASTIC, false);
-pub const FIG4_10: Snapshots = grid("fig4_10", "Fig. 4.10: cluster stages, nu_av = 0.1, e_n = 0.6, d_w = 75, omega_i = 0.1", 1, DISSIPATIVE, false);
-pub const FIG4_11: Snapshots = grid("fig4_11", "Fig. 4.11: snapshots, nu_av = 0.1, e_n = 1, d_w = 75, omega_i = 0.1", 1, ELASTIC, false);
-pub const FIG4_18: Snapshots = cm("fig4_18", "Fig. 4.18: snapshots, nu_av = 0.4, e_n = 0.6, omega_i = 0.1 (gas + solid)", DISSIPATIVE, false);
-pub const FIG4_20: Snapshots = cm("fig4_20", "Fig. 4.20: snapshots, nu_av = 0.4, e_n = 0.6, omega_i = 1", DISSIPATIVE, true);
-pub const FIG4_22: Snapshots = cm("fig4_22", "Fig. 4.22: snapshots, nu_av = 0.4, e_n = 0.99, omega_i = 0.1", MILD, false);
-pub const FIG4_24: Snapshots = cm("fig4_24", "Fig. 4.24: snapshots, nu_av = 0.4, e_n = 0.99, omega_i = 1", MILD, true);
+pub const FIG4_03: Snapshots = grid(
+    "fig4_03",
+    "Fig. 4.3: cluster stages, nu_av = 0.05, e_n = 0.6, d_w = 75, omega_i = 0.1",
+    0,
+    DISSIPATIVE,
+    true,
+);
+pub const FIG4_04: Snapshots = grid(
+    "fig4_04",
+    "Fig. 4.4: snapshots, nu_av = 0.05, e_n = 0.99, d_w = 75, omega_i = 0.1",
+    0,
+    MILD,
+    false,
+);
+pub const FIG4_05: Snapshots = grid(
+    "fig4_05",
+    "Fig. 4.5: snapshots, nu_av = 0.05, e_n = 1, d_w = 75, omega_i = 0.1",
+    0,
+    ELASTIC,
+    false,
+);
+pub const FIG4_10: Snapshots = grid(
+    "fig4_10",
+    "Fig. 4.10: cluster stages, nu_av = 0.1, e_n = 0.6, d_w = 75, omega_i = 0.1",
+    1,
+    DISSIPATIVE,
+    false,
+);
+pub const FIG4_11: Snapshots = grid(
+    "fig4_11",
+    "Fig. 4.11: snapshots, nu_av = 0.1, e_n = 1, d_w = 75, omega_i = 0.1",
+    1,
+    ELASTIC,
+    false,
+);
+pub const FIG4_18: Snapshots = cm(
+    "fig4_18",
+    "Fig. 4.18: snapshots, nu_av = 0.4, e_n = 0.6, omega_i = 0.1 (gas + solid)",
+    DISSIPATIVE,
+    false,
+);
+pub const FIG4_20: Snapshots = cm(
+    "fig4_20",
+    "Fig. 4.20: snapshots, nu_av = 0.4, e_n = 0.6, omega_i = 1",
+    DISSIPATIVE,
+    true,
+);
+pub const FIG4_22: Snapshots = cm(
+    "fig4_22",
+    "Fig. 4.22: snapshots, nu_av = 0.4, e_n = 0.99, omega_i = 0.1",
+    MILD,
+    false,
+);
+pub const FIG4_24: Snapshots = cm(
+    "fig4_24",
+    "Fig. 4.24: snapshots, nu_av = 0.4, e_n = 0.99, omega_i = 1",
+    MILD,
+    true,
+);
 
 static CLAIMS: [ClaimSpec; 1] = [ClaimSpec {
     id: "C4.4",
@@ -83,7 +133,11 @@ impl Snapshots {
         match self.source {
             Source::Grid { nu, e } => (c.case(nu, WIDE, c.e_n[e], c.snapshot_omega), false),
             Source::Cm { e, high } => {
-                let w = if high { c.cm.omega[c.cm.omega.len() - 1] } else { c.cm.omega[0] };
+                let w = if high {
+                    c.cm.omega[c.cm.omega.len() - 1]
+                } else {
+                    c.cm.omega[0]
+                };
                 (c.case(2, WIDE, c.e_n[e], w), true)
             }
         }
@@ -98,7 +152,11 @@ impl Snapshots {
                 k.seed = seed;
                 out.push((k, true));
             }
-            let calm: &[usize] = if nu == 0 { &[MILD, ELASTIC] } else { &[ELASTIC] };
+            let calm: &[usize] = if nu == 0 {
+                &[MILD, ELASTIC]
+            } else {
+                &[ELASTIC]
+            };
             for &e in calm {
                 out.push((c.case(nu, WIDE, c.e_n[e], c.snapshot_omega), false));
             }
@@ -142,15 +200,27 @@ impl Snapshots {
             claim = claim
                 .part(
                     format!("{label}: forms a cluster"),
-                    above("largest cluster / N (mean over frames, over seeds)", seeds(&share), CLUSTERED_SHARE),
+                    above(
+                        "largest cluster / N (mean over frames, over seeds)",
+                        seeds(&share),
+                        CLUSTERED_SHARE,
+                    ),
                 )
                 .part(
                     format!("{label}: the cluster compresses and stretches"),
-                    above("c.o.v. over time of the largest cluster's angular extent (over seeds)", seeds(&stretch), STRETCH_CV),
+                    above(
+                        "c.o.v. over time of the largest cluster's angular extent (over seeds)",
+                        seeds(&stretch),
+                        STRETCH_CV,
+                    ),
                 )
                 .part(
                     format!("{label}: the cluster breaks"),
-                    above("c.o.v. over time of the largest cluster's share of N (over seeds)", seeds(&brk), BREAK_CV),
+                    above(
+                        "c.o.v. over time of the largest cluster's share of N (over seeds)",
+                        seeds(&brk),
+                        BREAK_CV,
+                    ),
                 );
         }
         Ok(claim)
@@ -158,14 +228,24 @@ impl Snapshots {
 }
 
 fn above(what: &str, e: Estimate, thr: f64) -> Test {
-    let mut t = sign(&format!("{what} - {}", fmt_sig(thr, 3)), e.minus(Estimate::new(thr, 0.0)), true, K_SIGMA);
+    let mut t = sign(
+        &format!("{what} - {}", fmt_sig(thr, 3)),
+        e.minus(Estimate::new(thr, 0.0)),
+        true,
+        K_SIGMA,
+    );
     t.quantity = what.to_string();
     t.value = Some(e);
     t
 }
 
 fn below(what: &str, e: Estimate, thr: f64) -> Test {
-    let mut t = sign(&format!("{what} - {}", fmt_sig(thr, 3)), e.minus(Estimate::new(thr, 0.0)), false, K_SIGMA);
+    let mut t = sign(
+        &format!("{what} - {}", fmt_sig(thr, 3)),
+        e.minus(Estimate::new(thr, 0.0)),
+        false,
+        K_SIGMA,
+    );
     t.quantity = what.to_string();
     t.value = Some(e);
     t
@@ -204,33 +284,61 @@ impl Couette for Snapshots {
 
     fn analyse(&self, c: &TcCommon, r: &Keyed<'_, Run>) -> Result<StageOutput> {
         let (case, is_cm) = self.case(c);
-        let key = if is_cm { c.cm_run(&case).0 } else { c.run(&case).0 };
+        let key = if is_cm {
+            c.cm_run(&case).0
+        } else {
+            c.run(&case).0
+        };
         let run = r.one(&key)?;
         let SceneConfig::Annulus2d { r_in, r_out, .. } = run.config.scene else {
             anyhow::bail!("not an annulus2d run");
         };
-        let frames = run.result.frames.as_ref().context("run has no particle frames")?;
+        let frames = run
+            .result
+            .frames
+            .as_ref()
+            .context("run has no particle frames")?;
         let nf = frames.positions.len();
-        let shown: Vec<usize> = (0..DRAWN.min(nf)).map(|j| (j + 1) * nf / DRAWN.min(nf) - 1).collect();
+        let shown: Vec<usize> = (0..DRAWN.min(nf))
+            .map(|j| (j + 1) * nf / DRAWN.min(nf) - 1)
+            .collect();
         let letters = ["a", "b", "c", "d"];
         let mut panels: Vec<Panel> = shown
             .iter()
             .zip(letters)
             .map(|(&k, l)| {
-                annulus_snapshot(format!("({l}) t = {}", fmt_sig(frames.t[k], 4)), frames, k, r_in, r_out)
+                annulus_snapshot(
+                    format!("({l}) t = {}", fmt_sig(frames.t[k], 4)),
+                    frames,
+                    k,
+                    r_in,
+                    r_out,
+                )
             })
             .collect();
         let m = frame_measures(run)?;
         let line = |name: &str, f: &dyn Fn(usize) -> f64| {
-            Series::new(name, Style::LinePoints, (0..m.len()).map(|k| (frames.cpp[k], f(k), None)))
+            Series::new(
+                name,
+                Style::LinePoints,
+                (0..m.len()).map(|k| (frames.cpp[k], f(k), None)),
+            )
         };
         panels.push(
-            Panel::new("(e) cluster measures over time", "collisions per particle", "value")
-                .with(line("largest cluster / N", &|k| m[k].largest_share))
-                .with(line("angular extent / 2 pi", &|k| m[k].angular_extent / (2.0 * PI)))
-                .with(line("radial extent / d_w", &|k| m[k].radial_extent / (r_out - r_in)))
-                .with(line("angular density variance", &|k| m[k].angular_variance))
-                .with(line("clusters / 10", &|k| m[k].clusters as f64 / 10.0)),
+            Panel::new(
+                "(e) cluster measures over time",
+                "collisions per particle",
+                "value",
+            )
+            .with(line("largest cluster / N", &|k| m[k].largest_share))
+            .with(line("angular extent / 2 pi", &|k| {
+                m[k].angular_extent / (2.0 * PI)
+            }))
+            .with(line("radial extent / d_w", &|k| {
+                m[k].radial_extent / (r_out - r_in)
+            }))
+            .with(line("angular density variance", &|k| m[k].angular_variance))
+            .with(line("clusters / 10", &|k| m[k].clusters as f64 / 10.0)),
         );
         let metrics = serde_json::json!({
             "case": c.label(&case),

@@ -293,12 +293,30 @@ impl Couette for Table {
                     .filter(|k| k.e_n == c.e_n[MILD] || k.e_n == c.e_n[ELASTIC])
                 {
                     let ratio = Estimate::new(k.measured / k.thesis, 0.0);
-                    let mut t = matches("our measured Kn / the thesis's", ratio, 1.0, TOLERANCE, K_SIGMA);
+                    let mut t = matches(
+                        "our measured Kn / the thesis's",
+                        ratio,
+                        1.0,
+                        TOLERANCE,
+                        K_SIGMA,
+                    );
                     if !k.steady {
-                        t = t.gated(&[format!("nu_av = {}, e_n = {}, omega_i = {}, d_w = {}", c.nu_av(nu), k.e_n, k.omega, k.d_w)]);
+                        t = t.gated(&[format!(
+                            "nu_av = {}, e_n = {}, omega_i = {}, d_w = {}",
+                            c.nu_av(nu),
+                            k.e_n,
+                            k.omega,
+                            k.d_w
+                        )]);
                     }
                     pts.push((
-                        format!("nu_av = {}, e_n = {}, omega_i = {}, d_w = {}", c.nu_av(nu), k.e_n, k.thesis_omega, k.d_w),
+                        format!(
+                            "nu_av = {}, e_n = {}, omega_i = {}, d_w = {}",
+                            c.nu_av(nu),
+                            k.e_n,
+                            k.thesis_omega,
+                            k.d_w
+                        ),
                         Some(fmt_sig(k.thesis, 3)),
                         t,
                     ));
