@@ -14,7 +14,7 @@ use super::runs::{Case, TcCommon, DISSIPATIVE, MILD, WIDE};
 use super::{Couette, K_SIGMA};
 use crate::analysis::centre_of_mass::{halves_drift, polar, BLOCKS};
 use crate::analysis::curve::{matches, out_of_range, sign};
-use crate::analysis::{Claim, ClaimSpec, Estimate, Keyed, RunSet, Test};
+use crate::analysis::{fmt_sig, Claim, ClaimSpec, Estimate, Keyed, RunSet, Test};
 use crate::pipeline::{Run, StageOutput};
 use crate::plot::{Figure, Panel, Series, Style};
 
@@ -170,6 +170,10 @@ impl Couette for CmFigure {
     fn analyse(&self, c: &TcCommon, r: &Keyed<'_, Run>) -> Result<StageOutput> {
         let k = case(c, self.e, self.high);
         let p = series(c, r, &k)?;
+        let made = {
+            let run = r.one(&c.cm_run(&k).0)?;
+            run.result.counters.collisions as f64 / run.result.counters.n as f64
+        };
         let panels = vec![
             Panel::new("(a) radial", "t", "r_cm / d").with(Series::new(
                 "simulation",
@@ -189,8 +193,14 @@ impl Couette for CmFigure {
             "drift_whole_series": halves_drift(&p, 0.0),
         });
         let mut out = StageOutput::new(&metrics)?.figure(Figure::new(panels)).assume(format!(
-            "{}: the centre of mass (4.3) of all disks (equal masses) at every snapshot from the initial state, every {} collisions per particle, over {} collisions per particle (the thesis: N x 40000 collisions; a shorter profile reduces that, which is stated in the run length). t in the engine's units (d = 1, T_w = {}).",
-            c.label(&k), c.cm.snapshot_every_cpp, c.cm.sample_cpp, c.t_wall
+            "{}: the centre of mass (4.3) of all disks (equal masses) at every snapshot from the initial state, about every {} collisions per particle, over {} + {} = {} collisions per particle planned (the thesis: N x 40000 collisions); this run made {} collisions per particle (the sampling window's snapshot spacing is a fixed time, set from the collision rate at the end of the first part, and the rate moves as the system heats or cools). t in the engine's units (d = 1, T_w = {}).",
+            c.label(&k),
+            c.cm.snapshot_every_cpp,
+            c.cm.transient_cpp,
+            c.cm.sample_cpp,
+            c.cm.transient_cpp + c.cm.sample_cpp,
+            fmt_sig(made, 3),
+            c.t_wall
         ));
         if self.owns {
             out = out.verdict(claim(c, r)?.verdict()).assume(format!(

@@ -30,7 +30,13 @@ pub struct Density {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct CmRuns {
-    /// Length from the initial state, collisions per particle (the thesis: 40000).
+    /// Start of the series, collisions per particle: recorded like the rest, but with the
+    /// snapshot spacing following the collision rate (the system heats or cools from its
+    /// initial state), so that the sampling window's fixed spacing is set from the rate
+    /// reached by then rather than the initial one.
+    pub transient_cpp: f64,
+    /// The rest of the series, collisions per particle (the thesis, both parts together:
+    /// 40000).
     pub sample_cpp: f64,
     /// Spacing of the series' points, collisions per particle.
     pub snapshot_every_cpp: f64,
@@ -255,15 +261,15 @@ impl TcCommon {
         (self.key(case, "grid"), cfg)
     }
 
-    /// A centre-of-mass run of Figs. 4.17-4.24: from the initial state, no transient.
+    /// A centre-of-mass run of Figs. 4.17-4.24: the series from the initial state.
     pub fn cm_run(&self, case: &Case) -> (Key, RunConfig) {
         let cfg = RunConfig {
             scene: self.scene(case),
             model: self.model(case),
             length: RunLength {
-                transient_cpp: 0.0,
+                transient_cpp: self.cm.transient_cpp,
                 detect_plateau: false,
-                max_transient_cpp: 0.0,
+                max_transient_cpp: self.cm.transient_cpp,
                 sample_cpp: self.cm.sample_cpp,
                 snapshot_every_cpp: self.cm.snapshot_every_cpp,
                 batches: self.batches,

@@ -10,8 +10,8 @@
 //!
 //! Claim C4.1 (owned by `tab4_3`, judged on all three tables): our `measured` Kn within
 //! [`TOLERANCE`] of the thesis's for the e_n = 0.99 and 1 rows. The e_n = 0.6 rows (Table 4.1:
-//! 1.5e-5 to 1.2e-4 at d_w = 75) lie orders below any dilute estimate and are reported, not
-//! judged; Table 4.2's 0.53 (e_n = 0.6, omega_i = 1, d_w = 10) is ten times its neighbours,
+//! 1.5e-5 to 1.2e-4 at d_w = 75) lie orders below the dilute estimate and are reported beside
+//! ours, not judged; Table 4.2's 0.53 (e_n = 0.6, omega_i = 1, d_w = 10) is ten times its neighbours,
 //! likely a misprint.
 
 use std::f64::consts::PI;
@@ -329,9 +329,24 @@ impl Couette for Table {
                     pts,
                 ),
             );
-            out = out.verdict(claim.verdict()).assume(
-                "The thesis's e_n = 0.6 values at d_w = 75 (1e-6 to 1e-2) are orders below every definition here; Table 4.2's 0.53 (e_n = 0.6, omega_i = 1, d_w = 10) is ten times its neighbours, likely a misprint for 0.053. Neither is judged.",
-            );
+            let dissipative: Vec<f64> = (0..=self.nu)
+                .map(|nu| self.rows(c, r, nu))
+                .collect::<Result<Vec<_>>>()?
+                .into_iter()
+                .flatten()
+                .filter(|k| k.e_n < c.e_n[MILD])
+                .map(|k| k.measured / k.thesis)
+                .collect();
+            let lo = dissipative.iter().copied().fold(f64::INFINITY, f64::min);
+            let hi = dissipative
+                .iter()
+                .copied()
+                .fold(f64::NEG_INFINITY, f64::max);
+            out = out.verdict(claim.verdict()).assume(format!(
+                "The thesis's e_n = 0.6 values at d_w = 75 (1e-6 to 1e-2) lie orders below the dilute and Enskog estimates, which ignore clustering; our measured Kn of the e_n = 0.6 runs over the thesis's ranges from {} to {} over the three tables (reported, not judged). Table 4.2's 0.53 (e_n = 0.6, omega_i = 1, d_w = 10) is ten times its neighbours, likely a misprint for 0.053.",
+                fmt_sig(lo, 2),
+                fmt_sig(hi, 2)
+            ));
         }
         Ok(out)
     }
