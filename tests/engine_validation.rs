@@ -648,8 +648,10 @@ fn centre_of_mass_is_the_mean_position_and_costs_nothing_when_off() {
     let r = run(&cfg, 7, &|_| ()).unwrap();
     let cm = r.centre_of_mass.expect("asked for the centre of mass");
     let frames = r.frames.expect("asked for frames");
+    // 20 sampling snapshots (20 collisions per particle, one apart) and at least one in the
+    // transient.
     assert!(
-        cm.t.len() >= 30,
+        cm.t.len() > 20,
         "a point per snapshot, transient included: {}",
         cm.t.len()
     );
