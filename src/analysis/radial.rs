@@ -290,6 +290,28 @@ impl RadialStats {
         batch_means(&v)
     }
 
+    /// Mean radial position of the particles as a fraction of the gap (0: inner wall, 1: outer
+    /// wall), by batch means of the per-batch value sum_i nu_i A_i f_i / sum_i nu_i A_i over the
+    /// bins (f_i the bin centre's fraction of the gap): where the density sits, without locating
+    /// a noisy maximum (chapter 4's peak that moves outward with omega_i).
+    pub fn mean_radius(&self) -> MeanErr {
+        let bins = self.areas.len() as f64;
+        let v: Vec<f64> = self
+            .nu_batches
+            .iter()
+            .map(|b| {
+                let (mut w, mut wf) = (0.0, 0.0);
+                for (i, (&nu, &a)) in b.iter().zip(&self.areas).enumerate() {
+                    w += nu * a;
+                    wf += nu * a * (i as f64 + 0.5) / bins;
+                }
+                wf / w
+            })
+            .filter(|x| x.is_finite())
+            .collect();
+        batch_means(&v)
+    }
+
     /// One-line label `N = 6320, R_i = 22, R_o = 132`.
     pub fn label(&self) -> String {
         format!("N = {}, R_i = {}, R_o = {}", self.n, self.r_in, self.r_out)
@@ -392,6 +414,7 @@ mod tests {
             collapse: None,
             placed: None,
             frames: None,
+            centre_of_mass: None,
         }
     }
 
@@ -436,6 +459,16 @@ mod tests {
         // error is the inner ring's alone, not the two bands' errors in quadrature.
         let d = s.band_contrast((0.5, 1.0), (0.0, 0.5));
         assert!((d.mean - (0.2 - 0.15)).abs() < 1e-12 && (d.stderr - 0.05).abs() < 1e-12);
+    }
+
+    /// The mean radius weights each ring by its particles: 12.5 pi and 35 pi disk areas at gap
+    /// fractions 0.25 and 0.75 put it at (0.25 x 12.5 + 0.75 x 35) / 47.5 (exact by hand).
+    #[test]
+    fn mean_radius_weights_rings_by_their_particles() {
+        let s = analyse(&config(190), &result([[500.0, 1400.0], [500.0, 1400.0]])).unwrap();
+        let m = s.mean_radius();
+        assert!((m.mean - (0.25 * 12.5 + 0.75 * 35.0) / 47.5).abs() < 1e-12);
+        assert_eq!(m.stderr, 0.0, "identical batches");
     }
 
     /// At rest the velocity scale is the wall's thermal speed.

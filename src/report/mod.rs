@@ -321,7 +321,10 @@ fn detail_table(md: &mut String, verdicts: &[&Verdict]) {
     if verdicts.is_empty() {
         return;
     }
-    let _ = writeln!(md, "| claim | criterion | measured | verdict |\n|---|---|---|---|");
+    let _ = writeln!(
+        md,
+        "| claim | criterion | measured | verdict |\n|---|---|---|---|"
+    );
     for v in verdicts {
         let _ = writeln!(
             md,

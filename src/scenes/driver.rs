@@ -21,7 +21,9 @@ use crate::engine::streaming::Streaming;
 use crate::engine::walls::Walls;
 use crate::engine::{Sim, Vect};
 use crate::observe::probe::Probe;
-use crate::observe::result::{CollapseRecord, Counters, Frames, RunResult, Series, Transient};
+use crate::observe::result::{
+    CentreOfMass, CollapseRecord, Counters, Frames, RunResult, Series, Transient,
+};
 use crate::observe::{energy_per_particle, temperature};
 
 /// Whether the E(t) series has reached a plateau: the means of the two halves of its last
@@ -99,6 +101,9 @@ struct RunState<const D: usize> {
     outside: u64,
     overlapped: Vec<bool>,
     frames: Option<Frames>,
+    /// The centre-of-mass series (4.3)-(4.4), when the run asks for it.
+    #[serde(default)]
+    centre_of_mass: Option<CentreOfMass>,
     transient: Transient,
     /// Snapshots in the sampling window (0 until it starts).
     snapshots: usize,
@@ -160,6 +165,12 @@ impl<const D: usize> RunState<D> {
                     .flat_map(|p| p.iter().map(|&x| x as f32))
                     .collect(),
             );
+        }
+        if let Some(c) = self.centre_of_mass.as_mut() {
+            c.t.push(sim.time());
+            c.cpp.push(sim.counters.collisions as f64 / nf);
+            c.x.push(buf.r.iter().map(|p| p[0]).sum::<f64>() / nf);
+            c.y.push(buf.r.iter().map(|p| p[1]).sum::<f64>() / nf);
         }
         let series = &mut self.series;
         series.t.push(sim.time());
@@ -307,6 +318,7 @@ impl Driver<'_> {
                     cpp: Vec::new(),
                     positions: Vec::new(),
                 }),
+                centre_of_mass: self.cfg.observe.centre_of_mass.then(CentreOfMass::default),
                 transient: Transient {
                     cpp: 0.0,
                     time: sim.time(),
@@ -471,6 +483,7 @@ impl Driver<'_> {
             outside,
             overlapped,
             frames,
+            centre_of_mass,
             transient,
             t_sample0,
             c_sample0,
@@ -533,6 +546,7 @@ impl Driver<'_> {
             collapse: collapsed,
             placed: None,
             frames,
+            centre_of_mass,
         };
         probe.finish(&mut result, sample_time);
         (self.progress)(1.0);
