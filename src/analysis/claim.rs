@@ -131,7 +131,7 @@ impl Test {
         }
         self.outcome = Outcome::Inconclusive;
         self.criterion = format!(
-            "{} Gated: inconclusive (not steady) because {} of the runs it uses never reached the E(t) plateau.",
+            "{} Gated: inconclusive (not steady) because {} of the runs it uses never reached a steady state (no E(t) plateau, or a collision rate that grew during the sampling window).",
             self.criterion,
             unsteady.len()
         );

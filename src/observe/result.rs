@@ -108,7 +108,9 @@ pub struct Transient {
     /// Collisions per particle discarded before sampling.
     pub cpp: f64,
     pub time: f64,
-    /// Whether the E(t) plateau test passed (always true when detection is off).
+    /// Whether the run was steady: the E(t) plateau test passed (always true when detection is
+    /// off), and the sampling window was not cut short by a collision rate that grew beyond
+    /// the driver's `WINDOW_OVERRUN`.
     pub plateau_reached: bool,
 }
 

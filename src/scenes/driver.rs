@@ -81,6 +81,14 @@ fn reshape_cells<const D: usize, S: Streaming<D>, W: Walls<D>>(
 /// Where a run stands: in the transient, running towards `target` collisions per particle,
 /// or in the sampling window before snapshot `next`.
 #[derive(Clone, Copy, Debug, Serialize, Deserialize)]
+/// The sampling window ends early once it has made this many times its planned collisions
+/// (sample_cpp x N). Its length in time is set from the collision rate at the end of the
+/// transient; a rate that then grows several-fold (dissipative clustering: up to 150-fold in
+/// chapter 4's e_n = 0.6 annuli) would multiply the run's cost, and marks a state that is not
+/// steady, so such a run is cut short and recorded as unsteady. A steady run ends by time, as
+/// planned, long before this.
+pub const WINDOW_OVERRUN: f64 = 2.0;
+
 enum Phase {
     Transient { target: f64 },
     Sampling { next: usize },
@@ -107,6 +115,9 @@ struct RunState<const D: usize> {
     transient: Transient,
     /// Snapshots in the sampling window (0 until it starts).
     snapshots: usize,
+    /// Batch of the latest sampling snapshot.
+    #[serde(default)]
+    batch: usize,
     t_sample0: f64,
     c_sample0: u64,
     e_sample0: f64,
@@ -325,6 +336,7 @@ impl Driver<'_> {
                     plateau_reached: false,
                 },
                 snapshots: 0,
+                batch: 0,
                 t_sample0: sim.time(),
                 c_sample0: 0,
                 e_sample0: e0,
@@ -458,8 +470,20 @@ impl Driver<'_> {
                     .frames
                     .is_some_and(|kf| (k + 1) * kf / snapshots > k * kf / snapshots)
             };
+            let overrun = WINDOW_OVERRUN * len.sample_cpp * nf;
             for k in first..snapshots {
-                probe.set_batch(Some(k * len.batches / snapshots));
+                // Batches follow the snapshot count, or the collision count where that runs
+                // ahead (a growing rate), by at most one batch per snapshot so none is empty.
+                let made = (sim.counters.collisions - st.c_sample0) as f64;
+                let by_collisions = (made / overrun * len.batches as f64) as usize;
+                let batch = (k * len.batches / snapshots).max(by_collisions);
+                let batch = if k == 0 { 0 } else { batch.min(st.batch + 1) };
+                if batch >= len.batches {
+                    st.transient.plateau_reached = false;
+                    break;
+                }
+                st.batch = batch;
+                probe.set_batch(Some(batch));
                 let t_next = st.t_sample0 + (k + 1) as f64 * st.dt_snap;
                 let t0 = thread_cpu_seconds();
                 stop = sim.run_until(t_next, u64::MAX, &mut probe);
