@@ -78,9 +78,6 @@ fn reshape_cells<const D: usize, S: Streaming<D>, W: Walls<D>>(
     })
 }
 
-/// Where a run stands: in the transient, running towards `target` collisions per particle,
-/// or in the sampling window before snapshot `next`.
-#[derive(Clone, Copy, Debug, Serialize, Deserialize)]
 /// The sampling window ends early once it has made this many times its planned collisions
 /// (sample_cpp x N). Its length in time is set from the collision rate at the end of the
 /// transient; a rate that then grows several-fold (dissipative clustering: up to 150-fold in
@@ -89,6 +86,9 @@ fn reshape_cells<const D: usize, S: Streaming<D>, W: Walls<D>>(
 /// planned, long before this.
 pub const WINDOW_OVERRUN: f64 = 2.0;
 
+/// Where a run stands: in the transient, running towards `target` collisions per particle,
+/// or in the sampling window before snapshot `next`.
+#[derive(Clone, Copy, Debug, Serialize, Deserialize)]
 enum Phase {
     Transient { target: f64 },
     Sampling { next: usize },

@@ -130,7 +130,7 @@ pub fn curve(s: &RadialStats, name: &str, values: &[MeanErr]) -> Curve {
                 x,
                 ours: None,
                 y: Estimate::from(*v),
-                steady: s.plateau_reached,
+                unsteady: (!s.plateau_reached).then(|| s.label()),
                 at: format!("r~ = {x:.3}"),
             });
         }

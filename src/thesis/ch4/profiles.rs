@@ -358,7 +358,7 @@ impl Profiles {
                     x: w,
                     ours: None,
                     y: Estimate::from(g.s.mean_radius()),
-                    steady: g.gate.is_empty(),
+                    unsteady: g.gate.first().cloned(),
                     at: g.label,
                 });
             }
