@@ -186,6 +186,31 @@ fn list_json_has_every_stage() {
     assert!(String::from_utf8_lossy(&text.stdout).contains("box_eos"));
 }
 
+/// The README's table of the paper profile's cost per stage is what `grainflow list
+/// --markdown paper` prints today, so it cannot go stale when a profile or rate changes.
+#[test]
+fn readme_paper_cost_table_is_current() {
+    let out = grainflow(&scratch("list-md"), &["list", "--markdown", "paper"]);
+    assert!(out.status.success());
+    let table = String::from_utf8(out.stdout).unwrap();
+    let readme =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("README.md")).unwrap();
+    let (start, end) = (
+        "<!-- grainflow list --markdown paper -->\n",
+        "<!-- end of grainflow list --markdown paper -->",
+    );
+    let from = readme.find(start).expect("README has the paper cost table") + start.len();
+    let to = from + readme[from..].find(end).expect("the table's end marker");
+    assert_eq!(
+        readme[from..to].trim(),
+        table.trim(),
+        "README's paper cost table is stale: paste `grainflow list --markdown paper` there"
+    );
+    let bad = grainflow(&scratch("list-md-bad"), &["list", "--markdown", "papr"]);
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("allowed: ci, quick, paper"));
+}
+
 #[test]
 fn help_describes_subcommands() {
     let out = grainflow(&scratch("help"), &["--help"]);

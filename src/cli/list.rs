@@ -13,6 +13,10 @@ pub struct ListArgs {
     /// Print a JSON array of {id, title, scene, claims, cost}.
     #[arg(long)]
     json: bool,
+    /// Print one built-in profile's cost as a Markdown table, one row per stage, in
+    /// CPU-hours with the longest single run (the README's paper table is this output).
+    #[arg(long, value_name = "PROFILE", conflicts_with = "json")]
+    markdown: Option<String>,
 }
 
 #[derive(Serialize)]
@@ -72,6 +76,10 @@ pub fn main(args: ListArgs) -> Result<()> {
         println!("{}", serde_json::to_string_pretty(&entries)?);
         return Ok(());
     }
+    if let Some(p) = &args.markdown {
+        print!("{}", markdown_table(&entries, p)?);
+        return Ok(());
+    }
     for e in &entries {
         println!("{:<10} {:<11} {}", e.id, e.scene, e.title);
         println!("{:<10} claims: {}", "", e.claims.join(", "));
@@ -96,6 +104,52 @@ pub fn main(args: ListArgs) -> Result<()> {
         pipeline::assumed_rates()
     );
     Ok(())
+}
+
+/// The cost of every stage at `profile` as a Markdown table, with a total row (the total
+/// counts a run shared by stages once per stage, so it bounds the profile's cost from above).
+fn markdown_table(entries: &[Entry], profile: &str) -> Result<String> {
+    if !BUILTIN.iter().any(|(n, _)| *n == profile) {
+        let names: Vec<&str> = BUILTIN.iter().map(|(n, _)| *n).collect();
+        return Err(crate::pipeline::UserError::new(format!(
+            "--markdown {profile}: unknown profile; allowed: {}",
+            names.join(", ")
+        ))
+        .into());
+    }
+    let mut md = String::from(
+        "| stage | runs | collisions | CPU-hours | longest run, CPU-hours |\n|---|---|---|---|---|\n",
+    );
+    let mut total = (0usize, 0.0, 0.0, 0.0f64);
+    for e in entries {
+        let c = e
+            .cost
+            .iter()
+            .find(|c| c.profile == profile)
+            .expect("every entry has every built-in profile");
+        md += &format!(
+            "| {} | {} | {:.1e} | {:.2} | {:.2} |\n",
+            e.id,
+            c.runs,
+            c.collisions,
+            c.cpu_seconds / 3600.0,
+            c.longest_run_cpu_seconds / 3600.0
+        );
+        total = (
+            total.0 + c.runs,
+            total.1 + c.collisions,
+            total.2 + c.cpu_seconds,
+            total.3.max(c.longest_run_cpu_seconds),
+        );
+    }
+    md += &format!(
+        "| all (runs shared by stages counted per stage) | {} | {:.1e} | {:.1} | {:.2} |\n",
+        total.0,
+        total.1,
+        total.2 / 3600.0,
+        total.3 / 3600.0
+    );
+    Ok(md)
 }
 
 fn human_seconds(s: f64) -> String {

@@ -46,6 +46,22 @@ fn cell(text: &str) -> String {
     text.replace('|', "\\|").replace('\n', " ")
 }
 
+/// Longest line of REPORT.md: a table row cannot wrap, so long claim statements are clipped
+/// in tables (each stage section gives the whole statement) and long details become list items.
+const LINE_LIMIT: usize = 400;
+/// Longest claim statement in a table cell.
+const STATEMENT_CELL: usize = 110;
+
+/// `text` cut at a word boundary to at most `max` characters, with an ellipsis when cut.
+fn clip(text: &str, max: usize) -> String {
+    if text.chars().count() <= max {
+        return text.to_string();
+    }
+    let cut: String = text.chars().take(max).collect();
+    let at = cut.rfind(' ').unwrap_or(cut.len());
+    format!("{}...", cut[..at].trim_end_matches([',', ';', ' ']))
+}
+
 fn measured(v: &Verdict) -> String {
     let e = Estimate::new(v.measured, v.error);
     let mut s = format!("{}: {e}", v.quantity);
@@ -90,17 +106,22 @@ pub fn markdown_with(
                 for (c, v) in r.claims.iter().zip(&r.verdicts) {
                     let which = is_check(&v.claim);
                     counts[which][v.verdict as usize] += 1;
-                    let _ = writeln!(
-                        rows[which],
-                        "| {} | {} | {} | {} | {} | [{}](#{}) |",
-                        v.claim,
-                        r.id,
-                        v.verdict,
-                        cell(&measured(v)),
-                        part_count(v),
-                        cell(c.statement),
-                        anchor(r.id)
-                    );
+                    let row = |statement: &str| {
+                        format!(
+                            "| {} | {} | {} | {} | {} | [{}](#{}) |",
+                            v.claim,
+                            r.id,
+                            v.verdict,
+                            cell(&measured(v)),
+                            part_count(v),
+                            cell(statement),
+                            anchor(r.id)
+                        )
+                    };
+                    // The statement gets what the row leaves of the line limit.
+                    let room = LINE_LIMIT.saturating_sub(row("").chars().count() + 3);
+                    let clipped = clip(c.statement, STATEMENT_CELL.min(room.max(30)));
+                    let _ = writeln!(rows[which], "{}", row(&clipped));
                 }
             }
             Err(e) => {
@@ -113,7 +134,7 @@ pub fn markdown_with(
                         c.id,
                         stage.id(),
                         cell(&format!("{e:#}")),
-                        cell(c.statement),
+                        cell(&clip(c.statement, STATEMENT_CELL)),
                         anchor(stage.id())
                     );
                 }
@@ -262,7 +283,7 @@ fn stage_section(md: &mut String, r: &StageReport) {
             md,
             "| {} | {} | {} | {} |",
             c.id,
-            cell(&thesis),
+            cell(&clip(&thesis, STATEMENT_CELL)),
             cell(&measured(v)),
             v.verdict
         );
@@ -316,26 +337,42 @@ fn stage_section(md: &mut String, r: &StageReport) {
 }
 
 /// The verdicts decided without parts (the engine checks): one table row each, with criterion
-/// and measured details.
+/// and measured details, or a list item below the table where the row would be longer than
+/// [`LINE_LIMIT`].
 fn detail_table(md: &mut String, verdicts: &[&Verdict]) {
-    if verdicts.is_empty() {
-        return;
-    }
-    let _ = writeln!(
-        md,
-        "| claim | criterion | measured | verdict |\n|---|---|---|---|"
-    );
-    for v in verdicts {
-        let _ = writeln!(
-            md,
+    let row = |v: &Verdict| {
+        format!(
             "| {} | {} | {} | {} |",
             v.claim,
             cell(&v.criterion),
             cell(&v.detail),
             v.verdict
+        )
+    };
+    let (rows, long): (Vec<&Verdict>, Vec<&Verdict>) = verdicts
+        .iter()
+        .copied()
+        .partition(|v| row(v).chars().count() <= LINE_LIMIT);
+    if !rows.is_empty() {
+        let _ = writeln!(
+            md,
+            "| claim | criterion | measured | verdict |\n|---|---|---|---|"
+        );
+        for v in rows {
+            let _ = writeln!(md, "{}", row(v));
+        }
+        let _ = writeln!(md);
+    }
+    for v in &long {
+        let _ = writeln!(
+            md,
+            "- {} ({}): criterion: {}. measured: {}.",
+            v.claim, v.verdict, v.criterion, v.detail
         );
     }
-    let _ = writeln!(md);
+    if !long.is_empty() {
+        let _ = writeln!(md);
+    }
 }
 
 /// A verdict's parts: for each, its outcome and criterion as one sentence, then one table row
@@ -348,10 +385,11 @@ fn parts_section(md: &mut String, v: &Verdict) {
         .count();
     let _ = writeln!(
         md,
-        "**{}: {}** ({passed} of {} parts reproduced)\n",
+        "**{}: {}** ({passed} of {} parts reproduced). The claim: {}\n",
         v.claim,
         v.verdict,
-        v.parts.len()
+        v.parts.len(),
+        v.thesis
     );
     for p in &v.parts {
         let t = &p.test;

@@ -184,7 +184,9 @@ impl Channel for Fig2_07 {
         let widest_needed = match table_row(WIDEST) {
             Some(row) if widest < WIDEST => {
                 let mut cfg = channel_run(c, WIDEST, row.n, SMOOTH, p.e_n);
-                cfg.length.transient_cpp = cfg.length.transient_cpp.max(WIDEST_SETTLING_CPP);
+                let l = &mut cfg.length;
+                l.transient_cpp = l.transient_cpp.max(WIDEST_SETTLING_CPP);
+                l.max_transient_cpp = l.max_transient_cpp.max(l.transient_cpp);
                 let q_here = q95.sorted().first().map(|pt| pt.y);
                 format!(
                     "The Kn ~ 0.01 minimum of Q at beta_w = -0.95 (C2.5) is out of range here: it needs W/d = {WIDEST} (Table 2.1 Kn {}) beside the widest run. At L/d = {} that run has N = {} and settles after ~{WIDEST_SETTLING_CPP} collisions per particle (measured), so it costs ~{:.1e} collisions, ~{:.0} CPU s at the assumed rate; the minimum must then be resolved beyond {K_SIGMA} sigma on both sides, against a standard error of Q of {} at the widest run here. The paper profile runs it.",
