@@ -93,7 +93,19 @@ impl Channel for Fig2_19 {
                 .frames
                 .as_ref()
                 .context("fig2_19 run without frames")?;
-            let last = frames.positions.len().checked_sub(1).context("no frame")?;
+            // The frame is the window's last snapshot; a window cut short by a growing
+            // collision rate (the run is then unsteady) never reaches it.
+            let Some(last) = frames.positions.len().checked_sub(1) else {
+                snaps.push(Panel::new(
+                    format!(
+                        "({tag}) e_n = {}: no snapshot (sampling window cut short)",
+                        x.s.e_n
+                    ),
+                    "x / d (flow, gravity along +x)",
+                    "y / d",
+                ));
+                continue;
+            };
             let title = format!(
                 "({tag}) particles at t = {}, e_n = {}",
                 fmt_sig(frames.t[last], 3),
