@@ -2,12 +2,9 @@
 //! theta_cm = atan2(y_cm, x_cm) from the recorded (x_cm, y_cm), and the comparison of the
 //! series' two halves that decides whether r_cm drifts or fluctuates about a mean.
 
+use super::relaxation::{window_mean, BLOCKS};
 use super::Estimate;
 use crate::observe::result::CentreOfMass;
-
-/// Blocks per half of a series: the error of a half's mean is the standard error of its
-/// block means (the series is correlated over many points, its blocks much less).
-pub const BLOCKS: usize = 5;
 
 /// (t, r_cm, theta_cm) at every point of the series (4.4).
 pub fn polar(cm: &CentreOfMass) -> Vec<(f64, f64, f64)> {
@@ -15,17 +12,6 @@ pub fn polar(cm: &CentreOfMass) -> Vec<(f64, f64, f64)> {
         .zip(cm.x.iter().zip(&cm.y))
         .map(|(&t, (&x, &y))| (t, x.hypot(y), y.atan2(x)))
         .collect()
-}
-
-/// Mean of `v` with the standard error of its [`BLOCKS`] block means.
-pub fn blocked_mean(v: &[f64]) -> Estimate {
-    let b = (v.len() / BLOCKS).max(1);
-    let means: Vec<f64> = v
-        .chunks(b)
-        .filter(|c| c.len() == b)
-        .map(|c| c.iter().sum::<f64>() / b as f64)
-        .collect();
-    Estimate::from_samples(&means)
 }
 
 /// Mean r_cm over the second half minus over the first half of the points with t >= `from`
@@ -37,7 +23,7 @@ pub fn halves_drift(p: &[(f64, f64, f64)], from: f64) -> Option<Estimate> {
         return None;
     }
     let h = r.len() / 2;
-    Some(blocked_mean(&r[h..]).minus(blocked_mean(&r[..h])))
+    Some(window_mean(&r[h..]).minus(window_mean(&r[..h])))
 }
 
 #[cfg(test)]

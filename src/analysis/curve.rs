@@ -219,6 +219,17 @@ impl Curve {
         }
     }
 
+    /// The threshold "x in target/factor-target*factor" of a feature located within a factor
+    /// of the thesis's x.
+    fn x_window(&self, target: f64, factor: f64) -> String {
+        format!(
+            "{} in {}-{}",
+            self.x_name,
+            fmt_sig(target / factor, 3),
+            fmt_sig(target * factor, 3)
+        )
+    }
+
     /// Rule 2: None when the sampled x reaches beyond `target` on both sides; otherwise the
     /// inconclusive "out of range at this profile" test, its criterion `base` followed by why
     /// `feature` (e.g. `an interior minimum`) at `target` cannot be resolved.
@@ -411,12 +422,7 @@ impl Curve {
                 crit,
             )
             .deciding(quantity, Estimate::new(e.x, 0.0))
-            .threshold(format!(
-                "{} in {}-{}",
-                self.x_name,
-                fmt_sig(target / factor, 3),
-                fmt_sig(target * factor, 3)
-            ))
+            .threshold(self.x_window(target, factor))
             .rows(self.step_rows(&p, k))
             .gated(&unsteady);
         }
@@ -823,12 +829,7 @@ impl Curve {
                     format!("{} of the sign change", self.x_name),
                     Estimate::new(x, 0.0),
                 )
-                .threshold(format!(
-                    "{} in {}-{}",
-                    self.x_name,
-                    fmt_sig(target / factor, 3),
-                    fmt_sig(target * factor, 3)
-                )),
+                .threshold(self.x_window(target, factor)),
             None => {
                 // The point most against the sign of the most resolved one.
                 let lead = w
@@ -1148,12 +1149,7 @@ impl Curve {
                         format!("{} sampled nearest {}", self.x_name, fmt_sig(target, 3)),
                         Estimate::new(x, 0.0),
                     )
-                    .threshold(format!(
-                        "{} in {}-{}",
-                        self.x_name,
-                        fmt_sig(target / factor, 3),
-                        fmt_sig(target * factor, 3)
-                    ));
+                    .threshold(self.x_window(target, factor));
             }
             return test;
         }
@@ -1206,12 +1202,7 @@ impl Curve {
                 format!("{} of the sign change", self.x_name),
                 Estimate::new(x, 0.0),
             )
-            .threshold(format!(
-                "{} in {}-{}",
-                self.x_name,
-                fmt_sig(target / factor, 3),
-                fmt_sig(target * factor, 3)
-            ))
+            .threshold(self.x_window(target, factor))
             .rows(rows(&p, km))
             .gated(&unsteady);
         }

@@ -3,18 +3,42 @@
 //! collisions per particle, where it measures how long a channel's flow takes to develop from
 //! rest. A band, not an exponential fit: the wide channels' E(t) overshoots its plateau by
 //! 10-30 % before it settles, which no single e-folding describes.
+//!
+//! Also the one estimator of a window's mean for every steady-state test (E(t) in chapters 2,
+//! 4 and 5, r_cm in chapter 4): the mean with the standard error of its [`BLOCKS`] block
+//! means.
+
+use super::Estimate;
+
+/// Blocks a window is cut into for the error of its mean. The record is correlated from
+/// snapshot to snapshot, its blocks much less; a drift inside the window widens the spread of
+/// the block means, so the error grows with it instead of vanishing, as a blocking plateau
+/// does on a drifting record.
+pub const BLOCKS: usize = 5;
+
+/// Mean of a window `v` of a correlated record with the standard error of its [`BLOCKS`]
+/// block means (a trailing remainder shorter than a block is left out of the error).
+pub fn window_mean(v: &[f64]) -> Estimate {
+    let b = (v.len() / BLOCKS).max(1);
+    let means: Vec<f64> = v
+        .chunks(b)
+        .filter(|c| c.len() == b)
+        .map(|c| c.iter().sum::<f64>() / b as f64)
+        .collect();
+    Estimate::from_samples(&means)
+}
 
 /// Share of the record, at its end, whose mean is taken as the plateau y_inf.
 const TAIL: f64 = 0.15;
 /// Blocks the record is cut into (block means smooth the snapshot-to-snapshot noise).
-const BLOCKS: usize = 100;
+const SETTLING_BLOCKS: usize = 100;
 
 /// The end of the last block whose mean lies outside y_inf (1 +- `band`): the record has
 /// settled from there on. `Some(first x)` when no block leaves the band; `None` when the record
 /// is too short to block, or its last block is itself outside the band (noise wider than the
 /// band, or still drifting).
 pub fn settling(record: &[(f64, f64)], band: f64) -> Option<f64> {
-    let size = record.len() / BLOCKS;
+    let size = record.len() / SETTLING_BLOCKS;
     if size == 0 {
         return None;
     }

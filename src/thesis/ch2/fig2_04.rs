@@ -10,8 +10,8 @@ use super::channel::ChannelCommon;
 use super::{ChRun, Channel, K_SIGMA};
 use crate::analysis::curve::matches;
 use crate::analysis::relaxation::settling;
+use crate::analysis::relaxation::window_mean;
 use crate::analysis::{key, Claim, ClaimSpec, Estimate, Keyed, Needs, Outcome, RunSet, Test};
-use crate::observe::stats::blocked_mean;
 use crate::pipeline::StageOutput;
 use crate::plot::{Figure, Panel, Series};
 
@@ -92,7 +92,7 @@ impl Channel for Fig2_04 {
             .verdict(claim.verdict())
             .figure(Figure::new(panels))
             .assume("Metrics: each run's relaxation, the collisions per particle after which every one of 100 block means of E(t) stays within 5 % of E_inf, the mean of the last 15 % of the record (wide channels overshoot their plateau before settling). It is what sets each width's transient.")
-            .assume("E(t) = sum (c_x^2 + c_y^2)/(2N) in the lab frame (2.15), scaled by gW. Each run is judged on its own: the engine's plateau detector (two halves of the last half of E(t) agree) gates it, and its mean E over 300-600 collisions per particle must match its sampling-window mean (blocking errors). Every run must hold (an intersection of tests), so no family correction applies (rule 5)."))
+            .assume("E(t) = sum (c_x^2 + c_y^2)/(2N) in the lab frame (2.15), scaled by gW. Each run is judged on its own: the engine's plateau detector (two halves of the last half of E(t) agree) gates it, and its mean E over 300-600 collisions per particle must match its sampling-window mean (errors from 5 block means of each window). Every run must hold (an intersection of tests), so no family correction applies (rule 5)."))
     }
 }
 
@@ -108,7 +108,7 @@ fn energy(x: &ChRun<'_>, g: f64) -> Result<Vec<(f64, f64)>> {
 }
 
 /// One run's test on its E(t) record `e`: the early-window mean against the sampling window's
-/// (blocking errors), gated on the run's own plateau.
+/// (errors from block means, [`window_mean`]), gated on the run's own plateau.
 fn steady(e: &[(f64, f64)], x: &ChRun<'_>) -> Test {
     let (lo, hi) = (EARLY_CPP, 2.0 * EARLY_CPP);
     let what = format!("(E over {lo}-{hi} cpp - E sampled) / E sampled");
@@ -127,17 +127,15 @@ fn steady(e: &[(f64, f64)], x: &ChRun<'_>) -> Test {
         Test::new(Outcome::Inconclusive, crit)
             .deciding("collisions per particle recorded", recorded)
             .needs(Needs::Other(why))
-    } else if let (Some(a), Some(b)) = (blocked_mean(&early), blocked_mean(&late)) {
-        let gap = Estimate::from(a).minus(b.into()).scale(1.0 / b.mean);
-        matches(&what, gap, 0.0, TOLERANCE, K_SIGMA)
     } else {
-        let why = "an error bar on both means: a window has no blocking plateau (E drifts, or is correlated over most of it)";
-        let crit = format!("{what} within {TOLERANCE} needs {why}.");
-        let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
-        let gap = Estimate::new(mean(&early) / mean(&late) - 1.0, f64::NAN);
-        Test::new(Outcome::Inconclusive, crit)
-            .deciding(what, gap)
-            .needs(Needs::Other(why.into()))
+        let (a, b) = (window_mean(&early), window_mean(&late));
+        matches(
+            &what,
+            a.minus(b).scale(1.0 / b.value),
+            0.0,
+            TOLERANCE,
+            K_SIGMA,
+        )
     };
     test.gated(&x.unsteady())
 }

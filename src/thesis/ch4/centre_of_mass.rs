@@ -11,9 +11,10 @@
 use anyhow::{Context, Result};
 
 use super::runs::{Case, TcCommon, DISSIPATIVE, MILD, WIDE};
-use super::{Couette, K_SIGMA};
-use crate::analysis::centre_of_mass::{halves_drift, polar, BLOCKS};
+use super::{Couette, Ident, K_SIGMA};
+use crate::analysis::centre_of_mass::{halves_drift, polar};
 use crate::analysis::curve::{matches, out_of_range, sign};
+use crate::analysis::relaxation::BLOCKS;
 use crate::analysis::{fmt_sig, Claim, ClaimSpec, Estimate, Keyed, RunSet, Test};
 use crate::pipeline::{Run, StageOutput};
 use crate::plot::{Figure, Panel, Series, Style};
@@ -28,40 +29,46 @@ const SKIP: f64 = 0.2;
 
 /// One centre-of-mass figure.
 pub struct CmFigure {
-    id: &'static str,
-    title: &'static str,
+    ident: Ident,
     e: usize,
     high: bool,
-    owns: bool,
 }
 
 pub const FIG4_17: CmFigure = CmFigure {
-    id: "fig4_17",
-    title: "Fig. 4.17: r_cm(t), theta_cm(t), nu_av = 0.4, e_n = 0.6, omega_i = 0.1",
+    ident: Ident {
+        id: "fig4_17",
+        title: "Fig. 4.17: r_cm(t), theta_cm(t), nu_av = 0.4, e_n = 0.6, omega_i = 0.1",
+        owns: true,
+    },
     e: DISSIPATIVE,
     high: false,
-    owns: true,
 };
 pub const FIG4_19: CmFigure = CmFigure {
-    id: "fig4_19",
-    title: "Fig. 4.19: r_cm(t), theta_cm(t), nu_av = 0.4, e_n = 0.6, omega_i = 1",
+    ident: Ident {
+        id: "fig4_19",
+        title: "Fig. 4.19: r_cm(t), theta_cm(t), nu_av = 0.4, e_n = 0.6, omega_i = 1",
+        owns: false,
+    },
     e: DISSIPATIVE,
     high: true,
-    owns: false,
 };
 pub const FIG4_21: CmFigure = CmFigure {
-    id: "fig4_21",
-    title: "Fig. 4.21: r_cm(t), theta_cm(t), nu_av = 0.4, e_n = 0.99, omega_i = 0.1",
+    ident: Ident {
+        id: "fig4_21",
+        title: "Fig. 4.21: r_cm(t), theta_cm(t), nu_av = 0.4, e_n = 0.99, omega_i = 0.1",
+        owns: false,
+    },
     e: MILD,
     high: false,
-    owns: false,
 };
 pub const FIG4_23: CmFigure = CmFigure {
-    id: "fig4_23",
-    title: "Fig. 4.23: r_cm(t), theta_cm(t), nu_av = 0.4, e_n = 0.99, omega_i = 1",
+    ident: Ident {
+        id: "fig4_23",
+        title: "Fig. 4.23: r_cm(t), theta_cm(t), nu_av = 0.4, e_n = 0.99, omega_i = 1",
+        owns: false,
+    },
     e: MILD,
     high: true,
-    owns: false,
 };
 
 static CLAIMS: [ClaimSpec; 1] = [ClaimSpec {
@@ -136,18 +143,10 @@ fn claim(c: &TcCommon, r: &Keyed<'_, Run>) -> Result<Claim> {
 }
 
 impl Couette for CmFigure {
-    fn id(&self) -> &'static str {
-        self.id
-    }
-    fn title(&self) -> &'static str {
-        self.title
-    }
-    fn claims(&self) -> &'static [ClaimSpec] {
-        if self.owns {
-            &CLAIMS
-        } else {
-            &[]
-        }
+    const CLAIMS: &'static [ClaimSpec] = &CLAIMS;
+
+    fn ident(&self) -> &Ident {
+        &self.ident
     }
 
     fn runs(&self, c: &TcCommon) -> Result<RunSet> {
@@ -159,7 +158,7 @@ impl Couette for CmFigure {
             (MILD, true),
         ];
         for (e, high) in all {
-            if self.owns || (e, high) == (self.e, self.high) {
+            if self.ident.owns || (e, high) == (self.e, self.high) {
                 let (k, cfg) = c.cm_run(&case(c, e, high));
                 set.push(k, cfg);
             }
@@ -202,7 +201,7 @@ impl Couette for CmFigure {
             fmt_sig(made, 3),
             c.t_wall
         ));
-        if self.owns {
+        if self.ident.owns {
             out = out.verdict(claim(c, r)?.verdict()).assume(format!(
                 "C4.9's numbers, fixed before the runs: the mean r_cm over the second half of a stretch of the series minus over its first half ({BLOCKS} blocks per half for the errors). Drift = that difference above zero beyond {K_SIGMA} sigma over the whole series; quasi-steady (after t = {QUASI_T}) and fluctuating about a mean (after the first {SKIP} of the series) = within {STILL} d of zero."
             ));

@@ -6,9 +6,9 @@
 use anyhow::{Context, Result};
 
 use super::runs::{TcCommon, DISSIPATIVE, ELASTIC, WIDE};
-use super::{Couette, K_SIGMA};
-use crate::analysis::centre_of_mass::{blocked_mean, BLOCKS};
+use super::{Couette, Ident, K_SIGMA};
 use crate::analysis::curve::matches;
+use crate::analysis::relaxation::{window_mean, BLOCKS};
 use crate::analysis::{Claim, ClaimSpec, Estimate, Keyed, Needs, Outcome, RunSet, Test};
 use crate::pipeline::{Run, StageOutput};
 use crate::plot::{Figure, Panel, Series, Style};
@@ -50,14 +50,14 @@ fn plateau(run: &Run, max_transient: f64) -> Test {
 }
 
 impl Couette for Fig4_01 {
-    fn id(&self) -> &'static str {
-        "fig4_01"
-    }
-    fn title(&self) -> &'static str {
-        "Fig. 4.1: E(t), nu_av = 0.4, d_w = 75, e_n = 0.6 and 1"
-    }
-    fn claims(&self) -> &'static [ClaimSpec] {
-        &CLAIMS
+    const CLAIMS: &'static [ClaimSpec] = &CLAIMS;
+
+    fn ident(&self) -> &Ident {
+        &Ident {
+            id: "fig4_01",
+            title: "Fig. 4.1: E(t), nu_av = 0.4, d_w = 75, e_n = 0.6 and 1",
+            owns: true,
+        }
     }
 
     fn runs(&self, c: &TcCommon) -> Result<RunSet> {
@@ -91,7 +91,7 @@ impl Couette for Fig4_01 {
                 .map(|(_, &e)| e)
                 .collect();
             let half = window.len() / 2;
-            let ratio = blocked_mean(&window[half..]).ratio(blocked_mean(&window[..half]));
+            let ratio = window_mean(&window[half..]).ratio(window_mean(&window[..half]));
             claim = claim
                 .part(
                     format!("({letter}) {label}: E(t) plateau"),

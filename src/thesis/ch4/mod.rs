@@ -70,15 +70,33 @@ pub static STAGES: &[&dyn AnyStage] = &[
 /// Standard errors a difference, sign or interval must clear in every chapter-4 verdict.
 pub const K_SIGMA: f64 = 2.0;
 
+/// A chapter-4 stage's identity. Several figures of one kind share a set of claims; the one
+/// that owns them judges them, the others only draw.
+#[derive(Clone, Copy, Debug)]
+pub struct Ident {
+    /// Figure or table id.
+    pub id: &'static str,
+    /// One-line title.
+    pub title: &'static str,
+    /// Whether this stage judges its kind's claims.
+    pub owns: bool,
+}
+
 /// A chapter-4 stage: its identity, its runs by key and its analysis, given the shared
 /// settings. Every chapter-4 stage's own profile block is `()`.
 pub trait Couette: Sync {
-    /// Figure or table id.
-    fn id(&self) -> &'static str;
-    /// One-line title.
-    fn title(&self) -> &'static str;
+    /// The claims of this kind of stage.
+    const CLAIMS: &'static [ClaimSpec];
+    /// Id, title and whether it owns [`Couette::CLAIMS`].
+    fn ident(&self) -> &Ident;
     /// Claims it judges (none for a stage that only shows a figure).
-    fn claims(&self) -> &'static [ClaimSpec];
+    fn claims(&self) -> &'static [ClaimSpec] {
+        if self.ident().owns {
+            Self::CLAIMS
+        } else {
+            &[]
+        }
+    }
     /// See [`Stage::runs`].
     fn runs(&self, c: &TcCommon) -> Result<RunSet>;
     /// See [`Stage::analyse`].
@@ -92,10 +110,10 @@ impl<T: Couette> Stage for Ch4<T> {
     type Params = Tc<()>;
 
     fn id(&self) -> &'static str {
-        self.0.id()
+        self.0.ident().id
     }
     fn title(&self) -> &'static str {
-        self.0.title()
+        self.0.ident().title
     }
     fn scene(&self) -> Scene {
         Scene::Annulus2d

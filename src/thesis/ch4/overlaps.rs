@@ -12,7 +12,7 @@
 use anyhow::{Context, Result};
 
 use super::runs::{tol_name, Case, TcCommon, DISSIPATIVE, NARROW, WIDE};
-use super::{curve, r_tilde, Couette, K_SIGMA};
+use super::{curve, r_tilde, Couette, Ident, K_SIGMA};
 use crate::analysis::collision_times::{normalised_distribution, sigma_tcol};
 use crate::analysis::radial;
 use crate::analysis::{fmt_sig, Claim, ClaimSpec, Estimate, Keyed, Outcome, RunSet, Test};
@@ -28,20 +28,22 @@ const SAME_NU: f64 = 0.02;
 
 /// One figure of sec. 4.2.
 pub struct Overlap {
-    id: &'static str,
-    title: &'static str,
-    owns: bool,
+    ident: Ident,
 }
 
 pub const FIG4_29: Overlap = Overlap {
-    id: "fig4_29",
-    title: "Fig. 4.29: collision times, nu_av = 0.4, e_n = 0.6, d_w = 75, omega_i = 0.1",
-    owns: false,
+    ident: Ident {
+        id: "fig4_29",
+        title: "Fig. 4.29: collision times, nu_av = 0.4, e_n = 0.6, d_w = 75, omega_i = 0.1",
+        owns: false,
+    },
 };
 pub const FIG4_30: Overlap = Overlap {
-    id: "fig4_30",
-    title: "Fig. 4.30: density and snapshots with and without overlap tolerance, nu_av = 0.4, e_n = 0.6",
-    owns: true,
+    ident: Ident {
+        id: "fig4_30",
+        title: "Fig. 4.30: density and snapshots with and without overlap tolerance, nu_av = 0.4, e_n = 0.6",
+        owns: true,
+    },
 };
 
 static CLAIMS: [ClaimSpec; 1] = [ClaimSpec {
@@ -250,23 +252,15 @@ impl Overlap {
 }
 
 impl Couette for Overlap {
-    fn id(&self) -> &'static str {
-        self.id
-    }
-    fn title(&self) -> &'static str {
-        self.title
-    }
-    fn claims(&self) -> &'static [ClaimSpec] {
-        if self.owns {
-            &CLAIMS
-        } else {
-            &[]
-        }
+    const CLAIMS: &'static [ClaimSpec] = &CLAIMS;
+
+    fn ident(&self) -> &Ident {
+        &self.ident
     }
 
     fn runs(&self, c: &TcCommon) -> Result<RunSet> {
         let mut set = RunSet::new();
-        let cases: Vec<Case> = if self.owns {
+        let cases: Vec<Case> = if self.ident.owns {
             tolerances(c).iter().map(|&t| case(c, t)).collect()
         } else {
             stiffest(c)
@@ -279,7 +273,7 @@ impl Couette for Overlap {
     }
 
     fn analyse(&self, c: &TcCommon, r: &Keyed<'_, Run>) -> Result<StageOutput> {
-        if self.owns {
+        if self.ident.owns {
             self.tolerance(c, r)
         } else {
             self.times(c, r)

@@ -11,7 +11,7 @@
 use anyhow::Result;
 
 use super::runs::{unsteady, Case, TcCommon, DISSIPATIVE, ELASTIC, MILD, NARROW, WIDE};
-use super::{at_fraction, curve, r_tilde, Couette, K_SIGMA};
+use super::{at_fraction, curve, r_tilde, Couette, Ident, K_SIGMA};
 use crate::analysis::curve::{matches, sign};
 use crate::analysis::radial::{self, RadialStats};
 use crate::analysis::trend::Dir;
@@ -62,8 +62,7 @@ pub enum Kind {
 
 /// One profile figure.
 pub struct Profiles {
-    id: &'static str,
-    title: &'static str,
+    ident: Ident,
     nu: usize,
     kind: Kind,
     owns: Owns,
@@ -71,8 +70,11 @@ pub struct Profiles {
 
 const fn grid(id: &'static str, title: &'static str, nu: usize, f: Field, owns: Owns) -> Profiles {
     Profiles {
-        id,
-        title,
+        ident: Ident {
+            id,
+            title,
+            owns: !matches!(owns, Owns::Nothing),
+        },
         nu,
         kind: Kind::Grid(f),
         owns,
@@ -136,9 +138,11 @@ pub const FIG4_14: Profiles = grid(
     Owns::Nothing,
 );
 pub const FIG4_15: Profiles = Profiles {
-    id: "fig4_15",
-    title:
-        "Fig. 4.15: density and temperature at e_n = 0.99, nu_av = 0.1, lowest and highest omega_i",
+    ident: Ident {
+        id: "fig4_15",
+        title: "Fig. 4.15: density and temperature at e_n = 0.99, nu_av = 0.1, lowest and highest omega_i",
+        owns: false,
+    },
     nu: 1,
     kind: Kind::Pair,
     owns: Owns::Nothing,
@@ -172,9 +176,11 @@ pub const FIG4_27: Profiles = grid(
     Owns::Temperature,
 );
 pub const FIG4_28: Profiles = Profiles {
-    id: "fig4_28",
-    title:
-        "Fig. 4.28: density and temperature at e_n = 0.99, nu_av = 0.4, lowest and highest omega_i",
+    ident: Ident {
+        id: "fig4_28",
+        title: "Fig. 4.28: density and temperature at e_n = 0.99, nu_av = 0.4, lowest and highest omega_i",
+        owns: true,
+    },
     nu: 2,
     kind: Kind::Pair,
     owns: Owns::Minimum,
@@ -712,7 +718,7 @@ impl Profiles {
     /// The T_w check on Fig. 4.2: nu(r) at (T_w', omega_i) against (T_w, omega_i sqrt(T_w/T_w')),
     /// the same drive omega_i R_i / sqrt(T_w).
     fn t_wall_check(&self, c: &TcCommon) -> Option<(Case, Case)> {
-        if self.id != "fig4_02" {
+        if self.ident.id != "fig4_02" {
             return None;
         }
         let w = c.snapshot_omega * (c.t_wall / c.t_wall_check).sqrt();
@@ -726,11 +732,11 @@ impl Profiles {
 }
 
 impl Couette for Profiles {
-    fn id(&self) -> &'static str {
-        self.id
-    }
-    fn title(&self) -> &'static str {
-        self.title
+    /// Profile figures judge several kinds of claim, by [`Owns`], not one set.
+    const CLAIMS: &'static [ClaimSpec] = &[];
+
+    fn ident(&self) -> &Ident {
+        &self.ident
     }
     fn claims(&self) -> &'static [ClaimSpec] {
         self.claim()

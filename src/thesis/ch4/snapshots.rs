@@ -15,7 +15,7 @@ use super::clusters::{
     cv, frame_measures, BREAK_CV, CLUSTERED_SHARE, SMALL_SHARE, STRETCH_CV, UNIFORM,
 };
 use super::runs::{unsteady, Case, TcCommon, DISSIPATIVE, ELASTIC, MILD, WIDE};
-use super::{Couette, K_SIGMA};
+use super::{Couette, Ident, K_SIGMA};
 use crate::analysis::clusters::{over_frames, CONTACT, MIN_CLUSTER};
 use crate::analysis::curve::sign;
 use crate::analysis::{fmt_sig, Claim, ClaimSpec, Estimate, Keyed, RunSet, Test};
@@ -36,27 +36,25 @@ enum Source {
 
 /// One snapshot figure.
 pub struct Snapshots {
-    id: &'static str,
-    title: &'static str,
+    ident: Ident,
     source: Source,
-    owns: bool,
 }
 
 const fn grid(id: &'static str, title: &'static str, nu: usize, e: usize, owns: bool) -> Snapshots {
     Snapshots {
-        id,
-        title,
+        ident: Ident { id, title, owns },
         source: Source::Grid { nu, e },
-        owns,
     }
 }
 
 const fn cm(id: &'static str, title: &'static str, e: usize, high: bool) -> Snapshots {
     Snapshots {
-        id,
-        title,
+        ident: Ident {
+            id,
+            title,
+            owns: false,
+        },
         source: Source::Cm { e, high },
-        owns: false,
     }
 }
 
@@ -252,18 +250,10 @@ fn below(what: &str, e: Estimate, thr: f64) -> Test {
 }
 
 impl Couette for Snapshots {
-    fn id(&self) -> &'static str {
-        self.id
-    }
-    fn title(&self) -> &'static str {
-        self.title
-    }
-    fn claims(&self) -> &'static [ClaimSpec] {
-        if self.owns {
-            &CLAIMS
-        } else {
-            &[]
-        }
+    const CLAIMS: &'static [ClaimSpec] = &CLAIMS;
+
+    fn ident(&self) -> &Ident {
+        &self.ident
     }
 
     fn runs(&self, c: &TcCommon) -> Result<RunSet> {
@@ -271,7 +261,7 @@ impl Couette for Snapshots {
         let (case, is_cm) = self.case(c);
         let (k, cfg) = if is_cm { c.cm_run(&case) } else { c.run(&case) };
         set.push(k, cfg);
-        if self.owns {
+        if self.ident.owns {
             for (case, _) in Self::cluster_cases(c) {
                 if case != self.case(c).0 {
                     let (k, cfg) = c.run(&case);
@@ -350,7 +340,7 @@ impl Couette for Snapshots {
             c.label(&case),
             if is_cm { "centre-of-mass run from the initial state" } else { "sampling window" }
         ));
-        if self.owns {
+        if self.ident.owns {
             out = out.verdict(Self::claim(c, r)?.verdict()).assume(format!(
                 "C4.4's numbers (src/thesis/ch4/clusters.rs): forms a cluster = largest cluster above {CLUSTERED_SHARE} of N; compresses and stretches = coefficient of variation over the frames of its angular extent above {STRETCH_CV}; breaks = that of its share of N above {BREAK_CV}; homogeneous = angular variance below {UNIFORM} and largest cluster below {SMALL_SHARE} of N. The e_n = 0.6 values are means over {} independent seeds with the standard error of that mean (the state is not steady), the others means over {} frames.",
                 c.seeds.max(1), c.frames

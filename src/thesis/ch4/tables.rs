@@ -20,7 +20,7 @@ use anyhow::{Context, Result};
 use serde::Serialize;
 
 use super::runs::{Case, TcCommon, ELASTIC, MILD, NARROW, WIDE};
-use super::{Couette, K_SIGMA};
+use super::{Couette, Ident, K_SIGMA};
 use crate::analysis::curve::matches;
 use crate::analysis::radial;
 use crate::analysis::{fmt_sig, Claim, ClaimSpec, Estimate, Keyed, RunSet, Test};
@@ -103,32 +103,36 @@ pub const TABLE4_3: [KnRow; 12] = [
 
 /// One Knudsen table.
 pub struct Table {
-    id: &'static str,
-    title: &'static str,
+    ident: Ident,
     nu: usize,
-    owns: bool,
 }
 
 /// Table 4.1.
 pub const TAB4_1: Table = Table {
-    id: "tab4_1",
-    title: "Table 4.1: Kn = lambda_av / d_w at nu_av = 0.05",
+    ident: Ident {
+        id: "tab4_1",
+        title: "Table 4.1: Kn = lambda_av / d_w at nu_av = 0.05",
+        owns: false,
+    },
     nu: 0,
-    owns: false,
 };
 /// Table 4.2.
 pub const TAB4_2: Table = Table {
-    id: "tab4_2",
-    title: "Table 4.2: Kn = lambda_av / d_w at nu_av = 0.1",
+    ident: Ident {
+        id: "tab4_2",
+        title: "Table 4.2: Kn = lambda_av / d_w at nu_av = 0.1",
+        owns: false,
+    },
     nu: 1,
-    owns: false,
 };
 /// Table 4.3; owns C4.1 over all three tables.
 pub const TAB4_3: Table = Table {
-    id: "tab4_3",
-    title: "Table 4.3: Kn = lambda_av / d_w at nu_av = 0.4",
+    ident: Ident {
+        id: "tab4_3",
+        title: "Table 4.3: Kn = lambda_av / d_w at nu_av = 0.4",
+        owns: true,
+    },
     nu: 2,
-    owns: true,
 };
 
 static CLAIMS: [ClaimSpec; 1] = [ClaimSpec {
@@ -249,23 +253,15 @@ fn text(rows: &[OurKn]) -> String {
 }
 
 impl Couette for Table {
-    fn id(&self) -> &'static str {
-        self.id
-    }
-    fn title(&self) -> &'static str {
-        self.title
-    }
-    fn claims(&self) -> &'static [ClaimSpec] {
-        if self.owns {
-            &CLAIMS
-        } else {
-            &[]
-        }
+    const CLAIMS: &'static [ClaimSpec] = &CLAIMS;
+
+    fn ident(&self) -> &Ident {
+        &self.ident
     }
 
     fn runs(&self, c: &TcCommon) -> Result<RunSet> {
         let mut set = c.grid(self.nu);
-        if self.owns {
+        if self.ident.owns {
             for nu in 0..self.nu {
                 set.extend(c.grid(nu));
             }
@@ -276,11 +272,11 @@ impl Couette for Table {
     fn analyse(&self, c: &TcCommon, r: &Keyed<'_, Run>) -> Result<StageOutput> {
         let rows = self.rows(c, r, self.nu)?;
         let mut out = StageOutput::new(&rows)?
-            .assume(format!("{}: {}", self.title, text(&rows)))
+            .assume(format!("{}: {}", self.ident.title, text(&rows)))
             .assume(
                 "Kn definitions (the thesis does not define lambda): measured = sqrt(pi T/2) x mean free time N t / (2 N_col) over the sampling window, T the particle-weighted mean of the local T(r); lab = sqrt(2E) x the same free time (mean flow included); dilute = pi d / (4 sqrt 2 nu_av); Enskog = dilute / g(nu_av) (Henderson). Table 4.2's e_n = 0.99 and 1 rows at omega_i = 0.01 are compared with our lowest omega_i.",
             );
-        if self.owns {
+        if self.ident.owns {
             let mut pts = Vec::new();
             for nu in 0..=self.nu {
                 let all = if nu == self.nu {
