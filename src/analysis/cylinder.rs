@@ -90,7 +90,106 @@ pub struct Field {
     pub z: Vec<f64>,
     /// Inner-wall angular velocity, for omega and l in the thesis's units.
     pub omega_in: f64,
+    /// The blocking check of the batch means, whose `scale` every error of the field carries.
+    pub blocking: Blocking,
     batches: Vec<BinValues>,
+}
+
+/// Rule 6's check that the batches are longer than the flow's correlation time: one and two
+/// levels of blocking (Flyvbjerg & Petersen, J. Chem. Phys. 91, 461 (1989)) of the batch
+/// means. For every bin and quantity (nu, T, V_r, V_theta, V_z) it takes the standard error of
+/// the mean from the batches merged in pairs, and in fours, over that from the batches
+/// themselves, and the median over the bins of each quantity. Uncorrelated batches give
+/// medians just below 1 (about 0.99 and 0.95 at 20 batches, the small-sample bias of a
+/// standard deviation); batches shorter than the correlation time give medians above 1, by
+/// sqrt((1 + rho)/(1 - rho)) for neighbouring batch means correlated by rho.
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct Blocking {
+    /// Largest median over the quantities of SE(pairs of batches) / SE(batches).
+    pub pairs: f64,
+    /// The same for blocks of four batches (NaN with fewer than 16 batches).
+    pub fours: f64,
+    /// Factor every standard error of the field carries: the larger of the two, at least 1.
+    pub scale: f64,
+}
+
+/// Blocks asked of a blocking level before its standard error is compared.
+const MIN_BLOCKS: usize = 4;
+
+impl Blocking {
+    /// The check on the batches' bin values.
+    fn of(field: &Field) -> Blocking {
+        let n = field.batches.len();
+        let level = |m: usize| -> f64 {
+            if n / m < MIN_BLOCKS {
+                return f64::NAN;
+            }
+            [
+                Quantity::Nu,
+                Quantity::T,
+                Quantity::Vr,
+                Quantity::Vt,
+                Quantity::Vz,
+            ]
+            .iter()
+            .map(|&q| {
+                let per: Vec<Vec<f64>> = field
+                    .batches
+                    .iter()
+                    .map(|b| field.bin_values(b, q))
+                    .collect();
+                let mut ratios: Vec<f64> = (0..field.nr * field.nz)
+                    .filter_map(|i| {
+                        let v: Vec<f64> = per.iter().map(|p| p[i]).collect();
+                        if v.iter().any(|x| !x.is_finite()) {
+                            return None;
+                        }
+                        let merged: Vec<f64> = v
+                            .chunks_exact(m)
+                            .map(|c| c.iter().sum::<f64>() / m as f64)
+                            .collect();
+                        let base = Estimate::from_samples(&v).stderr;
+                        (base > 0.0).then(|| Estimate::from_samples(&merged).stderr / base)
+                    })
+                    .collect();
+                median(&mut ratios)
+            })
+            .fold(f64::NAN, f64::max)
+        };
+        let (pairs, fours) = (level(2), level(4));
+        Blocking {
+            pairs,
+            fours,
+            scale: [1.0, pairs, fours].into_iter().fold(1.0, f64::max),
+        }
+    }
+
+    /// The check in words, for a stage's Assumptions.
+    pub fn describe(&self) -> String {
+        let level = |x: f64| {
+            if x.is_finite() {
+                fmt_sig(x, 2)
+            } else {
+                "(too few batches)".into()
+            }
+        };
+        format!(
+            "merging batches in pairs gives {} times the standard error, in fours {}; errors carry x{}",
+            level(self.pairs),
+            level(self.fours),
+            fmt_sig(self.scale, 2)
+        )
+    }
+}
+
+/// Median of finite values (NaN if none), sorting `v`.
+fn median(v: &mut [f64]) -> f64 {
+    v.sort_by(f64::total_cmp);
+    match v.len() {
+        0 => f64::NAN,
+        k if k % 2 == 1 => v[k / 2],
+        k => 0.5 * (v[k / 2 - 1] + v[k / 2]),
+    }
 }
 
 fn batch_values(s: &RadialSums, b: &RadialBatch) -> BinValues {
@@ -132,15 +231,6 @@ fn batch_values(s: &RadialSums, b: &RadialBatch) -> BinValues {
     v
 }
 
-/// Mean and batch-means standard error of per-batch values, NaN batches left out.
-fn over_batches(values: impl Iterator<Item = f64>) -> Estimate {
-    let v: Vec<f64> = values.filter(|x| x.is_finite()).collect();
-    if v.is_empty() {
-        return Estimate::new(f64::NAN, f64::NAN);
-    }
-    Estimate::from_samples(&v)
-}
-
 /// Weighted mean of `x` with weights `w`, entries with zero weight or NaN left out.
 fn weighted(x: impl Iterator<Item = (f64, f64)>) -> f64 {
     let (mut s, mut sw) = (0.0, 0.0);
@@ -174,7 +264,7 @@ impl Field {
         }
         let dr = (s.r_out - s.r_in) / s.bins as f64;
         let dz = s.length / s.axial_bins as f64;
-        Ok(Field {
+        let mut field = Field {
             r_in: s.r_in,
             r_out: s.r_out,
             length: s.length,
@@ -185,8 +275,26 @@ impl Field {
                 .collect(),
             z: (0..s.axial_bins).map(|i| (i as f64 + 0.5) * dz).collect(),
             omega_in,
+            blocking: Blocking {
+                pairs: f64::NAN,
+                fours: f64::NAN,
+                scale: 1.0,
+            },
             batches: s.batches.iter().map(|b| batch_values(s, b)).collect(),
-        })
+        };
+        field.blocking = Blocking::of(&field);
+        Ok(field)
+    }
+
+    /// Mean and batch-means standard error of per-batch values, NaN batches left out, the
+    /// error multiplied by the blocking check's scale (rule 6).
+    fn over_batches(&self, values: impl Iterator<Item = f64>) -> Estimate {
+        let v: Vec<f64> = values.filter(|x| x.is_finite()).collect();
+        if v.is_empty() {
+            return Estimate::new(f64::NAN, f64::NAN);
+        }
+        let e = Estimate::from_samples(&v);
+        Estimate::new(e.value, e.stderr * self.blocking.scale)
     }
 
     /// Gap width d_w = R_o - R_i.
@@ -200,7 +308,8 @@ impl Field {
     }
 
     /// The same field over the batches `range` only: the running time average (5.1) over the
-    /// window they span.
+    /// window they span. It keeps the whole run's blocking check: a window has too few batches
+    /// to repeat it.
     pub fn window(&self, range: Range<usize>) -> Result<Field> {
         if range.len() < 2 || range.end > self.batches.len() {
             bail!(
@@ -249,13 +358,13 @@ impl Field {
     pub fn map(&self, q: Quantity) -> Vec<Estimate> {
         let per: Vec<Vec<f64>> = self.batches.iter().map(|b| self.bin_values(b, q)).collect();
         (0..self.nr * self.nz)
-            .map(|i| over_batches(per.iter().map(|v| v[i])))
+            .map(|i| self.over_batches(per.iter().map(|v| v[i])))
             .collect()
     }
 
     /// Average of `q` over the bins `select(ir, iz)` in each batch, then batch means.
     fn average(&self, q: Quantity, select: impl Fn(usize, usize) -> bool) -> Estimate {
-        over_batches(self.batches.iter().map(|b| {
+        self.over_batches(self.batches.iter().map(|b| {
             let v = self.bin_values(b, q);
             weighted((0..self.nr * self.nz).filter_map(|i| {
                 let (ir, iz) = (i / self.nz, i % self.nz);
@@ -309,7 +418,7 @@ impl Field {
             };
         };
         let (ih, il) = (hi.0, lo.0);
-        let delta = over_batches(self.batches.iter().map(|b| {
+        let delta = self.over_batches(self.batches.iter().map(|b| {
             let v = self.bin_values(b, q);
             let at = |iz: usize| {
                 weighted((0..self.nr).map(|ir| {
@@ -319,7 +428,7 @@ impl Field {
             };
             at(ih) - at(il)
         }));
-        let mean = over_batches(self.batches.iter().map(|b| {
+        let mean = self.over_batches(self.batches.iter().map(|b| {
             let v = self.bin_values(b, q);
             let profile = (0..self.nz).map(|iz| {
                 weighted((0..self.nr).map(|ir| {
@@ -463,7 +572,7 @@ impl Field {
         let dr = self.gap() / self.nr as f64;
         let dz = self.length / self.nz as f64;
         let len = (b + self.nz - a) % self.nz;
-        over_batches(self.batches.iter().map(|bv| {
+        self.over_batches(self.batches.iter().map(|bv| {
             let at = |v: &[f64], ir: usize, iz: usize| v[ir * self.nz + iz];
             let mut g = 0.0;
             for ir in 0..self.nr {
@@ -804,5 +913,55 @@ mod tests {
         assert!((nu[0].value - nu[4].value).abs() < 1e-12);
         let ratio = local[0].value / local[4].value;
         assert!((ratio - f.r[4] / f.r[0]).abs() < 1e-9, "{ratio}");
+    }
+
+    /// Bin sums whose V_r is pure noise, independent from bin to bin; each batch's draw is
+    /// repeated `repeat` times in a row (repeat = 1: independent batches).
+    fn noise_sums(batches: usize, repeat: usize) -> RadialSums {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        let mut s = sums(6, 20, 1.0, 0.0, 0.0, batches);
+        let bins = 6 * 20;
+        let mut draw = vec![0.0; bins];
+        for (b, bt) in s.batches.iter_mut().enumerate() {
+            if b % repeat == 0 {
+                draw.iter_mut()
+                    .for_each(|d| *d = rng.random_range(-1.0..1.0));
+            }
+            for (i, d) in draw.iter().enumerate() {
+                bt.vr[i] = d * 100.0;
+                bt.vrr[i] = (d * d + 1.0) * 100.0;
+            }
+        }
+        s
+    }
+
+    /// Rule 6's blocking check. Independent batches: merging them changes no error (median
+    /// ratio within the 0.1 its scatter over 120 bins allows), so the errors stay as they are.
+    /// Batches repeated in pairs (neighbours correlated by 1): the pair means' standard error
+    /// is sqrt(19/9) times the batches' at 20 batches, exactly, and every error carries that.
+    #[test]
+    fn blocking_inflates_errors_only_for_correlated_batches() {
+        let f = Field::from_sums(&noise_sums(20, 1), 0.1).unwrap();
+        assert!(
+            f.blocking.pairs < 1.1 && f.blocking.fours < 1.1,
+            "{:?}",
+            f.blocking
+        );
+        assert!(f.blocking.scale < 1.1, "{:?}", f.blocking);
+
+        let g = Field::from_sums(&noise_sums(20, 2), 0.1).unwrap();
+        let exact = (19.0f64 / 9.0).sqrt();
+        assert!((g.blocking.pairs - exact).abs() < 1e-9, "{:?}", g.blocking);
+        assert!(g.blocking.scale >= exact, "{:?}", g.blocking);
+        let raw = {
+            let v: Vec<f64> = g.batches.iter().map(|b| b.vr[0]).collect();
+            Estimate::from_samples(&v).stderr
+        };
+        let scaled = g.map(Quantity::Vr)[0].stderr;
+        assert!((scaled / raw - g.blocking.scale).abs() < 1e-9);
+
+        let few = Field::from_sums(&noise_sums(8, 1), 0.1).unwrap();
+        assert!(few.blocking.fours.is_nan() && few.blocking.pairs.is_finite());
     }
 }

@@ -121,6 +121,10 @@ impl Fig3_13 {
             ))
             .assume(format!(
                 "The amplitude of V_r(z) is half its Delta V_r: {amp}. The thesis's panel (a) (Hirshfeld & Rapaport's own curve) is not reproduced here; the thesis itself notes its magnitude differs (soft spheres, other walls)."
+            ))
+            .assume(format!(
+                "Blocking check of the batch means (rule 6): {}.",
+                x.field.blocking.describe()
             )))
     }
 }

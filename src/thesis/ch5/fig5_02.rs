@@ -3,7 +3,7 @@
 
 use anyhow::Result;
 
-use super::{case, common_assumptions, cylinder_stage, energy, steady, Common, NoOwn};
+use super::{case, cylinder_stage, energy, steady, with_common, Common, NoOwn};
 use crate::analysis::{Claim, ClaimSpec, Keyed, RunSet};
 use crate::pipeline::{Run, StageOutput};
 use crate::plot::{Figure, Panel, Series};
@@ -46,11 +46,9 @@ impl Fig5_02 {
         let mut out = StageOutput::new(&())?
             .verdict(claim.verdict())
             .figure(Figure::new(vec![panel]));
-        for a in common_assumptions(c) {
-            out = out.assume(a);
-        }
+        out = with_common(out, c, runs);
         Ok(out.assume(format!(
-            "E(t) = sum |c|^2 / (2N) in the lab frame. Steady: the engine's plateau detector gates the run, and the mean E of the two halves of the averaging window must agree within {} (blocking errors).",
+            "E(t) = sum |c|^2 / (2N) in the lab frame. Steady: the engine's plateau detector gates the run, and the mean E of the two halves of the averaging window must agree within {} (errors from 5 block means of each half).",
             super::STEADY_TOLERANCE
         )))
     }

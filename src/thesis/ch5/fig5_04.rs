@@ -3,7 +3,7 @@
 
 use anyhow::Result;
 
-use super::{case, common_assumptions, cylinder_stage, vortex_panel, Common, NoOwn, K_SIGMA};
+use super::{case, cylinder_stage, vortex_panel, with_common, Common, NoOwn, K_SIGMA};
 use crate::analysis::{fmt_sig, Claim, ClaimSpec, Keyed, RunSet};
 use crate::pipeline::{Run, StageOutput};
 use crate::plot::Figure;
@@ -72,9 +72,7 @@ impl Fig5_04 {
         let mut out = StageOutput::new(&rows)?
             .verdict(claim.verdict())
             .figure(fig);
-        for a in common_assumptions(c) {
-            out = out.assume(a);
-        }
+        out = with_common(out, c, runs);
         Ok(out.assume(format!(
             "The running average (5.1) starts when the averaging window starts (after the transient), not at N x 500 collisions as the thesis's does; its stages are the windows of the first quarter, half, three quarters and all of the {nb} batches (windows of fewer than {MIN_BATCHES} batches are left out). Vortex counts along the way: {}.",
             rows.join("; ")

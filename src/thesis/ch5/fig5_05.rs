@@ -3,7 +3,7 @@
 
 use anyhow::Result;
 
-use super::{common_assumptions, counts, cylinder_stage, Common, NoOwn};
+use super::{counts, cylinder_stage, with_common, Common, NoOwn};
 use crate::analysis::{ClaimSpec, Keyed, RunSet};
 use crate::pipeline::{Run, StageOutput};
 use crate::plot::Figure;
@@ -39,9 +39,7 @@ impl Fig5_05 {
         let mut out = StageOutput::new(&())?
             .verdict(claim.verdict())
             .figure(Figure::new(panels));
-        for a in common_assumptions(c) {
-            out = out.assume(a);
-        }
+        out = with_common(out, c, runs);
         Ok(out.assume("Vortex field: the average of (V_r, V_z) over the whole averaging window, one arrow per (r, z) bin."))
     }
 }

@@ -4,19 +4,12 @@
 
 use anyhow::Result;
 
-use super::{
-    case, common_assumptions, counts, cylinder_stage, vortex_panel, Common, NoOwn, Spec, K_SIGMA,
-};
-use crate::analysis::curve::{matches, out_of_range};
-use crate::analysis::cylinder::Quantity;
-use crate::analysis::{Claim, ClaimSpec, Estimate, Keyed, Outcome, RunSet, Test};
+use super::{annulus, case, counts, cylinder_stage, with_common, Common, NoOwn, Spec, K_SIGMA};
+use crate::analysis::curve::out_of_range;
+use crate::analysis::{Claim, ClaimSpec, Estimate, Keyed, RunSet};
 use crate::pipeline::{Run, StageOutput};
 use crate::plot::Figure;
 use crate::scenes::Ends;
-
-/// Relative agreement asked of the full annulus's Delta V_r with the quadrant's: the vortex
-/// strength is read off one profile, so a quarter is the scale of a real difference.
-const ANNULUS_TOLERANCE: f64 = 0.25;
 
 /// The `fig5_07` stage.
 pub struct Fig5_07;
@@ -40,7 +33,7 @@ cylinder_stage!(
     NoOwn
 );
 
-fn annulus(c: &Common) -> Spec {
+fn full_annulus(c: &Common) -> Spec {
     Spec {
         quadrant: false,
         ..c.spec(4.0, Ends::Reflecting, 1.0)
@@ -54,7 +47,7 @@ impl Fig5_07 {
             c.push(&mut set, &c.spec(a, Ends::Reflecting, 1.0))?;
         }
         if c.annulus_check {
-            c.push(&mut set, &annulus(c))?;
+            c.push(&mut set, &full_annulus(c))?;
         }
         Ok(set)
     }
@@ -62,52 +55,22 @@ impl Fig5_07 {
     fn judge(&self, c: &Common, _: &NoOwn, runs: &Keyed<'_, Run>) -> Result<StageOutput> {
         let (claim, mut panels) = counts(c, Ends::Reflecting, &CLAIMS[0], runs)?;
         let quadrant = case(runs, &c.spec(4.0, Ends::Reflecting, 1.0))?;
-        let vq = quadrant.field.vortices(Ends::Reflecting, K_SIGMA);
-        let dq = quadrant.field.axial_contrast(Quantity::Vr).delta;
+        let mut changes = None;
         let check = if c.annulus_check {
-            let full = case(runs, &annulus(c))?;
-            let vf = full.field.vortices(Ends::Reflecting, K_SIGMA);
-            let df = full.field.axial_contrast(Quantity::Vr).delta;
-            let exact = vq.count == vq.max_count && vf.count == vf.max_count;
-            let outcome = match (exact, vq.count == vf.count) {
-                (true, true) => Outcome::Reproduced,
-                (true, false) => Outcome::NotReproduced,
-                _ => Outcome::Inconclusive,
-            };
-            let mut unsteady = quadrant.unsteady();
-            unsteady.extend(full.unsteady());
-            let count = Test::new(
-                outcome,
-                "The vortex counts of the quadrant and the full annulus agree, each bounded exactly (see C5.4 for how vortices are counted).",
-            )
-            .deciding(
-                format!("annulus count (quadrant {})", vq.range()),
-                Estimate::new(vf.count as f64, 0.0),
-            )
-            .needs(crate::analysis::Needs::Other("longer runs: a count not bounded exactly".into()))
-            .gated(&unsteady);
-            let ratio = df.ratio(dq);
-            let strength = matches(
-                "Delta V_r (annulus) / Delta V_r (quadrant) - 1",
-                Estimate::new(ratio.value - 1.0, ratio.stderr),
-                0.0,
-                ANNULUS_TOLERANCE,
-                K_SIGMA,
-            )
-            .gated(&unsteady);
-            panels.push(vortex_panel(
-                &format!("(d) full annulus, L/d_w = 4: {} vortices", vf.range()),
-                &full.field,
-            ));
-            Claim::new(&CLAIMS[1])
-                .part("same vortex count", count)
-                .part("same Delta V_r", strength)
+            let full = case(runs, &full_annulus(c))?;
+            let (check, more, what) = annulus::agreement(&CLAIMS[1], &quadrant, &full);
+            panels.extend(more);
+            changes = Some(what);
+            check
         } else {
             Claim::new(&CLAIMS[1]).part(
                 "same vortex count",
                 out_of_range(
                     "quadrant vortex count",
-                    Estimate::new(vq.count as f64, 0.0),
+                    Estimate::new(
+                        quadrant.field.vortices(Ends::Reflecting, K_SIGMA).count as f64,
+                        0.0,
+                    ),
                     "the full-annulus run (4 x N, N x 8000 collisions at paper) runs at the paper profile only",
                 ),
             )
@@ -116,11 +79,14 @@ impl Fig5_07 {
             .verdict(claim.verdict())
             .verdict(check.verdict())
             .figure(Figure::new(panels));
-        for a in common_assumptions(c) {
-            out = out.assume(a);
-        }
-        Ok(out.assume(format!(
-            "Reflecting ends: c_z' = -c_z at z = 0 and L (5.2)-(5.4). Q1 compares the quadrant with the full annulus at L/d_w = 4: the same vortex count, and Delta V_r within {ANNULUS_TOLERANCE} (relative)."
-        )))
+        out = with_common(out, c, runs);
+        out = out.assume(format!(
+            "Reflecting ends: c_z' = -c_z at z = 0 and L (5.2)-(5.4). Q1 compares the quadrant with the full annulus at L/d_w = 4: {}.",
+            annulus::criteria()
+        ));
+        Ok(match changes {
+            Some(what) => out.assume(what),
+            None => out,
+        })
     }
 }

@@ -95,6 +95,6 @@ impl Fig5_08 {
         if let Some(f) = figure {
             out = out.figure(f);
         }
-        Ok(with_common(out, c).assume("\"Linearly\" is not judged: the profile's monotonic rise is; nu(r) is (3.27) as written, whose mean-volume normalisation alone makes a uniform gas rise as r across the gap (the own-volume density is drawn beside it). \"T opposite to nu\" is judged as T(r) falling where nu(r) rises."))
+        Ok(with_common(out, c, runs).assume("\"Linearly\" is not judged: the profile's monotonic rise is; nu(r) is (3.27) as written, whose mean-volume normalisation alone makes a uniform gas rise as r across the gap (the own-volume density is drawn beside it). \"T opposite to nu\" is judged as T(r) falling where nu(r) rises."))
     }
 }

@@ -57,7 +57,7 @@ impl Fig5_12 {
         let out = StageOutput::new(&())?
             .verdict(claim.verdict())
             .figure(Figure::new(panels));
-        Ok(with_common(out, c).assume(format!(
+        Ok(with_common(out, c, runs).assume(format!(
             "Steady as for C5.1: plateau-gated, the two halves of the averaging window agree within {}.",
             super::STEADY_TOLERANCE
         )))

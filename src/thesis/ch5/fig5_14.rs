@@ -163,7 +163,7 @@ impl Fig5_14 {
         let out = StageOutput::new(&())?
             .verdict(claim.verdict())
             .figure(Figure::new(panels));
-        Ok(with_common(out, c).assume(format!(
+        Ok(with_common(out, c, runs).assume(format!(
             "Vortex strength: Delta V_r = max - min of the (r, theta)-averaged V_r(z) (sec. 5.2), bins fixed by the mean profile, error from batch means of that difference. \"Like elastic\" compares e_n = 0.99 with the elastic run of the same ends at L/d_w = 4 (elastic run length, quadrant): equal exact counts and centres within {SHIFT} d_w."
         )))
     }

@@ -132,7 +132,7 @@ impl Fig5_15 {
         let out = StageOutput::new(&bulk)?
             .verdict(claim.verdict())
             .figure(fig);
-        Ok(with_common(out, c).assume(format!(
+        Ok(with_common(out, c, runs).assume(format!(
             "Bulk temperature: the particle-weighted mean T over (r - R_i)/d_w in [{:.2}, {:.2}], all z. Radial clustering: an interior maximum of the (z, theta)-averaged nu(r) (3.27) at e_n = 0.9.",
             BULK.0, BULK.1
         )))

@@ -57,6 +57,6 @@ impl Fig5_19 {
         let mut fig = Figure::new(band_panels(&cases, Quantity::Nu, "Delta nu/nu_av", c.nu_av));
         fig.columns = 2;
         let out = StageOutput::new(&())?.verdict(claim.verdict()).figure(fig);
-        Ok(with_common(out, c).assume("Delta q = q_max - q_min of the (r, theta)-averaged axial profile, its bins fixed by the mean profile and its error from batch means of that difference; noise alone gives a positive Delta of a few standard errors of q(z), the same at every e_n when the errors are alike. nu_av = 0.2 as the thesis divides; T_av the mean of T(z)."))
+        Ok(with_common(out, c, runs).assume("Delta q = q_max - q_min of the (r, theta)-averaged axial profile, its bins fixed by the mean profile and its error from batch means of that difference; noise alone gives a positive Delta of a few standard errors of q(z), the same at every e_n when the errors are alike. nu_av = 0.2 as the thesis divides; T_av the mean of T(z)."))
     }
 }

@@ -84,6 +84,6 @@ impl Fig5_25 {
         let mut fig = Figure::new(panels);
         fig.columns = 2;
         let out = StageOutput::new(&dv)?.verdict(claim.verdict()).figure(fig);
-        Ok(with_common(out, c).assume("Delta V_r = max - min of the (r, theta)-averaged V_r(z); \"largest at 0.99\" needs it above both other values beyond 2 sigma (an intersection of the two comparisons, so no family correction)."))
+        Ok(with_common(out, c, runs).assume("Delta V_r = max - min of the (r, theta)-averaged V_r(z); \"largest at 0.99\" needs it above both other values beyond 2 sigma (an intersection of the two comparisons, so no family correction)."))
     }
 }

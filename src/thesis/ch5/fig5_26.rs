@@ -3,12 +3,16 @@
 //! "vanish" is fixed in advance: no sign change of V_r(z) resolved (the count's upper bound
 //! below the minimum, see [`crate::analysis::cylinder::Vortices::at_least_test`]). The critical
 //! omega_i at each e_n lies between the largest omega_i without vortices and the smallest with
-//! them. C5.11: the critical omega_i rises as e_n falls.
+//! them. C5.11: the critical omega_i rises as e_n falls. Q2: one inelastic grid point run on
+//! the full annulus as well, which tests the quadrant assumption the profile makes for every
+//! inelastic run.
 
 use anyhow::Result;
 use serde::{Deserialize, Serialize};
 
-use super::{case, cylinder_stage, ends_of, with_common, Common, Length, Spec, K_SIGMA};
+use anyhow::bail;
+
+use super::{annulus, case, cylinder_stage, ends_of, with_common, Common, Length, Spec, K_SIGMA};
 use crate::analysis::cylinder::{Field, Quantity};
 use crate::analysis::{fmt_sig, Claim, ClaimSpec, Estimate, Keyed, Needs, Outcome, RunSet, Test};
 use crate::pipeline::{Run, StageOutput};
@@ -31,12 +35,21 @@ pub struct Own {
     pub e_n: Vec<f64>,
     /// Run length of every grid point.
     pub length: Length,
+    /// The grid point (omega_i, e_n < 1) also run on the full annulus (Q2); `None` where the
+    /// profile runs inelastic cases on the full annulus anyway.
+    pub annulus_check: Option<(f64, f64)>,
 }
 
-static CLAIMS: [ClaimSpec; 1] = [ClaimSpec {
-    id: "C5.11",
-    statement: "the critical omega_i for Taylor-like vortices rises as e_n falls",
-}];
+static CLAIMS: [ClaimSpec; 2] = [
+    ClaimSpec {
+        id: "C5.11",
+        statement: "the critical omega_i for Taylor-like vortices rises as e_n falls",
+    },
+    ClaimSpec {
+        id: "Q2",
+        statement: "the quadrant with 90-degree rotating seams gives the full annulus's flow on one inelastic case (the quadrant assumption of the inelastic runs)",
+    },
+];
 
 cylinder_stage!(
     Fig5_26,
@@ -85,11 +98,11 @@ fn fmt_bracket(b: Bracket) -> String {
     match (b.lo, b.hi) {
         (Some(l), Some(h)) => format!("{} < omega_c <= {}", fmt_sig(l, 3), fmt_sig(h, 3)),
         (None, Some(h)) => format!(
-            "omega_c <= {} (vortices at every omega_i run)",
+            "omega_c <= {} (no lower omega_i decided vortex-free)",
             fmt_sig(h, 3)
         ),
         (Some(l), None) => format!(
-            "omega_c > {} (no vortices at any omega_i run)",
+            "omega_c > {} (no higher omega_i decided with vortices)",
             fmt_sig(l, 3)
         ),
         (None, None) => "undecided".into(),
@@ -99,7 +112,7 @@ fn fmt_bracket(b: Bracket) -> String {
 /// "omega_c(e_low) > omega_c(e_high)": reproduced when the brackets are disjoint that way,
 /// not reproduced when disjoint the other way (or the low-e_n bound lies wholly below),
 /// otherwise inconclusive.
-fn rises(high: Bracket, low: Bracket, e_high: f64, e_low: f64) -> Test {
+fn rises(high: Bracket, low: Bracket, e_high: f64, e_low: f64, point_cost: &str) -> Test {
     let crit = format!(
         "The critical omega_i at e_n = {e_low} lies above that at e_n = {e_high}: its lower bound at or above the other's upper bound (brackets from the grid; a point counts as with or without vortices only when decided, see the vortex count)."
     );
@@ -122,9 +135,9 @@ fn rises(high: Bracket, low: Bracket, e_high: f64, e_low: f64) -> Test {
             ),
             Estimate::new(value, 0.0),
         )
-        .needs(Needs::Other(
-            "out of range at this profile: a grid whose omega_i values bracket the onset at both e_n, with longer runs where a point is undecided".into(),
-        ))
+        .needs(Needs::Other(format!(
+            "out of range at this profile: omega_i values bracketing the onset at both e_n, runs longer where undecided ({point_cost})"
+        )))
 }
 
 impl Fig5_26 {
@@ -141,10 +154,44 @@ impl Fig5_26 {
         out
     }
 
+    /// The grid point of the annulus check on the quadrant, and the same on the full annulus.
+    fn check_specs(&self, c: &Common, p: &Own) -> Result<Option<(Spec, Spec)>> {
+        let Some((omega, e_n)) = p.annulus_check else {
+            return Ok(None);
+        };
+        if !c.inelastic_quadrant {
+            bail!("fig5_26.annulus_check: inelastic runs are on the full annulus at this profile (shared.cylinder.inelastic_quadrant = false); set it to None");
+        }
+        if e_n >= 1.0 {
+            bail!(
+                "fig5_26.annulus_check: e_n = {e_n}; the check is on an inelastic point, e_n < 1"
+            );
+        }
+        let Some(quadrant) = self
+            .specs(c, p)
+            .into_iter()
+            .find(|s| s.omega == omega && s.e_n == e_n)
+        else {
+            bail!(
+                "fig5_26.annulus_check: ({omega}, {e_n}) is not a grid point; omega_i must be one of {:?} and e_n one of {:?}",
+                p.omega,
+                p.e_n
+            );
+        };
+        let full = Spec {
+            quadrant: false,
+            ..quadrant
+        };
+        Ok(Some((quadrant, full)))
+    }
+
     fn plan(&self, c: &Common, p: &Own) -> Result<RunSet> {
         let mut set = RunSet::new();
         for s in self.specs(c, p) {
             set.push(s.key(), c.config(&s, &p.length)?);
+        }
+        if let Some((_, full)) = self.check_specs(c, p)? {
+            set.push(full.key(), c.config(&full, &p.length)?);
         }
         Ok(set)
     }
@@ -187,12 +234,23 @@ impl Fig5_26 {
             let lo = b.iter().min_by(|a, c| a.0.total_cmp(&c.0)).copied();
             (hi, lo)
         };
+        let n = super::particles(
+            c.r_in,
+            c.r_out,
+            p.aspect * c.gap(),
+            c.nu_av,
+            c.inelastic_quadrant,
+        );
+        let point_cost = format!(
+            "{:.1e} collisions a point here",
+            n as f64 * p.length.total_cpp()
+        );
         let mut claim = Claim::new(&CLAIMS[0]);
         if let (Some(h), Some(l)) = by_e(&full) {
             if h.0 != l.0 {
                 claim = claim.part(
                     format!("omega_c rises from e_n = {} to {}", h.0, l.0),
-                    rises(h.1, l.1, h.0, l.0).gated(&unsteady),
+                    rises(h.1, l.1, h.0, l.0, &point_cost).gated(&unsteady),
                 );
             }
         }
@@ -274,10 +332,37 @@ impl Fig5_26 {
                 )
             })
             .collect();
+        let mut panels = vec![panel];
+        let (check, changes) = match self.check_specs(c, p)? {
+            Some((qs, fs)) => {
+                let (q, f) = (case(runs, &qs)?, case(runs, &fs)?);
+                let (check, more, what) = annulus::agreement(&CLAIMS[1], &q, &f);
+                panels.extend(more);
+                (check, what)
+            }
+            None => (
+                Claim::new(&CLAIMS[1]).part(
+                    "same vortex count",
+                    Test::new(
+                        Outcome::Inconclusive,
+                        "Not run at this profile: its inelastic runs are on the full annulus, so the quadrant stands in for none of them.",
+                    )
+                    .needs(Needs::Other(
+                        "a profile that runs inelastic cases on the quadrant (quick)".into(),
+                    )),
+                ),
+                "No annulus check at this profile.".into(),
+            ),
+        };
         let out = StageOutput::new(&points)?
             .verdict(claim.verdict())
-            .figure(Figure::new(vec![panel]));
-        Ok(with_common(out, c)
+            .verdict(check.verdict())
+            .figure(Figure::new(panels));
+        Ok(with_common(out, c, runs)
+            .assume(format!(
+                "Q2 runs one grid point on the full annulus as well, with the grid's run length: {}. {changes}",
+                annulus::criteria()
+            ))
             .assume(format!(
                 "Grid: L/d_w = {}, {} ends, omega_i in {:?}, e_n in {:?}; each point {} + {} (at most {}) collisions per particle, on the {}.",
                 p.aspect,

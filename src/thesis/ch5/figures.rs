@@ -222,6 +222,6 @@ impl Stage for FigureStage {
     fn analyse(&self, p: &Self::Params, runs: &Keyed<'_, Run>) -> Result<StageOutput> {
         let c = p.common();
         let out = StageOutput::new(&())?.figure(self.panels(c, runs)?);
-        Ok(with_common(out, c).assume("A figure only: the claims on these runs are judged in fig5_08 (C5.5), fig5_14 (C5.7), fig5_15 (C5.8), fig5_19 (C5.9) and fig5_25 (C5.10)."))
+        Ok(with_common(out, c, runs).assume("A figure only: the claims on these runs are judged in fig5_08 (C5.5), fig5_14 (C5.7), fig5_15 (C5.8), fig5_19 (C5.9) and fig5_25 (C5.10)."))
     }
 }

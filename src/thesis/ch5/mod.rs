@@ -10,15 +10,16 @@ use anyhow::{bail, Result};
 use serde::Deserialize;
 
 use crate::analysis::cylinder::{field_of, Field, Quantity};
+use crate::analysis::relaxation::window_mean;
 use crate::analysis::{
-    fmt_sig, key, Claim, ClaimSpec, Curve, CurvePt, Estimate, Key, Keyed, RunSet, Test,
+    fmt_sig, key, Claim, ClaimSpec, Curve, CurvePt, Estimate, Key, Keyed, Outcome, RunSet, Test,
 };
-use crate::observe::stats::blocked_mean;
 use crate::pipeline::{AnyStage, Profile, Run};
 use crate::plot::arrows::Arrows;
 use crate::plot::{Heatmap, Panel, Series, Style};
 use crate::scenes::{CollisionModel, Ends, Init, ObserveConfig, RunConfig, RunLength, SceneConfig};
 
+mod annulus;
 mod fig5_02;
 mod fig5_04;
 mod fig5_05;
@@ -388,29 +389,20 @@ pub fn energy(c: &Case<'_>) -> Result<Vec<(f64, f64)>> {
 }
 
 /// "E(t) is in a statistical steady state": the mean E over the first half of the averaging
-/// window matches that over the second within [`STEADY_TOLERANCE`] (blocking errors), gated on
-/// the run's own plateau.
+/// window matches that over the second within [`STEADY_TOLERANCE`] (errors from block means,
+/// [`window_mean`]), gated on the run's own plateau.
 pub fn steady(c: &Case<'_>) -> Result<Test> {
     let e = energy(c)?;
     let start = c.run.result.transient.cpp;
     let sampled: Vec<f64> = e.iter().filter(|p| p.0 >= start).map(|p| p.1).collect();
     let (a, b) = sampled.split_at(sampled.len() / 2);
+    let (x, y) = (window_mean(a), window_mean(b));
+    let gap = x.minus(y).scale(1.0 / y.value);
     let what = "(E over the first half of the window - E over the second) / E over the second";
-    let test = match (blocked_mean(a), blocked_mean(b)) {
-        (Some(x), Some(y)) => {
-            let gap = Estimate::from(x).minus(y.into()).scale(1.0 / y.mean);
-            crate::analysis::curve::matches(what, gap, 0.0, STEADY_TOLERANCE, K_SIGMA)
-        }
-        _ => {
-            let why = "an error bar on both halves: a half has no blocking plateau (E drifts, or is correlated over most of it)";
-            Test::new(
-                crate::analysis::Outcome::Inconclusive,
-                format!("{what} within {STEADY_TOLERANCE} needs {why}."),
-            )
-            .needs(crate::analysis::Needs::Other(why.into()))
-        }
-    };
-    Ok(test.gated(&c.unsteady()))
+    Ok(
+        crate::analysis::curve::matches(what, gap, 0.0, STEADY_TOLERANCE, K_SIGMA)
+            .gated(&c.unsteady()),
+    )
 }
 
 /// Reduced radius (r - R_i)/d_w of the field's radial bins.
@@ -514,7 +506,7 @@ pub fn common_assumptions(c: &Common) -> Vec<String> {
                 ""
             }
         ),
-        "Profiles average bins over particles (V, T) or over bins (nu, l); every error is the batch-means standard error of the averaged quantity itself, batches assumed longer than the flow's correlation time. nu(r) is (3.27) as written, which divides each bin's count by the mean bin volume; the density from each bin's own volume is drawn beside it.".into(),
+        "Profiles average bins over particles (V, T) or over bins (nu, l); every error is the batch-means standard error of the averaged quantity itself, multiplied by the run's blocking factor where merging batches raises it (batches shorter than the flow's correlation time; where merging in fours raises it more than in pairs, the correlation spans several batches and the factor is itself a lower bound). nu(r) is (3.27) as written, which divides each bin's count by the mean bin volume; the density from each bin's own volume is drawn beside it.".into(),
     ]
 }
 
@@ -612,23 +604,39 @@ pub fn curve(
     c
 }
 
-/// Add the shared assumptions to a stage's output.
+/// Add the shared assumptions to a stage's output, with rule 6's blocking check of every run
+/// the stage used ([`crate::analysis::cylinder::Blocking`]).
 pub fn with_common(
     mut out: crate::pipeline::StageOutput,
     c: &Common,
+    runs: &Keyed<'_, Run>,
 ) -> crate::pipeline::StageOutput {
     for a in common_assumptions(c) {
         out = out.assume(a);
     }
-    out
+    let checks: Vec<String> = runs
+        .iter()
+        .filter_map(|(key, run)| {
+            let omega = key.num("omega").unwrap_or(c.omega_in);
+            let field = field_of(&run.result, omega, "").ok()?;
+            Some(format!("{key}: {}", field.blocking.describe()))
+        })
+        .collect();
+    if checks.is_empty() {
+        return out;
+    }
+    out.assume(format!(
+        "Blocking check of the batch means (rule 6), per run: {}.",
+        checks.join("; ")
+    ))
 }
 
-/// The thesis's vortex count at each aspect ratio of sec. 5.1.
+/// The thesis's vortex counts at the aspect ratios of sec. 5.1.
+pub const THESIS_COUNTS: [(f64, usize); 3] = [(2.0, 2), (4.0, 4), (5.0, 6)];
+
+/// The thesis's vortex count at an aspect ratio of sec. 5.1.
 pub fn thesis_count(aspect: f64) -> Option<usize> {
-    [(2.0, 2), (4.0, 4), (5.0, 6)]
-        .iter()
-        .find(|a| a.0 == aspect)
-        .map(|a| a.1)
+    THESIS_COUNTS.iter().find(|a| a.0 == aspect).map(|a| a.1)
 }
 
 /// The vortex-count claim of Figs. 5.5 and 5.7 at every aspect ratio of the profile, with
@@ -656,6 +664,29 @@ pub fn counts(
             v.range()
         );
         panels.push(vortex_panel(&title, &x.field));
+    }
+    for &(aspect, n) in THESIS_COUNTS
+        .iter()
+        .filter(|t| !c.aspects.iter().any(|a| a.0 == t.0))
+    {
+        let spec = c.spec(aspect, ends, 1.0);
+        let length = c.length_of(&spec);
+        let why = format!(
+            "L/d_w = {aspect} is not run at this profile; one run is {} spheres on the quadrant for up to {} collisions per particle at this profile's length ({:.1e} collisions), and runs at paper",
+            particles(c.r_in, c.r_out, aspect * c.gap(), c.nu_av, true),
+            length.total_cpp(),
+            particles(c.r_in, c.r_out, aspect * c.gap(), c.nu_av, true) as f64 * length.total_cpp(),
+        );
+        claim = claim.part(
+            format!("{n} vortices at {}", spec.label()),
+            Test::new(
+                Outcome::Inconclusive,
+                format!("Out of range at this profile: {why}."),
+            )
+            .needs(crate::analysis::Needs::Other(format!(
+                "out of range at this profile: {why}"
+            ))),
+        );
     }
     Ok((claim, panels))
 }
