@@ -1,14 +1,14 @@
 //! Execution: look every planned run up in the cache, compute the missing ones on a rayon
-//! pool of `jobs` threads (largest first), store each atomically as soon as it finishes, and
-//! show per-run and overall progress bars with ETA.
+//! pool of `jobs` worker threads that each take the largest run not yet started (longest-processing-time
+//! order, so the longest runs never wait behind short ones at the end), store each atomically
+//! as soon as it finishes, and show per-run and overall progress bars with ETA.
 
 use std::path::Path;
-use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex};
 
 use anyhow::{Context, Result};
 use indicatif::{MultiProgress, ProgressBar, ProgressDrawTarget, ProgressStyle};
-use rayon::prelude::*;
 
 use super::{
     estimated_cpu_seconds, Cache, Executed, Lookup, Options, Plan, PlannedRun, Runner, SourceState,
@@ -64,28 +64,39 @@ pub fn execute(plan: &Plan, runner: &dyn Runner, opts: &Options) -> Result<Execu
 
     let source = SourceState::current();
     let bars = Bars::new(opts.progress, &todo);
+    let outcomes = Mutex::new(Vec::with_capacity(todo.len()));
+    // One shared queue, not a parallel iterator: a parallel iterator splits the list into
+    // contiguous chunks, and a thread inside a chunk of long runs leaves the others idle while
+    // runs remain (a quick report from an empty cache ran on one core with 78 runs still to go).
+    let next = AtomicUsize::new(0);
+    let workers = opts.jobs.max(1).min(todo.len());
     let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(opts.jobs.max(1))
+        .num_threads(workers)
         .build()
         .context("starting worker threads")?;
-    let outcomes = Mutex::new(Vec::with_capacity(todo.len()));
-    pool.install(|| {
-        todo.par_iter().enumerate().for_each(|(i, planned)| {
-            let outcome = compute(
-                planned,
-                runner,
-                &cache,
-                plan.master_seed,
-                &source,
-                &bars,
-                i,
-                opts.checkpoint_every_cpp,
-            );
-            outcomes
-                .lock()
-                .unwrap_or_else(|e| e.into_inner())
-                .push((planned.hash.clone(), outcome));
-        })
+    pool.scope(|scope| {
+        for _ in 0..workers {
+            scope.spawn(|_| loop {
+                let i = next.fetch_add(1, Ordering::Relaxed);
+                let Some(planned) = todo.get(i) else {
+                    break;
+                };
+                let outcome = compute(
+                    planned,
+                    runner,
+                    &cache,
+                    plan.master_seed,
+                    &source,
+                    &bars,
+                    i,
+                    opts.checkpoint_every_cpp,
+                );
+                outcomes
+                    .lock()
+                    .unwrap_or_else(|e| e.into_inner())
+                    .push((planned.hash.clone(), outcome));
+            });
+        }
     });
     bars.finish();
 

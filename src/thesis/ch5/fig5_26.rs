@@ -205,7 +205,10 @@ impl Fig5_26 {
         let mut unsteady = Vec::new();
         for s in self.specs(c, p) {
             let x = case(runs, &s)?;
-            unsteady.extend(x.unsteady());
+            unsteady.extend(
+                x.unsteady_label()
+                    .map(|l| format!("{l}, omega_i = {}", s.omega)),
+            );
             let half = x.field.window(0..x.field.batches() / 2)?;
             points.push(Point {
                 omega: s.omega,
@@ -375,6 +378,14 @@ impl Fig5_26 {
                 if c.inelastic_quadrant { "quadrant" } else { "quadrant when elastic, full annulus when not" }
             ))
             .assume(format!("Grid points: {}.", rows.join("; ")))
+            .assume(format!(
+                "Grid runs that miss the E(t) plateau need the transients of the chapter's main runs, {}-{} collisions per particle: the grid at their length is {} points x {n} spheres x {} collisions per particle, {:.1e} collisions.",
+                c.elastic.transient_cpp,
+                c.elastic.max_transient_cpp,
+                p.omega.len() * p.e_n.len(),
+                c.elastic.total_cpp(),
+                (p.omega.len() * p.e_n.len() * n) as f64 * c.elastic.total_cpp()
+            ))
             .assume(format!(
                 "Critical omega_i by e_n, and how it moves with run length (the same test on the first half of the averaging window): {}.",
                 moves.join("; ")
