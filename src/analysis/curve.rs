@@ -1468,12 +1468,17 @@ pub fn among_top(what: &str, a: Estimate, others: &[(String, Estimate)], r: usiz
 /// inconclusive, "out of range at this profile" with the reason `why`, and the current estimate
 /// `value` of `what` as its number (rule 7).
 pub fn out_of_range(what: &str, value: Estimate, why: &str) -> Test {
+    not_run(why).deciding(what, value)
+}
+
+/// A part this profile does not run at all (no number to give): inconclusive, out of range
+/// at this profile, `why` saying what would decide it.
+pub fn not_run(why: &str) -> Test {
     Test::new(
         Outcome::Inconclusive,
         format!("Out of range at this profile: {why}."),
     )
     .needs(Needs::Other(format!("out of range at this profile: {why}")))
-    .deciding(what, value)
 }
 
 /// "the estimate is positive" (or negative): decided beyond k standard errors either way.

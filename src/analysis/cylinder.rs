@@ -120,24 +120,26 @@ impl Blocking {
     /// The check on the batches' bin values.
     fn of(field: &Field) -> Blocking {
         let n = field.batches.len();
-        let level = |m: usize| -> f64 {
-            if n / m < MIN_BLOCKS {
-                return f64::NAN;
-            }
-            [
-                Quantity::Nu,
-                Quantity::T,
-                Quantity::Vr,
-                Quantity::Vt,
-                Quantity::Vz,
-            ]
-            .iter()
-            .map(|&q| {
-                let per: Vec<Vec<f64>> = field
-                    .batches
-                    .iter()
-                    .map(|b| field.bin_values(b, q))
-                    .collect();
+        let levels = [2, 4];
+        // Per quantity, the median over bins of each level's ratio (NaN with too few blocks).
+        let medians: Vec<[f64; 2]> = [
+            Quantity::Nu,
+            Quantity::T,
+            Quantity::Vr,
+            Quantity::Vt,
+            Quantity::Vz,
+        ]
+        .iter()
+        .map(|&q| {
+            let per: Vec<Vec<f64>> = field
+                .batches
+                .iter()
+                .map(|b| field.bin_values(b, q))
+                .collect();
+            levels.map(|m| {
+                if n / m < MIN_BLOCKS {
+                    return f64::NAN;
+                }
                 let mut ratios: Vec<f64> = (0..field.nr * field.nz)
                     .filter_map(|i| {
                         let v: Vec<f64> = per.iter().map(|p| p[i]).collect();
@@ -154,9 +156,10 @@ impl Blocking {
                     .collect();
                 median(&mut ratios)
             })
-            .fold(f64::NAN, f64::max)
-        };
-        let (pairs, fours) = (level(2), level(4));
+        })
+        .collect();
+        let largest = |k: usize| medians.iter().map(|m| m[k]).fold(f64::NAN, f64::max);
+        let (pairs, fours) = (largest(0), largest(1));
         Blocking {
             pairs,
             fours,

@@ -12,7 +12,7 @@ use serde::Deserialize;
 use crate::analysis::cylinder::{field_of, Field, Quantity};
 use crate::analysis::relaxation::window_mean;
 use crate::analysis::{
-    fmt_sig, key, Claim, ClaimSpec, Curve, CurvePt, Estimate, Key, Keyed, Outcome, RunSet, Test,
+    fmt_sig, key, Claim, ClaimSpec, Curve, CurvePt, Estimate, Key, Keyed, RunSet, Test,
 };
 use crate::pipeline::{AnyStage, Profile, Run};
 use crate::plot::arrows::Arrows;
@@ -679,13 +679,7 @@ pub fn counts(
         );
         claim = claim.part(
             format!("{n} vortices at {}", spec.label()),
-            Test::new(
-                Outcome::Inconclusive,
-                format!("Out of range at this profile: {why}."),
-            )
-            .needs(crate::analysis::Needs::Other(format!(
-                "out of range at this profile: {why}"
-            ))),
+            crate::analysis::curve::not_run(&why),
         );
     }
     Ok((claim, panels))
