@@ -14,6 +14,7 @@ use serde::{Deserialize, Serialize};
 
 use super::axis::ThesisAxis;
 use super::curve::{Curve, CurvePt};
+use super::mean_free_path;
 use super::trend::Pt;
 use super::{round_sig, Estimate, Outcome, Part};
 use crate::observe::result::{ChannelBatch, ChannelSums, RunResult};
@@ -81,7 +82,7 @@ pub fn table_row(width: f64) -> Option<&'static Table21Row> {
 }
 
 /// Which local mean free path defines Kn (2.7). The thesis does not say how lambda(y) was
-/// measured; `tab2_1` reports both beside Table 2.1.
+/// measured; `tab2_1` reports every definition beside Table 2.1.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum KnDef {
@@ -90,19 +91,28 @@ pub enum KnDef {
     Flight,
     /// Mean peculiar speed sqrt(pi T(y)/2) (2D Maxwellian) times the mean free time.
     Peculiar,
+    /// The Enskog local mean free path of the bin's area fraction
+    /// ([`mean_free_path::enskog_lambda`]), the one estimator of chapters 2 and 4.
+    Enskog,
 }
 
-/// The lambda definition of every chapter-2 Kn axis (chosen in `tab2_1` by comparison with
-/// Table 2.1; see its Assumptions).
-pub const KN_AXIS: KnDef = KnDef::Peculiar;
+/// The lambda definition of every chapter-2 Kn axis: the Enskog local lambda, fixed from
+/// kinetic theory (revised 2026-12-23 after review; from thesis line 380: "the mean free path
+/// (lambda) varies across the channel width"). Before, the peculiar-speed definition was
+/// chosen after comparing definitions with Table 2.1.
+pub const KN_AXIS: KnDef = KnDef::Enskog;
 
 /// Profiles across the channel, one value per bin with its batch-means error.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Profiles {
     /// Bin centres y/W in (-1/2, 1/2).
     pub y: Vec<f64>,
-    /// Area fraction nu(y), (2.9).
+    /// Area fraction nu(y), (2.9): the bin's count over its own area w L. With equal bins this
+    /// is also (3.27)'s count over the mean bin area.
     pub nu: Vec<MeanErr>,
+    /// Accessible-area nu(y): the count over the part of the bin that particle centres can
+    /// reach (centres stay d/2 from each wall, so only the two wall bins differ from `nu`).
+    pub nu_accessible: Vec<MeanErr>,
     /// Streamwise velocity U(y)/sqrt(gW), (2.10).
     pub u: Vec<MeanErr>,
     /// Temperature T(y)/(gW), (2.11) in 2D: (<C_x^2> + <C_y^2>)/2 with C = c - U(y) x.
@@ -121,6 +131,8 @@ pub struct Profiles {
     pub kn_flight: Vec<MeanErr>,
     /// Local Kn(y) from peculiar speed x free time ([`KnDef::Peculiar`]).
     pub kn_pec: Vec<MeanErr>,
+    /// Local Enskog Kn(y) ([`KnDef::Enskog`]).
+    pub kn_enskog: Vec<MeanErr>,
 }
 
 /// Everything chapter-2 stages derive from one channel run.
@@ -159,6 +171,8 @@ pub struct ChannelStats {
     pub kn_flight: MeanErr,
     /// Kn (2.7) with the peculiar-speed lambda.
     pub kn_pec: MeanErr,
+    /// Kn (2.7) with the Enskog local lambda (the axis, [`KN_AXIS`]).
+    pub kn_enskog: MeanErr,
     /// Kn (2.7) with lambda = lab-frame rms speed sqrt(<c_x^2 + c_y^2>) (drift included) x
     /// mean free time; reported by `tab2_1` only.
     pub kn_lab: MeanErr,
@@ -191,6 +205,7 @@ impl ChannelStats {
         match KN_AXIS {
             KnDef::Flight => self.kn_flight.into(),
             KnDef::Peculiar => self.kn_pec.into(),
+            KnDef::Enskog => self.kn_enskog.into(),
         }
     }
 
@@ -207,6 +222,7 @@ impl ChannelStats {
         match KN_AXIS {
             KnDef::Flight => &self.profiles.kn_flight,
             KnDef::Peculiar => &self.profiles.kn_pec,
+            KnDef::Enskog => &self.profiles.kn_enskog,
         }
     }
 }
@@ -222,6 +238,19 @@ struct BatchProfile {
     kn_flight: Vec<f64>,
     kn_pec: Vec<f64>,
     kn_lab: Vec<f64>,
+    kn_enskog: Vec<f64>,
+    nu_accessible: Vec<f64>,
+}
+
+impl BatchProfile {
+    /// The local Kn(y) on the axis definition ([`KN_AXIS`]).
+    fn kn_axis(&self) -> &[f64] {
+        match KN_AXIS {
+            KnDef::Flight => &self.kn_flight,
+            KnDef::Peculiar => &self.kn_pec,
+            KnDef::Enskog => &self.kn_enskog,
+        }
+    }
 }
 
 struct Geometry {
@@ -241,6 +270,13 @@ impl Geometry {
     fn rho_av(&self) -> f64 {
         self.n as f64 / (self.length * self.width)
     }
+    /// The width of bin `i` of `bins` that particle centres can reach: its overlap with
+    /// [d/2, W - d/2] (d = 1).
+    fn accessible_width(&self, i: usize, bins: usize) -> f64 {
+        let w = self.bin_width(bins);
+        let (lo, hi) = (i as f64 * w, (i + 1) as f64 * w);
+        (hi.min(self.width - 0.5) - lo.max(0.5)).max(0.0)
+    }
 }
 
 fn batch_profile(b: &ChannelBatch, geo: &Geometry) -> BatchProfile {
@@ -258,12 +294,20 @@ fn batch_profile(b: &ChannelBatch, geo: &Geometry) -> BatchProfile {
         kn_flight: Vec::with_capacity(bins),
         kn_pec: Vec::with_capacity(bins),
         kn_lab: Vec::with_capacity(bins),
+        kn_enskog: Vec::with_capacity(bins),
+        nu_accessible: Vec::with_capacity(bins),
     };
     for i in 0..bins {
         let c = b.count[i];
         // (2.9) with d = 1: nu = pi/(4 w L) <number in the bin>.
         let rho = c / snaps / (w * geo.length);
         out.nu.push(PI / 4.0 * rho);
+        let open = geo.accessible_width(i, bins);
+        out.nu_accessible.push(if open > 0.0 {
+            PI / 4.0 * rho * w / open
+        } else {
+            f64::NAN
+        });
         let (u, cxx, cyy, cxy) = if c > 0.0 {
             let u = b.cx[i] / c;
             // C = c - U(y) x_hat, (2.11).
@@ -298,6 +342,7 @@ fn batch_profile(b: &ChannelBatch, geo: &Geometry) -> BatchProfile {
         out.kn_pec.push(lp / geo.width);
         out.kn_lab.push(ll / geo.width);
     }
+    out.kn_enskog = mean_free_path::enskog_kn_profile(&out.nu, geo.width);
     out
 }
 
@@ -393,6 +438,7 @@ pub fn analyse(config: &RunConfig, result: &RunResult) -> Result<ChannelStats> {
     let profiles = Profiles {
         y,
         nu: batches_map(&batches, |b, i| b.nu[i]),
+        nu_accessible: batches_map(&batches, |b, i| b.nu_accessible[i]),
         u: batches_map(&batches, |b, i| b.u[i]),
         t: batches_map(&batches, |b, i| b.t[i]),
         pxx: batches_map(&batches, |b, i| b.pxx[i]),
@@ -404,6 +450,7 @@ pub fn analyse(config: &RunConfig, result: &RunResult) -> Result<ChannelStats> {
         }),
         kn_flight: batches_map(&batches, |b, i| b.kn_flight[i]),
         kn_pec: batches_map(&batches, |b, i| b.kn_pec[i]),
+        kn_enskog: batches_map(&batches, |b, i| b.kn_enskog[i]),
     };
     let number_density = n as f64 / (length * width);
     Ok(ChannelStats {
@@ -425,24 +472,16 @@ pub fn analyse(config: &RunConfig, result: &RunResult) -> Result<ChannelStats> {
             finite_mean(&n1)
         }),
         kn_contrast: scalar(&batches, |b| {
-            let kn = match KN_AXIS {
-                KnDef::Flight => &b.kn_flight,
-                KnDef::Peculiar => &b.kn_pec,
-            };
+            let kn = b.kn_axis();
             (centre(kn) - 0.5 * (kn[0] + kn[bins - 1])) / finite_mean(kn)
         }),
         kn_flight: scalar(&batches, |b| finite_mean(&b.kn_flight)),
         kn_pec: scalar(&batches, |b| finite_mean(&b.kn_pec)),
         kn_lab: scalar(&batches, |b| finite_mean(&b.kn_lab)),
+        kn_enskog: scalar(&batches, |b| mean_free_path::enskog_kn(&b.nu, width)),
         kn_dilute: 1.0 / (2.0 * 2f64.sqrt() * number_density) / width,
         t_batches: batches.iter().map(|b| b.t.clone()).collect(),
-        kn_batches: batches
-            .iter()
-            .map(|b| match KN_AXIS {
-                KnDef::Flight => b.kn_flight.clone(),
-                KnDef::Peculiar => b.kn_pec.clone(),
-            })
-            .collect(),
+        kn_batches: batches.iter().map(|b| b.kn_axis().to_vec()).collect(),
         profiles,
         transient_cpp: result.transient.cpp,
         plateau_reached: result.transient.plateau_reached,
@@ -661,6 +700,12 @@ mod tests {
         assert!((p.kn_pec[0] - (PI / 2.0).sqrt() / 4.0).abs() < 1e-12);
         assert!(p.u[1].is_nan() && p.kn_flight[1].is_nan());
         assert_eq!(p.pxx[0], p.pyy[0]);
+        // Centres reach [0.5, 2] of the wall bin [0, 2]: the accessible nu is 2/1.5 times the
+        // own-area nu. Enskog Kn = lambda(nu)/W; the empty bin has none.
+        assert!((p.nu_accessible[0] - p.nu[0] * 2.0 / 1.5).abs() < 1e-12);
+        let lambda = crate::analysis::mean_free_path::enskog_lambda(p.nu[0]);
+        assert!((p.kn_enskog[0] - lambda / 4.0).abs() < 1e-12);
+        assert!(p.kn_enskog[1].is_nan());
     }
 
     /// Rule 6: two bulk bins that move together batch by batch give the bulk average the

@@ -11,6 +11,7 @@ pub mod collision_times;
 pub mod curve;
 pub mod cylinder;
 pub mod key;
+pub mod mean_free_path;
 pub mod radial;
 pub mod relaxation;
 pub mod spectrum;

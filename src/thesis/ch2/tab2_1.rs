@@ -1,21 +1,20 @@
 //! Table 2.1: the mean Knudsen number (2.7) of each (W/d, N) of the thesis's Knudsen sweeps,
 //! at beta_w = -0.95, 0.95, 0 (e_n = 0.9999) and beta_w = 0 at e_n = 0.99, with both local
-//! mean-free-path definitions beside the thesis's values.
+//! mean-free-path definitions beside the thesis's values. The axis of every chapter-2 stage is
+//! the Enskog local lambda ([`crate::analysis::mean_free_path`]); the thesis does not define its
+//! lambda, so C2.1 is reported with each definition's ratio and judged inconclusive.
 
 use anyhow::Result;
 use serde::Deserialize;
 
 use super::channel::{self, ChannelCommon, ChannelStats, Pt, KN_AXIS};
-use super::{ChRun, Channel, K_SIGMA};
+use super::{ChRun, Channel};
 use crate::analysis::axis::ThesisAxis;
-use crate::analysis::curve::matches;
-use crate::analysis::{fmt_sig, key, Claim, ClaimSpec, Estimate, Keyed, RunSet, Test};
+use crate::analysis::{
+    fmt_sig, key, Claim, ClaimSpec, Estimate, Keyed, Needs, Outcome, RunSet, Test,
+};
 use crate::pipeline::StageOutput;
 use crate::plot::{Figure, Panel, Series};
-
-/// Relative agreement demanded of each Kn with the thesis's value: the thesis gives Kn to one
-/// or two significant figures and does not define lambda(y), so 25 %.
-const TOLERANCE: f64 = 0.25;
 
 /// The `tab2_1` stage.
 pub struct Tab21;
@@ -32,6 +31,9 @@ pub struct Own {
 fn thesis_kn(width: f64, beta_w: f64, e_n: f64) -> Option<f64> {
     ThesisAxis::table_2_1(beta_w, e_n)?.at(width)
 }
+
+/// Why C2.1 cannot be judged.
+const NO_LAMBDA: &str = "the thesis does not define lambda";
 
 static CLAIMS: [ClaimSpec; 1] = [ClaimSpec {
     id: "C2.1",
@@ -59,17 +61,21 @@ impl Channel for Tab21 {
                     continue;
                 };
                 let ratio = s.kn().scale(1.0 / t);
-                let unsteady: Vec<String> = (!s.plateau_reached)
-                    .then(|| s.label())
-                    .into_iter()
-                    .collect();
-                let test =
-                    matches("Kn / Kn_thesis", ratio, 1.0, TOLERANCE, K_SIGMA).gated(&unsteady);
+                let r = |m: crate::observe::stats::MeanErr| Estimate::from(m).scale(1.0 / t);
+                let mut test = Test::new(Outcome::Inconclusive, "reported, not judged")
+                    .deciding("Kn (Enskog) / Kn_thesis", ratio)
+                    .threshold("none: the thesis does not define lambda")
+                    .needs(Needs::Other(NO_LAMBDA.to_string()));
+                if !s.plateau_reached {
+                    test.criterion.push_str(" (run short of the E(t) plateau)");
+                }
                 let beside = format!(
-                    "{t} (ours: flight {}, lab {}, dilute {})",
-                    Estimate::from(s.kn_flight),
-                    Estimate::from(s.kn_lab),
-                    fmt_sig(s.kn_dilute, 3)
+                    "{t} (our Kn / thesis: Enskog {}, peculiar {}, flight {}, lab {}, dilute {})",
+                    r(s.kn_enskog),
+                    r(s.kn_pec),
+                    r(s.kn_flight),
+                    r(s.kn_lab),
+                    fmt_sig(s.kn_dilute / t, 3)
                 );
                 points.push((
                     format!("W/d = {}, N = {}", s.width, s.n),
@@ -78,8 +84,7 @@ impl Channel for Tab21 {
                 ));
             }
             let criterion = format!(
-                "at every listed width, our Kn ({KN_AXIS:?} lambda) over the thesis's within {}% of 1 with its {K_SIGMA}-sigma interval (refuted when wholly outside); runs short of the E(t) plateau are inconclusive.",
-                TOLERANCE * 100.0
+                "revised 2026-12-23 after review; from thesis line 380 (lambda varies across the channel; its definition is not given): at every listed width, our Kn on the {KN_AXIS:?} lambda over the thesis's is reported beside the ratios of the other definitions, and not judged: inconclusive, {NO_LAMBDA}. Before, our Kn was matched within 25 % of the thesis's on a definition chosen by comparing with Table 2.1."
             );
             claim = claim.part(
                 format!("Kn at beta_w = {beta_w}, e_n = {e_n}"),
@@ -117,6 +122,10 @@ impl Channel for Tab21 {
                 .log_x()
                 .log_y()
                 .with(channel::curve_series(
+                    "lambda: Enskog 1/(2 sqrt2 n d chi(nu)) (axis)",
+                    &pts(&|s| s.kn_enskog.into()),
+                ))
+                .with(channel::curve_series(
                     "lambda: flight length",
                     &pts(&|s| s.kn_flight.into()),
                 ))
@@ -137,14 +146,16 @@ impl Channel for Tab21 {
             .verdict(claim.verdict())
             .figure(Figure::new(panels))
             .assume(format!(
-                "Kn axis of every chapter-2 stage: lambda(y) = {KN_AXIS:?} definition, sqrt(pi T(y)/2) x mean free time in the bin \
-                 (2D Maxwellian mean peculiar speed times the time between pair collisions; flights binned where they end). The \
-                 thesis does not define lambda(y). Reported beside it: the mean lab-frame displacement between successive pair \
-                 collisions (Flight; shorter, since flights at Kn >~ 0.1 include wall reflections), the lab-frame rms speed (drift \
-                 included) x free time (Lab), and the dilute-gas 1/(2 sqrt2 n d). The peculiar definition matches the thesis's \
-                 beta_w = 0 columns; no peculiar-speed definition can reach its beta_w = -0.95 column (up to ~5x the dilute value, \
-                 growing with the drift), which suggests the thesis's lambda included the mean flow (compare the Lab column). \
-                 Kn = <lambda(y)>_y/W is the unweighted mean over bins (2.7)."
+                "Kn axis of every chapter-2 stage (revised 2026-12-23 after review; from thesis lines 380-382): lambda(y) = {KN_AXIS:?}, \
+                 the local Enskog mean free path of hard disks 1/(2 sqrt2 n(y) d chi(nu(y))), chi = (1 - 7 nu/16)/(1 - nu)^2 (Henderson), \
+                 n(y) = 4 nu(y)/(pi d^2), fixed from kinetic theory (mean speed over the Enskog collision frequency), not from Table 2.1; \
+                 Kn = <lambda(y)>_y/W is the unweighted mean over bins (2.7), per batch, empty bins left out. The thesis does not define \
+                 lambda(y), so C2.1 is inconclusive with the ratios shown. Before this revision the axis was the peculiar definition \
+                 sqrt(pi T(y)/2) x mean free time, chosen after comparing definitions with Table 2.1 (commit a5e6600). Reported beside \
+                 it: peculiar; the mean lab-frame displacement between successive pair collisions (Flight; flights binned where they \
+                 end); the lab-frame rms speed (drift included) x free time (Lab); the dilute-gas 1/(2 sqrt2 n d) (Dilute). Features \
+                 of other stages are located on W/d and mapped through Table 2.1 where it has a column (rule 1); our Kn is shown \
+                 beside."
             ))
             .assume(format!(
                 "Runs at L/d = {} with N = round(N_500 L/500) so nu_av = 0.01 is kept (the thesis reports that Q curves do not depend on L); \

@@ -1,15 +1,22 @@
 //! Tables 4.1-4.3: the mean Knudsen number Kn = lambda_av / d_w of every run of the grid, at
 //! nu_av = 0.05, 0.1 and 0.4, beside the thesis's values (copied here). The thesis does not
-//! define lambda, so four definitions stand side by side (as Table 2.1's stage does):
+//! define lambda, so five definitions stand side by side (as Table 2.1's stage does):
 //!
+//! * `Enskog (local)`: the one estimator of chapters 2 and 4
+//!   ([`crate::analysis::mean_free_path`]): the Enskog lambda of each radial bin's nu(r),
+//!   averaged over the equal-width radial bins across the gap unweighted (a line average over
+//!   r, as (2.7) averages over y), over d_w;
 //! * `measured`: sqrt(pi T / 2) x the mean free time, T the particle-weighted mean of the local
 //!   T(r) and the free time N t / (2 N_col) over the sampling window;
 //! * `lab`: the lab-frame rms speed sqrt(2 E) x the same free time (the mean flow included);
 //! * `dilute`: the Boltzmann value 1 / (sqrt 2 n d) = pi d / (4 sqrt 2 nu_av);
-//! * `Enskog`: the dilute value over the contact value g(nu_av) (Henderson).
+//! * `Enskog (uniform)`: the dilute value over the contact value g(nu_av) (Henderson).
 //!
-//! Claim C4.1 (owned by `tab4_3`, judged on all three tables): our `measured` Kn within
-//! [`TOLERANCE`] of the thesis's for the e_n = 0.99 and 1 rows. The e_n = 0.6 rows (Table 4.1:
+//! Claim C4.1 (owned by `tab4_3`, reported on all three tables): our local-Enskog Kn over the
+//! thesis's for the e_n = 0.99 and 1 rows, each other definition's ratio beside it; inconclusive,
+//! since the thesis does not define lambda (revised 2026-12-23 after review; from thesis line
+//! 165: "The average Knudsen number is defined as Kn = lambda_av/d_w", lambda_av undefined).
+//! The e_n = 0.6 rows (Table 4.1:
 //! 1.5e-5 to 1.2e-4 at d_w = 75) lie orders below the dilute estimate and are reported beside
 //! ours, not judged; Table 4.2's 0.53 (e_n = 0.6, omega_i = 1, d_w = 10) is ten times its neighbours,
 //! likely a misprint.
@@ -20,16 +27,16 @@ use anyhow::{Context, Result};
 use serde::Serialize;
 
 use super::runs::{Case, TcCommon, ELASTIC, MILD, NARROW, WIDE};
-use super::{Couette, Ident, K_SIGMA};
-use crate::analysis::curve::matches;
+use super::{Couette, Ident};
 use crate::analysis::radial;
-use crate::analysis::{fmt_sig, Claim, ClaimSpec, Estimate, Keyed, RunSet, Test};
+use crate::analysis::{
+    fmt_sig, mean_free_path, Claim, ClaimSpec, Estimate, Keyed, Needs, Outcome, RunSet, Test,
+};
 use crate::pipeline::{Run, StageOutput};
 use crate::theory::eos::contact_g;
 
-/// Our Kn over the thesis's within this of 1 (the thesis prints two or three figures and does
-/// not define lambda; as Table 2.1's stage).
-const TOLERANCE: f64 = 0.25;
+/// Why C4.1 cannot be judged.
+const NO_LAMBDA: &str = "the thesis does not define lambda";
 
 /// One row of Tables 4.1-4.3 as printed: e_n, omega_i, Kn at d_w = 75 and at d_w = 10.
 #[derive(Clone, Copy, Debug, Serialize)]
@@ -160,6 +167,7 @@ struct OurKn {
     lab: f64,
     dilute: f64,
     enskog: f64,
+    enskog_local: f64,
     steady: bool,
 }
 
@@ -211,6 +219,10 @@ fn kn(c: &TcCommon, run: &Run, case: &Case, thesis: f64, thesis_omega: f64) -> R
         lab: (2.0 * e_mean).sqrt() * tau / d_w,
         dilute: dilute / d_w,
         enskog: dilute / contact_g(nu_av, 2) / d_w,
+        enskog_local: mean_free_path::enskog_kn(
+            &s.profiles.nu.iter().map(|m| m.mean).collect::<Vec<_>>(),
+            d_w,
+        ),
         steady: res.transient.plateau_reached,
     })
 }
@@ -235,12 +247,13 @@ fn text(rows: &[OurKn]) -> String {
     rows.iter()
         .map(|k| {
             format!(
-                "e_n = {}, omega_i = {} (thesis {}), d_w = {}: thesis {} | measured {} | lab {} | dilute {} | Enskog {}{}",
+                "e_n = {}, omega_i = {} (thesis {}), d_w = {}: thesis {} | Enskog (local) {} | measured {} | lab {} | dilute {} | Enskog (uniform) {}{}",
                 k.e_n,
                 k.omega,
                 k.thesis_omega,
                 k.d_w,
                 fmt_sig(k.thesis, 3),
+                fmt_sig(k.enskog_local, 3),
                 fmt_sig(k.measured, 3),
                 fmt_sig(k.lab, 3),
                 fmt_sig(k.dilute, 3),
@@ -274,7 +287,7 @@ impl Couette for Table {
         let mut out = StageOutput::new(&rows)?
             .assume(format!("{}: {}", self.ident.title, text(&rows)))
             .assume(
-                "Kn definitions (the thesis does not define lambda): measured = sqrt(pi T/2) x mean free time N t / (2 N_col) over the sampling window, T the particle-weighted mean of the local T(r); lab = sqrt(2E) x the same free time (mean flow included); dilute = pi d / (4 sqrt 2 nu_av); Enskog = dilute / g(nu_av) (Henderson). Table 4.2's e_n = 0.99 and 1 rows at omega_i = 0.01 are compared with our lowest omega_i.",
+                "Kn definitions (the thesis does not define lambda): Enskog (local) = the one estimator of chapters 2 and 4, <1/(2 sqrt2 n(r) d chi(nu(r)))>_r / d_w, chi = (1 - 7 nu/16)/(1 - nu)^2 (Henderson), n(r) = 4 nu(r)/(pi d^2), nu(r) on each ring's own area, the mean over the equal-width radial bins unweighted (a line average across the gap, as (2.7) averages over y; not area-weighted); measured = sqrt(pi T/2) x mean free time N t / (2 N_col) over the sampling window, T the particle-weighted mean of the local T(r); lab = sqrt(2E) x the same free time (mean flow included); dilute = pi d / (4 sqrt 2 nu_av); Enskog (uniform) = dilute / g(nu_av) (Henderson). Table 4.2's e_n = 0.99 and 1 rows at omega_i = 0.01 are compared with our lowest omega_i.",
             );
         if self.ident.owns {
             let mut pts = Vec::new();
@@ -288,22 +301,13 @@ impl Couette for Table {
                     .iter()
                     .filter(|k| k.e_n == c.e_n[MILD] || k.e_n == c.e_n[ELASTIC])
                 {
-                    let ratio = Estimate::new(k.measured / k.thesis, 0.0);
-                    let mut t = matches(
-                        "our measured Kn / the thesis's",
-                        ratio,
-                        1.0,
-                        TOLERANCE,
-                        K_SIGMA,
-                    );
+                    let ratio = Estimate::new(k.enskog_local / k.thesis, 0.0);
+                    let mut t = Test::new(Outcome::Inconclusive, "reported, not judged")
+                        .deciding("our Enskog (local) Kn / the thesis's", ratio)
+                        .threshold("none: the thesis does not define lambda")
+                        .needs(Needs::Other(NO_LAMBDA.to_string()));
                     if !k.steady {
-                        t = t.gated(&[format!(
-                            "nu_av = {}, e_n = {}, omega_i = {}, d_w = {}",
-                            c.nu_av(nu),
-                            k.e_n,
-                            k.omega,
-                            k.d_w
-                        )]);
+                        t.criterion.push_str(" (run not steady)");
                     }
                     pts.push((
                         format!(
@@ -313,15 +317,22 @@ impl Couette for Table {
                             k.thesis_omega,
                             k.d_w
                         ),
-                        Some(fmt_sig(k.thesis, 3)),
+                        Some(format!(
+                            "{} (our Kn / thesis: measured {}, lab {}, dilute {}, Enskog uniform {})",
+                            fmt_sig(k.thesis, 3),
+                            fmt_sig(k.measured / k.thesis, 3),
+                            fmt_sig(k.lab / k.thesis, 3),
+                            fmt_sig(k.dilute / k.thesis, 3),
+                            fmt_sig(k.enskog / k.thesis, 3)
+                        )),
                         t,
                     ));
                 }
             }
             let claim = Claim::new(&CLAIMS[0]).part(
-                "e_n = 0.99 and 1 rows of Tables 4.1-4.3: our measured Kn as the thesis's",
+                "e_n = 0.99 and 1 rows of Tables 4.1-4.3: our Kn beside the thesis's",
                 Test::every(
-                    format!("at every e_n >= 0.99 row, our measured Kn over the thesis's within {TOLERANCE} of 1 (a ratio of two exact numbers: decided without error); the e_n = 0.6 rows are reported, not judged"),
+                    format!("revised 2026-12-23 after review; from thesis line 165 (Kn = lambda_av/d_w, lambda_av not defined): at every e_n >= 0.99 row, our Enskog (local) Kn over the thesis's is reported beside the other definitions' ratios and not judged: inconclusive, {NO_LAMBDA}. Before, the measured Kn (sqrt(pi T/2) x free time) was matched within 25 %; the e_n = 0.6 rows are reported, not judged"),
                     pts,
                 ),
             );
