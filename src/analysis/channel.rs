@@ -595,6 +595,17 @@ pub fn kn_sweep_curve<'a, R: AsRef<ChannelStats> + 'a, E: Into<Estimate>>(
         .first()
         .map(|r| r.as_ref())
         .and_then(|s| ThesisAxis::table_2_1(s.beta_w, s.e_n));
+    kn_sweep_curve_on(name, axis.as_ref(), runs, f)
+}
+
+/// [`kn_sweep_curve`] on a given map from W/d to the thesis's Kn (a Table 2.1 column chosen by
+/// the stage, e.g. for a beta_w the table has no column for), or on our Kn when `axis` is None.
+pub fn kn_sweep_curve_on<'a, R: AsRef<ChannelStats> + 'a, E: Into<Estimate>>(
+    name: &str,
+    axis: Option<&ThesisAxis>,
+    runs: impl IntoIterator<Item = &'a R>,
+    f: impl Fn(&R) -> E,
+) -> Curve {
     let x_name = if axis.is_some() {
         "Kn (Table 2.1)"
     } else {
@@ -604,7 +615,7 @@ pub fn kn_sweep_curve<'a, R: AsRef<ChannelStats> + 'a, E: Into<Estimate>>(
     for r in runs {
         let s = r.as_ref();
         let ours = s.kn().value;
-        let (x, ours) = match &axis {
+        let (x, ours) = match axis {
             Some(a) => (a.at(s.width).unwrap_or(f64::NAN), Some(ours)),
             None => (ours, None),
         };

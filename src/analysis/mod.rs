@@ -13,6 +13,7 @@ pub mod cylinder;
 pub mod key;
 pub mod mean_free_path;
 pub mod radial;
+pub mod readings;
 pub mod relaxation;
 pub mod spectrum;
 pub mod temperature;

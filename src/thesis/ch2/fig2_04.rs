@@ -92,6 +92,7 @@ impl Channel for Fig2_04 {
             .verdict(claim.verdict())
             .figure(Figure::new(panels))
             .assume("Metrics: each run's relaxation, the collisions per particle after which every one of 100 block means of E(t) stays within 5 % of E_inf, the mean of the last 15 % of the record (wide channels overshoot their plateau before settling). It is what sets each width's transient.")
+            .assume("Initial state: the particles start from a Maxwellian at temperature T_0 = max(gW, 1) (d = m = 1; the channel scene's initial velocities), so E(0) = T_0 / (gW) in the scaled units of E(t); the thesis does not give its initial temperature.")
             .assume("E(t) = sum (c_x^2 + c_y^2)/(2N) in the lab frame (2.15), scaled by gW. Each run is judged on its own: the engine's plateau detector (two halves of the last half of E(t) agree) gates it, and its mean E over 300-600 collisions per particle must match its sampling-window mean (errors from 5 block means of each window). Every run must hold (an intersection of tests), so no family correction applies (rule 5)."))
     }
 }

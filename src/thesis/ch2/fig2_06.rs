@@ -13,6 +13,10 @@ use crate::analysis::{key, round_sig, Claim, ClaimSpec, Curve, Estimate, Keyed, 
 use crate::pipeline::StageOutput;
 use crate::plot::{Figure, Panel};
 
+/// "U_slip increases with increasing Kn, reaches a maximum at Kn ~ 2" (line 490): the growth
+/// is judged over the Table 2.1 points up to the first at or beyond this Kn.
+const SLIP_PEAK_KN: f64 = 2.0;
+
 /// The `fig2_06` stage.
 pub struct Fig2_06;
 
@@ -61,7 +65,25 @@ impl Channel for Fig2_06 {
         let u0_rough = sweep_curve(r, &at(p.rough_beta_w), "U_0 (rough)", |s| s.u0);
         let ours = |c: &Curve| c.clone().on_our_axis("Kn (ours)");
         let larger = ours(&smooth).above(&ours(&rough), K_SIGMA);
-        let grows = smooth.monotonic(Increasing, K_SIGMA);
+        let last = smooth
+            .pts
+            .iter()
+            .map(|p| p.x)
+            .filter(|&x| x >= SLIP_PEAK_KN)
+            .fold(f64::INFINITY, f64::min);
+        let up_to = if last.is_finite() {
+            last * (1.0 + 1e-9)
+        } else {
+            f64::INFINITY
+        };
+        let mut grows = smooth
+            .between(f64::NEG_INFINITY, up_to)
+            .monotonic(Increasing, K_SIGMA);
+        grows.criterion = format!(
+            "revised 2026-12-23 after review; from thesis line 490 (U_slip grows up to its maximum at Kn ~ {SLIP_PEAK_KN}, then falls): judged over the Table 2.1 points up to the first at or beyond Kn = {SLIP_PEAK_KN} (here Kn <= {}). {}",
+            crate::analysis::fmt_sig(last, 3),
+            grows.criterion
+        );
         let falls = u0_rough.monotonic(Decreasing, K_SIGMA);
         let claim = Claim::new(&CLAIMS[0])
             .part("U_slip smooth above rough at the same Kn", larger)

@@ -101,6 +101,7 @@ impl Channel for Fig2_09 {
                 "Grid beta_w {:?} x e_n {:?}, widths {} at L/d = {}. Delta Q (2.17) is the rise of Q(Kn) out of its (local) Knudsen minimum, estimated on the sampled curve as the largest rise, max over Kn_i < Kn_j of Q_j - Q_i: a lower bound where the minimum or maximum lies outside the sampled Kn, and biased upward by noise (it picks extremes), so Delta Q > 0 is decided by the most significant rising pair and Delta Q = 0 by every step falling.",
                 p.beta_w, p.e_n, c.widths_note(), c.length
             ))
-            .assume(format!("Cells on the thesis's approximate boundaries (beta_w = {BETA_EDGE} or e_n = {E_N_EDGE}) are plotted but not judged.")))
+            .assume(format!("Cells on the thesis's approximate boundaries (beta_w = {BETA_EDGE} or e_n = {E_N_EDGE}) are plotted but not judged."))
+            .assume(format!("The e_n = 0.99 cells lie 0.001 above the thesis's ~{E_N_EDGE} (line 499), closer than the '~' can resolve; they are judged on the side the thesis's own number puts them (e_n > {E_N_EDGE}: Delta Q > 0 expected), the thesis's value taken as printed. Line 499 itself describes Q(Kn) at e_n = 0.99, beta_w = -0.9 as falling, a plateau at Kn = O(1), then falling again, i.e. a marginal Delta Q, so a refutation in those cells says the boundary lies above 0.99 rather than that there is none.")))
     }
 }

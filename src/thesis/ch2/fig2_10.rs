@@ -9,7 +9,8 @@ use super::channel::Dir::{Decreasing, Increasing};
 use super::channel::{curve_series, profile_series, ChannelCommon, ChannelStats, Set};
 use super::{sweep_curve, ChRun, Channel, K_SIGMA};
 use crate::analysis::curve::{matches, sign};
-use crate::analysis::{key, Claim, ClaimSpec, Estimate, Keyed, RunSet};
+use crate::analysis::readings::judged_under;
+use crate::analysis::{key, Claim, ClaimSpec, Estimate, Keyed, RunSet, Test};
 use crate::observe::stats::MeanErr;
 use crate::pipeline::StageOutput;
 use crate::plot::{Figure, Panel};
@@ -21,6 +22,11 @@ const FLAT: [f64; 2] = [0.99, 1.0];
 /// |Delta nu| below which a density profile counts as "nearly flat" (the thesis judges by eye).
 const FLAT_TOLERANCE: f64 = 0.1;
 const DELTA_NU: &str = "Delta nu = nu(0)/nu_av - 1 (2.19)";
+
+/// The narrowest width of C2.9's second reading of "U_slip increases with increasing Kn"
+/// (line 506, no range given): up to the Kn of W/d = 62.83, where the beta_w = -0.95 U_slip
+/// peaks (line 490), since line 480 calls -0.9's Q(Kn) similar to -0.95's.
+const RISE_WIDTH: f64 = 62.83;
 
 /// The `fig2_10` stage.
 pub struct Fig2_10;
@@ -73,7 +79,37 @@ impl Channel for Fig2_10 {
         let us = |e| sweep(e, "U_slip", |s| s.u_slip);
         let u0 = |e| sweep(e, "U_0", |s| s.u0);
         let k = K_SIGMA;
-        let rises = us(ELASTIC).monotonic(Increasing, k);
+        let rises_to = {
+            let at = key!(panel = "a", e_n = ELASTIC);
+            let runs = r
+                .select(&at)
+                .iter()
+                .map(|(_, x)| &x.s)
+                .filter(|s| s.width >= RISE_WIDTH - 0.01)
+                .collect::<Vec<_>>();
+            super::channel::kn_sweep_curve(
+                &format!("U_slip (e_n = {ELASTIC}) at W/d >= {RISE_WIDTH}"),
+                runs,
+                |s| s.u_slip,
+            )
+        };
+        let rises = judged_under(vec![
+            (
+                "A (over the full sweep)".to_string(),
+                us(ELASTIC).monotonic(Increasing, k),
+            ),
+            (
+                format!("B (up to the Kn of W/d = {RISE_WIDTH})"),
+                rises_to.monotonic(Increasing, k),
+            ),
+        ]);
+        let rises = Test {
+            criterion: format!(
+                "revised 2026-12-23 after review; from thesis lines 480, 490 and 506 (no range given for the rise; -0.95's U_slip peaks at Kn ~ 2): {}",
+                rises.criterion
+            ),
+            ..rises
+        };
         let falls = us(INELASTIC).monotonic(Decreasing, k);
         let slip = us(INELASTIC).above(&us(ELASTIC), k);
         let centre = u0(INELASTIC).above(&u0(ELASTIC), k);

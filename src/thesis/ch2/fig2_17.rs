@@ -6,10 +6,13 @@
 
 use anyhow::Result;
 
-use super::channel::{en_curve, steady_state_note, ChannelCommon, Dir, SweepBlock};
+use super::channel::{
+    en_curve, needs_seeds, steady_state_note, without_seeded, ChannelCommon, Dir, SweepBlock,
+    SEEDED_E_N,
+};
 use super::{ChRun, Channel, K_SIGMA};
 use crate::analysis::temperature::{shape_assumption, tij_santos_assumption, Shaped};
-use crate::analysis::{Claim, ClaimSpec, Keyed, RunSet};
+use crate::analysis::{key, Claim, ClaimSpec, Keyed, RunSet};
 use crate::pipeline::StageOutput;
 use crate::plot::curves::curve_series;
 use crate::plot::{Figure, Panel, Series, Style};
@@ -43,15 +46,17 @@ impl Channel for Fig2_17 {
         let sh = shaped.keyed();
         let dt = en_curve("Delta T", sh.all(), |x| x.sh.delta_t);
         let t0 = en_curve("T_0", sh.all(), |x| x.sh.t0);
-        let claim = Claim::new(&CLAIMS[0])
-            .part(
-                "Delta T rises as e_n falls",
-                dt.monotonic(Dir::Decreasing, K_SIGMA),
+        let seeded = &r.one(&key!(e_n = SEEDED_E_N))?.s;
+        let judged = |c: &crate::analysis::Curve, dir: Dir| {
+            needs_seeds(
+                c.monotonic(dir, K_SIGMA),
+                Some(without_seeded(c).monotonic(dir, K_SIGMA)),
+                seeded,
             )
-            .part(
-                "T_0 falls as e_n falls",
-                t0.monotonic(Dir::Increasing, K_SIGMA),
-            );
+        };
+        let claim = Claim::new(&CLAIMS[0])
+            .part("Delta T rises as e_n falls", judged(&dt, Dir::Decreasing))
+            .part("T_0 falls as e_n falls", judged(&t0, Dir::Increasing));
 
         let mut pa = Panel::new("(a) temperature profiles", "y / W", "T(y) / T_0");
         for x in sh.all() {

@@ -6,7 +6,10 @@
 use anyhow::{bail, Result};
 use serde::Deserialize;
 
-use super::channel::{en_curve, steady_state_note, unsteady, ChannelCommon, Sweep, Turn};
+use super::channel::{
+    en_curve, needs_seeds, steady_state_note, unsteady, without_seeded, ChannelCommon, Sweep, Turn,
+    SEEDED_E_N,
+};
 use super::{ChRun, Channel, K_SIGMA};
 use crate::analysis::curve::{matches, out_of_range};
 use crate::analysis::temperature::{shape_assumption, tij_santos_assumption, Quantity, Shaped};
@@ -93,15 +96,25 @@ impl Channel for Fig2_18 {
         };
         let theory = |e: f64| ratio_on_maxwell_lambda(e, 2);
         let ratio = en_curve("Delta T/Fr_0^2", rows.iter().copied(), |x| x.sh.delta_t_fr0);
+        let seeded = rows.iter().find(|x| (x.s.e_n - SEEDED_E_N).abs() < 1e-9);
+        let judged = |with: Test, without: Test| match seeded {
+            Some(x) => needs_seeds(with, Some(without), &x.s),
+            None => with,
+        };
+        let departs = |c: &crate::analysis::Curve| {
+            c.departs_from("Tij & Santos (d = 2)", theory, THEORY_BAND, K_SIGMA)
+        };
+        let peak =
+            |c: &crate::analysis::Curve| c.extremum_near(Turn::Max, 0.7, KN0_MAX_FACTOR, K_SIGMA);
         let claim = Claim::new(&CLAIMS[0])
             .part(
                 "simulation disagrees with theory",
-                ratio.departs_from("Tij & Santos (d = 2)", theory, THEORY_BAND, K_SIGMA),
+                judged(departs(&ratio), departs(&without_seeded(&ratio))),
             )
             .part("Kn_0 ~ 0.05 near e_n = 1", near_one)
             .part(
                 "Kn_0 maximum near e_n = 0.7, then falls",
-                kn0.extremum_near(Turn::Max, 0.7, KN0_MAX_FACTOR, K_SIGMA),
+                judged(peak(&kn0), peak(&without_seeded(&kn0))),
             );
 
         let quantities: [(&str, &str, Quantity); 3] = [

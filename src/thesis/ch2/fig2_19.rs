@@ -10,7 +10,9 @@
 
 use anyhow::{Context, Result};
 
-use super::channel::{profile_series, steady_state_note, unsteady, ChannelCommon, SweepBlock};
+use super::channel::{
+    needs_seeds, profile_series, steady_state_note, unsteady, ChannelCommon, SweepBlock,
+};
 use super::sweep::relative;
 use super::{ChRun, Channel, K_SIGMA};
 use crate::analysis::curve::{among_top, sign};
@@ -56,7 +58,12 @@ impl Channel for Fig2_19 {
         let (p9, p2) = (sp(plug)?, sp(slug)?);
         let top = |s: &Spectrum, e: f64, m: (usize, usize), rank: usize, x: &ChRun| {
             let what = format!("P{m:?} at e_n = {e}");
-            among_top(&what, s.at(m.0, m.1), &s.others(m), rank, K_SIGMA).gated(&unsteady([&x.s]))
+            let t = among_top(&what, s.at(m.0, m.1), &s.others(m), rank, K_SIGMA);
+            if std::ptr::eq(x, slug) {
+                needs_seeds(t, None, &x.s)
+            } else {
+                t.gated(&unsteady([&x.s]))
+            }
         };
         let mut claim = Claim::new(&CLAIMS[0])
             .part(
@@ -81,7 +88,11 @@ impl Channel for Fig2_19 {
                 )
                 .part(
                     format!("{m:?} grows from e_n = 0.9 to 0.2"),
-                    sign(&what, grown, true, K_SIGMA).gated(&unsteady([&plug.s, &slug.s])),
+                    needs_seeds(
+                        sign(&what, grown, true, K_SIGMA).gated(&unsteady([&plug.s])),
+                        None,
+                        &slug.s,
+                    ),
                 );
         }
 
