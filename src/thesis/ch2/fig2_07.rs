@@ -10,8 +10,10 @@ use super::channel::{
     Turn,
 };
 use super::{ChRun, Channel, K_SIGMA};
-use crate::analysis::curve::matches;
-use crate::analysis::{fmt_sig, key, Claim, ClaimSpec, Curve, Estimate, Keyed, RunSet};
+use crate::analysis::curve::k_family;
+use crate::analysis::{
+    fmt_sig, key, Claim, ClaimSpec, Curve, Estimate, Keyed, Outcome, Row, RunSet, Test,
+};
 use crate::observe::stats::MeanErr;
 use crate::pipeline::{estimated_collisions, estimated_cpu_seconds, StageOutput};
 use crate::plot::curves::curve_series;
@@ -20,8 +22,6 @@ use crate::plot::{Figure, Panel};
 /// An extremum is "near" the thesis's Kn within this factor (the Table 2.1 Kn grid steps by a
 /// factor 2-5).
 const NEAR: f64 = 3.0;
-/// Relative agreement of Q at two channel lengths for "shape independent of L".
-const L_TOLERANCE: f64 = 0.1;
 /// The roughness whose extrema the thesis locates.
 const SMOOTH: f64 = -0.95;
 /// Table 2.1's widest channel, the one point below the thesis's Kn ~ 0.01 minimum.
@@ -116,27 +116,34 @@ impl Channel for Fig2_07 {
             );
         }
         if let [l1, l2, ..] = p.elastic_lengths[..] {
+            let mut pairs = Vec::new();
             for (w, _) in c.table_pairs()? {
                 let at = |l: f64| r.one(&key!(beta_w = p.elastic_beta_w, e_n = 1.0, W = w, L = l));
-                let (a, b) = (at(l1)?, at(l2)?);
-                let d = Estimate::from(a.s.q).minus(b.s.q.into());
-                let test = matches(
-                    &format!("Q(L/d = {l1}) - Q(L/d = {l2})"),
-                    d,
-                    0.0,
-                    L_TOLERANCE * a.s.q.mean.abs(),
-                    K_SIGMA,
-                );
-                let unsteady: Vec<String> = [a, b]
-                    .iter()
-                    .filter(|x| !x.s.plateau_reached)
-                    .map(|x| x.s.label())
-                    .collect();
-                c25 = c25.part(
-                    format!("Q independent of L at W/d = {w}"),
-                    test.gated(&unsteady),
-                );
+                pairs.push((w, at(l1)?, at(l2)?));
             }
+            pairs.sort_by(|a, b| b.0.total_cmp(&a.0));
+            let steps: Vec<(String, Estimate, Estimate, Vec<String>)> = pairs
+                .windows(2)
+                .map(|x| {
+                    let step =
+                        |a: &ChRun<'_>, b: &ChRun<'_>| Estimate::from(b.s.q).minus(a.s.q.into());
+                    let unsteady = [x[0].1, x[0].2, x[1].1, x[1].2]
+                        .iter()
+                        .filter(|r| !r.s.plateau_reached)
+                        .map(|r| r.s.label())
+                        .collect();
+                    (
+                        format!("W/d = {} to {}", x[0].0, x[1].0),
+                        step(x[0].1, x[1].1),
+                        step(x[0].2, x[1].2),
+                        unsteady,
+                    )
+                })
+                .collect();
+            c25 = c25.part(
+                format!("Q(Kn) has the same shape at L/d = {l1} and {l2}"),
+                same_shape(&steps, (l1, l2), K_SIGMA),
+            );
         }
         let us = curve(r, SMOOTH, p.e_n, "U_slip", |s| s.u_slip);
         let u0 = curve(r, SMOOTH, p.e_n, "U_0", |s| s.u0);
@@ -228,4 +235,101 @@ fn curve(
             .map(|(_, x)| &x.s),
         f,
     )
+}
+
+/// "The overall shape of Q-curves does not depend on the length" (line 480), judged as the
+/// shape itself, since the thesis gives no number (revised 2026-12-23 after review; from thesis
+/// line 480; before, Q at each width within a 10 % band at the two lengths): each step of Q
+/// between neighbouring widths has the same sign at both lengths. Per step the agreement is
+/// sign(d_1 d_2) min(|d_1|/sigma_1, |d_2|/sigma_2): the step holds when it exceeds k (both
+/// resolved, same sign), fails when below -k_m (both resolved beyond k_m = Bonferroni over the m
+/// steps, opposite signs, rule 5), and is otherwise unresolved. The part holds when every step
+/// holds or is flat at both lengths (neither resolved), fails when any step fails, and is
+/// otherwise inconclusive. Steps using an unsteady run are gated.
+fn same_shape(steps: &[(String, Estimate, Estimate, Vec<String>)], l: (f64, f64), k: f64) -> Test {
+    let km = k_family(k, steps.len());
+    let z = |e: Estimate| e.value / e.stderr;
+    let mut rows = Vec::new();
+    let mut worst: Option<(f64, String)> = None;
+    let mut unsteady = Vec::new();
+    for (at, a, b) in steps.iter().map(|(at, a, b, u)| {
+        unsteady.extend(u.iter().cloned());
+        (at, a, b)
+    }) {
+        let (za, zb) = (z(*a), z(*b));
+        let agree = (za * zb).signum() * za.abs().min(zb.abs());
+        let flat = za.abs() < k && zb.abs() < k;
+        let outcome = if agree > k || flat {
+            Outcome::Reproduced
+        } else if agree < -km {
+            Outcome::NotReproduced
+        } else {
+            Outcome::Inconclusive
+        };
+        if worst.as_ref().is_none_or(|(w, _)| agree < *w) && !flat {
+            worst = Some((agree, at.clone()));
+        }
+        rows.push(Row {
+            at: format!("{at}: step {a} at L/d = {}, {b} at L/d = {}", l.0, l.1),
+            value: Estimate::new(agree, 0.0),
+            thesis: None,
+            outcome,
+        });
+    }
+    let outcome = Outcome::all_of(rows.iter().map(|r| r.outcome));
+    let criterion = format!(
+        "revised 2026-12-23 after review; from thesis line 480 ('the overall shape of Q-curves does not depend on the length'): each step of Q between neighbouring widths has the same sign at L/d = {} and {}; per step the agreement sign(d_1 d_2) min(|z_1|, |z_2|) must exceed {k} (or both steps be below {k} sigma: flat at both), and refutes below -{} (Bonferroni over {} steps).",
+        l.0,
+        l.1,
+        fmt_sig(km, 3),
+        steps.len()
+    );
+    let mut test = Test::new(outcome, criterion).rows(rows);
+    if let Some((v, at)) = worst {
+        test = test
+            .deciding(
+                format!("least agreeing step ({at}), in sigma"),
+                Estimate::new(v, 0.0),
+            )
+            .threshold(format!("above {k}; refuted below -{}", fmt_sig(km, 3)));
+    }
+    if outcome == Outcome::Inconclusive {
+        test = test.needs(crate::analysis::Needs::Other(
+            "steps resolved at one length only: longer runs at both lengths".to_string(),
+        ));
+    }
+    test.gated(&unsteady)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn step(v: f64) -> Estimate {
+        Estimate::new(v, 1.0)
+    }
+
+    /// The same-shape test can hold (same signs, or flat at both), fail (opposite resolved
+    /// signs beyond the Bonferroni threshold) and stay open (resolved at one length only).
+    #[test]
+    fn same_shape_holds_fails_and_stays_open() {
+        let s = |a: f64, b: f64| (String::from("w"), step(a), step(b), vec![]);
+        let l = (100.0, 200.0);
+        assert_eq!(
+            same_shape(&[s(5.0, 4.0), s(-3.0, -6.0)], l, 2.0).outcome,
+            Outcome::Reproduced
+        );
+        assert_eq!(
+            same_shape(&[s(0.5, -0.3), s(5.0, 4.0)], l, 2.0).outcome,
+            Outcome::Reproduced
+        );
+        assert_eq!(
+            same_shape(&[s(5.0, -4.0), s(5.0, 4.0)], l, 2.0).outcome,
+            Outcome::NotReproduced
+        );
+        assert_eq!(
+            same_shape(&[s(5.0, 0.5), s(5.0, 4.0)], l, 2.0).outcome,
+            Outcome::Inconclusive
+        );
+    }
 }

@@ -4,7 +4,7 @@
 
 use anyhow::Result;
 
-use super::channel::{profile_series, ChannelCommon};
+use super::channel::{explained, profile_series, ChannelCommon};
 use super::sweep::relative;
 use super::{sweep_curve, ChRun, Channel, ENSweeps, K_SIGMA};
 use crate::analysis::{key, Claim, ClaimSpec, Keyed, RunSet};
@@ -59,17 +59,27 @@ impl Channel for Fig2_12 {
         let claim = Claim::new(&CLAIMS[0])
             .part(
                 format!("Delta nu changes sign near Kn {KN_SPLIT} at e_n = {ELASTIC}"),
-                elastic.sign_change_near(KN_SPLIT, NEAR, K_SIGMA),
+                explained(elastic.sign_change_near(KN_SPLIT, NEAR, K_SIGMA), K_SIGMA),
             )
             .part(
                 format!("Delta nu > 0 for Kn < {KN_SPLIT} at e_n = {DISSIPATIVE}"),
-                dissipative
-                    .between(f64::NEG_INFINITY, KN_SPLIT)
-                    .signed(true, K_SIGMA),
+                explained(
+                    dissipative
+                        .between(f64::NEG_INFINITY, KN_SPLIT)
+                        .signed(true, K_SIGMA),
+                    K_SIGMA,
+                ),
             )
             .part(
                 format!("e_n = {DISSIPATIVE} and {ELASTIC} coincide for Kn >= {KN_SPLIT}"),
-                dissipative.coincides(&elastic.between(KN_SPLIT, f64::INFINITY), COINCIDE, K_SIGMA),
+                explained(
+                    dissipative.coincides(
+                        &elastic.between(KN_SPLIT, f64::INFINITY),
+                        COINCIDE,
+                        K_SIGMA,
+                    ),
+                    K_SIGMA,
+                ),
             );
         let mut panel_a = Panel::new(
             format!("(a) nu(y) / nu_av, e_n = {ELASTIC}"),

@@ -4,7 +4,7 @@
 
 use anyhow::Result;
 
-use super::channel::{kn_sweep_curve, steady_state_note, ChannelCommon, Dir};
+use super::channel::{explained, kn_sweep_curve, steady_state_note, ChannelCommon, Dir};
 use super::{ChRun, Channel, ENSweeps, K_SIGMA};
 use crate::analysis::temperature::{shape_assumption, Quantity, Shaped};
 use crate::analysis::{key, Claim, ClaimSpec, Curve, Keyed, RunSet};
@@ -70,24 +70,27 @@ impl Channel for Fig2_15 {
         let claim = Claim::new(&CLAIMS[0])
             .part(
                 "e_n = 1 turns bimodal at Kn_c ~ 0.01",
-                curve(1.0, "T''(0)", t2).directed_sign_change_near(
-                    Dir::Increasing,
-                    0.01,
-                    KN_C_FACTOR,
+                explained(
+                    curve(1.0, "T''(0)", t2).directed_sign_change_near(
+                        Dir::Increasing,
+                        0.01,
+                        KN_C_FACTOR,
+                        K_SIGMA,
+                    ),
                     K_SIGMA,
                 ),
             )
             .part(
                 "bimodal at every Kn for e_n <= 0.9995",
-                dissipative.of_sign(true, K_SIGMA),
+                explained(dissipative.of_sign(true, K_SIGMA), K_SIGMA),
             )
             .part(
                 "Delta T of e_n = 0.99 and 1 meet at Kn ~ O(1)",
-                meet("Delta T", dt),
+                explained(meet("Delta T", dt), K_SIGMA),
             )
             .part(
                 "T''(0) of e_n = 0.99 and 1 meet at Kn ~ O(1)",
-                meet("T''(0)", t2),
+                explained(meet("T''(0)", t2), K_SIGMA),
             );
 
         let mut pa = Panel::new("(a) excess temperature (2.21)", "Kn (ours)", "Delta T").log_x();

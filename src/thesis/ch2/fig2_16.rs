@@ -23,10 +23,16 @@ const ELASTIC_PLOT_GAP: f64 = 1e-5;
 /// The `fig2_16` stage.
 pub struct Fig2_16;
 
-static CLAIMS: [ClaimSpec; 1] = [ClaimSpec {
-    id: "C2.16",
-    statement: "the unimodal region is small (boundary Kn_c ~ 0.007 at e_n = 0.9997); a second boundary where d T''(0)/dKn saturates",
-}];
+static CLAIMS: [ClaimSpec; 2] = [
+    ClaimSpec {
+        id: "C2.16",
+        statement: "the unimodal region is small (boundary Kn_c ~ 0.007 at e_n = 0.9997); a second boundary where d T''(0)/dKn saturates",
+    },
+    ClaimSpec {
+        id: "D2.16",
+        statement: "diagnostic, not counted: where T''(0) saturates along Kn at each e_n < 1 (the thesis's second boundary Kn_s, for which it gives no location, so no outcome can refute it)",
+    },
+];
 
 impl Channel for Fig2_16 {
     type Own = ENSweeps;
@@ -50,7 +56,8 @@ impl Channel for Fig2_16 {
         let t2 = |e: f64| kn_sweep_curve("T''(0)", sh.select(&key!(e_n = e)).all(), |x| x.sh.t2);
         let mut beyond = t2(0.9997);
         beyond.pts.retain(|q| q.x > 0.007 * KN_C_FACTOR);
-        let mut claim = Claim::new(&CLAIMS[0])
+        let mut saturation = Claim::new(&CLAIMS[1]);
+        let claim = Claim::new(&CLAIMS[0])
             .part(
                 "Kn_c ~ 0.007 at e_n = 0.9997",
                 t2(0.9997).directed_sign_change_near(Dir::Increasing, 0.007, KN_C_FACTOR, K_SIGMA),
@@ -78,7 +85,7 @@ impl Channel for Fig2_16 {
                     .filter(|_| test.outcome == Outcome::Reproduced)
                     .map(|v| v.value);
                 kn_s.inspect(|&x| kn_s_line.push((x, gap)));
-                claim = claim.part(format!("T''(0) saturates at e_n = {e}"), test);
+                saturation = saturation.part(format!("T''(0) saturates at e_n = {e}"), test);
             }
             for q in curve.sorted() {
                 let region = match q.y.sign_test(true, SHAPE_K) {
@@ -104,12 +111,14 @@ impl Channel for Fig2_16 {
         let stats: Vec<_> = r.all().into_iter().map(|x| &x.s).collect();
         Ok(StageOutput::new(&())?
             .verdict(claim.verdict())
+            .verdict(saturation.verdict())
             .figure(Figure::new(vec![panel]))
             .assume(shape_assumption())
             .assume(format!(
                 "Grid: e_n = {:?} on the Table 2.1 widths {} (L/d = {}). Table 2.1's smallest beta_w = 0 Kn is 0.0085, above \
                  the thesis's Kn_c ~ 0.007 at e_n = 0.9997, so no profile samples both sides of it. Kn_s never refutes: the thesis \
-                 gives no location for it, and a saturation beyond the sweep cannot be seen. e_n = 1 is drawn at 1 - e_n = \
+                 gives no location for it, and a saturation beyond the sweep cannot be seen; so its parts are the diagnostic \
+                 D2.16, reported and not counted (revised 2026-12-23 after review; from thesis line 584, rule 11). e_n = 1 is drawn at 1 - e_n = \
                  {ELASTIC_PLOT_GAP}; its bimodal points count as rarefaction-driven (no dissipation); bimodal points of a curve \
                  without a resolved Kn_s count as dissipation-driven.",
                 p.e_n, c.widths_note(), c.length
