@@ -76,6 +76,50 @@ pub fn without_seeded(c: &Curve) -> Curve {
     }
 }
 
+/// Rule 9 and rule 7 for a part a curve test left without a headline number or without what
+/// would decide it (revised 2026-12-23 after review): an inconclusive part with no deciding
+/// number takes its most resolved row as the headline; one with no known cost states why, with
+/// the factor its run length would need if the most resolved row kept its value
+/// ((k / z)^2, z = |value| / s.e.), or that no row can tell.
+pub fn explained(mut test: Test, k: f64) -> Test {
+    if test.outcome != Outcome::Inconclusive {
+        return test;
+    }
+    let best = test
+        .rows
+        .iter()
+        .filter(|r| r.value.value.is_finite() && r.value.stderr > 0.0)
+        .max_by(|a, b| {
+            let z = |r: &crate::analysis::Row| (r.value.value / r.value.stderr).abs();
+            z(a).total_cmp(&z(b))
+        })
+        .cloned();
+    if test.value.is_none() {
+        if let Some(r) = &best {
+            test.quantity = format!("most resolved point, {}", r.at);
+            test.value = Some(r.value);
+            if test.threshold.is_none() {
+                test.threshold = Some(format!("resolved beyond {k} sigma on each side"));
+            }
+        }
+    }
+    if test.needs.is_none() {
+        test.needs = Some(Needs::Other(match &best {
+            Some(r) => {
+                let z = (r.value.value / r.value.stderr).abs();
+                format!(
+                    "cost unknown: no point is resolved; the most resolved ({}) is at {} sigma, and would reach {k} sigma at about {} times this run length if its value held (none if it is zero)",
+                    r.at,
+                    crate::analysis::fmt_sig(z, 2),
+                    crate::analysis::fmt_sig((k / z.max(1e-9)).powi(2), 2)
+                )
+            }
+            None => "cost unknown: no point with an error to scale".to_string(),
+        }));
+    }
+    test
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -152,48 +196,4 @@ mod tests {
             "one unsteady run refutes nothing"
         );
     }
-}
-
-/// Rule 9 and rule 7 for a part a curve test left without a headline number or without what
-/// would decide it (revised 2026-12-23 after review): an inconclusive part with no deciding
-/// number takes its most resolved row as the headline; one with no known cost states why, with
-/// the factor its run length would need if the most resolved row kept its value
-/// ((k / z)^2, z = |value| / s.e.), or that no row can tell.
-pub fn explained(mut test: Test, k: f64) -> Test {
-    if test.outcome != Outcome::Inconclusive {
-        return test;
-    }
-    let best = test
-        .rows
-        .iter()
-        .filter(|r| r.value.value.is_finite() && r.value.stderr > 0.0)
-        .max_by(|a, b| {
-            let z = |r: &crate::analysis::Row| (r.value.value / r.value.stderr).abs();
-            z(a).total_cmp(&z(b))
-        })
-        .cloned();
-    if test.value.is_none() {
-        if let Some(r) = &best {
-            test.quantity = format!("most resolved point, {}", r.at);
-            test.value = Some(r.value);
-            if test.threshold.is_none() {
-                test.threshold = Some(format!("resolved beyond {k} sigma on each side"));
-            }
-        }
-    }
-    if test.needs.is_none() {
-        test.needs = Some(Needs::Other(match &best {
-            Some(r) => {
-                let z = (r.value.value / r.value.stderr).abs();
-                format!(
-                    "cost unknown: no point is resolved; the most resolved ({}) is at {} sigma, and would reach {k} sigma at about {} times this run length if its value held (none if it is zero)",
-                    r.at,
-                    crate::analysis::fmt_sig(z, 2),
-                    crate::analysis::fmt_sig((k / z.max(1e-9)).powi(2), 2)
-                )
-            }
-            None => "cost unknown: no point with an error to scale".to_string(),
-        }));
-    }
-    test
 }

@@ -98,7 +98,7 @@ impl Channel for Fig2_18 {
         let ratio = en_curve("Delta T/Fr_0^2", rows.iter().copied(), |x| x.sh.delta_t_fr0);
         let seeded = rows.iter().find(|x| (x.s.e_n - SEEDED_E_N).abs() < 1e-9);
         let judged = |with: Test, without: Test| match seeded {
-            Some(x) => needs_seeds(with, Some(without), &x.s),
+            Some(x) => needs_seeds(with, Some(without), x.s),
             None => with,
         };
         let departs = |c: &crate::analysis::Curve| {

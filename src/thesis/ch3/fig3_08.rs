@@ -15,11 +15,21 @@ use super::states::{
 };
 use super::{Annulus, K_SIGMA};
 use crate::analysis::clusters::{over_frames, ClusterMeasures, CONTACT, MIN_CLUSTER};
-use crate::analysis::{key, Claim, ClaimSpec, Estimate, Keyed, RunSet};
+use crate::analysis::readings::judged_under;
+use crate::analysis::{key, Claim, ClaimSpec, Estimate, Keyed, RunSet, Test};
 use crate::pipeline::{Run, StageOutput};
 use crate::plot::curves::annulus_snapshot;
 use crate::plot::{Figure, Panel, Series, Style};
 use crate::scenes::SceneConfig;
+
+/// Fig. 3.7's caption (thesis line 856) labels two panels "(c)": "(c) N = 6320 and Omega = 6,
+/// (c) broken-symmetry state". Reading A follows the text's order (lines 858-860:
+/// homogeneous, clusters near the outer wall (b), then an annular state (c)), so the N = 6320
+/// run is the dense annular state and the second "(c)" names another panel ...
+pub const READING_TEXT: &str = "A (text, lines 858-860: N = 6320 is the dense annular state)";
+/// ... reading B takes the caption's second "(c)" as describing the N = 6320 panel: a
+/// broken-symmetry state (azimuthal symmetry broken, clusters at the outer wall).
+pub const READING_CAPTION: &str = "B (caption, line 856: N = 6320 is the broken-symmetry state)";
 
 /// The `fig3_08` stage.
 pub struct Fig3_08;
@@ -146,28 +156,63 @@ impl Annulus for Fig3_08 {
                         format!("(b) {label}: largest cluster near the outer wall"),
                         t(radius, s.mean_radius, OUTER_HALF, true),
                     ),
-                _ => claim
-                    .part(
-                        format!("(c) {label}: most disks in one cluster"),
-                        t(share, s.largest_share, SHARE_ANNULUS, true),
+                _ => {
+                    let every = |what: &str, parts: Vec<(&str, Test)>| {
+                        Test::every(
+                            format!("every part of {what} holds"),
+                            parts
+                                .into_iter()
+                                .map(|(n, t)| (n.to_string(), None, t))
+                                .collect(),
+                        )
+                    };
+                    let annular = every(
+                        "the dense annular state",
+                        vec![
+                            (
+                                "most disks in one cluster",
+                                t(share, s.largest_share, SHARE_ANNULUS, true),
+                            ),
+                            (
+                                "the cluster closes around the annulus",
+                                t(
+                                    "largest cluster's angular extent / 2 pi",
+                                    s.angular_extent_over_2pi,
+                                    RING_EXTENT,
+                                    true,
+                                ),
+                            ),
+                            (
+                                "at the outer wall",
+                                t(radius, s.mean_radius, OUTER_HALF, true),
+                            ),
+                            (
+                                "azimuthally uniform",
+                                t(var, s.angular_variance, ANGULAR_UNIFORM, false),
+                            ),
+                        ],
+                    );
+                    let broken = every(
+                        "the broken-symmetry state",
+                        vec![
+                            (
+                                "azimuthal symmetry broken",
+                                t(var, s.angular_variance, ANGULAR_UNIFORM, true),
+                            ),
+                            (
+                                "largest cluster near the outer wall",
+                                t(radius, s.mean_radius, OUTER_HALF, true),
+                            ),
+                        ],
+                    );
+                    claim.part(
+                        format!("(c) {label}: the state of Fig. 3.7(c)"),
+                        judged_under(vec![
+                            (READING_TEXT.to_string(), annular),
+                            (READING_CAPTION.to_string(), broken),
+                        ]),
                     )
-                    .part(
-                        format!("(c) {label}: the cluster closes around the annulus"),
-                        t(
-                            "largest cluster's angular extent / 2 pi",
-                            s.angular_extent_over_2pi,
-                            RING_EXTENT,
-                            true,
-                        ),
-                    )
-                    .part(
-                        format!("(c) {label}: the annulus at the outer wall"),
-                        t(radius, s.mean_radius, OUTER_HALF, true),
-                    )
-                    .part(
-                        format!("(c) {label}: azimuthally uniform"),
-                        t(var, s.angular_variance, ANGULAR_UNIFORM, false),
-                    ),
+                }
             };
             panels.push(last_snapshot(
                 format!("({name}) N = {}, Omega = {}", case.n, case.omega),
@@ -181,7 +226,7 @@ impl Annulus for Fig3_08 {
             .verdict(claim.verdict())
             .figure(Figure::new(panels))
             .assume(format!(
-                "The states are decided by numbers fixed before any run was looked at (src/thesis/ch3/states.rs): clusters are disks joined by centres closer than {CONTACT} d; the angular density variance is taken on a coarse polar grid of 4 rings by 16 sectors, Poisson part removed, averaged over rings by their share of N; (a) homogeneous: variance below {ANGULAR_UNIFORM}, largest cluster below {SHARE_SMALL} of N; (b) clusters near the outer wall: variance above {ANGULAR_UNIFORM}, the largest cluster's mean radius in the outer half of the gap; (c) dense annulus: largest cluster above {SHARE_ANNULUS} of N, spanning more than {RING_EXTENT} of 2 pi, in the outer half, variance below {ANGULAR_UNIFORM}. Clusters of fewer than {MIN_CLUSTER} disks are not counted in the cluster count."
+                "The states are decided by numbers fixed before any run was looked at (src/thesis/ch3/states.rs): clusters are disks joined by centres closer than {CONTACT} d; the angular density variance is taken on a coarse polar grid of 4 rings by 16 sectors, Poisson part removed, averaged over rings by their share of N; (a) homogeneous: variance below {ANGULAR_UNIFORM}, largest cluster below {SHARE_SMALL} of N; (b) clusters near the outer wall: variance above {ANGULAR_UNIFORM}, the largest cluster's mean radius in the outer half of the gap; (c) under reading A (text order, lines 858-860) the dense annulus: largest cluster above {SHARE_ANNULUS} of N, spanning more than {RING_EXTENT} of 2 pi, in the outer half, variance below {ANGULAR_UNIFORM}; under reading B (Fig. 3.7's caption, line 856, whose second '(c)' reads 'broken-symmetry state') a broken-symmetry state: variance above {ANGULAR_UNIFORM}, the largest cluster in the outer half; where the readings disagree the part is inconclusive: thesis ambiguous (rule 12; revised 2026-12-23 after review; from thesis lines 856-860). Clusters of fewer than {MIN_CLUSTER} disks are not counted in the cluster count."
             ))
             .assume(format!(
                 "Each measure is the mean over the run's {} frames (one at the end of each equal part of the sampling window) with the standard error of that mean; T_w = {}, t_c = {:e}, engine default collisions (no overlap tolerance).",

@@ -6,11 +6,14 @@
 use anyhow::Result;
 
 use super::runs::{MmCommon, STATE_NAMES};
-use super::states::{against, unsteady, INNER_FIFTH, NU_DENSE, OUTER_FIFTH, OUTER_TENTH};
+use super::states::{
+    against, ring_width, unsteady, INNER_FIFTH, NU_DENSE, NU_RING, OUTER_FIFTH, OUTER_TENTH,
+};
 use super::{Annulus, K_SIGMA};
 use crate::analysis::curve::sign;
 use crate::analysis::radial;
-use crate::analysis::{key, Claim, ClaimSpec, Estimate, Keyed, RunSet};
+use crate::analysis::readings::judged_under;
+use crate::analysis::{key, Claim, ClaimSpec, Estimate, Keyed, RunSet, Test};
 use crate::pipeline::{Run, StageOutput};
 use crate::plot::curves::profile_series;
 use crate::plot::{Figure, Panel, Series};
@@ -57,15 +60,42 @@ impl Annulus for Fig3_09 {
                     format!("(b) {label}: denser towards the outer wall"),
                     rise(),
                 ),
-                _ => claim
-                    .part(
-                        format!("(c) {label}: dense at the outer wall"),
-                        against(outer, tenth, NU_DENSE, true, K_SIGMA, &gate),
+                _ => {
+                    let r_out = s.r_out;
+                    let w = ring_width(case.n, r_out);
+                    let ring = Estimate::from(s.band_nu(1.0 - w / (r_out - s.r_in), 1.0));
+                    let dense = against(
+                        &format!(
+                            "nu over the outer ring of {} d (the wall bin kept)",
+                            crate::analysis::fmt_sig(w, 3)
+                        ),
+                        ring,
+                        NU_RING / 2.0,
+                        true,
+                        K_SIGMA,
+                        &gate,
+                    );
+                    let annular = Test::every(
+                        "every part of the dense annular state holds",
+                        vec![
+                            ("dense at the outer wall".to_string(), None, dense),
+                            ("denser towards the outer wall".to_string(), None, rise()),
+                        ],
+                    );
+                    claim.part(
+                        format!("(c) {label}: the profile of Fig. 3.7(c)'s state"),
+                        judged_under(vec![
+                            (
+                                "A (text, lines 858-860: N = 6320 is the dense annular state)".to_string(),
+                                annular,
+                            ),
+                            (
+                                "B (caption, line 856: N = 6320 is the broken-symmetry state, denser towards the outer wall)".to_string(),
+                                rise(),
+                            ),
+                        ]),
                     )
-                    .part(
-                        format!("(c) {label}: denser towards the outer wall"),
-                        rise(),
-                    ),
+                }
             };
             let x0 = s.profiles.r.first().copied().unwrap_or(0.0);
             let x1 = s.profiles.r.last().copied().unwrap_or(1.0);
@@ -90,7 +120,8 @@ impl Annulus for Fig3_09 {
             .verdict(claim.verdict())
             .figure(Figure::new(panels))
             .assume(format!(
-                "A profile is consistent with its state when: (a) homogeneous: the outer tenth of the gap below nu = {NU_DENSE} (nowhere dense); (b) clusters near the outer wall: the outer fifth denser than the inner fifth; (c) dense annulus: the outer tenth above nu = {NU_DENSE} and the outer fifth denser than the inner. Band averages and their differences are batch means of the per-batch band value (thresholds fixed in src/thesis/ch3/states.rs before any run). Same runs as fig3_08; radial bins {} d wide.",
+                "A profile is consistent with its state when: (a) homogeneous: the outer tenth of the gap below nu = {NU_DENSE} (nowhere dense); (b) clusters near the outer wall: the outer fifth denser than the inner fifth; (c) under reading A (text order, lines 858-860) the dense annulus: nu over the outer ring of width w = N (pi/4) / (nu_ring 2 pi R_o) (the ring that would hold all N disks at nu_ring = {NU_RING}, 8.6 d for N = 6320) above nu_ring / 2 = {}, the wall bin kept (a wall value), and the outer fifth denser than the inner; under reading B (Fig. 3.7's caption, line 856: the N = 6320 panel is a broken-symmetry state) the outer fifth denser than the inner only; inconclusive (thesis ambiguous) where they disagree (rule 12). Revised 2026-12-23 after review; from thesis lines 856-860: the outer tenth (11 d) against {NU_DENSE} could not be met by N = 6320 disks even all at the outer wall; ring and threshold fixed before the run was looked at. Band averages and their differences are batch means of the per-batch band value (thresholds fixed in src/thesis/ch3/states.rs before any run). Same runs as fig3_08; radial bins {} d wide.",
+                NU_RING / 2.0,
                 c.bin_width
             )))
     }

@@ -39,6 +39,18 @@ pub const RING_EXTENT: f64 = 0.9;
 pub const OUTER_HALF: f64 = 0.5;
 /// Area fraction of a dense state: a dense liquid (hard disks freeze at 0.70-0.72).
 pub const NU_DENSE: f64 = 0.5;
+/// Area fraction of a ring holding all N disks at the outer wall, which sets the width of the
+/// outer ring C3.3's dense annulus is tested on ([`ring_width`]; fixed 2026-12-23 before the
+/// run was looked at, after review found the outer tenth's threshold could not be met).
+pub const NU_RING: f64 = 0.7;
+
+/// Width of the outer ring that would hold all `n` disks (d = 1) at area fraction [`NU_RING`]
+/// against the outer wall of radius `r_out`: w = N (pi/4) / (nu_ring 2 pi R_o), thin-ring
+/// approximation (8.6 d for N = 6320, R_o = 132). A dense annulus has nu over this ring above
+/// nu_ring / 2.
+pub fn ring_width(n: usize, r_out: f64) -> f64 {
+    n as f64 * (std::f64::consts::PI / 4.0) / (NU_RING * 2.0 * std::f64::consts::PI * r_out)
+}
 
 /// The cluster measures of every frame of an annulus run.
 pub fn frame_measures(run: &Run) -> Result<Vec<ClusterMeasures>> {
@@ -68,6 +80,14 @@ pub fn against(
     let mut t = sign(&name, e.minus(Estimate::new(threshold, 0.0)), above, k).gated(unsteady);
     t.quantity = what.to_string();
     t.value = Some(e);
+    // Rule 9 (revised 2026-12-23 after review): the headline is the compared quantity beside
+    // its real threshold, not beside the "above zero" of the difference it tests.
+    t.threshold = Some(format!(
+        "{} {} beyond {} sigma",
+        if above { "above" } else { "below" },
+        fmt_sig(threshold, 3),
+        fmt_sig(k, 3)
+    ));
     t
 }
 
@@ -85,3 +105,32 @@ pub const INNER_FIFTH: (f64, f64) = (0.0, 0.2);
 pub const OUTER_FIFTH: (f64, f64) = (0.8, 1.0);
 /// The outer tenth of the gap, where a dense annulus sits.
 pub const OUTER_TENTH: (f64, f64) = (0.9, 1.0);
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The ring of C3.3: N (pi/4) / (0.7 2 pi R_o) is 8.55 d for the thesis's N = 6320 at
+    /// R_o = 6 x 22, and grows as N / R_o.
+    #[test]
+    fn ring_width_holds_all_disks_at_nu_ring() {
+        let w = ring_width(6320, 132.0);
+        assert!((w - 8.55).abs() < 0.01, "{w}");
+        let area = 2.0 * std::f64::consts::PI * 132.0 * w;
+        assert!((6320.0 * std::f64::consts::PI / 4.0 / area - NU_RING).abs() < 1e-12);
+    }
+
+    /// The headline threshold is the one the quantity is compared with, and the test can go
+    /// either way.
+    #[test]
+    fn against_states_the_compared_threshold() {
+        let t = against("nu", Estimate::new(0.6, 0.01), 0.35, true, 2.0, &[]);
+        assert_eq!(
+            t.threshold.as_deref(),
+            Some("above 0.350 beyond 2.00 sigma")
+        );
+        assert_eq!(t.outcome, crate::analysis::Outcome::Reproduced);
+        let t = against("nu", Estimate::new(0.29, 0.01), 0.35, true, 2.0, &[]);
+        assert_eq!(t.outcome, crate::analysis::Outcome::NotReproduced);
+    }
+}

@@ -92,10 +92,24 @@ pub struct Own {
     pub snapshot_every_cpp: f64,
 }
 
-static CLAIMS: [ClaimSpec; 1] = [ClaimSpec {
-    id: "C3.4",
-    statement: "collision times reach ~1e-13; with dr_tol = 0 overlaps appear (thesis: 0, 285, 41 particles) and none with dr_tol = 1e-8",
-}];
+static CLAIMS: [ClaimSpec; 2] = [
+    ClaimSpec {
+        id: "C3.4",
+        statement: "collision times reach ~1e-13 (the thesis's overlap counts of Table 3.1, same claim, are reported as the diagnostic D3.4)",
+    },
+    ClaimSpec {
+        id: "D3.4",
+        statement: "diagnostic, not counted: our overlapped-particle counts beside Table 3.1's (0, 285, 41 with dr_tol = 0; 0 with dr_tol = 1e-8), with run length and check interval (the thesis's counts come from its implementation's round-off, and it gives no run length)",
+    },
+];
+
+/// Overlaps observed in fig3_12's dr_tol = 0 run of state (c) (N = 6320, Omega = 6) at
+/// `quick`: 4 overlapped particles in 3.17e7 pair collisions (a stated fact of that run; this
+/// stage does not read another stage's runs).
+const OBSERVED_RATE: (f64, f64) = (4.0, 3.17e7);
+
+/// Why D3.4's counts are reported, not judged.
+const NOT_JUDGED: &str = "the thesis's overlap counts come from its implementation's round-off and it gives no run length for Table 3.1";
 
 impl Own {
     fn length(&self, c: &MmCommon) -> RunLength {
@@ -128,23 +142,6 @@ struct Measured {
     overlapped_default: u64,
     collisions_dr_tol_0: u64,
     checks: usize,
-}
-
-/// "the count is positive" (`positive`) or zero: an exact count, decided.
-fn count_test(what: &str, count: u64, positive: bool) -> Test {
-    let holds = (count > 0) == positive;
-    Test::new(
-        if holds {
-            Outcome::Reproduced
-        } else {
-            Outcome::NotReproduced
-        },
-        format!(
-            "{what} {} (an exact count: decided by the run itself).",
-            if positive { "above zero" } else { "zero" }
-        ),
-    )
-    .deciding(what, Estimate::new(count as f64, 0.0))
 }
 
 impl Annulus for Tab3_1 {
@@ -219,43 +216,58 @@ impl Annulus for Tab3_1 {
             )
             .deciding(what, shortest)
         };
-        let mut claim = Claim::new(&CLAIMS[0]).part(
+        let claim = Claim::new(&CLAIMS[0]).part(
             format!("collision times reach ~1e-13 at {}", c.label(case_c)),
             reach,
         );
+        let mut counts = Claim::new(&CLAIMS[1]);
+        let length = format!(
+            "{} + {} collisions per particle, checked every {} collisions per particle",
+            p.transient_cpp, p.sample_cpp, p.snapshot_every_cpp
+        );
         for (row, m) in TABLE3_1.iter().zip(&measured) {
-            let at = format!("nu_av = {}, N = {}", row.nu_av, row.n);
-            let mut t0 = count_test(
-                "particles overlapped with dr_tol = 0",
-                m.overlapped_dr_tol_0,
-                row.overlapped > 0,
-            );
-            t0.rows = vec![Row {
-                at: at.clone(),
-                value: Estimate::new(m.overlapped_dr_tol_0 as f64, 0.0),
-                thesis: Some(format!("N_o = {}", row.overlapped)),
-                outcome: t0.outcome,
-            }];
-            let mut t8 = count_test(
-                "particles overlapped with dr_tol = 1e-8",
-                m.overlapped_dr_tol_1e8,
-                false,
-            );
-            t8.rows = vec![Row {
-                at: at.clone(),
-                value: Estimate::new(m.overlapped_dr_tol_1e8 as f64, 0.0),
-                thesis: Some("N_o = 0".to_string()),
-                outcome: t8.outcome,
-            }];
-            let word = if row.overlapped > 0 {
-                "overlaps appear"
-            } else {
-                "no overlaps"
+            let at = format!("nu_av = {}, N = {} ({length})", row.nu_av, row.n);
+            let reported = |what: &str, count: u64, thesis: String| {
+                Test::new(
+                    Outcome::Inconclusive,
+                    format!("{what}: reported beside Table 3.1, not judged (revised 2026-12-23 after review; from thesis lines 894-901): {NOT_JUDGED}."),
+                )
+                .deciding(what, Estimate::new(count as f64, 0.0))
+                .threshold("none: a diagnostic")
+                .needs(crate::analysis::Needs::Other(NOT_JUDGED.to_string()))
+                .rows(vec![Row {
+                    at: at.clone(),
+                    value: Estimate::new(count as f64, 0.0),
+                    thesis: Some(thesis),
+                    outcome: Outcome::Inconclusive,
+                }])
             };
-            claim = claim
-                .part(format!("dr_tol = 0: {word} at {at}"), t0)
-                .part(format!("dr_tol = 1e-8: no overlaps at {at}"), t8);
+            counts = counts
+                .part(
+                    format!("dr_tol = 0 at nu_av = {}, N = {}", row.nu_av, row.n),
+                    reported(
+                        "particles overlapped with dr_tol = 0",
+                        m.overlapped_dr_tol_0,
+                        format!("N_o = {}", row.overlapped),
+                    ),
+                )
+                .part(
+                    format!("dr_tol = 1e-8 at nu_av = {}, N = {}", row.nu_av, row.n),
+                    reported(
+                        "particles overlapped with dr_tol = 1e-8",
+                        m.overlapped_dr_tol_1e8,
+                        "N_o = 0".to_string(),
+                    ),
+                );
         }
+        let state_c_row = measured.iter().find(|m| m.n == TABLE3_1[2].n);
+        let predicted = state_c_row.map(|m| {
+            (
+                m.collisions_dr_tol_0,
+                OBSERVED_RATE.0 / OBSERVED_RATE.1 * m.collisions_dr_tol_0 as f64,
+                m.overlapped_dr_tol_0,
+            )
+        });
         let nu: Vec<f64> = measured.iter().map(|m| m.nu_av).collect();
         let panel_a = Panel::new("(a) particles overlapped with dr_tol = 0", "nu_av", "N_o")
             .with(Series::points(
@@ -315,13 +327,25 @@ impl Annulus for Tab3_1 {
             "shortest_interval_scaled_fig3_8c": shortest.value,
         }))?
         .verdict(claim.verdict())
+        .verdict(counts.verdict())
         .figure(Figure::new(vec![panel_a, panel_b]))
+        .assume(match predicted {
+            Some((collisions, expected, ours)) => format!(
+                "Observed overlap rate with dr_tol = 0: {} overlapped particles in {} pair collisions in fig3_12's run of state (c) (N = 6320, Omega = 6). At that rate tab3_1's N = {} run ({collisions} pair collisions) expects {} overlapped particles (Poisson), against our {ours} and the thesis's {}: the counts scale with run length, so Table 3.1's are not comparable without its run length (D3.4 is reported, not judged).",
+                OBSERVED_RATE.0,
+                fmt_sig(OBSERVED_RATE.1, 3),
+                TABLE3_1[2].n,
+                fmt_sig(expected, 2),
+                TABLE3_1[2].overlapped
+            ),
+            None => "No N = 6392 row measured.".to_string(),
+        })
         .assume(format!(
             "Table 3.1 says its parameters are those of Fig. 3.8 but lists N = 1276, 5280, 6392 (Fig. 3.8: 1250, 5267, 6320); the table's N are run here in Fig. 3.8's annuli, Omega = 6, 3, 6, R_i = {}, which reproduce its nu_av 0.0188, 0.34, 0.094. Runs of {} + {} collisions per particle, overlaps checked at every snapshot ({} in the sampling window, one per {} collisions per particle).",
             c.r_in, p.transient_cpp, p.sample_cpp, measured.first().map_or(0, |m| m.checks), p.snapshot_every_cpp
         ))
         .assume(format!(
-            "N_o counts are exact counts of one run each; their size grows with the run's length and the checks' frequency, which the thesis does not give, so only their being zero or not is judged. Ours: {}.",
+            "N_o counts are exact counts of one run each; their size grows with the run's length and the checks' frequency, which the thesis does not give, so they are the diagnostic D3.4, reported and not judged (revised 2026-12-23 after review). Ours: {}.",
             table.join("; ")
         ))
         .assume(format!(
