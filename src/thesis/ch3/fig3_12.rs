@@ -21,6 +21,9 @@ const SAME_PROFILE: f64 = 0.01;
 /// The tolerances compared: the thesis's two, then the engine's default.
 const TOLERANCES: [Option<f64>; 3] = [Some(1e-8), Some(0.0), None];
 
+/// The tolerance of the null reference's two seeds.
+const NULL_TOL: Option<f64> = Some(1e-8);
+
 /// The `fig3_12` stage.
 pub struct Fig3_12;
 
@@ -40,8 +43,13 @@ impl Annulus for Fig3_12 {
         let mut set = RunSet::new();
         for tol in TOLERANCES {
             let (k, cfg) = c.profile_run(c.state("c")?, tol);
-            set.push(k.with("state", "c"), cfg);
+            set.push(k.with("state", "c").with("seed", 0), cfg);
         }
+        // The null reference: an independent seed at the same dr_tol (the seed is a hash of
+        // the configuration, so one more batch gives another seed, as chapter 4's seeds do).
+        let (k, mut cfg) = c.profile_run(c.state("c")?, NULL_TOL);
+        cfg.length.batches += 1;
+        set.push(k.with("state", "c").with("seed", 1), cfg);
         Ok(set)
     }
 
@@ -50,7 +58,7 @@ impl Annulus for Fig3_12 {
         let label = c.label(case);
         let mut runs: Vec<(&Run, RadialStats)> = Vec::new();
         for tol in TOLERANCES {
-            let run = r.one(&key!(state = "c", dr_tol = tol_name(tol)))?;
+            let run = r.one(&key!(state = "c", dr_tol = tol_name(tol), seed = 0))?;
             runs.push((run, radial::analyse(&run.config, &run.result)?));
         }
         let name = |tol: Option<f64>| format!("nu(r), dr_tol = {}", tol_name(tol));
@@ -66,6 +74,21 @@ impl Annulus for Fig3_12 {
                 K_SIGMA,
             )
             .gated(&gate);
+        let null_run = r.one(&key!(state = "c", dr_tol = tol_name(NULL_TOL), seed = 1))?;
+        let null_stats = radial::analyse(&null_run.config, &null_run.result)?;
+        let mut null_gate = gate.clone();
+        null_gate.extend(unsteady(
+            null_run,
+            &format!("{label}, dr_tol = 1e-8, seed 1"),
+        ));
+        let null = null_stats
+            .curve("nu(r), dr_tol = 1e-8, seed 1", &null_stats.profiles.nu)
+            .coincides(
+                &with_tol.1.curve(&name(Some(1e-8)), &with_tol.1.profiles.nu),
+                SAME_PROFILE,
+                K_SIGMA,
+            )
+            .gated(&null_gate);
         let overlapped = without.0.result.counters.overlapped_particles;
         let mut changes = same.clone().negated(format!(
             "Overlap changes nu(r): the claim holds when the profiles' equality test is refuted, fails when it holds, and needs overlaps in the dr_tol = 0 run to test. {}",
@@ -80,6 +103,17 @@ impl Annulus for Fig3_12 {
             changes.needs = Some(Needs::Other(
                 "a dr_tol = 0 run in which particles overlap (longer runs or denser, more dissipative states)"
                     .to_string(),
+            ));
+        }
+        if null.outcome == Outcome::NotReproduced && changes.outcome == Outcome::Reproduced {
+            changes.outcome = Outcome::Inconclusive;
+            changes.criterion = format!(
+                "{} Null reference (revised 2026-12-23 after review; issue 28): two seeds at dr_tol = 1e-8 also differ beyond the band ({}), so a difference cannot be laid to overlap.",
+                changes.criterion,
+                null.value.map_or("no number".to_string(), |v| v.to_string())
+            );
+            changes.needs = Some(Needs::Other(
+                "independent seeds at each dr_tol, so the seed-to-seed scatter of nu(r) is the reference".to_string(),
             ));
         }
         let claim = Claim::new(&CLAIMS[0]).part(
@@ -138,6 +172,11 @@ impl Annulus for Fig3_12 {
                 "{label}, the configuration of fig3_08(c) apart from dr_tol; the profiles are judged equal when every bin agrees within {} in area fraction. {}.",
                 fmt_sig(SAME_PROFILE, 2),
                 counts.join("; ")
+            ))
+            .assume(format!(
+                "Null reference (revised 2026-12-23 after review): an independent seed of the dr_tol = 1e-8 run (one more batch, so another seed; about 25 CPU s at quick) against the first, by the same equality test: {} ({}). A difference between dr_tol = 0 and 1e-8 counts for C3.5 only if the two seeds at equal dr_tol do not also differ.",
+                null.outcome,
+                null.value.map_or("no number".to_string(), |v| format!("{}: {v}", null.quantity))
             )))
     }
 }
