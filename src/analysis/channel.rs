@@ -489,6 +489,33 @@ pub fn analyse(config: &RunConfig, result: &RunResult) -> Result<ChannelStats> {
     })
 }
 
+/// The edge bins against (3.27) (revised 2026-12-23 after review; from thesis line 832), for
+/// Assumptions: in the channel every bin has the same area, so (3.27)'s count over the mean bin
+/// area is the bin's own-area nu; the two wall bins include the d/2 layer that centres cannot
+/// enter, so their accessible-area nu is higher. Density shapes (Delta nu (2.19), centreline
+/// peaks, flatness) are judged on the own-area nu of bins the layer does not cut (Delta nu uses
+/// the centre bins only); wall values such as U_slip (2.18) keep the wall bins. Lists each run's
+/// wall-bin nu both ways.
+pub fn edge_bins_note<'a>(stats: impl IntoIterator<Item = &'a ChannelStats>) -> String {
+    let rows: Vec<String> = stats
+        .into_iter()
+        .filter_map(|s| {
+            let own = s.profiles.nu.first()?;
+            let open = s.profiles.nu_accessible.first()?;
+            Some(format!(
+                "{}: wall bin nu (own area = (3.27)) {}, accessible area {}",
+                s.label(),
+                Estimate::from(*own),
+                Estimate::from(*open)
+            ))
+        })
+        .collect();
+    format!(
+        "Edge bins (revised 2026-12-23 after review; from thesis line 832): with equal bins, (3.27) equals the own-area nu(y); the wall bins include the d/2 layer centres cannot reach, so density shapes are judged on bins that layer does not cut (Delta nu (2.19) uses the centre bins only) and wall values (U_slip (2.18)) keep the wall bins. {}.",
+        rows.join("; ")
+    )
+}
+
 /// Batch means per bin of a quantity combining several per-bin fields of a batch.
 fn batches_map(batches: &[BatchProfile], f: impl Fn(&BatchProfile, usize) -> f64) -> Vec<MeanErr> {
     let bins = batches.first().map_or(0, |b| b.nu.len());

@@ -151,6 +151,9 @@ impl Channel for Fig2_10 {
                 "The sweeps at beta_w = {} are located on {} (see tab2_1). Sweep widths {} at L/d = {} (N scaled from Table 2.1); profile runs at W/d = {}, N = {} at L/d = 500 (scaled to L/d = {}).",
                 p.beta_w, us(ELASTIC).x_name, c.widths_note(), c.length, p.profiles.width, p.profiles.n, c.length
             ))
+            .assume(super::channel::edge_bins_note(
+                r.select(&key!(panel = "b")).iter().map(|(_, x)| &x.s),
+            ))
             .assume(format!("\"Nearly flat\" is |Delta nu| < {FLAT_TOLERANCE} (our choice; the thesis judges by eye); \"peaks at the centreline\" is Delta nu (2.19) > 0.")))
     }
 }

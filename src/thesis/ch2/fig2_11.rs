@@ -82,6 +82,7 @@ impl Channel for Fig2_11 {
         Ok(StageOutput::new(&())?
             .verdict(claim.verdict())
             .figure(Figure::new(vec![panel_a, panel_b]))
+            .assume(super::channel::edge_bins_note(r.all().into_iter().map(|x| &x.s)))
             .assume(format!(
                 "Homogeneity measured by |Delta nu| = |nu(0)/nu_av - 1| (our choice; the thesis judges by eye): the magnitude of the batch-means Delta nu, with its error. Table 2.1 has no Kn column for beta_w = {}, so Kn is ours ({:?} lambda). Runs at L/d = {} with N scaled from L/d = 500: velocity (W/d, N) = ({}, {}), density {:?} (the thesis: (549.77, 3500) and (196.35, 1250)).",
                 p.beta_w, super::channel::KN_AXIS, c.length, p.velocity.width, p.velocity.n, p.density

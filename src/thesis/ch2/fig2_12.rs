@@ -106,6 +106,7 @@ impl Channel for Fig2_12 {
         Ok(StageOutput::new(&())?
             .verdict(claim.verdict())
             .figure(Figure::new(vec![panel_a, panel_b]))
+            .assume(super::channel::edge_bins_note(r.all().into_iter().map(|x| &x.s)))
             .assume(format!(
                 "Widths {} at L/d = {} (N scaled from Table 2.1). Kn is Table 2.1's beta_w = 0 column for each e_n (e_n = 0.99 has its own), read at the run's width, our Kn beside it. The curves are compared at e_n = 1's points with Kn >= {KN_SPLIT}, e_n = 0.99 interpolated in log Kn; the tolerance {COINCIDE} in Delta nu is our reading of 'coincide' (the thesis judges by eye).",
                 c.widths_note(), c.length
