@@ -79,17 +79,17 @@ mod tests {
     }
 
     /// A uniform gas: every bin at nu gives Kn = lambda(nu) / W in closed form; at nu_av = 0.01
-    /// (Table 2.1's density) lambda = pi / (8 sqrt(2) 0.01 chi(0.01)) = 27.53 d, chi(0.01) =
-    /// 1.01585; the Boltzmann limit is pi / (8 sqrt 2 nu).
+    /// (Table 2.1's density) lambda = pi / (8 sqrt(2) 0.01 chi(0.01)) = 27.34 d, chi(0.01) =
+    /// 1.01584; the Boltzmann limit is pi / (8 sqrt 2 nu).
     #[test]
     fn uniform_gas_gives_the_closed_form() {
         let nu = 0.01;
         let closed = PI / (8.0 * 2f64.sqrt() * nu) / ((1.0 - 7.0 * nu / 16.0) / (1.0 - nu).powi(2));
         assert!((enskog_lambda(nu) - closed).abs() < 1e-12);
-        assert!((closed - 27.53).abs() < 0.01, "{closed}");
+        assert!((closed - 27.335).abs() < 0.001, "{closed}");
         let kn = enskog_kn(&[nu; 15], 62.83);
         assert!((kn - closed / 62.83).abs() < 1e-12, "{kn}");
-        assert!(enskog_lambda(1e-9) * 1e-9 - PI / (8.0 * 2f64.sqrt()) < 1e-6);
+        assert!((enskog_lambda(1e-9) * 1e-9 - PI / (8.0 * 2f64.sqrt())).abs() < 1e-6);
     }
 
     /// (2.7) averages lambda, not nu: a profile half at 0.005 and half at 0.015 gives the mean
