@@ -17,8 +17,7 @@
 //! place of y), not an area-weighted one. Bins holding no particle (lambda infinite) are left
 //! out of the mean.
 
-use std::f64::consts::PI;
-
+use crate::theory::enskog::{mean_free_path, number_density};
 use crate::theory::eos::henderson_g;
 
 /// Henderson's contact value of hard disks at area fraction `nu`, chi = (1 - 7 nu/16)/(1 - nu)^2.
@@ -27,10 +26,10 @@ pub fn chi(nu: f64) -> f64 {
 }
 
 /// The Enskog mean free path of hard disks at area fraction `nu`, in particle diameters:
-/// 1 / (2 sqrt(2) n d chi(nu)) with n = 4 nu / (pi d^2) and d = 1. Infinite at nu = 0.
+/// 1 / (2 sqrt(2) n d chi(nu)) with n = 4 nu / (pi d^2) and d = 1
+/// ([`crate::theory::enskog::mean_free_path`] at Henderson's chi). Infinite at nu = 0.
 pub fn enskog_lambda(nu: f64) -> f64 {
-    let n = 4.0 * nu / PI;
-    1.0 / (2.0 * 2f64.sqrt() * n * chi(nu))
+    mean_free_path(number_density(nu, 2), 2, chi(nu))
 }
 
 /// Kn (2.7) of one profile: the unweighted mean over bins of the local Enskog lambda
@@ -66,6 +65,7 @@ pub fn enskog_kn_profile(nu_bins: &[f64], scale: f64) -> Vec<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::f64::consts::PI;
 
     /// Henderson's chi at known area fractions: 1 at nu = 0 (dilute limit), and
     /// (1 - 7/32)/(1/4) = 25/8 at nu = 1/2; the second virial term dchi/dnu = 2 - 7/16 = 25/16
