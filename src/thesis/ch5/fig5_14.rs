@@ -6,7 +6,7 @@
 
 use anyhow::Result;
 
-use super::{case, cylinder_stage, vortex_panel, with_common, Case, Common, NoOwn, K_SIGMA};
+use super::{annulus, case, cylinder_stage, vortex_panel, with_common, Case, Common, NoOwn, K_SIGMA};
 use crate::analysis::curve::sign;
 use crate::analysis::cylinder::{Quantity, Vortices};
 use crate::analysis::{fmt_sig, Claim, ClaimSpec, Estimate, Keyed, Needs, Outcome, RunSet, Test};
@@ -21,10 +21,16 @@ const SHIFT: f64 = 0.25;
 /// The `fig5_14` stage.
 pub struct Fig5_14;
 
-static CLAIMS: [ClaimSpec; 1] = [ClaimSpec {
-    id: "C5.7",
-    statement: "e_n = 0.99 gives vortices like the elastic ones; e_n = 0.9 gives weaker vortices (L/d_w = 4, periodic and reflecting ends)",
-}];
+static CLAIMS: [ClaimSpec; 2] = [
+    ClaimSpec {
+        id: "C5.7",
+        statement: "e_n = 0.99 gives vortices like the elastic ones; e_n = 0.9 gives weaker vortices (L/d_w = 4, periodic and reflecting ends)",
+    },
+    ClaimSpec {
+        id: "Q2",
+        statement: "the quadrant with 90-degree rotating seams gives the full annulus's flow at e_n = 0.9, reflecting ends, L/d_w = 4 (the quadrant assumption of the inelastic runs)",
+    },
+];
 
 cylinder_stage!(
     Fig5_14,
@@ -134,6 +140,9 @@ impl Fig5_14 {
                 c.push(&mut set, &s)?;
             }
         }
+        for (quadrant, _) in c.quadrant_twins() {
+            c.push(&mut set, &quadrant)?;
+        }
         Ok(set)
     }
 
@@ -160,10 +169,40 @@ impl Fig5_14 {
                 }
             }
         }
+        let mut q2 = Claim::new(&CLAIMS[1]);
+        let mut changes = Vec::new();
+        for (qs, fs) in c.quadrant_twins() {
+            let (q, f) = (case(runs, &qs)?, case(runs, &fs)?);
+            let (check, more, what) = annulus::agreement(&CLAIMS[1], &q, &f);
+            q2 = check;
+            panels.extend(more);
+            changes.push(what);
+        }
+        if changes.is_empty() {
+            q2 = q2.part(
+                "same vortex count",
+                Test::new(
+                    Outcome::Inconclusive,
+                    "Not run at this profile: its inelastic runs are on the full annulus, so the quadrant stands in for none of them.",
+                )
+                .needs(Needs::Other(
+                    "a profile that runs inelastic cases on the quadrant (quick)".into(),
+                )),
+            );
+            changes.push("No annulus check at this profile.".into());
+        }
         let out = StageOutput::new(&())?
             .verdict(claim.verdict())
+            .verdict(q2.verdict())
             .figure(Figure::new(panels));
-        Ok(with_common(out, c, runs).assume(format!(
+        Ok(with_common(out, c, runs)
+            .assume(format!(
+                "Q2 runs the reflecting L/d_w = 4 case at e_n in {:?} on the full annulus as well as on the quadrant, at the inelastic run length: {}. {}",
+                c.full_annulus,
+                annulus::criteria(),
+                changes.join(" ")
+            ))
+            .assume(format!(
             "Vortex strength: Delta V_r = max - min of the (r, theta)-averaged V_r(z) (sec. 5.2), bins fixed by the mean profile, error from batch means of that difference. \"Like elastic\" compares e_n = 0.99 with the elastic run of the same ends at L/d_w = 4 (elastic run length, quadrant): equal exact counts and centres within {SHIFT} d_w."
         )))
     }

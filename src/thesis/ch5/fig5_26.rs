@@ -10,9 +10,8 @@
 use anyhow::Result;
 use serde::{Deserialize, Serialize};
 
-use anyhow::bail;
 
-use super::{annulus, case, cylinder_stage, ends_of, with_common, Common, Length, Spec, K_SIGMA};
+use super::{case, cylinder_stage, ends_of, with_common, Common, Length, Spec, K_SIGMA};
 use crate::analysis::cylinder::{Field, Quantity};
 use crate::analysis::{fmt_sig, Claim, ClaimSpec, Estimate, Keyed, Needs, Outcome, RunSet, Test};
 use crate::pipeline::{Run, StageOutput};
@@ -35,21 +34,12 @@ pub struct Own {
     pub e_n: Vec<f64>,
     /// Run length of every grid point.
     pub length: Length,
-    /// The grid point (omega_i, e_n < 1) also run on the full annulus (Q2); `None` where the
-    /// profile runs inelastic cases on the full annulus anyway.
-    pub annulus_check: Option<(f64, f64)>,
 }
 
-static CLAIMS: [ClaimSpec; 2] = [
-    ClaimSpec {
-        id: "C5.11",
-        statement: "the critical omega_i for Taylor-like vortices rises as e_n falls",
-    },
-    ClaimSpec {
-        id: "Q2",
-        statement: "the quadrant with 90-degree rotating seams gives the full annulus's flow on one inelastic case (the quadrant assumption of the inelastic runs)",
-    },
-];
+static CLAIMS: [ClaimSpec; 1] = [ClaimSpec {
+    id: "C5.11",
+    statement: "the critical omega_i for Taylor-like vortices rises as e_n falls",
+}];
 
 cylinder_stage!(
     Fig5_26,
@@ -154,44 +144,10 @@ impl Fig5_26 {
         out
     }
 
-    /// The grid point of the annulus check on the quadrant, and the same on the full annulus.
-    fn check_specs(&self, c: &Common, p: &Own) -> Result<Option<(Spec, Spec)>> {
-        let Some((omega, e_n)) = p.annulus_check else {
-            return Ok(None);
-        };
-        if !c.inelastic_quadrant {
-            bail!("fig5_26.annulus_check: inelastic runs are on the full annulus at this profile (shared.cylinder.inelastic_quadrant = false); set it to None");
-        }
-        if e_n >= 1.0 {
-            bail!(
-                "fig5_26.annulus_check: e_n = {e_n}; the check is on an inelastic point, e_n < 1"
-            );
-        }
-        let Some(quadrant) = self
-            .specs(c, p)
-            .into_iter()
-            .find(|s| s.omega == omega && s.e_n == e_n)
-        else {
-            bail!(
-                "fig5_26.annulus_check: ({omega}, {e_n}) is not a grid point; omega_i must be one of {:?} and e_n one of {:?}",
-                p.omega,
-                p.e_n
-            );
-        };
-        let full = Spec {
-            quadrant: false,
-            ..quadrant
-        };
-        Ok(Some((quadrant, full)))
-    }
-
     fn plan(&self, c: &Common, p: &Own) -> Result<RunSet> {
         let mut set = RunSet::new();
         for s in self.specs(c, p) {
             set.push(s.key(), c.config(&s, &p.length)?);
-        }
-        if let Some((_, full)) = self.check_specs(c, p)? {
-            set.push(full.key(), c.config(&full, &p.length)?);
         }
         Ok(set)
     }
@@ -335,37 +291,11 @@ impl Fig5_26 {
                 )
             })
             .collect();
-        let mut panels = vec![panel];
-        let (check, changes) = match self.check_specs(c, p)? {
-            Some((qs, fs)) => {
-                let (q, f) = (case(runs, &qs)?, case(runs, &fs)?);
-                let (check, more, what) = annulus::agreement(&CLAIMS[1], &q, &f);
-                panels.extend(more);
-                (check, what)
-            }
-            None => (
-                Claim::new(&CLAIMS[1]).part(
-                    "same vortex count",
-                    Test::new(
-                        Outcome::Inconclusive,
-                        "Not run at this profile: its inelastic runs are on the full annulus, so the quadrant stands in for none of them.",
-                    )
-                    .needs(Needs::Other(
-                        "a profile that runs inelastic cases on the quadrant (quick)".into(),
-                    )),
-                ),
-                "No annulus check at this profile.".into(),
-            ),
-        };
+        let panels = vec![panel];
         let out = StageOutput::new(&points)?
             .verdict(claim.verdict())
-            .verdict(check.verdict())
             .figure(Figure::new(panels));
         Ok(with_common(out, c, runs)
-            .assume(format!(
-                "Q2 runs one grid point on the full annulus as well, with the grid's run length: {}. {changes}",
-                annulus::criteria()
-            ))
             .assume(format!(
                 "Grid: L/d_w = {}, {} ends, omega_i in {:?}, e_n in {:?}; each point {} + {} (at most {}) collisions per particle, on the {}.",
                 p.aspect,

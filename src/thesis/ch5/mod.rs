@@ -157,6 +157,10 @@ pub struct Common {
     pub inelastic_quadrant: bool,
     /// Run the full annulus beside the quadrant on one elastic case (L/d_w = 4, reflecting).
     pub annulus_check: bool,
+    /// Where inelastic runs are on the quadrant: the e_n also run on the full annulus at
+    /// L/d_w = 4, reflecting ends, with the inelastic run length. Every stage judges those
+    /// cases on the full annulus (rule 13); Q2 (`fig5_14`) compares each with its quadrant twin.
+    pub full_annulus: Vec<f64>,
     /// Elastic run length (the thesis: N x 8000 collisions).
     pub elastic: Length,
     /// Inelastic run length (N x 6000).
@@ -225,11 +229,45 @@ impl Common {
         }
     }
 
-    /// The sec. 5.2 cases, elastic first: L/d_w = 4 for e_n = 1 and each inelastic e_n.
+    /// The sec. 5.2 cases, elastic first: L/d_w = 4 for e_n = 1 and each inelastic e_n, each
+    /// on the domain it is judged on: the full annulus where [`Common::full_annulus`] runs it
+    /// (reflecting ends), else as [`Common::spec`].
     pub fn inelastic_specs(&self, ends: Ends) -> Vec<Spec> {
         std::iter::once(1.0)
             .chain(self.e_n.iter().copied())
-            .map(|e| self.spec(INELASTIC_ASPECT, ends, e))
+            .map(|e| {
+                let s = self.spec(INELASTIC_ASPECT, ends, e);
+                Spec {
+                    quadrant: s.quadrant && !self.runs_whole(&s),
+                    ..s
+                }
+            })
+            .collect()
+    }
+
+    /// Whether an inelastic case on the quadrant also has its full-annulus twin at this
+    /// profile ([`Common::full_annulus`]: L/d_w = 4, reflecting ends).
+    pub fn runs_whole(&self, s: &Spec) -> bool {
+        s.e_n < 1.0
+            && s.aspect == INELASTIC_ASPECT
+            && s.ends == Ends::Reflecting
+            && self.full_annulus.contains(&s.e_n)
+    }
+
+    /// The quadrant twins of the full-annulus cases of [`Common::full_annulus`] (Q2).
+    pub fn quadrant_twins(&self) -> Vec<(Spec, Spec)> {
+        self.inelastic_specs(Ends::Reflecting)
+            .into_iter()
+            .filter(|s| !s.quadrant && self.runs_whole(s))
+            .map(|full| {
+                (
+                    Spec {
+                        quadrant: true,
+                        ..full
+                    },
+                    full,
+                )
+            })
             .collect()
     }
 
