@@ -28,6 +28,9 @@ pub enum Quantity {
     Nu,
     /// Volume fraction from each bin's own volume, reported beside (3.27).
     NuLocal,
+    /// Volume fraction from the part of each bin that sphere centres can reach (the bin less
+    /// the half-diameter contact layer at the radial walls, and at reflecting ends).
+    NuAccessible,
     /// Radial velocity (3.28).
     Vr,
     /// Azimuthal velocity (3.29).
@@ -48,6 +51,7 @@ impl Quantity {
         match self {
             Quantity::Nu => "nu (3.27)",
             Quantity::NuLocal => "nu (own bin volume)",
+            Quantity::NuAccessible => "nu (accessible volume)",
             Quantity::Vr => "V_r",
             Quantity::Vt => "V_theta",
             Quantity::Vz => "V_z",
@@ -92,7 +96,40 @@ pub struct Field {
     pub omega_in: f64,
     /// The blocking check of the batch means, whose `scale` every error of the field carries.
     pub blocking: Blocking,
+    /// Reflecting axial ends (set by [`Field::at_ends`]): the contact layer cuts the end bins.
+    pub reflecting: bool,
+    /// Per bin, own volume / volume centres can reach (row-major `[r][z]`).
+    access: Vec<f64>,
     batches: Vec<BinValues>,
+}
+
+/// Sphere diameter, the unit of length of the cylinder scene (nu = count x pi/6 / volume).
+pub const DIAMETER: f64 = 1.0;
+
+/// A bin's span `[a, b]` less the contact layer of half a diameter inside `[lo, hi]`.
+fn reachable(a: f64, b: f64, lo: f64, hi: f64) -> (f64, f64) {
+    (a.max(lo + 0.5 * DIAMETER), b.min(hi - 0.5 * DIAMETER))
+}
+
+/// The vortex strength of rule 6: the amplitude of V_r(z)'s leading axial mode with its noise
+/// bias removed ([`Field::strength`]), beside the raw amplitude and Delta V_r.
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct Strength {
+    /// The mode: half-waves over L (reflecting ends) or whole waves (periodic).
+    pub mode: usize,
+    /// Debiased amplitude sqrt(max(a^2 - s.e.(a)^2, 0)), first-order error.
+    pub amplitude: Estimate,
+    /// The same without the bias removed, |a|.
+    pub raw: f64,
+    /// Debiased power a^2 - s.e.(a)^2 (negative where noise dominates).
+    pub power: f64,
+}
+
+impl Strength {
+    /// Upper `k`-sigma bound of the debiased amplitude.
+    pub fn upper(&self, k: f64) -> f64 {
+        self.amplitude.value + k * self.amplitude.stderr
+    }
 }
 
 /// Rule 6's check that the batches are longer than the flow's correlation time: one and two
@@ -283,10 +320,197 @@ impl Field {
                 fours: f64::NAN,
                 scale: 1.0,
             },
+            reflecting: false,
+            access: Vec::new(),
             batches: s.batches.iter().map(|b| batch_values(s, b)).collect(),
         };
+        field.access = field.access_ratios();
         field.blocking = Blocking::of(&field);
         Ok(field)
+    }
+
+    /// The field with the axial ends its run had: at reflecting ends the contact layer cuts
+    /// the first and last axial bins too.
+    pub fn at_ends(mut self, ends: Ends) -> Field {
+        self.reflecting = ends == Ends::Reflecting;
+        self.access = self.access_ratios();
+        self
+    }
+
+    fn r_edges(&self, ir: usize) -> (f64, f64) {
+        let dr = self.gap() / self.nr as f64;
+        (self.r_in + ir as f64 * dr, self.r_in + (ir + 1) as f64 * dr)
+    }
+
+    fn z_edges(&self, iz: usize) -> (f64, f64) {
+        let dz = self.length / self.nz as f64;
+        (iz as f64 * dz, (iz + 1) as f64 * dz)
+    }
+
+    fn access_ratios(&self) -> Vec<f64> {
+        (0..self.nr * self.nz)
+            .map(|i| {
+                let ((a, b), (z0, z1)) = (self.r_edges(i / self.nz), self.z_edges(i % self.nz));
+                let (ra, rb) = reachable(a, b, self.r_in, self.r_out);
+                let (za, zb) = if self.reflecting {
+                    reachable(z0, z1, 0.0, self.length)
+                } else {
+                    (z0, z1)
+                };
+                let own = (b * b - a * a) * (z1 - z0);
+                let reach = (rb * rb - ra * ra).max(0.0) * (zb - za).max(0.0);
+                if reach > 0.0 {
+                    own / reach
+                } else {
+                    f64::NAN
+                }
+            })
+            .collect()
+    }
+
+    /// Radial bins the contact layer (half a diameter at each wall) does not cut.
+    pub fn uncut_r(&self) -> Vec<usize> {
+        (0..self.nr)
+            .filter(|&ir| {
+                let (a, b) = self.r_edges(ir);
+                reachable(a, b, self.r_in, self.r_out) == (a, b)
+            })
+            .collect()
+    }
+
+    /// Axial bins the contact layer does not cut: all with periodic ends, all but the end
+    /// bins (at the usual bin widths) with reflecting ends.
+    pub fn uncut_z(&self) -> Vec<usize> {
+        (0..self.nz)
+            .filter(|&iz| {
+                let (a, b) = self.z_edges(iz);
+                !self.reflecting || reachable(a, b, 0.0, self.length) == (a, b)
+            })
+            .collect()
+    }
+
+    /// Radial profile of `q` over the uncut radial bins, each averaged over the uncut axial
+    /// bins: (reduced radius (r - R_i)/d_w, value) pairs. Shape claims are judged on it.
+    pub fn radial_uncut(&self, q: Quantity) -> (Vec<f64>, Vec<Estimate>) {
+        let zs = self.uncut_z();
+        self.uncut_r()
+            .into_iter()
+            .map(|ir| {
+                (
+                    (self.r[ir] - self.r_in) / self.gap(),
+                    self.average(q, |j, iz| j == ir && zs.contains(&iz)),
+                )
+            })
+            .unzip()
+    }
+
+    /// Axial profile of `q` over the uncut axial bins, each averaged over the uncut radial
+    /// bins: (z / d_w, value) pairs.
+    pub fn axial_uncut(&self, q: Quantity) -> (Vec<f64>, Vec<Estimate>) {
+        let rs = self.uncut_r();
+        self.uncut_z()
+            .into_iter()
+            .map(|iz| {
+                (
+                    self.z[iz] / self.gap(),
+                    self.average(q, |ir, j| j == iz && rs.contains(&ir)),
+                )
+            })
+            .unzip()
+    }
+
+    /// The modes a strength may take: half-waves 1..=n_z/2 over L at reflecting ends (n
+    /// vortices are n half-waves of V_r(z)), whole waves 1..n_z/2 at periodic ends.
+    fn modes(&self, ends: Ends) -> std::ops::RangeInclusive<usize> {
+        match ends {
+            Ends::Reflecting => 1..=(self.nz / 2).max(1),
+            Ends::Periodic => 1..=(self.nz / 2).saturating_sub(1).max(1),
+        }
+    }
+
+    /// The Fourier coefficients of the (r, theta)-averaged V_r(z) at mode `m`, each averaged
+    /// over batches: (2/n_z) sum_z V_r(z) cos(pi m z / L) at reflecting ends; the cosine and
+    /// sine at 2 pi m z / L at periodic ends. A pure mode of amplitude A gives A (periodic:
+    /// the root of the two squares), since sum cos^2 = n_z/2 on bin centres for 0 < m < n_z.
+    fn coefficients(&self, ends: Ends, m: usize) -> Vec<Estimate> {
+        let k = match ends {
+            Ends::Reflecting => PI * m as f64 / self.length,
+            Ends::Periodic => 2.0 * PI * m as f64 / self.length,
+        };
+        let basis: Vec<fn(f64) -> f64> = match ends {
+            Ends::Reflecting => vec![f64::cos],
+            Ends::Periodic => vec![f64::cos, f64::sin],
+        };
+        let profiles: Vec<Vec<f64>> = self
+            .batches
+            .iter()
+            .map(|b| {
+                let v = self.bin_values(b, Quantity::Vr);
+                (0..self.nz)
+                    .map(|iz| {
+                        weighted((0..self.nr).map(|ir| {
+                            let i = ir * self.nz + iz;
+                            (v[i], Self::weight(b, Quantity::Vr, i))
+                        }))
+                    })
+                    .collect()
+            })
+            .collect();
+        basis
+            .iter()
+            .map(|f| {
+                self.over_batches(profiles.iter().map(|p| {
+                    2.0 / self.nz as f64
+                        * p.iter()
+                            .zip(&self.z)
+                            .map(|(v, z)| if v.is_finite() { v * f(k * z) } else { 0.0 })
+                            .sum::<f64>()
+                }))
+            })
+            .collect()
+    }
+
+    /// The strength at one mode: debiased power sum (a^2 - s.e.(a)^2) over the mode's
+    /// coefficients, its root the amplitude, error by first order (the root of the summed
+    /// squared errors where the debiased power is not positive).
+    fn strength_at(&self, ends: Ends, m: usize) -> Strength {
+        let a = self.coefficients(ends, m);
+        let raw2: f64 = a.iter().map(|e| e.value * e.value).sum();
+        let power: f64 = a
+            .iter()
+            .map(|e| e.value * e.value - e.stderr * e.stderr)
+            .sum();
+        let noise2: f64 = a.iter().map(|e| e.stderr * e.stderr).sum();
+        let amplitude = if power > 0.0 {
+            let s = power.sqrt();
+            let var: f64 = a.iter().map(|e| (e.value * e.stderr).powi(2)).sum::<f64>() / power;
+            Estimate::new(s, var.sqrt())
+        } else {
+            Estimate::new(0.0, noise2.sqrt())
+        };
+        Strength {
+            mode: m,
+            amplitude,
+            raw: raw2.sqrt(),
+            power,
+        }
+    }
+
+    /// Rule 6's vortex strength: the amplitude of V_r(z)'s axial mode `mode` (or, with `None`,
+    /// of the leading mode, the one of largest debiased power) with its noise bias removed.
+    /// max - min over n_z bins (Delta V_r) is biased upward by the largest of n_z noisy
+    /// values; a Fourier coefficient is a linear, unbiased estimate, and its square's bias is
+    /// its own variance, subtracted here. Choosing the leading mode keeps a small upward bias
+    /// where no mode stands out, which makes "no vortices" harder to conclude, not easier.
+    pub fn strength(&self, ends: Ends, mode: Option<usize>) -> Strength {
+        match mode {
+            Some(m) => self.strength_at(ends, m),
+            None => self
+                .modes(ends)
+                .map(|m| self.strength_at(ends, m))
+                .max_by(|a, b| a.amplitude.value.total_cmp(&b.amplitude.value))
+                .unwrap_or_else(|| self.strength_at(ends, 1)),
+        }
     }
 
     /// Mean and batch-means standard error of per-batch values, NaN batches left out, the
@@ -324,6 +548,7 @@ impl Field {
             batches: self.batches[range].to_vec(),
             r: self.r.clone(),
             z: self.z.clone(),
+            access: self.access.clone(),
             ..*self
         })
     }
@@ -334,6 +559,12 @@ impl Field {
         match q {
             Quantity::Nu => b.nu.clone(),
             Quantity::NuLocal => b.nu_local.clone(),
+            Quantity::NuAccessible => b
+                .nu_local
+                .iter()
+                .zip(&self.access)
+                .map(|(n, a)| n * a)
+                .collect(),
             Quantity::Vr => b.vr.clone(),
             Quantity::Vt => b.vt.clone(),
             Quantity::Vz => b.vz.clone(),
@@ -351,7 +582,7 @@ impl Field {
     /// momentum density (a volume density) average over bins, the rest over particles.
     fn weight(b: &BinValues, q: Quantity, i: usize) -> f64 {
         match q {
-            Quantity::Nu | Quantity::NuLocal | Quantity::L => 1.0,
+            Quantity::Nu | Quantity::NuLocal | Quantity::NuAccessible | Quantity::L => 1.0,
             _ => b.w[i],
         }
     }
@@ -966,5 +1197,145 @@ mod tests {
 
         let few = Field::from_sums(&noise_sums(8, 1), 0.1).unwrap();
         assert!(few.blocking.fours.is_nan() && few.blocking.pairs.is_finite());
+    }
+
+    /// Bin sums with V_r(z) = amp f(z) at every radius plus independent noise of standard
+    /// deviation `sd` in every bin and batch (uniform draws, seeded).
+    fn mode_sums(
+        nz: usize,
+        f: impl Fn(f64) -> f64,
+        sd: f64,
+        batches: usize,
+        seed: u64,
+    ) -> RadialSums {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+        let nr = 4;
+        let mut s = sums(nr, nz, 1.0, 0.0, 0.0, batches);
+        for bt in &mut s.batches {
+            for ir in 0..nr {
+                for iz in 0..nz {
+                    let z = (iz as f64 + 0.5) * s.length / nz as f64;
+                    let v = f(z) + sd * 3f64.sqrt() * rng.random_range(-1.0..1.0);
+                    bt.vr[ir * nz + iz] = v * 100.0;
+                    bt.vrr[ir * nz + iz] = (v * v + 1.0) * 100.0;
+                }
+            }
+        }
+        s
+    }
+
+    /// Rule 6's debiased strength on a weak mode (amplitude 0.01, twice the coefficient's
+    /// error of about 0.005) over 300 seeds: the mean debiased power a^2 - s.e.^2 matches
+    /// A^2 within 3 standard errors of that mean, while the raw power a^2 exceeds A^2 by the
+    /// noise variance, more than 3 of them (so the test would catch a bias left in).
+    #[test]
+    fn the_debiased_strength_removes_the_noise_bias() {
+        let (amp, nz, length) = (0.01, 40, 50.0);
+        let mode = 4;
+        let shape = |z: f64| amp * (PI * mode as f64 * z / length).cos();
+        let (mut debiased, mut raw) = (Vec::new(), Vec::new());
+        for seed in 0..300 {
+            let f = Field::from_sums(&mode_sums(nz, shape, 0.2, 20, seed), 0.1).unwrap();
+            let st = f.strength(Ends::Reflecting, Some(mode));
+            assert_eq!(st.mode, mode);
+            debiased.push(
+                st.amplitude.value.powi(2)
+                    - if st.amplitude.value == 0.0 {
+                        st.amplitude.stderr.powi(2)
+                    } else {
+                        0.0
+                    },
+            );
+            raw.push(st.raw * st.raw);
+        }
+        let d = Estimate::from_samples(&debiased);
+        let r = Estimate::from_samples(&raw);
+        let a2 = amp * amp;
+        assert!(
+            (d.value - a2).abs() < 3.0 * d.stderr,
+            "debiased {d:?} vs {a2}"
+        );
+        assert!(r.value - a2 > 3.0 * r.stderr, "raw {r:?} vs {a2}");
+    }
+
+    /// A strong mode is found as the leading one with its amplitude: 4 half-waves at reflecting
+    /// ends (4 vortices), and 2 whole waves with an arbitrary phase at periodic ends (also 4
+    /// vortices), within 2 % (the noise, 0.01 per bin, moves it by far less); Delta V_r of a
+    /// cosine is about twice the amplitude.
+    #[test]
+    fn the_leading_mode_and_its_amplitude() {
+        let length = 50.0;
+        let reflect = |z: f64| 0.3 * (PI * 4.0 * z / length).cos();
+        let f = Field::from_sums(&mode_sums(40, reflect, 0.01, 10, 1), 0.1).unwrap();
+        let st = f.strength(Ends::Reflecting, None);
+        assert_eq!(st.mode, 4, "{st:?}");
+        assert!((st.amplitude.value / 0.3 - 1.0).abs() < 0.02, "{st:?}");
+        let dv = f.axial_contrast(Quantity::Vr).delta.value;
+        assert!((dv / (2.0 * st.amplitude.value) - 1.0).abs() < 0.05, "{dv}");
+
+        let periodic = |z: f64| 0.2 * (2.0 * PI * 2.0 * z / length + 0.7).cos();
+        let g = Field::from_sums(&mode_sums(40, periodic, 0.01, 10, 2), 0.1).unwrap();
+        let sp = g.strength(Ends::Periodic, None);
+        assert_eq!(sp.mode, 2, "{sp:?}");
+        assert!((sp.amplitude.value / 0.2 - 1.0).abs() < 0.02, "{sp:?}");
+    }
+
+    /// Pure noise: the debiased strength's upper 2-sigma bound lies near the noise scale and
+    /// its value near zero, so an equivalence test "below delta" can pass without vortices;
+    /// the raw amplitude stays at the noise level.
+    #[test]
+    fn noise_alone_gives_a_small_debiased_strength() {
+        let f = Field::from_sums(&mode_sums(40, |_| 0.0, 0.2, 20, 3), 0.1).unwrap();
+        let st = f.strength(Ends::Reflecting, Some(2));
+        // One coefficient's error: sqrt(2/40) x 0.2 / sqrt(4 radii x 20 batches) = 0.005.
+        assert!(st.upper(2.0) < 0.03, "{st:?}");
+        assert!(st.amplitude.value <= st.raw, "{st:?}");
+    }
+
+    /// A uniform gas of centres (each bin's count proportional to the volume centres can
+    /// reach) reads flat in the accessible-volume nu, low in the edge bins by own volume, and
+    /// rising as r in (3.27), by r_last / r_first = 74.17/50.83 = 1.46 across the gap
+    /// (issue 28); the contact layer cuts the first and last radial bins (width 25/15 > 1/2)
+    /// and, at reflecting ends only, the end axial bins.
+    #[test]
+    fn accessible_volume_and_the_bins_the_contact_layer_cuts() {
+        let (nr, nz) = (15, 20);
+        let mut s = sums(nr, nz, 1.0, 0.0, 0.0, 3);
+        let probe = Field::from_sums(&s, 0.1).unwrap().at_ends(Ends::Reflecting);
+        for bt in &mut s.batches {
+            for i in 0..nr * nz {
+                let (a, b) = probe.r_edges(i / nz);
+                let (z0, z1) = probe.z_edges(i % nz);
+                let own = (b * b - a * a) * (z1 - z0);
+                bt.count[i] = 1000.0 * own / probe.access[i];
+            }
+        }
+        let f = Field::from_sums(&s, 0.1).unwrap().at_ends(Ends::Reflecting);
+        let acc = f.map(Quantity::NuAccessible);
+        let first = acc[0].value;
+        assert!(acc.iter().all(|e| (e.value / first - 1.0).abs() < 1e-9));
+        let local = f.radial(Quantity::NuLocal);
+        assert!(local[0].value < 0.8 * local[7].value, "{local:?}");
+        let (rr, uncut) = f.radial_uncut(Quantity::NuLocal);
+        assert_eq!(rr.len(), nr - 2);
+        assert!(uncut
+            .iter()
+            .all(|e| (e.value / uncut[0].value - 1.0).abs() < 1e-9));
+        assert_eq!(f.uncut_r(), (1..nr - 1).collect::<Vec<_>>());
+        assert_eq!(f.uncut_z(), (1..nz - 1).collect::<Vec<_>>());
+        let periodic = Field::from_sums(&s, 0.1).unwrap().at_ends(Ends::Periodic);
+        assert_eq!(periodic.uncut_z().len(), nz);
+        // (3.27) of a gas uniform in the bulk (count proportional to own volume):
+        let mut u = sums(nr, nz, 1.0, 0.0, 0.0, 3);
+        for bt in &mut u.batches {
+            for i in 0..nr * nz {
+                let (a, b) = probe.r_edges(i / nz);
+                bt.count[i] = 1000.0 * (b * b - a * a);
+            }
+        }
+        let nu = Field::from_sums(&u, 0.1).unwrap().radial(Quantity::Nu);
+        let rise = nu[nr - 1].value / nu[0].value;
+        assert!((rise - 1.46).abs() < 0.01, "{rise}");
     }
 }

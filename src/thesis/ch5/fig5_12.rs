@@ -3,7 +3,7 @@
 
 use anyhow::Result;
 
-use super::{case, cylinder_stage, energy, steady, with_common, Common, NoOwn};
+use super::{case, cylinder_stage, energy, rule13, steady, with_common, Common, NoOwn};
 use crate::analysis::{Claim, ClaimSpec, Keyed, RunSet};
 use crate::pipeline::{Run, StageOutput};
 use crate::plot::{Figure, Panel, Series};
@@ -44,7 +44,10 @@ impl Fig5_12 {
             .enumerate()
         {
             let x = case(runs, s)?;
-            claim = claim.part(format!("E steady at e_n = {}", s.e_n), steady(&x)?);
+            claim = claim.part(
+                format!("E steady at {}", s.label()),
+                rule13(c, &[s], steady(&x)?),
+            );
             panels.push(
                 Panel::new(
                     format!("({}) e_n = {}", (b'a' + i as u8) as char, s.e_n),

@@ -6,7 +6,9 @@
 
 use anyhow::Result;
 
-use super::{annulus, case, cylinder_stage, vortex_panel, with_common, Case, Common, NoOwn, K_SIGMA};
+use super::{
+    annulus, case, cylinder_stage, vortex_panel, with_common, Case, Common, NoOwn, K_SIGMA,
+};
 use crate::analysis::curve::sign;
 use crate::analysis::cylinder::{Quantity, Vortices};
 use crate::analysis::{fmt_sig, Claim, ClaimSpec, Estimate, Keyed, Needs, Outcome, RunSet, Test};

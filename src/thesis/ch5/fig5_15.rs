@@ -3,7 +3,7 @@
 
 use anyhow::Result;
 
-use super::{case, curve, cylinder_stage, map_panel, reduced, with_common, Common, NoOwn, K_SIGMA};
+use super::{case, curve, cylinder_stage, map_panel, rule13, with_common, Common, NoOwn, K_SIGMA};
 use crate::analysis::curve::{k_family, sign};
 use crate::analysis::cylinder::Quantity;
 use crate::analysis::trend::{self, Turn};
@@ -102,18 +102,26 @@ impl Fig5_15 {
             u.extend(x.unsteady());
             claim = claim.part(
                 format!("bulk colder at e_n = {} than elastic", x.spec.e_n),
-                sign(&what, bulk[0].minus(bulk[i]), true, K_SIGMA).gated(&u),
+                rule13(
+                    c,
+                    &[&x.spec],
+                    sign(&what, bulk[0].minus(bulk[i]), true, K_SIGMA).gated(&u),
+                ),
             );
         }
         if let Some(x) = cases.iter().find(|x| x.spec.e_n == 0.9) {
+            let (rr, own) = x.field.radial_uncut(Quantity::NuLocal);
             let nu = curve(
-                "nu(r) (3.27) at e_n = 0.9",
+                "nu(r) (own bin volume, uncut bins) at e_n = 0.9",
                 "(r - R_i)/d_w",
-                &reduced(&x.field),
-                &x.field.radial(Quantity::Nu),
+                &rr,
+                &own,
                 x.unsteady_label(),
             );
-            claim = claim.part("radial cluster at e_n = 0.9", interior_max(&nu, K_SIGMA));
+            claim = claim.part(
+                "radial cluster at e_n = 0.9",
+                rule13(c, &[&x.spec], interior_max(&nu, K_SIGMA)),
+            );
         }
         let mut panels = Vec::new();
         for x in &cases {
@@ -133,7 +141,7 @@ impl Fig5_15 {
             .verdict(claim.verdict())
             .figure(fig);
         Ok(with_common(out, c, runs).assume(format!(
-            "Bulk temperature: the particle-weighted mean T over (r - R_i)/d_w in [{:.2}, {:.2}], all z. Radial clustering: an interior maximum of the (z, theta)-averaged nu(r) (3.27) at e_n = 0.9.",
+            "Bulk temperature: the particle-weighted mean T over (r - R_i)/d_w in [{:.2}, {:.2}], all z. Radial clustering (revised 2026-12-23 after review; from thesis line 832): an interior maximum of the (z, theta)-averaged own-volume nu(r) over the radial and axial bins the contact layer does not cut, at e_n = 0.9 (before: nu(r) (3.27) over every bin, whose mean-volume normalisation rises as r by itself).",
             BULK.0, BULK.1
         )))
     }

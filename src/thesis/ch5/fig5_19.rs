@@ -4,7 +4,9 @@
 
 use anyhow::Result;
 
-use super::{band_curve, band_panels, case, cylinder_stage, with_common, Common, NoOwn, K_SIGMA};
+use super::{
+    band_curve, band_panels, case, cylinder_stage, rule13, with_common, Common, NoOwn, K_SIGMA,
+};
 use crate::analysis::cylinder::Quantity;
 use crate::analysis::trend::Dir;
 use crate::analysis::{Claim, ClaimSpec, Keyed, RunSet};
@@ -43,16 +45,17 @@ impl Fig5_19 {
             .iter()
             .map(|s| case(runs, s))
             .collect::<Result<Vec<_>>>()?;
+        let specs: Vec<&super::Spec> = cases.iter().map(|x| &x.spec).collect();
         let dnu = band_curve("Delta nu/nu_av", &cases, Quantity::Nu, c.nu_av);
         let dt = band_curve("Delta T/T_av", &cases, Quantity::T, c.nu_av);
         let claim = Claim::new(&CLAIMS[0])
             .part(
                 "Delta nu/nu_av grows as e_n falls",
-                dnu.monotonic(Dir::Decreasing, K_SIGMA),
+                rule13(c, &specs, dnu.monotonic(Dir::Decreasing, K_SIGMA)),
             )
             .part(
                 "Delta T/T_av grows as e_n falls",
-                dt.monotonic(Dir::Decreasing, K_SIGMA),
+                rule13(c, &specs, dt.monotonic(Dir::Decreasing, K_SIGMA)),
             );
         let mut fig = Figure::new(band_panels(&cases, Quantity::Nu, "Delta nu/nu_av", c.nu_av));
         fig.columns = 2;

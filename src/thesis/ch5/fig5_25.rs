@@ -3,7 +3,9 @@
 
 use anyhow::Result;
 
-use super::{axial_series, case, cylinder_stage, profile, with_common, Common, NoOwn, K_SIGMA};
+use super::{
+    axial_series, case, cylinder_stage, profile, rule13, with_common, Common, NoOwn, K_SIGMA,
+};
 use crate::analysis::curve::sign;
 use crate::analysis::cylinder::Quantity;
 use crate::analysis::{Claim, ClaimSpec, Estimate, Keyed, RunSet};
@@ -44,17 +46,28 @@ impl Fig5_25 {
             .collect::<Result<Vec<_>>>()?;
         let dv: Vec<Estimate> = cases
             .iter()
+            .map(|x| x.field.strength(Ends::Reflecting, None).amplitude)
+            .collect();
+        let old: Vec<Estimate> = cases
+            .iter()
             .map(|x| x.field.axial_contrast(Quantity::Vr).delta)
             .collect();
         let mut claim = Claim::new(&CLAIMS[0]);
         if let Some(top) = cases.iter().position(|x| x.spec.e_n == 0.99) {
             for (i, x) in cases.iter().enumerate().filter(|(i, _)| *i != top) {
-                let what = format!("Delta V_r (e_n = 0.99) - Delta V_r (e_n = {})", x.spec.e_n);
+                let what = format!(
+                    "strength (e_n = 0.99) - strength (e_n = {}) (Delta V_r: {} and {})",
+                    x.spec.e_n, old[top], old[i]
+                );
                 let mut u = cases[top].unsteady();
                 u.extend(x.unsteady());
                 claim = claim.part(
-                    format!("Delta V_r at 0.99 above e_n = {}", x.spec.e_n),
-                    sign(&what, dv[top].minus(dv[i]), true, K_SIGMA).gated(&u),
+                    format!("vortex strength at 0.99 above e_n = {}", x.spec.e_n),
+                    rule13(
+                        c,
+                        &[&cases[top].spec, &x.spec],
+                        sign(&what, dv[top].minus(dv[i]), true, K_SIGMA).gated(&u),
+                    ),
                 );
             }
         }
@@ -76,14 +89,18 @@ impl Fig5_25 {
             "({}) Delta V_r against e_n",
             (b'a' + panels.len() as u8) as char
         );
-        panels.push(Panel::new(title, "e_n", "Delta V_r").with(profile(
-            "simulation (± s.e.)",
-            &e,
-            &dv,
-        )));
+        panels.push(
+            Panel::new(title, "e_n", "V_r strength")
+                .with(profile("debiased leading-mode amplitude (± s.e.)", &e, &dv))
+                .with(profile(
+                    "Delta V_r / 2 (± s.e.)",
+                    &e,
+                    &old.iter().map(|d| d.scale(0.5)).collect::<Vec<_>>(),
+                )),
+        );
         let mut fig = Figure::new(panels);
         fig.columns = 2;
         let out = StageOutput::new(&dv)?.verdict(claim.verdict()).figure(fig);
-        Ok(with_common(out, c, runs).assume("Delta V_r = max - min of the (r, theta)-averaged V_r(z); \"largest at 0.99\" needs it above both other values beyond 2 sigma (an intersection of the two comparisons, so no family correction)."))
+        Ok(with_common(out, c, runs).assume("Revised 2026-12-23 after review; from thesis line 1470 (Fig. 5.25's Delta V_r): the vortex strength is rule 6's one estimator, the amplitude of the (r, theta)-averaged V_r(z)'s leading axial mode with its noise bias removed (Delta V_r = max - min over the bins is biased upward by several bin errors, most for the noisiest run; it is drawn beside, halved, as a pure mode's Delta V_r is twice its amplitude); \"largest at 0.99\" needs it above both other values beyond 2 sigma (an intersection of the two comparisons, so no family correction)."))
     }
 }

@@ -8,33 +8,16 @@
 //! inelastic run.
 
 use anyhow::Result;
-use serde::{Deserialize, Serialize};
+use serde::Serialize;
 
-
-use super::{case, cylinder_stage, ends_of, with_common, Common, Length, Spec, K_SIGMA};
-use crate::analysis::cylinder::{Field, Quantity};
+use super::{case, cylinder_stage, ends_of, with_common, Common, NoOwn, K_SIGMA};
+use crate::analysis::cylinder::{Field, Quantity, Strength};
 use crate::analysis::{fmt_sig, Claim, ClaimSpec, Estimate, Keyed, Needs, Outcome, RunSet, Test};
 use crate::pipeline::{Run, StageOutput};
 use crate::plot::{Figure, Heatmap, Panel, Series};
 
 /// The `fig5_26` stage.
 pub struct Fig5_26;
-
-/// Own block of `fig5_26`: the grid and its runs.
-#[derive(Clone, Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Own {
-    /// L/d_w of the grid's runs.
-    pub aspect: f64,
-    /// Periodic axial ends, else reflecting.
-    pub periodic: bool,
-    /// Inner-wall angular velocities.
-    pub omega: Vec<f64>,
-    /// Restitution coefficients.
-    pub e_n: Vec<f64>,
-    /// Run length of every grid point.
-    pub length: Length,
-}
 
 static CLAIMS: [ClaimSpec; 1] = [ClaimSpec {
     id: "C5.11",
@@ -46,8 +29,14 @@ cylinder_stage!(
     "fig5_26",
     "Fig. 5.26: phase diagram of Taylor-like vortices in (omega_i, e_n), computed",
     &CLAIMS,
-    Own
+    NoOwn
 );
+
+/// C5.11's equivalence margin (revised 2026-12-23 after review; from thesis line 1499):
+/// "without vortices" when the debiased strength's upper 2-sigma bound lies below this
+/// fraction of the elastic strength at the profile's omega_i, the tolerance Q2 uses
+/// ([`super::annulus::ANNULUS_TOLERANCE`]), fixed before the grid was read.
+pub const DELTA: f64 = 0.25;
 
 /// One grid point's result.
 #[derive(Clone, Debug, Serialize)]
@@ -55,6 +44,8 @@ struct Point {
     omega: f64,
     e_n: f64,
     delta_vr: Estimate,
+    /// Rule 6's debiased vortex strength ([`Field::strength`]).
+    strength: Strength,
     /// Vortices present (Reproduced), absent (NotReproduced) or undecided.
     present: Outcome,
     /// The same over the first half of the averaging window.
@@ -131,35 +122,42 @@ fn rises(high: Bracket, low: Bracket, e_high: f64, e_low: f64, point_cost: &str)
 }
 
 impl Fig5_26 {
-    fn specs(&self, c: &Common, p: &Own) -> Vec<Spec> {
-        let mut out = Vec::new();
-        for &e in &p.e_n {
-            for &w in &p.omega {
-                out.push(Spec {
-                    omega: w,
-                    ..c.spec(p.aspect, ends_of(p.periodic), e)
-                });
-            }
-        }
-        out
-    }
-
-    fn plan(&self, c: &Common, p: &Own) -> Result<RunSet> {
+    fn plan(&self, c: &Common, _: &NoOwn) -> Result<RunSet> {
         let mut set = RunSet::new();
-        for s in self.specs(c, p) {
-            set.push(s.key(), c.config(&s, &p.length)?);
-        }
+        c.push_grid(&mut set)?;
         Ok(set)
     }
 
-    fn judge(&self, c: &Common, p: &Own, runs: &Keyed<'_, Run>) -> Result<StageOutput> {
+    fn judge(&self, c: &Common, _: &NoOwn, runs: &Keyed<'_, Run>) -> Result<StageOutput> {
+        let p = &c.grid;
+        let ends = ends_of(p.periodic);
+        let Some(reference) = c
+            .grid_specs()
+            .into_iter()
+            .find(|s| s.e_n == 1.0 && s.omega == c.omega_in)
+        else {
+            anyhow::bail!(
+                "shared.cylinder.grid: C5.11's equivalence test needs the elastic point at omega_i = {}",
+                c.omega_in
+            );
+        };
+        let elastic = case(runs, &reference)?.field.strength(ends, None);
+        let margin = DELTA * elastic.amplitude.value;
+        // Present: the vortex count says so; absent: the equivalence test says so (revised
+        // 2026-12-23 after review; from thesis line 1499); otherwise undecided.
         let present = |f: &Field| {
-            let v = f.vortices(ends_of(p.periodic), K_SIGMA);
-            v.at_least_test("vortices", v.minimum()).outcome
+            let v = f.vortices(ends, K_SIGMA);
+            if v.at_least_test("vortices", v.minimum()).outcome == Outcome::Reproduced {
+                Outcome::Reproduced
+            } else if f.strength(ends, None).upper(K_SIGMA) < margin {
+                Outcome::NotReproduced
+            } else {
+                Outcome::Inconclusive
+            }
         };
         let mut points = Vec::new();
         let mut unsteady = Vec::new();
-        for s in self.specs(c, p) {
+        for s in c.grid_specs() {
             let x = case(runs, &s)?;
             unsteady.extend(
                 x.unsteady_label()
@@ -170,6 +168,7 @@ impl Fig5_26 {
                 omega: s.omega,
                 e_n: s.e_n,
                 delta_vr: x.field.axial_contrast(Quantity::Vr).delta,
+                strength: x.field.strength(ends, None),
                 present: present(&x.field),
                 present_half: present(&half),
             });
@@ -231,7 +230,7 @@ impl Fig5_26 {
                 (0..ne).map(move |ie| {
                     pts.iter()
                         .find(|q| q.omega == p.omega[iw] && q.e_n == p.e_n[ie])
-                        .map_or(f64::NAN, |q| q.delta_vr.value)
+                        .map_or(f64::NAN, |q| q.strength.amplitude.value)
                 })
             })
             .collect();
@@ -250,13 +249,13 @@ impl Fig5_26 {
                 .collect()
         };
         let panel = Panel::new(
-            "(a) Delta V_r over the (omega_i, e_n) grid",
+            "(a) debiased vortex strength over the (omega_i, e_n) grid",
             "omega_i (inner-wall angular velocity; one column per grid value)",
             "e_n (one row per grid value)",
         )
         .named_ticks(names(&p.omega), names(&p.e_n))
         .heatmap(Heatmap {
-            label: "Delta V_r".into(),
+            label: "vortex strength (debiased leading-mode amplitude of V_r(z))".into(),
             x_range: (-0.5, nw as f64 - 0.5),
             y_range: (-0.5, ne as f64 - 0.5),
             nx: nw,
@@ -279,9 +278,12 @@ impl Fig5_26 {
             .iter()
             .map(|q| {
                 format!(
-                    "omega_i = {}, e_n = {}: Delta V_r = {}, vortices {}",
+                    "omega_i = {}, e_n = {}: strength {} (mode {}, upper 2-sigma bound {}), Delta V_r = {}, vortices {}",
                     q.omega,
                     q.e_n,
+                    q.strength.amplitude,
+                    q.strength.mode,
+                    fmt_sig(q.strength.upper(K_SIGMA), 3),
                     q.delta_vr,
                     match q.present {
                         Outcome::Reproduced => "present",
@@ -296,6 +298,14 @@ impl Fig5_26 {
             .verdict(claim.verdict())
             .figure(Figure::new(panels));
         Ok(with_common(out, c, runs)
+            .assume(format!(
+                "C5.11 is offered by the thesis as a conjecture (line 1499: \"it can be expected that the critical omega_i ... might increase\"); it is judged as stated. Revised 2026-12-23 after review; from thesis line 1499: a grid point is with vortices when its count says so (at least {} resolved sign changes, circulations alternating) and without them only by an equivalence test: the upper {K_SIGMA}-sigma bound of its debiased strength (rule 6: the amplitude of V_r(z)'s leading axial mode, noise bias removed) below delta = {DELTA} times the elastic strength at omega_i = {} ({}, mode {}), i.e. below {}; otherwise undecided. Every grid point keeps the grid's own run length.",
+                if p.periodic { 2 } else { 1 },
+                c.omega_in,
+                elastic.amplitude,
+                elastic.mode,
+                fmt_sig(margin, 3)
+            ))
             .assume(format!(
                 "Grid: L/d_w = {}, {} ends, omega_i in {:?}, e_n in {:?}; each point {} + {} (at most {}) collisions per particle, on the {}.",
                 p.aspect,

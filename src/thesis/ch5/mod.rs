@@ -12,7 +12,8 @@ use serde::Deserialize;
 use crate::analysis::cylinder::{field_of, Field, Quantity};
 use crate::analysis::relaxation::window_mean;
 use crate::analysis::{
-    fmt_sig, key, Claim, ClaimSpec, Curve, CurvePt, Estimate, Key, Keyed, RunSet, Test,
+    fmt_sig, key, Claim, ClaimSpec, Curve, CurvePt, Estimate, Key, Keyed, Needs, Outcome, RunSet,
+    Test,
 };
 use crate::pipeline::{AnyStage, Profile, Run};
 use crate::plot::arrows::Arrows;
@@ -167,6 +168,25 @@ pub struct Common {
     pub inelastic: Length,
     /// The sec. 3.5 validation case.
     pub hr: Hr,
+    /// The (omega_i, e_n) grid of Fig. 5.26: C5.11 (`fig5_26`) and C5.7's T_w check
+    /// (`fig5_14`) both read it, so its runs are planned alike by both.
+    pub grid: Grid,
+}
+
+/// The grid of Fig. 5.26 (the thesis only sketches it).
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Grid {
+    /// L/d_w of the grid's runs.
+    pub aspect: f64,
+    /// Periodic axial ends, else reflecting.
+    pub periodic: bool,
+    /// Inner-wall angular velocities.
+    pub omega: Vec<f64>,
+    /// Restitution coefficients.
+    pub e_n: Vec<f64>,
+    /// Run length of every grid point.
+    pub length: Length,
 }
 
 /// One case: aspect ratio, ends, e_n, omega_i and domain.
@@ -269,6 +289,34 @@ impl Common {
                 )
             })
             .collect()
+    }
+
+    /// The grid's cases, e_n-major.
+    pub fn grid_specs(&self) -> Vec<Spec> {
+        let g = &self.grid;
+        g.e_n
+            .iter()
+            .flat_map(|&e| {
+                g.omega.iter().map(move |&w| Spec {
+                    omega: w,
+                    ..self.spec(g.aspect, ends_of(g.periodic), e)
+                })
+            })
+            .collect()
+    }
+
+    /// Add every grid point, at the grid's run length, to a run set.
+    pub fn push_grid(&self, set: &mut RunSet) -> Result<()> {
+        for s in self.grid_specs() {
+            set.push(s.key(), self.config(&s, &self.grid.length)?);
+        }
+        Ok(())
+    }
+
+    /// Rule 13: whether a case is inelastic on the quadrant at a set-up no Q2 checks (not a
+    /// quadrant twin of [`Common::full_annulus`]).
+    pub fn quadrant_unchecked(&self, s: &Spec) -> bool {
+        s.e_n < 1.0 && s.quadrant && !self.runs_whole(s)
     }
 
     /// Gap width d_w.
@@ -406,7 +454,7 @@ impl Case<'_> {
 /// The finished case `s` among a stage's runs.
 pub fn case<'a>(runs: &Keyed<'a, Run>, s: &Spec) -> Result<Case<'a>> {
     let run = runs.one(&s.key())?;
-    let field = field_of(&run.result, s.omega, &s.label())?;
+    let field = field_of(&run.result, s.omega, &s.label())?.at_ends(s.ends);
     Ok(Case {
         spec: *s,
         run,
@@ -514,6 +562,92 @@ pub fn radial_at_z(title: &str, f: &Field, q: Quantity, count: usize) -> Panel {
     panel
 }
 
+/// Rule 13 (revised 2026-12-23 after review; from thesis line 1409, "the procedure of using
+/// only one quadrant is not valid" for inelastic flow): a part that rests on an inelastic
+/// quadrant run at a set-up no Q2 checks is "inconclusive: quadrant not checked at this
+/// set-up", the quadrant's own outcome shown, leaning as Q2 (`fig5_14`) leans. Parts on
+/// checked or elastic cases pass unchanged.
+pub fn rule13(c: &Common, specs: &[&Spec], test: Test) -> Test {
+    let unchecked: Vec<String> = specs
+        .iter()
+        .filter(|s| c.quadrant_unchecked(s))
+        .map(|s| format!("{}, omega_i = {}", s.label(), s.omega))
+        .collect();
+    if unchecked.is_empty() {
+        return test;
+    }
+    let mut t = test;
+    t.criterion = format!(
+        "{} Rule 13 (revised 2026-12-23 after review; from thesis line 1409): inconclusive: quadrant not checked at this set-up ({}); on the quadrant alone this part is {}; it leans as Q2 (fig5_14) leans, and the full-annulus runs at paper decide it.",
+        t.criterion,
+        unchecked.join("; "),
+        outcome_word(t.outcome)
+    );
+    t.outcome = Outcome::Inconclusive;
+    t.needs = Some(Needs::Other(
+        "the full annulus at this set-up (paper)".into(),
+    ));
+    t
+}
+
+/// An outcome in words, for criteria that show a replaced or second reading's verdict.
+pub fn outcome_word(o: Outcome) -> &'static str {
+    match o {
+        Outcome::Reproduced => "reproduced",
+        Outcome::NotReproduced => "not reproduced",
+        Outcome::Inconclusive => "inconclusive",
+    }
+}
+
+/// The conjunction of tests: not reproduced when any is, reproduced when all are, else
+/// inconclusive; the criteria joined, the first deciding value kept.
+pub fn all_of(tests: Vec<Test>, criterion: &str) -> Test {
+    let outcome = if tests.iter().any(|t| t.outcome == Outcome::NotReproduced) {
+        Outcome::NotReproduced
+    } else if tests.iter().all(|t| t.outcome == Outcome::Reproduced) {
+        Outcome::Reproduced
+    } else {
+        Outcome::Inconclusive
+    };
+    let parts: Vec<String> = tests
+        .iter()
+        .map(|t| format!("[{}] {}", outcome_word(t.outcome), t.criterion))
+        .collect();
+    let mut out = tests
+        .into_iter()
+        .next()
+        .unwrap_or_else(|| Test::new(Outcome::Inconclusive, ""));
+    out.outcome = outcome;
+    out.criterion = format!("{criterion}: {}", parts.join(" AND "));
+    out
+}
+
+/// Rule 12 for a part the thesis words two ways: the readings' common outcome where they
+/// agree, else "inconclusive: thesis ambiguous"; each reading's verdict is shown.
+pub fn readings(a: (&str, Test), b: (&str, Test)) -> Test {
+    let (oa, ob) = (a.1.outcome, b.1.outcome);
+    let shown = format!(
+        "Reading {}: {} ({}). Reading {}: {} ({}).",
+        a.0,
+        outcome_word(oa),
+        a.1.criterion,
+        b.0,
+        outcome_word(ob),
+        b.1.criterion
+    );
+    let mut out = a.1;
+    if oa == ob {
+        out.criterion = format!("Both readings agree. {shown}");
+    } else {
+        out.outcome = Outcome::Inconclusive;
+        out.criterion = format!("Inconclusive: thesis ambiguous. {shown}");
+        out.needs = Some(Needs::Other(
+            "the thesis's intended reading (it words this part two ways)".into(),
+        ));
+    }
+    out
+}
+
 /// What every chapter-5 stage states about its setting.
 pub fn common_assumptions(c: &Common) -> Vec<String> {
     vec![
@@ -526,6 +660,16 @@ pub fn common_assumptions(c: &Common) -> Vec<String> {
             c.t_wall,
             c.nu_av,
             particles(c.r_in, c.r_out, 4.0 * c.gap(), c.nu_av, true)
+        ),
+        format!(
+            "The thesis's N = 365748 for the full annulus at L/d_w = 4 (Fig. 5.12's caption, line 1412) is nu_av = {} by (3.2), against its own nu_av = 0.2; every e_n here is run at nu_av = {} (N = {} on the full annulus).",
+            fmt_sig(365748.0 / (6.0 * (c.r_out * c.r_out - c.r_in * c.r_in) * 4.0 * c.gap()), 3),
+            c.nu_av,
+            particles(c.r_in, c.r_out, 4.0 * c.gap(), c.nu_av, false)
+        ),
+        format!(
+            "Rule 13 (revised 2026-12-23 after review; from thesis line 1409): the inelastic quadrant runs of C5.6-C5.10 are judged on the full annulus where it is run (reflecting ends, L/d_w = 4, e_n in {:?}); a part resting on a quadrant run at a set-up no Q2 checks is inconclusive: quadrant not checked at this set-up.",
+            c.full_annulus
         ),
         format!(
             "Elastic runs: the quadrant with 90-degree rotating seams, a transient of at least {} collisions per particle (extended to at most {} until E(t) has a plateau), then {} averaged over snapshots every {} in {} batches; inelastic runs: {} + {} (at most {}) on the {}{}. The thesis: N x 8000 and N x 6000 collisions.",
@@ -544,7 +688,7 @@ pub fn common_assumptions(c: &Common) -> Vec<String> {
                 ""
             }
         ),
-        "Profiles average bins over particles (V, T) or over bins (nu, l); every error is the batch-means standard error of the averaged quantity itself, multiplied by the run's blocking factor where merging batches raises it (batches shorter than the flow's correlation time; where merging in fours raises it more than in pairs, the correlation spans several batches and the factor is itself a lower bound). nu(r) is (3.27) as written, which divides each bin's count by the mean bin volume; the density from each bin's own volume is drawn beside it.".into(),
+        "Profiles average bins over particles (V, T) or over bins (nu, l); every error is the batch-means standard error of the averaged quantity itself, multiplied by the run's blocking factor where merging batches raises it (batches shorter than the flow's correlation time; where merging in fours raises it more than in pairs, the correlation spans several batches and the factor is itself a lower bound). nu(r) is (3.27) as written, which divides each bin's count by the mean bin volume (thesis line 832), so a uniform gas reads rising as r, by 1.46 across the gap; the density from each bin's own volume and from the volume centres can reach (less the half-diameter contact layer at the radial walls and at reflecting ends) are reported beside it. Revised 2026-12-23 after review; from thesis line 832: shape claims (rises, peaks, monotonic) are judged on the own-volume nu over the bins the contact layer does not cut; claims on a wall value keep the wall bin.".into(),
     ]
 }
 
@@ -743,7 +887,13 @@ pub fn profile_panels(x: &Case<'_>) -> Vec<Panel> {
         )
         .with(radial_series("", &x.field, *q));
         if *q == Quantity::Nu {
-            radial = radial.with(radial_series("own bin volume", &x.field, Quantity::NuLocal));
+            radial = radial
+                .with(radial_series("own bin volume", &x.field, Quantity::NuLocal))
+                .with(radial_series(
+                    "accessible volume",
+                    &x.field,
+                    Quantity::NuAccessible,
+                ));
         }
         panels.push(radial);
         panels.push(
