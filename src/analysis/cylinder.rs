@@ -271,6 +271,28 @@ fn batch_values(s: &RadialSums, b: &RadialBatch) -> BinValues {
     v
 }
 
+/// Pearson correlation of two equally long series (NaN entries left out pairwise).
+fn pearson(x: &[f64], y: &[f64]) -> f64 {
+    let pairs: Vec<(f64, f64)> = x
+        .iter()
+        .zip(y)
+        .filter(|(a, b)| a.is_finite() && b.is_finite())
+        .map(|(a, b)| (*a, *b))
+        .collect();
+    let n = pairs.len() as f64;
+    let (mx, my) = (
+        pairs.iter().map(|p| p.0).sum::<f64>() / n,
+        pairs.iter().map(|p| p.1).sum::<f64>() / n,
+    );
+    let (mut sxy, mut sxx, mut syy) = (0.0, 0.0, 0.0);
+    for (a, b) in &pairs {
+        sxy += (a - mx) * (b - my);
+        sxx += (a - mx).powi(2);
+        syy += (b - my).powi(2);
+    }
+    sxy / (sxx * syy).sqrt()
+}
+
 /// Weighted mean of `x` with weights `w`, entries with zero weight or NaN left out.
 fn weighted(x: impl Iterator<Item = (f64, f64)>) -> f64 {
     let (mut s, mut sw) = (0.0, 0.0);
@@ -417,6 +439,52 @@ impl Field {
                 )
             })
             .unzip()
+    }
+
+    /// Pearson correlation, over the uncut axial bins, of the axial profiles of `a` and `b`
+    /// (each averaged over the uncut radial bins in every batch, then over batches), with a
+    /// jackknife error over the batches (leave one batch out), carrying the blocking scale.
+    /// C5.5's "T opposite to nu" along z is a negative correlation of T(z) with nu(z).
+    pub fn axial_correlation(&self, a: Quantity, b: Quantity) -> Estimate {
+        let (rs, zs) = (self.uncut_r(), self.uncut_z());
+        let profile = |bt: &BinValues, q: Quantity| -> Vec<f64> {
+            let v = self.bin_values(bt, q);
+            zs.iter()
+                .map(|&iz| {
+                    weighted(rs.iter().map(|&ir| {
+                        let i = ir * self.nz + iz;
+                        (v[i], Self::weight(bt, q, i))
+                    }))
+                })
+                .collect()
+        };
+        let pa: Vec<Vec<f64>> = self.batches.iter().map(|bt| profile(bt, a)).collect();
+        let pb: Vec<Vec<f64>> = self.batches.iter().map(|bt| profile(bt, b)).collect();
+        let n = self.batches.len();
+        let sum = |p: &[Vec<f64>]| -> Vec<f64> {
+            (0..zs.len())
+                .map(|j| p.iter().map(|v| v[j]).sum::<f64>())
+                .collect()
+        };
+        let (sa, sb) = (sum(&pa), sum(&pb));
+        let without = |s: &[f64], p: Option<&Vec<f64>>, m: f64| -> Vec<f64> {
+            s.iter()
+                .enumerate()
+                .map(|(j, x)| (x - p.map_or(0.0, |p| p[j])) / m)
+                .collect()
+        };
+        let full = pearson(&without(&sa, None, n as f64), &without(&sb, None, n as f64));
+        let loo: Vec<f64> = (0..n)
+            .map(|i| {
+                pearson(
+                    &without(&sa, Some(&pa[i]), (n - 1) as f64),
+                    &without(&sb, Some(&pb[i]), (n - 1) as f64),
+                )
+            })
+            .collect();
+        let mean = loo.iter().sum::<f64>() / n as f64;
+        let var = loo.iter().map(|x| (x - mean).powi(2)).sum::<f64>() * (n - 1) as f64 / n as f64;
+        Estimate::new(full, var.sqrt() * self.blocking.scale)
     }
 
     /// The modes a strength may take: half-waves 1..=n_z/2 over L at reflecting ends (n
@@ -1337,5 +1405,40 @@ mod tests {
         let nu = Field::from_sums(&u, 0.1).unwrap().radial(Quantity::Nu);
         let rise = nu[nr - 1].value / nu[0].value;
         assert!((rise - 1.46).abs() < 0.01, "{rise}");
+    }
+
+    /// C5.5's axial test: T(z) running opposite to nu(z) (count 100 (1 + 0.2 cos), T = 1 -
+    /// 0.2 cos, small noise) correlates at -1 within its jackknife error; in phase at +1.
+    /// T is set through the bins' velocity variance, nu through the count.
+    #[test]
+    fn axial_correlation_of_opposite_and_aligned_profiles() {
+        use rand::{Rng, SeedableRng};
+        for (sense, expected) in [(-1.0, -1.0), (1.0, 1.0)] {
+            let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+            let (nr, nz) = (5, 30);
+            let mut s = sums(nr, nz, 1.0, 0.0, 0.0, 12);
+            for bt in &mut s.batches {
+                for ir in 0..nr {
+                    for iz in 0..nz {
+                        let i = ir * nz + iz;
+                        let z = (iz as f64 + 0.5) * s.length / nz as f64;
+                        let wave = (2.0 * PI * z / s.length).cos();
+                        let n = 100.0 * (1.0 + 0.2 * wave);
+                        let t = 1.0 + sense * 0.2 * wave + 0.01 * rng.random_range(-1.0..1.0);
+                        bt.count[i] = n;
+                        bt.vr[i] = 0.0;
+                        bt.vt[i] = 0.0;
+                        bt.vz[i] = 0.0;
+                        bt.vrr[i] = t * n;
+                        bt.vtt[i] = t * n;
+                        bt.vzz[i] = t * n;
+                    }
+                }
+            }
+            let f = Field::from_sums(&s, 0.1).unwrap().at_ends(Ends::Reflecting);
+            let c = f.axial_correlation(Quantity::T, Quantity::NuLocal);
+            assert!((c.value - expected).abs() < 0.01, "{c:?}");
+            assert!(c.stderr < 0.01, "{c:?}");
+        }
     }
 }

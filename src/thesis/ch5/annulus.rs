@@ -9,8 +9,8 @@ use crate::analysis::cylinder::{Field, Quantity};
 use crate::analysis::{Claim, ClaimSpec, Estimate, Needs, Outcome, Test};
 use crate::plot::Panel;
 
-/// Relative agreement asked of the full annulus's Delta V_r with the quadrant's: the vortex
-/// strength is read off one profile, so a quarter is the scale of a real difference.
+/// Relative agreement asked of the full annulus's vortex strength with the quadrant's: it is
+/// read off one profile, so a quarter is the scale of a real difference.
 pub const ANNULUS_TOLERANCE: f64 = 0.25;
 
 /// Relative agreement asked of the mean temperature: it sums over every particle, so 5 %
@@ -20,7 +20,7 @@ pub const TEMPERATURE_TOLERANCE: f64 = 0.05;
 /// The check's criteria, for the stage's Assumptions.
 pub fn criteria() -> String {
     format!(
-        "the same vortex count (each bounded exactly), Delta V_r within {ANNULUS_TOLERANCE} and the mean temperature within {TEMPERATURE_TOLERANCE} (relative, beyond {K_SIGMA} sigma)"
+        "the same vortex count (each bounded exactly), the vortex strength (revised 2026-12-23 after review, rule 6: the debiased leading-mode amplitude of V_r(z), in place of Delta V_r) within {ANNULUS_TOLERANCE} and the mean temperature within {TEMPERATURE_TOLERANCE} (relative, beyond {K_SIGMA} sigma)"
     )
 }
 
@@ -45,8 +45,12 @@ pub fn agreement(
     let ends = quadrant.spec.ends;
     let vq = quadrant.field.vortices(ends, K_SIGMA);
     let vf = full.field.vortices(ends, K_SIGMA);
-    let dq = quadrant.field.axial_contrast(Quantity::Vr).delta;
-    let df = full.field.axial_contrast(Quantity::Vr).delta;
+    let dq = quadrant.field.strength(ends, None).amplitude;
+    let df = full.field.strength(ends, None).amplitude;
+    let (oq, of) = (
+        quadrant.field.axial_contrast(Quantity::Vr).delta,
+        full.field.axial_contrast(Quantity::Vr).delta,
+    );
     let (tq, tf) = (
         mean_temperature(&quadrant.field),
         mean_temperature(&full.field),
@@ -71,7 +75,7 @@ pub fn agreement(
     .needs(Needs::Other("longer runs: a count not bounded exactly".into()))
     .gated(&unsteady);
     let strength = matches(
-        "Delta V_r (annulus) / Delta V_r (quadrant) - 1",
+        "vortex strength (annulus) / vortex strength (quadrant) - 1 (rule 6's debiased leading-mode amplitude of V_r(z))",
         relative_change(df, dq),
         0.0,
         ANNULUS_TOLERANCE,
@@ -88,7 +92,7 @@ pub fn agreement(
     .gated(&unsteady);
     let claim = Claim::new(spec)
         .part("same vortex count", count)
-        .part("same Delta V_r", strength)
+        .part("same vortex strength", strength)
         .part("same mean temperature", temperature);
 
     let label = quadrant.spec.label();
@@ -110,7 +114,7 @@ pub fn agreement(
         .with(radial_series("full annulus", &full.field, Quantity::T)),
     ];
     let changes = format!(
-        "What the full annulus changes at {label}, omega_i = {}: vortex count {} (quadrant {}), Delta V_r {df} (quadrant {dq}), mean T {tf} (quadrant {tq}).",
+        "What the full annulus changes at {label}, omega_i = {}: vortex count {} (quadrant {}), vortex strength {df} (quadrant {dq}), Delta V_r {of} (quadrant {oq}), mean T {tf} (quadrant {tq}).",
         quadrant.spec.omega,
         vf.range(),
         vq.range(),

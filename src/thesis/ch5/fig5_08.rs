@@ -5,11 +5,13 @@
 use anyhow::Result;
 
 use super::{
-    case, curve, cylinder_stage, profile_panels, reduced, with_common, Common, NoOwn, K_SIGMA,
+    all_of, case, curve, cylinder_stage, profile_panels, readings, reduced, with_common, Common,
+    NoOwn, K_SIGMA,
 };
+use crate::analysis::curve::sign;
 use crate::analysis::cylinder::Quantity;
 use crate::analysis::trend::Dir;
-use crate::analysis::{Claim, ClaimSpec, Keyed, RunSet};
+use crate::analysis::{fmt_sig, Claim, ClaimSpec, Keyed, RunSet};
 use crate::pipeline::{Run, StageOutput};
 use crate::plot::Figure;
 use crate::scenes::Ends;
@@ -42,23 +44,26 @@ impl Fig5_08 {
     fn judge(&self, c: &Common, _: &NoOwn, runs: &Keyed<'_, Run>) -> Result<StageOutput> {
         let mut claim = Claim::new(&CLAIMS[0]);
         let mut figure = None;
+        let mut densities = Vec::new();
         for a in [2.0, 4.0] {
             let x = case(runs, &c.spec(a, Ends::Reflecting, 1.0))?;
             let unsteady = x.unsteady_label();
             let rr = reduced(&x.field);
             let at = format!("L/d_w = {a}");
+            let (ru, own) = x.field.radial_uncut(Quantity::NuLocal);
             let nu = curve(
-                "nu(r) (3.27)",
+                "nu(r) (own bin volume, uncut bins)",
                 "(r - R_i)/d_w",
-                &rr,
-                &x.field.radial(Quantity::Nu),
+                &ru,
+                &own,
                 unsteady.clone(),
             );
+            let (_, tu) = x.field.radial_uncut(Quantity::T);
             let t = curve(
-                "T(r)",
+                "T(r) (uncut bins)",
                 "(r - R_i)/d_w",
-                &rr,
-                &x.field.radial(Quantity::T),
+                &ru,
+                &tu,
                 unsteady.clone(),
             );
             let vt = curve(
@@ -68,16 +73,46 @@ impl Fig5_08 {
                 &x.field.radial(Quantity::Vt),
                 unsteady.clone(),
             );
+            let axial = || {
+                sign(
+                    &format!(
+                        "correlation of T(z) with own-volume nu(z) over the uncut bins at {at}"
+                    ),
+                    x.field.axial_correlation(Quantity::T, Quantity::NuLocal),
+                    false,
+                    K_SIGMA,
+                )
+                .gated(&x.unsteady())
+            };
             let v = x.field.vortices(Ends::Reflecting, K_SIGMA);
+            claim = claim.part(
+                format!("nu rises with r at {at}"),
+                nu.monotonic(Dir::Increasing, K_SIGMA),
+            );
+            if a == 2.0 {
+                let radial = t.monotonic(Dir::Decreasing, K_SIGMA);
+                claim = claim.part(
+                    format!("T opposite to nu at {at}"),
+                    readings(
+                        (
+                            "A (radially and axially, line 1329 \"as shown in Fig. 5.8(c, d)\")",
+                            all_of(
+                                vec![radial, axial()],
+                                "T(r) falls and T(z) anti-correlates with nu(z)",
+                            ),
+                        ),
+                        ("B (axially only; 5.8(c) is the axial velocity)", axial()),
+                    ),
+                );
+            } else {
+                claim = claim.part(
+                    format!(
+                        "T opposite to nu along z at {at} (line 1358: of the axial panel only)"
+                    ),
+                    axial(),
+                );
+            }
             claim = claim
-                .part(
-                    format!("nu rises with r at {at}"),
-                    nu.monotonic(Dir::Increasing, K_SIGMA),
-                )
-                .part(
-                    format!("T falls with r (opposite to nu) at {at}"),
-                    t.monotonic(Dir::Decreasing, K_SIGMA),
-                )
                 .part(
                     format!("V_r(z) periodic at {at}"),
                     v.at_least_test("V_r(z) oscillates in z", 2)
@@ -87,6 +122,21 @@ impl Fig5_08 {
                     format!("V_theta falls with r at {at}"),
                     vt.monotonic(Dir::Decreasing, K_SIGMA),
                 );
+            let ends_of_gap = |q: Quantity| {
+                let p = x.field.radial(q);
+                format!(
+                    "{} {} at the inner bin, {} at the outer",
+                    q.label(),
+                    fmt_sig(p[0].value, 3),
+                    fmt_sig(p[p.len() - 1].value, 3)
+                )
+            };
+            densities.push(format!(
+                "{at}: {}; {}; {}",
+                ends_of_gap(Quantity::Nu),
+                ends_of_gap(Quantity::NuLocal),
+                ends_of_gap(Quantity::NuAccessible)
+            ));
             if a == 2.0 {
                 figure = Some(Figure::new(profile_panels(&x)));
             }
@@ -95,6 +145,12 @@ impl Fig5_08 {
         if let Some(f) = figure {
             out = out.figure(f);
         }
-        Ok(with_common(out, c, runs).assume("\"Linearly\" is not judged: the profile's monotonic rise is; nu(r) is (3.27) as written, whose mean-volume normalisation alone makes a uniform gas rise as r across the gap (the own-volume density is drawn beside it). \"T opposite to nu\" is judged as T(r) falling where nu(r) rises."))
+        Ok(with_common(out, c, runs)
+            .assume("\"Linearly\" is not judged: the profile's monotonic rise is. Revised 2026-12-23 after review; from thesis line 832: \"nu rises\" and T(r)'s shape are judged on the bins the half-diameter contact layer does not cut (the first and last radial bins, and the end axial bins at reflecting ends, are left out), nu from each bin's own volume; (3.27)'s mean-volume normalisation alone makes a uniform gas rise 1.46 times across the gap.")
+            .assume("Revised 2026-12-23 after review; from thesis lines 1329 and 1358: \"T opposite to nu\" is worded two ways at L/d_w = 2. Line 1329 says \"as shown in Fig. 5.8(c, d)\", yet the same paragraph calls 5.8(c) the axial velocity. Reading A: T opposite to nu radially (T(r) falls over the uncut bins) and axially; reading B: axially only. Along z, opposite is a negative correlation of T(z) with nu(z) over the uncut bins beyond 2 sigma (jackknife over batches). Where the readings disagree the part is inconclusive: thesis ambiguous, each reading's verdict shown. At L/d_w = 4 the thesis says \"opposite\" of the axial panel only (line 1358) and gives T(r) an interior maximum (line 1453): only the axial part is judged there.")
+            .assume(format!(
+                "nu by (3.27), by own bin volume and by accessible volume: {}.",
+                densities.join("; ")
+            )))
     }
 }

@@ -1,13 +1,15 @@
 //! Fig. 5.14: fully developed vortices at e_n = 0.99 and 0.9, reflecting ends, L/d_w = 4
 //! (Fig. 5.13: the same with periodic ends). C5.7: e_n = 0.99 looks like the elastic case;
 //! e_n = 0.9 gives weaker vortices. "Like elastic" is judged on the vortex count and where the
-//! vortices sit, not on their strength (C5.10 claims Delta V_r is largest at 0.99); "weaker" on
-//! Delta V_r.
+//! vortices sit, not on their strength (C5.10 claims the strength is largest at 0.99);
+//! "weaker" on rule 6's debiased vortex strength. Rule 13 marks the parts on unchecked
+//! quadrant runs; the T_w check replays the comparisons on fig5_26's grid. Q2: the reflecting
+//! cases of `shared.cylinder.full_annulus` on the full annulus against their quadrant twins.
 
 use anyhow::Result;
 
 use super::{
-    annulus, case, cylinder_stage, vortex_panel, with_common, Case, Common, NoOwn, K_SIGMA,
+    annulus, case, cylinder_stage, rule13, vortex_panel, with_common, Case, Common, NoOwn, K_SIGMA,
 };
 use crate::analysis::curve::sign;
 use crate::analysis::cylinder::{Quantity, Vortices};
@@ -92,46 +94,108 @@ fn same_place(a: &Vortices, b: &Vortices, gap: f64) -> Test {
     )
 }
 
-/// C5.7's parts at one kind of ends, and the arrow panels of the inelastic runs.
-fn parts(claim: Claim, cases: &[Case<'_>], ends: Ends, gap: f64) -> Claim {
+/// C5.7's three comparisons of one set of cases (elastic first), by kind, before rule 13:
+/// e_n = 0.99 has the elastic count, its vortices sit where the elastic ones do, e_n = 0.9's
+/// vortex strength (rule 6, [`crate::analysis::cylinder::Field::strength`]) lies below the
+/// elastic one. Each with the index of its inelastic case.
+fn comparisons(cases: &[Case<'_>], ends: Ends, gap: f64) -> Vec<(&'static str, usize, Test)> {
     let v: Vec<Vortices> = cases
         .iter()
         .map(|x| x.field.vortices(ends, K_SIGMA))
         .collect();
-    let dv: Vec<Estimate> = cases
-        .iter()
-        .map(|x| x.field.axial_contrast(Quantity::Vr).delta)
-        .collect();
-    let mut claim = claim;
-    let name = super::ends_name(ends);
     let both = |i: usize| {
         let mut u = cases[0].unsteady();
         u.extend(cases[i].unsteady());
         u
     };
+    let mut out = Vec::new();
     if let Some(i) = cases.iter().position(|x| x.spec.e_n == 0.99) {
-        claim = claim
-            .part(
-                format!("e_n = 0.99 has the elastic vortex count ({name})"),
-                same_count(&v[i], &v[0]).gated(&both(i)),
-            )
-            .part(
-                format!("e_n = 0.99 vortices sit where the elastic ones do ({name})"),
-                same_place(&v[i], &v[0], gap).gated(&both(i)),
-            );
+        out.push(("count", i, same_count(&v[i], &v[0]).gated(&both(i))));
+        out.push(("place", i, same_place(&v[i], &v[0], gap).gated(&both(i))));
     }
     if let Some(i) = cases.iter().position(|x| x.spec.e_n == 0.9) {
-        let weaker = dv[0].minus(dv[i]);
+        let (s0, si) = (
+            cases[0].field.strength(ends, None),
+            cases[i].field.strength(ends, None),
+        );
+        let (d0, di) = (
+            cases[0].field.axial_contrast(Quantity::Vr).delta,
+            cases[i].field.axial_contrast(Quantity::Vr).delta,
+        );
         let what = format!(
-            "Delta V_r (elastic {}) - Delta V_r (e_n = 0.9)",
-            fmt_sig(dv[0].value, 3)
+            "vortex strength (elastic {}) - vortex strength (e_n = 0.9) (debiased leading-mode amplitudes; Delta V_r {d0} and {di})",
+            fmt_sig(s0.amplitude.value, 3)
         );
-        claim = claim.part(
-            format!("e_n = 0.9 vortices weaker than elastic ({name})"),
-            sign(&what, weaker, true, K_SIGMA).gated(&both(i)),
-        );
+        out.push((
+            "weaker",
+            i,
+            sign(&what, s0.amplitude.minus(si.amplitude), true, K_SIGMA).gated(&both(i)),
+        ));
     }
-    claim
+    out
+}
+
+/// The part's name of a comparison.
+fn part_name(kind: &str, ends: Ends) -> String {
+    let name = super::ends_name(ends);
+    match kind {
+        "count" => format!("e_n = 0.99 has the elastic vortex count ({name})"),
+        "place" => format!("e_n = 0.99 vortices sit where the elastic ones do ({name})"),
+        _ => format!("e_n = 0.9 vortices weaker than elastic ({name})"),
+    }
+}
+
+/// One comparison's T_w check: its kind, whether the outcome changes across the grid, and
+/// the outcomes in words.
+type TwRow = (&'static str, bool, String);
+
+/// C5.7's T_w check (revised 2026-12-23 after review; from thesis line 1409, where no T_w is
+/// given): only omega_i R_i / sqrt(T_w) matters, so the grid's omega_i at T_w = 1 stand for
+/// T_w = (omega_i,0 / omega_i)^2 at the thesis's omega_i,0. Per comparison, the outcome at
+/// each grid omega_i, and whether it changes.
+fn tw_check(c: &Common, runs: &Keyed<'_, Run>) -> Result<Vec<TwRow>> {
+    let g = &c.grid;
+    let ends = super::ends_of(g.periodic);
+    let mut per: Vec<(&'static str, Vec<(f64, Outcome)>)> = Vec::new();
+    for &w in &g.omega {
+        let mut cases = Vec::new();
+        for e in [1.0, 0.99, 0.9] {
+            if let Some(s) = c
+                .grid_specs()
+                .into_iter()
+                .find(|s| s.omega == w && s.e_n == e)
+            {
+                cases.push(case(runs, &s)?);
+            }
+        }
+        if cases.first().is_none_or(|x| x.spec.e_n != 1.0) {
+            continue;
+        }
+        for (kind, _, t) in comparisons(&cases, ends, c.gap()) {
+            match per.iter_mut().find(|p| p.0 == kind) {
+                Some(p) => p.1.push((w, t.outcome)),
+                None => per.push((kind, vec![(w, t.outcome)])),
+            }
+        }
+    }
+    Ok(per
+        .into_iter()
+        .map(|(kind, v)| {
+            let changes = v.windows(2).any(|p| p[0].1 != p[1].1);
+            let shown: Vec<String> = v
+                .iter()
+                .map(|(w, o)| {
+                    format!(
+                        "omega_i = {w} (T_w = {} at omega_i = {}): {}",
+                        fmt_sig((c.omega_in / w).powi(2), 2),
+                        c.omega_in,
+                        super::outcome_word(*o)
+                    )
+                })
+                .collect();
+            (kind, changes, shown.join(", "))
+        })
+        .collect())
 }
 
 impl Fig5_14 {
@@ -145,19 +209,45 @@ impl Fig5_14 {
         for (quadrant, _) in c.quadrant_twins() {
             c.push(&mut set, &quadrant)?;
         }
+        c.push_grid(&mut set)?;
         Ok(set)
     }
 
     fn judge(&self, c: &Common, _: &NoOwn, runs: &Keyed<'_, Run>) -> Result<StageOutput> {
         let mut claim = Claim::new(&CLAIMS[0]);
         let mut panels = Vec::new();
+        let tw = tw_check(c, runs)?;
+        let mut notes = Vec::new();
         for ends in [Ends::Reflecting, Ends::Periodic] {
             let cases = c
                 .inelastic_specs(ends)
                 .iter()
                 .map(|s| case(runs, s))
                 .collect::<Result<Vec<_>>>()?;
-            claim = parts(claim, &cases, ends, c.gap());
+            for (kind, i, t) in comparisons(&cases, ends, c.gap()) {
+                let mut t = rule13(c, &[&cases[i].spec], t);
+                if let Some((_, true, shown)) = tw.iter().find(|x| x.0 == kind) {
+                    t.criterion = format!(
+                        "{} Inconclusive: T_w not given (revised 2026-12-23 after review; from thesis line 1409): this comparison is {} here, and its outcome changes with omega_i R_i / sqrt(T_w) on the grid (L/d_w = {}, {} ends): {shown}.",
+                        t.criterion,
+                        super::outcome_word(t.outcome),
+                        c.grid.aspect,
+                        super::ends_name(super::ends_of(c.grid.periodic))
+                    );
+                    t.outcome = Outcome::Inconclusive;
+                    t.needs = Some(Needs::Other("the thesis's T_w".into()));
+                }
+                claim = claim.part(part_name(kind, ends), t);
+            }
+            if let Some(x) = cases.iter().find(|x| x.spec.e_n == 0.99) {
+                let v = x.field.vortices(ends, K_SIGMA);
+                notes.push(format!(
+                    "{}: {} vortices (the thesis: 4, lines 1418 and 1427)",
+                    x.spec.label(),
+                    v.range()
+                ));
+            }
+
             if ends == Ends::Reflecting {
                 for x in &cases {
                     let v = x.field.vortices(ends, K_SIGMA);
@@ -197,7 +287,49 @@ impl Fig5_14 {
             .verdict(claim.verdict())
             .verdict(q2.verdict())
             .figure(Figure::new(panels));
+        let find = |ends| {
+            c.inelastic_specs(ends)
+                .into_iter()
+                .find(|s| s.e_n == 0.99)
+                .map(|s| case(runs, &s))
+                .transpose()
+        };
+        let reference = match (find(Ends::Reflecting)?, find(Ends::Periodic)?) {
+            (Some(r), Some(p)) => {
+                let (vr, vp) = (
+                    r.field.vortices(Ends::Reflecting, K_SIGMA),
+                    p.field.vortices(Ends::Periodic, K_SIGMA),
+                );
+                format!(
+                    "against e_n = 0.99 with periodic ends (line 1427: \"no discernible difference ... comparing Fig. 5.13 with Fig. 5.14\"), the reflecting e_n = 0.99 count comparison is {} ({} against {})",
+                    super::outcome_word(same_count(&vr, &vp).outcome),
+                    vr.range(),
+                    vp.range()
+                )
+            }
+            _ => "no e_n = 0.99 runs at this profile".into(),
+        };
+        let tw_rows: Vec<String> = tw
+            .iter()
+            .map(|(kind, changes, shown)| {
+                format!(
+                    "{kind}: {shown}{}",
+                    if *changes { " (changes)" } else { "" }
+                )
+            })
+            .collect();
         Ok(with_common(out, c, runs)
+            .assume(format!(
+                "C5.7's reflecting-end reference is ambiguous: line 1418 compares e_n = 0.99 with the elastic Fig. 5.7(b), line 1427 with e_n = 0.99 at periodic ends; it is judged against elastic, as the claim reads; {reference}."
+            ))
+            .assume(format!("Vortex counts at e_n = 0.99: {}.", notes.join("; ")))
+            .assume(format!(
+                "C5.7's T_w check (revised 2026-12-23 after review; from thesis line 1409; the thesis gives no T_w for chapter 5): the same comparisons on fig5_26's grid (L/d_w = {}, {} ends, the grid's run length, on the quadrant when inelastic), where omega_i at T_w = 1 stands for T_w = (omega_i,0/omega_i)^2 at omega_i,0 = {}; a comparison whose outcome changes across the grid makes the matching parts inconclusive: T_w not given. {}.",
+                c.grid.aspect,
+                super::ends_name(super::ends_of(c.grid.periodic)),
+                c.omega_in,
+                tw_rows.join("; ")
+            ))
             .assume(format!(
                 "Q2 runs the reflecting L/d_w = 4 case at e_n in {:?} on the full annulus as well as on the quadrant, at the inelastic run length: {}. {}",
                 c.full_annulus,
@@ -205,7 +337,7 @@ impl Fig5_14 {
                 changes.join(" ")
             ))
             .assume(format!(
-            "Vortex strength: Delta V_r = max - min of the (r, theta)-averaged V_r(z) (sec. 5.2), bins fixed by the mean profile, error from batch means of that difference. \"Like elastic\" compares e_n = 0.99 with the elastic run of the same ends at L/d_w = 4 (elastic run length, quadrant): equal exact counts and centres within {SHIFT} d_w."
+            "Vortex strength (revised 2026-12-23 after review; from thesis line 1418, rule 6): the amplitude of the (r, theta)-averaged V_r(z)'s leading axial mode with its noise bias removed, Delta V_r = max - min beside it. \"Like elastic\" compares e_n = 0.99 with the elastic run of the same ends at L/d_w = 4 (elastic run length, quadrant): equal exact counts and centres within {SHIFT} d_w."
         )))
     }
 }

@@ -1,11 +1,12 @@
-//! Fig. 5.26: the phase diagram of Taylor-like vortices in (omega_i, e_n), computed on a grid
-//! (the thesis only sketches it). At each point Delta V_r and whether vortices are present;
-//! "vanish" is fixed in advance: no sign change of V_r(z) resolved (the count's upper bound
-//! below the minimum, see [`crate::analysis::cylinder::Vortices::at_least_test`]). The critical
-//! omega_i at each e_n lies between the largest omega_i without vortices and the smallest with
-//! them. C5.11: the critical omega_i rises as e_n falls. Q2: one inelastic grid point run on
-//! the full annulus as well, which tests the quadrant assumption the profile makes for every
-//! inelastic run.
+//! Fig. 5.26: the phase diagram of Taylor-like vortices in (omega_i, e_n), computed on the grid
+//! of `shared.cylinder.grid` (the thesis only sketches it). At each point rule 6's debiased
+//! vortex strength, Delta V_r beside it, and whether vortices are present: present when the
+//! count says so (see [`crate::analysis::cylinder::Vortices::at_least_test`]), absent only by
+//! an equivalence test (the strength's upper 2-sigma bound below [`DELTA`] times the elastic
+//! strength at the profile's omega_i), otherwise undecided. The critical omega_i at each e_n
+//! lies between the largest omega_i without vortices and the smallest with them. C5.11 (a
+//! conjecture of the thesis, line 1499): the critical omega_i rises as e_n falls. Q2, the
+//! quadrant check, is in `fig5_14`.
 
 use anyhow::Result;
 use serde::Serialize;

@@ -705,9 +705,19 @@ pub struct Ch5<P> {
 impl<P> Ch5<P> {
     /// Attach the profile's `shared.cylinder` block.
     pub fn load(self, profile: &Profile) -> Result<Self> {
+        let common: Common = profile.shared("cylinder")?;
+        if !common.full_annulus.is_empty() && !common.inelastic_quadrant {
+            bail!("shared.cylinder.full_annulus = {:?}: inelastic runs are on the full annulus at this profile (inelastic_quadrant = false); set it to []", common.full_annulus);
+        }
+        if let Some(e) = common.full_annulus.iter().find(|e| !common.e_n.contains(e)) {
+            bail!(
+                "shared.cylinder.full_annulus: e_n = {e} is not one of e_n = {:?}",
+                common.e_n
+            );
+        }
         Ok(Ch5 {
             own: self.own,
-            common: Some(profile.shared("cylinder")?),
+            common: Some(common),
         })
     }
 
@@ -952,4 +962,62 @@ pub fn band_panels(cases: &[Case<'_>], q: Quantity, name: &str, nu_av: f64) -> V
     );
     panels.push(Panel::new(title, "e_n", name).with(profile("simulation (± s.e.)", &e, &d)));
     panels
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn test(o: Outcome) -> Test {
+        Test::new(o, "criterion")
+    }
+
+    /// Rule 12: readings that agree give their outcome; readings that disagree give
+    /// "inconclusive: thesis ambiguous" with both verdicts in the criterion.
+    #[test]
+    fn readings_agree_or_are_ambiguous() {
+        let same = readings(
+            ("A", test(Outcome::Reproduced)),
+            ("B", test(Outcome::Reproduced)),
+        );
+        assert_eq!(same.outcome, Outcome::Reproduced);
+        let split = readings(
+            ("A", test(Outcome::NotReproduced)),
+            ("B", test(Outcome::Reproduced)),
+        );
+        assert_eq!(split.outcome, Outcome::Inconclusive);
+        assert!(split.criterion.contains("thesis ambiguous"));
+        assert!(split.criterion.contains("Reading A: not reproduced"));
+        assert!(split.criterion.contains("Reading B: reproduced"));
+    }
+
+    /// A conjunction fails when a part fails and holds only when every part holds.
+    #[test]
+    fn all_of_is_a_conjunction() {
+        use Outcome::*;
+        let o = |v: &[Outcome]| all_of(v.iter().map(|&x| test(x)).collect(), "both").outcome;
+        assert_eq!(o(&[Reproduced, Reproduced]), Reproduced);
+        assert_eq!(o(&[Reproduced, Inconclusive]), Inconclusive);
+        assert_eq!(o(&[Inconclusive, NotReproduced]), NotReproduced);
+    }
+
+    /// Rule 13 at quick's set-up: the reflecting e_n = 0.9 case is judged on its full annulus
+    /// and passes; e_n = 0.99 and periodic ends stay on the quadrant, unchecked, and turn
+    /// inconclusive whatever the quadrant says; elastic cases are never touched.
+    #[test]
+    fn rule13_marks_only_unchecked_inelastic_quadrants() {
+        let profile = Profile::resolve("quick").unwrap();
+        let c: Common = profile.shared("cylinder").unwrap();
+        let refl = c.inelastic_specs(Ends::Reflecting);
+        let per = c.inelastic_specs(Ends::Periodic);
+        let by = |v: &[Spec], e: f64| *v.iter().find(|s| s.e_n == e).unwrap();
+        let (e1, e9, e99) = (by(&refl, 1.0), by(&refl, 0.9), by(&refl, 0.99));
+        assert!(!e9.quadrant && e1.quadrant && e99.quadrant);
+        assert_eq!(c.quadrant_twins().len(), 1);
+        let pass = |s: &Spec| rule13(&c, &[s], test(Outcome::Reproduced)).outcome;
+        assert_eq!(pass(&e1), Outcome::Reproduced);
+        assert_eq!(pass(&e9), Outcome::Reproduced);
+        assert_eq!(pass(&e99), Outcome::Inconclusive);
+        assert_eq!(pass(&by(&per, 0.9)), Outcome::Inconclusive);
+    }
 }
