@@ -14,9 +14,8 @@
 //!   Bonferroni-corrected threshold [`k_family`] (for "any one decides", Holm's first step);
 //!   tests that need every one of them (intersection-union tests) use k itself.
 
-use statrs::distribution::{ContinuousCDF, Normal};
-
 use super::claim::{Row, Test};
+use super::multiplicity::Significance;
 use super::trend::{self, Dir, Pt, Turn};
 use super::{fmt_sig, Estimate, Needs, Outcome};
 
@@ -47,17 +46,7 @@ pub struct Curve {
     pub pts: Vec<CurvePt>,
 }
 
-/// Bonferroni-corrected threshold for m simultaneous tests at the family-wise level of one
-/// two-sided k-sigma test: alpha = 2 (1 - Phi(k)), k_m = Phi^-1(1 - alpha / (2 m)). For
-/// k = 2: 2.00 at m = 1, 2.61 at m = 5, 2.89 at m = 12.
-pub fn k_family(k: f64, m: usize) -> f64 {
-    if m <= 1 {
-        return k;
-    }
-    let n = Normal::standard();
-    let alpha = 2.0 * (1.0 - n.cdf(k));
-    n.inverse_cdf(1.0 - alpha / (2.0 * m as f64))
-}
+pub use super::multiplicity::k_family;
 
 /// The points in [target / factor, target x factor] and the nearest point outside it on each
 /// side (of points sorted by x; at least one point).
@@ -308,7 +297,36 @@ impl Curve {
             (Some(a), Some(b)) if p.len() >= 2 => b.y.minus(a.y),
             _ => Estimate::new(f64::NAN, f64::NAN),
         };
-        Test::new(
+        let sgn = match dir {
+            Dir::Increasing => 1.0,
+            Dir::Decreasing => -1.0,
+        };
+        // The most reversing pair (rule 9: a refuted part shows its worst point).
+        let mut reversal: Option<(usize, usize, f64)> = None;
+        for i in 0..p.len() {
+            for j in i + 1..p.len() {
+                let against = -sgn * signif(p[i].y, p[j].y);
+                if reversal.is_none_or(|r| against > r.2) {
+                    reversal = Some((i, j, against));
+                }
+            }
+        }
+        let (quantity, value) = match reversal {
+            Some((i, j, _)) if outcome == Outcome::NotReproduced => (
+                format!(
+                    "{} change of the most reversing pair, {} to {}",
+                    self.y_name,
+                    self.where_(&p[i]),
+                    self.where_(&p[j])
+                ),
+                p[j].y.minus(p[i].y),
+            ),
+            _ => (
+                format!("{} change over the sampled range", self.y_name),
+                net,
+            ),
+        };
+        let mut test = Test::new(
             outcome,
             format!(
                 "{y} {word} with {x}: no pair of points reverses beyond {} sigma and some pair changes that way beyond it (k = {} corrected for {m} pairs).",
@@ -318,10 +336,40 @@ impl Curve {
                 x = self.x_name
             ),
         )
-        .deciding(format!("{} change over the sampled range", self.y_name), net)
-.threshold(format!("{word} beyond {} sigma, no pair reversing beyond it", fmt_k(km)))
-        .rows(self.step_rows(&p, km))
-        .gated(&Self::unsteady(&p))
+        .deciding(quantity, value)
+        .threshold(format!("{word} beyond {} sigma, no pair reversing beyond it", fmt_k(km)))
+        .rows(self.directed_step_rows(&p, dir, km));
+        if let Some((_, _, against)) = reversal {
+            test = test.significance(Significance::new(against, k, m));
+        }
+        test.gated(&Self::unsteady(&p))
+    }
+
+    /// Rows of consecutive steps judged against a direction: along it beyond k reproduced,
+    /// against it beyond k not reproduced (a reversing step is never labelled reproduced),
+    /// otherwise inconclusive.
+    fn directed_step_rows(&self, pts: &[CurvePt], dir: Dir, k: f64) -> Vec<Row> {
+        let sgn = match dir {
+            Dir::Increasing => 1.0,
+            Dir::Decreasing => -1.0,
+        };
+        pts.windows(2)
+            .map(|w| {
+                let s = sgn * signif(w[0].y, w[1].y);
+                Row {
+                    at: format!("{} to {}", self.where_(&w[0]), self.where_(&w[1])),
+                    value: w[1].y.minus(w[0].y),
+                    thesis: None,
+                    outcome: if s > k {
+                        Outcome::Reproduced
+                    } else if s < -k {
+                        Outcome::NotReproduced
+                    } else {
+                        Outcome::Inconclusive
+                    },
+                }
+            })
+            .collect()
     }
 
     /// "y is non-monotonic": reproduced when an interior extremum is resolved beyond k_m on both
@@ -548,7 +596,8 @@ impl Curve {
                 .threshold(format!(
                     "every difference above zero beyond {} sigma",
                     fmt_k(k)
-                ));
+                ))
+                .significance(Significance::new(-z(w), k, diffs.len()));
         }
         test.gated(&unsteady)
     }
@@ -621,7 +670,8 @@ impl Curve {
             format!("{} at the point least {side} zero, {}", self.y_name, self.where_(weakest)),
             weakest.y,
         )
-.threshold(format!("{side} zero beyond {} sigma", fmt_k(k)))
+        .threshold(format!("{side} zero beyond {} sigma", fmt_k(k)))
+        .significance(Significance::new(-toward(weakest), k, p.len()))
         .rows(
             p.iter()
                 .map(|q| Row {
@@ -710,7 +760,15 @@ impl Curve {
             ),
         )
         .deciding(format!("difference farthest from the band, {}", other.where_(q)), *d)
-.threshold(format!("|difference| within {} beyond {} sigma", fmt_sig(tolerance, 3), fmt_k(k)))
+        .threshold(format!("|difference| within {} beyond {} sigma", fmt_sig(tolerance, 3), fmt_k(k)))
+        .significance(Significance::new(
+            diffs
+                .iter()
+                .map(|(_, d)| (d.value.abs() - tolerance) / d.stderr)
+                .fold(f64::NEG_INFINITY, f64::max),
+            k,
+            diffs.len(),
+        ))
         .rows(
             diffs
                 .iter()
@@ -1085,7 +1143,8 @@ impl Curve {
                     "{} zero beyond {} sigma",
                     if positive { "above" } else { "below" },
                     fmt_k(k)
-                ));
+                ))
+                .significance(Significance::new(-z(w), k, p.len()));
         }
         test.gated(&Self::unsteady(&p))
     }
@@ -1498,8 +1557,52 @@ pub fn sign(what: &str, e: Estimate, positive: bool, k: f64) -> Test {
         "{} zero beyond {} sigma",
         if positive { "above" } else { "below" },
         fmt_k(k)
+    ))
+    .significance(Significance::new(
+        against(if positive { -e.value } else { e.value }, e.stderr),
+        k,
+        1,
     ));
     t.needs = part.needs;
+    t
+}
+
+/// A distance `d` beyond the line between holding and not, in standard errors `s` (infinite
+/// for an exact value off the line).
+fn against(d: f64, s: f64) -> f64 {
+    if s > 0.0 {
+        d / s
+    } else if d == 0.0 {
+        0.0
+    } else {
+        d.signum() * f64::INFINITY
+    }
+}
+
+/// "the estimate exceeds `threshold`" (`above`) or lies below it, beyond k standard errors
+/// either way: the headline is the estimate itself beside that threshold (rule 9), not its
+/// difference from it.
+pub fn beyond(what: &str, e: Estimate, threshold: f64, above: bool, k: f64) -> Test {
+    let side = if above { "above" } else { "below" };
+    let mut t = sign(
+        &format!("{what} - {}", fmt_sig(threshold, 3)),
+        e.minus(Estimate::new(threshold, 0.0)),
+        above,
+        k,
+    );
+    t.criterion = format!(
+        "{what} {side} {} beyond {} sigma (refuted beyond {} sigma the other way).",
+        fmt_sig(threshold, 3),
+        fmt_k(k),
+        fmt_k(k)
+    );
+    t.quantity = what.to_string();
+    t.value = Some(e);
+    t.threshold = Some(format!(
+        "{side} {} beyond {} sigma",
+        fmt_sig(threshold, 3),
+        fmt_k(k)
+    ));
     t
 }
 
@@ -1517,7 +1620,12 @@ pub fn matches(what: &str, e: Estimate, reference: f64, tolerance: f64, k: f64) 
         ),
     )
     .deciding(what, e)
-.threshold(format!("{} +- {} with its {}-sigma interval", fmt_sig(reference, 4), fmt_sig(tolerance, 3), fmt_k(k)));
+    .threshold(format!("{} +- {} with its {}-sigma interval", fmt_sig(reference, 4), fmt_sig(tolerance, 3), fmt_k(k)))
+    .significance(Significance::new(
+        against((e.value - reference).abs() - tolerance, e.stderr),
+        k,
+        1,
+    ));
     t.needs = part.needs;
     t
 }
@@ -1617,6 +1725,28 @@ mod tests {
             far.extremum_near(Turn::Max, 5.0, 1.5, 2.0).outcome,
             Outcome::NotReproduced
         );
+    }
+
+    /// Rule 9 for monotonic tests: a test refuted by a reversal headlines the reversing pair,
+    /// not the net change, and its step table labels the reversing step not reproduced.
+    #[test]
+    fn a_reversal_headlines_the_reversing_step() {
+        let c = curve(&[
+            (1.0, 1.0, 0.01),
+            (2.0, 3.0, 0.01),
+            (3.0, 2.0, 0.01),
+            (4.0, 5.0, 0.01),
+        ]);
+        let t = c.monotonic(Dir::Increasing, 2.0);
+        assert_eq!(t.outcome, Outcome::NotReproduced);
+        assert!(
+            (t.value.unwrap().value + 1.0).abs() < 1e-12,
+            "{:?}",
+            t.value
+        );
+        assert_eq!(t.rows[1].outcome, Outcome::NotReproduced);
+        assert_eq!(t.rows[0].outcome, Outcome::Reproduced);
+        assert!(t.significance.is_some_and(|s| s.family == 6));
     }
 
     /// Rule 3 inside a test: an unsteady point gates the test that uses it.

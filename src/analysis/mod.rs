@@ -11,6 +11,8 @@ pub mod collision_times;
 pub mod curve;
 pub mod cylinder;
 pub mod key;
+pub mod lean;
+pub mod multiplicity;
 pub mod radial;
 pub mod relaxation;
 pub mod spectrum;

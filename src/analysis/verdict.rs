@@ -303,13 +303,17 @@ impl From<crate::observe::stats::MeanErr> for Estimate {
 
 impl fmt::Display for Estimate {
     /// `2.831 ± 0.012`: two significant figures in the error, the value to the same decimals;
-    /// an exact value (error 0) without an error, a value without a finite error as
+    /// an exact value (error 0) without an error (an exact integer such as a count as an
+    /// integer, `6`, not `6.000`), a value without a finite error as
     /// `1.234 (no error bar)`, and no value as `none`.
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         if !self.value.is_finite() {
             return f.write_str("none");
         }
         if self.stderr == 0.0 {
+            if self.value.fract() == 0.0 && self.value.abs() < 1e15 {
+                return write!(f, "{:.0}", self.value);
+            }
             return f.write_str(&fmt_sig(self.value, 4));
         }
         if !self.stderr.is_finite() {
@@ -372,6 +376,9 @@ pub struct Verdict {
     /// What the deciding part's number must do for that part to hold.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub threshold: Option<String>,
+    /// For an inconclusive verdict, which way it leans and why (rule 7).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub lean: Option<String>,
     /// The judged parts, each with its own criterion and tested rows (empty for verdicts
     /// decided without parts).
     #[serde(default)]
@@ -392,6 +399,7 @@ impl Verdict {
             detail: String::new(),
             needs: None,
             threshold: None,
+            lean: None,
             parts: Vec::new(),
         }
     }
@@ -557,6 +565,12 @@ mod tests {
             format!("{}", Estimate::new(2.83125, 0.0123)),
             "2.831 ± 0.012"
         );
+        assert_eq!(
+            format!("{}", Estimate::new(6.0, 0.0)),
+            "6",
+            "counts print as integers"
+        );
+        assert_eq!(format!("{}", Estimate::new(0.25, 0.0)), "0.2500");
     }
 
     #[test]

@@ -36,9 +36,17 @@ pub fn write_figures(report: &StageReport, out: &Path) -> Result<bool> {
 /// A stage's outcome for the report: analysed, or failed with a message.
 pub type StageResult<'a> = (&'static dyn AnyStage, &'a Result<StageReport>);
 
-/// 1 for the project's own checks (validation V, stiff S, convergence K), 0 for thesis claims.
+/// 0 for thesis claims (C...), 2 for diagnostics (D...: checks that cannot fail, reported and
+/// not counted, rule 11), 1 for the project's own checks (validation V, stiff S, convergence
+/// K, quick Q).
 fn is_check(claim: &str) -> usize {
-    usize::from(!claim.starts_with('C'))
+    if claim.starts_with('C') {
+        0
+    } else if claim.starts_with('D') {
+        2
+    } else {
+        1
+    }
 }
 
 /// Escape text for a Markdown table cell.
@@ -62,16 +70,33 @@ fn clip(text: &str, max: usize) -> String {
     format!("{}...", cut[..at].trim_end_matches([',', ';', ' ']))
 }
 
+/// The headline: the deciding number beside the threshold it was compared with (rule 9);
+/// without a number, why it has none.
 fn measured(v: &Verdict) -> String {
     let e = Estimate::new(v.measured, v.error);
     let mut s = format!("{}: {e}", v.quantity);
     if let Some(t) = &v.threshold {
         s += &format!(" (holds if {t})");
     }
-    if let (true, Some(Needs::Other(what))) = (v.measured.is_nan(), &v.needs) {
-        s += &format!(" ({what})");
+    if !v.measured.is_finite() {
+        s += &match &v.needs {
+            Some(Needs::Other(what)) => format!(" ({what})"),
+            _ if v.parts.is_empty() => " (the check gives no single number)".to_string(),
+            _ => " (the deciding part's test gives no single number: see its rows)".to_string(),
+        };
     }
     s
+}
+
+/// The verdict with its lean for an inconclusive one (rule 7), e.g. `inconclusive, leans
+/// reproduced`.
+fn verdict_cell(v: &Verdict) -> String {
+    match (&v.lean, v.verdict) {
+        (Some(l), Outcome::Inconclusive) => {
+            format!("{}, {}", v.verdict, l.split(':').next().unwrap_or(l))
+        }
+        _ => v.verdict.to_string(),
+    }
 }
 
 /// Longest line of a caption paragraph in REPORT.md.
@@ -98,8 +123,8 @@ pub fn markdown_with(
 ) -> String {
     // Thesis claims (C...) are listed and counted apart from the project's own checks (V, S,
     // K): rule 8.
-    let mut counts = [[0usize; 4]; 2];
-    let mut rows = [String::new(), String::new()];
+    let mut counts = [[0usize; 4]; 3];
+    let mut rows = [String::new(), String::new(), String::new()];
     for (stage, result) in stages {
         match result {
             Ok(r) => {
@@ -111,7 +136,7 @@ pub fn markdown_with(
                             "| {} | {} | {} | {} | {} | [{}](#{}) |",
                             v.claim,
                             r.id,
-                            v.verdict,
+                            verdict_cell(v),
                             cell(&measured(v)),
                             part_count(v),
                             cell(statement),
@@ -156,8 +181,15 @@ pub fn markdown_with(
         md.push_str(&c.markdown());
         let _ = writeln!(md, "## Summary\n");
     }
-    let titles = ["Thesis claims", "Engine checks"];
+    let titles = [
+        "Thesis claims",
+        "Engine checks",
+        "Diagnostics (cannot fail: not counted)",
+    ];
     for ((which, c), rows) in titles.iter().zip(&counts).zip(&rows) {
+        if *which == titles[2] && rows.is_empty() {
+            continue;
+        }
         let _ = write!(
             md,
             "{which}: **{} reproduced, {} not reproduced, {} inconclusive**",
@@ -285,7 +317,7 @@ fn stage_section(md: &mut String, r: &StageReport) {
             c.id,
             cell(&clip(&thesis, STATEMENT_CELL)),
             cell(&measured(v)),
-            v.verdict
+            verdict_cell(v)
         );
     }
     let _ = writeln!(md);
@@ -383,9 +415,13 @@ fn parts_section(md: &mut String, v: &Verdict) {
         .iter()
         .filter(|p| p.test.outcome == Outcome::Reproduced)
         .count();
+    let lean = match &v.lean {
+        Some(l) if v.verdict == Outcome::Inconclusive => format!(" It {l}."),
+        _ => String::new(),
+    };
     let _ = writeln!(
         md,
-        "**{}: {}** ({passed} of {} parts reproduced). The claim: {}\n",
+        "**{}: {}** ({passed} of {} parts reproduced).{lean} The claim: {}\n",
         v.claim,
         v.verdict,
         v.parts.len(),
@@ -393,13 +429,17 @@ fn parts_section(md: &mut String, v: &Verdict) {
     );
     for p in &v.parts {
         let t = &p.test;
-        let number = match t.value {
-            Some(e) if e.value.is_finite() => format!(" {}: {e}.", t.quantity),
+        let number = match (t.value, &t.threshold) {
+            (Some(e), Some(th)) if e.value.is_finite() => {
+                format!(" {}: {e} (holds if {th}).", t.quantity)
+            }
+            (Some(e), None) if e.value.is_finite() => format!(" {}: {e}.", t.quantity),
             _ => String::new(),
         };
+        let lean = t.lean_text().map_or(String::new(), |l| format!(" It {l}."));
         let _ = writeln!(
             md,
-            "- *{}*: **{}**.{number} {}",
+            "- *{}*: **{}**.{number} {}{lean}",
             p.name, t.outcome, t.criterion
         );
         if !t.rows.is_empty() {

@@ -1,0 +1,148 @@
+//! Rule 5 of the verdict rules, once for every level: a part refuted by any of m points,
+//! steps or pairs uses Bonferroni for its outcome (Holm's first step) and Holm for its row
+//! labels; a claim is refuted only when a refutation survives Holm over all the refutable
+//! tests of all its parts.
+//!
+//! Every level shares one nominal level: a two-sided k-sigma test has alpha = 2 (1 - Phi(k))
+//! (4.55 % at k = 2). A refutation `z` standard errors beyond the line between holding and not
+//! has the two-sided p-value 2 (1 - Phi(z)), so that "refuted at k" is "p <= alpha".
+//!
+//! Tests without a p-value (exact counts, arg-max locations on a grid, count bounds: numbers
+//! without an error bar) enter a family as exact refutations, p = 0: they survive any
+//! correction, as an exact number cannot be refuted by chance. A test that does not record its
+//! significance but is refuted enters the same way ([`Significance::exact`]).
+
+use serde::{Deserialize, Serialize};
+use statrs::distribution::{ContinuousCDF, Normal};
+
+/// The nominal two-sided level of a k-sigma test: alpha = 2 (1 - Phi(k)).
+pub fn alpha_of(k: f64) -> f64 {
+    2.0 * (1.0 - Normal::standard().cdf(k))
+}
+
+/// Two-sided p-value of a refutation `z` standard errors beyond its line, 2 (1 - Phi(z)),
+/// capped at 1 (a value on the claimed side has p = 1).
+pub fn p_of(z: f64) -> f64 {
+    if z.is_nan() {
+        return 1.0;
+    }
+    (2.0 * (1.0 - Normal::standard().cdf(z))).min(1.0)
+}
+
+/// Bonferroni-corrected threshold for m simultaneous tests at the family-wise level of one
+/// two-sided k-sigma test: alpha = 2 (1 - Phi(k)), k_m = Phi^-1(1 - alpha / (2 m)). For
+/// k = 2: 2.00 at m = 1, 2.61 at m = 5, 2.89 at m = 12.
+pub fn k_family(k: f64, m: usize) -> f64 {
+    if m <= 1 {
+        return k;
+    }
+    Normal::standard().inverse_cdf(1.0 - alpha_of(k) / (2.0 * m as f64))
+}
+
+/// The significance of a test's refutation: how far its estimate lies against the claim, the
+/// p-value of that, the test's own k and the number of tests its refutation was corrected
+/// for.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Significance {
+    /// Distance beyond the line between holding and not, in standard errors (positive: against
+    /// the claim; infinite for an exact refutation).
+    pub z: f64,
+    /// Its two-sided p-value, uncorrected ([`p_of`]).
+    pub p: f64,
+    /// The uncorrected threshold k of the test (its level is [`alpha_of`]).
+    pub k: f64,
+    /// Number of tests the refutation is corrected for (1: a single test).
+    pub family: usize,
+}
+
+impl Significance {
+    /// A refutation `z` standard errors against the claim, of a k-sigma test corrected for
+    /// `family` tests.
+    pub fn new(z: f64, k: f64, family: usize) -> Significance {
+        Significance {
+            z,
+            p: p_of(z),
+            k,
+            family: family.max(1),
+        }
+    }
+
+    /// An exact refutation (no error bar): p = 0, survives any correction.
+    pub fn exact(k: f64) -> Significance {
+        Significance {
+            z: f64::INFINITY,
+            p: 0.0,
+            k,
+            family: 1,
+        }
+    }
+
+    /// The test's nominal level.
+    pub fn alpha(&self) -> f64 {
+        alpha_of(self.k)
+    }
+
+    /// Bonferroni-adjusted p-value, min(1, p x family).
+    pub fn adjusted(&self) -> f64 {
+        (self.p * self.family as f64).min(1.0)
+    }
+
+    /// The refutation threshold in standard errors after the test's own correction.
+    pub fn k_refute(&self) -> f64 {
+        k_family(self.k, self.family)
+    }
+}
+
+/// Holm's step-down procedure over `m` tests of which `candidates` (index, adjusted p-value,
+/// nominal level) are the refuted ones (the others count in m and are never rejected). Sorted
+/// by p, the j-th smallest (from 0) is rejected while p_(j) <= alpha / (m - j); the first that
+/// is not stops it. Returns the indices that survive.
+pub fn holm(m: usize, candidates: &[(usize, f64, f64)]) -> Vec<usize> {
+    let mut sorted: Vec<&(usize, f64, f64)> = candidates.iter().collect();
+    sorted.sort_by(|a, b| a.1.total_cmp(&b.1));
+    let m = m.max(candidates.len());
+    let mut kept = Vec::new();
+    for (j, &&(i, p, alpha)) in sorted.iter().enumerate() {
+        if p <= alpha / (m - j) as f64 {
+            kept.push(i);
+        } else {
+            break;
+        }
+    }
+    kept
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The level of a 2-sigma test is 4.55 %, and a refutation exactly at k has p = alpha.
+    #[test]
+    fn levels_and_p_values_agree_with_k() {
+        assert!((alpha_of(2.0) - 0.0455).abs() < 1e-4);
+        assert!((p_of(2.0) - alpha_of(2.0)).abs() < 1e-12);
+        assert_eq!(p_of(-1.0), 1.0);
+        assert!((k_family(2.0, 12) - 2.895).abs() < 1e-3);
+        let s = Significance::new(2.73, 2.0, 12);
+        assert!(
+            s.adjusted() > s.alpha(),
+            "2.73 sigma among 12 does not survive"
+        );
+        assert!(Significance::new(2.95, 2.0, 12).adjusted() < s.alpha());
+    }
+
+    /// Holm: with m = 3 at alpha = 0.05, p = 0.01 survives (<= 0.0167), then 0.03 is compared
+    /// with 0.025 and stops the procedure, so 0.04 does not survive either.
+    #[test]
+    fn holm_steps_down_and_stops_at_the_first_failure() {
+        let c = [(0, 0.03, 0.05), (1, 0.01, 0.05), (2, 0.04, 0.05)];
+        assert_eq!(holm(3, &c), vec![1]);
+        assert_eq!(holm(3, &[(0, 0.01, 0.05), (1, 0.02, 0.05)]), vec![0, 1]);
+        assert_eq!(holm(22, &[(0, 0.01, 0.0455)]), Vec::<usize>::new());
+        assert_eq!(
+            holm(22, &[(0, 0.0, 0.0455)]),
+            vec![0],
+            "exact refutations survive"
+        );
+    }
+}
