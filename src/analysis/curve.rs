@@ -7,12 +7,16 @@
 //!   ([`super::axis::ThesisAxis`]); our own axis value is kept beside it ([`CurvePt::ours`]);
 //! * rule 2: a feature whose thesis location lies outside the sampled range is inconclusive,
 //!   "out of range at this profile" ([`Curve::extremum_near`]);
-//! * rule 3: only the points a test uses gate it ([`Test::gated`]);
+//! * rule 3: an unsteady run gates a single-curve test only when the test's outcome changes
+//!   with that run's points left out or moved far above or below the rest ([`Curve::judged`]);
+//!   two-curve tests are gated on the points they read ([`Test::gated`]);
 //! * rule 4: a claimed extremum that the curve, resolved across its window, does not show is
 //!   not reproduced ([`Curve::extremum_near`]);
 //! * rule 5: a test over m points, steps or pairs where any one of them can decide uses the
 //!   Bonferroni-corrected threshold [`k_family`] (for "any one decides", Holm's first step);
-//!   tests that need every one of them (intersection-union tests) use k itself.
+//!   tests that need every one of them (intersection-union tests) use k itself; tests whose
+//!   refutation has a significance record it ([`Test::significance`]) for the claim-level
+//!   Holm correction ([`super::multiplicity`]).
 
 use super::claim::{Row, Test};
 use super::multiplicity::Significance;
@@ -33,6 +37,28 @@ pub struct CurvePt {
     pub unsteady: Option<String>,
     /// Where the point is, for tables (e.g. `W/d = 62.83`).
     pub at: String,
+}
+
+impl CurvePt {
+    /// A steady point at `x` (the thesis's axis, no separate value of ours) with ordinate `y`,
+    /// placed `at` for tables.
+    pub fn new(x: f64, y: Estimate, at: impl Into<String>) -> CurvePt {
+        CurvePt {
+            x,
+            ours: None,
+            y,
+            unsteady: None,
+            at: at.into(),
+        }
+    }
+}
+
+impl Default for CurvePt {
+    /// A point without a value (NaN), steady, unplaced: the base of struct literals that set
+    /// only some fields.
+    fn default() -> CurvePt {
+        CurvePt::new(f64::NAN, Estimate::new(f64::NAN, f64::NAN), "")
+    }
 }
 
 /// A curve y(x), points in any order (tests sort by x).
@@ -183,6 +209,12 @@ impl Curve {
         self.sorted().iter().map(|p| Pt::new(p.x, p.y)).collect()
     }
 
+    /// Whether some point comes from a run short of its steady state (such tests go through
+    /// [`Curve::judged`], rule 3 by influence).
+    fn has_unsteady(&self) -> bool {
+        self.pts.iter().any(|p| p.unsteady.is_some())
+    }
+
     /// The runs behind unsteady points, each once (a profile's points share one run), for
     /// [`Test::gated`].
     fn unsteady(pts: &[CurvePt]) -> Vec<String> {
@@ -285,6 +317,9 @@ impl Curve {
     /// some pair changes along `dir` beyond k_m; otherwise inconclusive. The deciding number is
     /// the change from the first point to the last.
     pub fn monotonic(&self, dir: Dir, k: f64) -> Test {
+        if self.has_unsteady() {
+            return self.judged(|c| c.monotonic(dir, k));
+        }
         let p = self.sorted();
         let m = p.len() * p.len().saturating_sub(1) / 2;
         let km = k_family(k, m);
@@ -376,6 +411,9 @@ impl Curve {
     /// sides (m = interior points, rule 5), not reproduced when every consecutive step is
     /// resolved beyond k in one direction, otherwise inconclusive.
     pub fn non_monotonic(&self, k: f64) -> Test {
+        if self.has_unsteady() {
+            return self.judged(|c| c.non_monotonic(k));
+        }
         let p = self.sorted();
         let m = p.len().saturating_sub(2).max(1);
         let km = k_family(k, m);
@@ -429,6 +467,9 @@ impl Curve {
     ///   points in [target / factor, target x factor] (and the points just outside it) is
     ///   resolved beyond k in one direction; otherwise inconclusive.
     pub fn extremum_near(&self, kind: Turn, target: f64, factor: f64, k: f64) -> Test {
+        if self.has_unsteady() {
+            return self.judged(|c| c.extremum_near(kind, target, factor, k));
+        }
         let p = self.sorted();
         let what = match kind {
             Turn::Min => "minimum",
@@ -492,6 +533,9 @@ impl Curve {
     /// beyond k_m (m = points, rule 5); not reproduced when every point is beyond k on the same
     /// side; otherwise inconclusive. The deciding number is the crossing, interpolated in log x.
     pub fn sign_change(&self, k: f64) -> Test {
+        if self.has_unsteady() {
+            return self.judged(|c| c.sign_change(k));
+        }
         let p = self.sorted();
         let km = k_family(k, p.len());
         let plain = self.plain();
@@ -630,6 +674,9 @@ impl Curve {
     /// sampled, out of range at this profile (rule 2). The deciding number is the point least
     /// on the claimed side, in sigma.
     pub fn signed(&self, positive: bool, k: f64) -> Test {
+        if self.has_unsteady() {
+            return self.judged(|c| c.signed(positive, k));
+        }
         let p = self.sorted();
         let side = if positive { "above" } else { "below" };
         let base = format!("{} {side} zero at every point: ", self.y_name);
@@ -789,6 +836,9 @@ impl Curve {
     /// (m = pairs, rule 5); not reproduced when every step falls beyond k (the sampled curve is
     /// resolved as falling, so no pair rises: rule 4); otherwise inconclusive.
     pub fn rise(&self, k: f64) -> Test {
+        if self.has_unsteady() {
+            return self.judged(|c| c.rise(k));
+        }
         let p = self.sorted();
         let m = p.len() * p.len().saturating_sub(1) / 2;
         let km = k_family(k, m);
@@ -842,6 +892,9 @@ impl Curve {
     ///   not reproduced when the crossing lies outside it, or (a missing feature, rule 4) when
     ///   every one of those points is beyond k on one side; otherwise inconclusive.
     pub fn sign_change_near(&self, target: f64, factor: f64, k: f64) -> Test {
+        if self.has_unsteady() {
+            return self.judged(|c| c.sign_change_near(target, factor, k));
+        }
         let p = self.sorted();
         let base = format!(
             "{} changes sign near {} {} (within a factor {}): ",
@@ -931,6 +984,9 @@ impl Curve {
     /// * otherwise inconclusive: out of range at this profile (rule 2) when no step lies in the
     ///   window or none on one side of it.
     pub fn plateau_near(&self, target: f64, factor: f64, k: f64) -> Test {
+        if self.has_unsteady() {
+            return self.judged(|c| c.plateau_near(target, factor, k));
+        }
         let p = self.sorted();
         let (lo, hi) = (target / factor, target * factor);
         let (y, x) = (&self.y_name, &self.x_name);
@@ -1098,6 +1154,9 @@ impl Curve {
     /// k_m on the other side (m = points, rule 5); otherwise inconclusive. The deciding number is
     /// the least significant point.
     pub fn of_sign(&self, positive: bool, k: f64) -> Test {
+        if self.has_unsteady() {
+            return self.judged(|c| c.of_sign(positive, k));
+        }
         let p = self.sorted();
         let km = k_family(k, p.len());
         let s = if positive { 1.0 } else { -1.0 };
@@ -1160,6 +1219,9 @@ impl Curve {
     ///   [target / factor, target x factor] (and the points just outside it) is beyond k and no
     ///   two consecutive ones change sign that way; otherwise inconclusive.
     pub fn directed_sign_change_near(&self, dir: Dir, target: f64, factor: f64, k: f64) -> Test {
+        if self.has_unsteady() {
+            return self.judged(|c| c.directed_sign_change_near(dir, target, factor, k));
+        }
         let p = self.sorted();
         let way = match dir {
             Dir::Increasing => "from negative to positive",
@@ -1370,6 +1432,9 @@ impl Curve {
     /// a claimed plateau without a location may lie beyond the sampled range (rule 4 needs the
     /// thesis's location to refute).
     pub fn saturates(&self, k: f64) -> Test {
+        if self.has_unsteady() {
+            return self.judged(|c| c.saturates(k));
+        }
         let p = self.sorted();
         let km = k_family(k, p.len().saturating_sub(1));
         let start = (1..p.len().saturating_sub(1)).find(|&i| {
@@ -1416,6 +1481,21 @@ impl Curve {
         band: f64,
         k: f64,
     ) -> Test {
+        self.departs_from_reference(name, &reference, band, k)
+    }
+
+    /// [`Curve::departs_from`] on a reference behind a reference (one instance for every
+    /// replay of [`Curve::judged`]).
+    fn departs_from_reference(
+        &self,
+        name: &str,
+        reference: &dyn Fn(f64) -> f64,
+        band: f64,
+        k: f64,
+    ) -> Test {
+        if self.has_unsteady() {
+            return self.judged(|c| c.departs_from_reference(name, reference, band, k));
+        }
         let p = self.sorted();
         let km = k_family(k, p.len());
         let rows: Vec<Row> = p

@@ -66,7 +66,13 @@ fn needs_text(v: &Verdict) -> (String, Option<f64>) {
     match &v.needs {
         Some(n @ Needs::Error { .. }) => (String::new(), n.cost_multiplier()),
         Some(Needs::Other(what)) => (format!("not error-limited: needs {what}"), None),
-        None => ("unknown".to_string(), None),
+        None => (
+            format!(
+                "no cost estimate: no single estimate decides it (a test over several points or parts; {})",
+                v.lean.as_deref().unwrap_or("see its parts")
+            ),
+            None,
+        ),
     }
 }
 
