@@ -10,6 +10,7 @@ pub mod clusters;
 pub mod collision_times;
 pub mod curve;
 pub mod cylinder;
+pub mod drift;
 pub mod influence;
 pub mod key;
 pub mod lean;

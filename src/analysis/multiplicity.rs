@@ -13,7 +13,7 @@
 //! significance but is refuted enters the same way ([`Significance::exact`]).
 
 use serde::{Deserialize, Serialize};
-use statrs::distribution::{ContinuousCDF, Normal};
+use statrs::distribution::{ContinuousCDF, Normal, StudentsT};
 
 /// The nominal two-sided level of a k-sigma test: alpha = 2 (1 - Phi(k)).
 pub fn alpha_of(k: f64) -> f64 {
@@ -37,6 +37,33 @@ pub fn k_family(k: f64, m: usize) -> f64 {
         return k;
     }
     Normal::standard().inverse_cdf(1.0 - alpha_of(k) / (2.0 * m as f64))
+}
+
+/// The threshold, in standard errors, of a two-sided test at the level of a k-sigma normal
+/// test (alpha = 2 (1 - Phi(k))) when the standard error has `dof` degrees of freedom: the
+/// Student-t quantile t_{1 - alpha / 2, dof}; k itself without a dof (or an infinite one).
+/// Rule 6: batch means have blocks - 1, seeds and jackknife n - 1, differences of two runs the
+/// Welch-Satterthwaite dof ([`welch_dof`]). At k = 2: 2.14 with 19 dof, about 2.9 with 4.
+pub fn k_t(k: f64, dof: Option<f64>) -> f64 {
+    k_family_t(k, 1, dof)
+}
+
+/// [`k_family`] with a t quantile of `dof` degrees of freedom ([`k_t`]).
+pub fn k_family_t(k: f64, m: usize, dof: Option<f64>) -> f64 {
+    match dof {
+        Some(d) if d.is_finite() && d > 0.0 => {
+            let t = StudentsT::new(0.0, 1.0, d).expect("positive degrees of freedom");
+            t.inverse_cdf(1.0 - alpha_of(k) / (2.0 * m.max(1) as f64))
+        }
+        _ => k_family(k, m),
+    }
+}
+
+/// Welch-Satterthwaite degrees of freedom of the difference of two estimates with standard
+/// errors `sa`, `sb` and dofs `da`, `db`: (sa^2 + sb^2)^2 / (sa^4 / da + sb^4 / db).
+pub fn welch_dof(sa: f64, da: f64, sb: f64, db: f64) -> f64 {
+    let (va, vb) = (sa * sa, sb * sb);
+    (va + vb).powi(2) / (va * va / da + vb * vb / db)
 }
 
 /// The significance of a test's refutation: how far its estimate lies against the claim, the
@@ -129,6 +156,27 @@ mod tests {
             "2.73 sigma among 12 does not survive"
         );
         assert!(Significance::new(2.95, 2.0, 12).adjusted() < s.alpha());
+    }
+
+    /// Rule 6: the t quantile at the 2-sigma level is wider with few batches (19 dof: 2.14;
+    /// 4 dof: about 2.9), tends to k with many, and Welch's dof of two equal errors of 9 dof each
+    /// is 18.
+    #[test]
+    fn t_quantiles_keep_the_level_of_k_sigma() {
+        assert!(
+            (k_t(2.0, Some(19.0)) - 2.140).abs() < 0.005,
+            "{}",
+            k_t(2.0, Some(19.0))
+        );
+        assert!(
+            (k_t(2.0, Some(4.0)) - 2.87).abs() < 0.05,
+            "{}",
+            k_t(2.0, Some(4.0))
+        );
+        assert!((k_t(2.0, Some(1e6)) - 2.0).abs() < 1e-3);
+        assert_eq!(k_t(2.0, None), 2.0);
+        assert!(k_family_t(2.0, 80, Some(19.0)) > k_family(2.0, 80) + 0.3);
+        assert!((welch_dof(1.0, 9.0, 1.0, 9.0) - 18.0).abs() < 1e-12);
     }
 
     /// Holm: with m = 3 at alpha = 0.05, p = 0.01 survives (<= 0.0167), then 0.03 is compared
