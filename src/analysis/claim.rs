@@ -98,10 +98,10 @@ impl Test {
         let mut parts: Vec<Part> = points.iter().map(|(_, _, t)| t.part()).collect();
         for &(i, _, _) in &refuted {
             if !kept.contains(&i) {
-                parts[i] = Part::not_error_limited(
-                    Outcome::Inconclusive,
-                    format!("{REFUTED_ALONE} (Holm over {m} points)"),
-                );
+                parts[i] = Part {
+                    outcome: Outcome::Inconclusive,
+                    needs: Some(to_survive(&points[i].2, m)),
+                };
             }
         }
         let combined = Part::all_of(parts.iter().cloned());
@@ -158,11 +158,12 @@ impl Test {
                 }
             })
             .collect();
+        let criterion = criterion.into();
+        let stop = if criterion.ends_with('.') { "" } else { "." };
         let mut test = Test::new(
             outcome,
             format!(
-                "{} Refuted when a point's refutation survives Bonferroni over the {m} points (rows labelled by Holm).",
-                criterion.into()
+                "{criterion}{stop} Refuted when a point's refutation survives Bonferroni over the {m} points (rows labelled by Holm)."
             ),
         )
         .rows(rows);
@@ -210,15 +211,6 @@ impl Test {
     pub fn lean(&self) -> Option<Lean> {
         if self.outcome != Outcome::Inconclusive {
             return None;
-        }
-        if let Some(Needs::Other(why)) = &self.needs {
-            if why.starts_with(REFUTED_ALONE) {
-                return Some(Lean {
-                    towards: Outcome::NotReproduced,
-                    to_reproduced: None,
-                    to_refuted: None,
-                });
-            }
         }
         self.significance.as_ref().map(Lean::of)
     }
@@ -406,9 +398,11 @@ impl Claim {
                 super::fmt_sig(p, 2),
                 super::fmt_sig(refuted.iter().find(|r| r.0 == i).map_or(0.0, |r| r.2) / m as f64, 2)
             );
-            t.needs = Some(Needs::Other(format!(
-                "{REFUTED_ALONE} (Holm over {m} parts)"
-            )));
+            t.needs = Some(to_survive(t, m));
+            t.significance = t.significance.map(|s| Significance {
+                family: s.family * m,
+                ..s
+            });
         }
         let combined = Part::all_of(self.parts.iter().map(|p| p.test.part()));
         let index = match combined.outcome {
@@ -472,6 +466,31 @@ impl Claim {
             parts: self.parts,
             ..Verdict::new(self.spec.id, combined.outcome, &quantity, value)
         }
+    }
+}
+
+/// What a test refuted alone needs to survive a correction over `m` tests (Holm's first
+/// step, Bonferroni): its error shrunk until its distance from the line, z standard errors
+/// now, reaches k corrected for m times its own family (error-limited where its estimate has
+/// a finite error; otherwise a reason).
+fn to_survive(t: &Test, m: usize) -> Needs {
+    let s = t.significance.unwrap_or(Significance::exact(2.0));
+    let needed = Significance {
+        family: s.family * m.max(1),
+        ..s
+    }
+    .k_refute();
+    match t.value {
+        Some(e) if e.stderr.is_finite() && e.stderr > 0.0 && s.z.is_finite() && s.z > 0.0 => {
+            Needs::Error {
+                error: e.stderr,
+                decisive_error: e.stderr * s.z / needed,
+            }
+        }
+        _ => Needs::Other(format!(
+            "{REFUTED_ALONE}: a refutation beyond {} sigma (corrected for {m} tests)",
+            super::fmt_sig(needed, 3)
+        )),
     }
 }
 
@@ -576,6 +595,9 @@ mod tests {
         assert_eq!(t.rows[0].outcome, Outcome::Inconclusive);
         assert!(t.rows[0].at.contains(REFUTED_ALONE));
         assert_eq!(t.lean().map(|l| l.towards), Some(Outcome::NotReproduced));
+        // Decided once 2.73 sigma reaches k_12 = 2.895: cost x (2.895 / 2.73)^2 = 1.12.
+        let m = t.needs.as_ref().and_then(Needs::cost_multiplier).unwrap();
+        assert!((m - (2.895f64 / 2.73).powi(2)).abs() < 0.01, "{m}");
         assert!(t.criterion.contains("Bonferroni over the 12 points"));
         let t = Test::every("each point above zero.", points(&[3.5]));
         assert_eq!(t.outcome, Outcome::NotReproduced);
