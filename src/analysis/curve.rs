@@ -7,16 +7,19 @@
 //!   ([`super::axis::ThesisAxis`]); our own axis value is kept beside it ([`CurvePt::ours`]);
 //! * rule 2: a feature whose thesis location lies outside the sampled range is inconclusive,
 //!   "out of range at this profile" ([`Curve::extremum_near`]);
-//! * rule 3: only the points a test uses gate it ([`Test::gated`]);
+//! * rule 3: an unsteady run gates a single-curve test only when the test's outcome changes
+//!   with that run's points left out or moved far above or below the rest ([`Curve::judged`]);
+//!   two-curve tests are gated on the points they read ([`Test::gated`]);
 //! * rule 4: a claimed extremum that the curve, resolved across its window, does not show is
 //!   not reproduced ([`Curve::extremum_near`]);
 //! * rule 5: a test over m points, steps or pairs where any one of them can decide uses the
 //!   Bonferroni-corrected threshold [`k_family`] (for "any one decides", Holm's first step);
-//!   tests that need every one of them (intersection-union tests) use k itself.
-
-use statrs::distribution::{ContinuousCDF, Normal};
+//!   tests that need every one of them (intersection-union tests) use k itself; tests whose
+//!   refutation has a significance record it ([`Test::significance`]) for the claim-level
+//!   Holm correction ([`super::multiplicity`]).
 
 use super::claim::{Row, Test};
+use super::multiplicity::Significance;
 use super::trend::{self, Dir, Pt, Turn};
 use super::{fmt_sig, Estimate, Needs, Outcome};
 
@@ -36,6 +39,28 @@ pub struct CurvePt {
     pub at: String,
 }
 
+impl CurvePt {
+    /// A steady point at `x` (the thesis's axis, no separate value of ours) with ordinate `y`,
+    /// placed `at` for tables.
+    pub fn new(x: f64, y: Estimate, at: impl Into<String>) -> CurvePt {
+        CurvePt {
+            x,
+            ours: None,
+            y,
+            unsteady: None,
+            at: at.into(),
+        }
+    }
+}
+
+impl Default for CurvePt {
+    /// A point without a value (NaN), steady, unplaced: the base of struct literals that set
+    /// only some fields.
+    fn default() -> CurvePt {
+        CurvePt::new(f64::NAN, Estimate::new(f64::NAN, f64::NAN), "")
+    }
+}
+
 /// A curve y(x), points in any order (tests sort by x).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Curve {
@@ -47,17 +72,7 @@ pub struct Curve {
     pub pts: Vec<CurvePt>,
 }
 
-/// Bonferroni-corrected threshold for m simultaneous tests at the family-wise level of one
-/// two-sided k-sigma test: alpha = 2 (1 - Phi(k)), k_m = Phi^-1(1 - alpha / (2 m)). For
-/// k = 2: 2.00 at m = 1, 2.61 at m = 5, 2.89 at m = 12.
-pub fn k_family(k: f64, m: usize) -> f64 {
-    if m <= 1 {
-        return k;
-    }
-    let n = Normal::standard();
-    let alpha = 2.0 * (1.0 - n.cdf(k));
-    n.inverse_cdf(1.0 - alpha / (2.0 * m as f64))
-}
+pub use super::multiplicity::k_family;
 
 /// The points in [target / factor, target x factor] and the nearest point outside it on each
 /// side (of points sorted by x; at least one point).
@@ -194,6 +209,12 @@ impl Curve {
         self.sorted().iter().map(|p| Pt::new(p.x, p.y)).collect()
     }
 
+    /// Whether some point comes from a run short of its steady state (such tests go through
+    /// [`Curve::judged`], rule 3 by influence).
+    fn has_unsteady(&self) -> bool {
+        self.pts.iter().any(|p| p.unsteady.is_some())
+    }
+
     /// The runs behind unsteady points, each once (a profile's points share one run), for
     /// [`Test::gated`].
     fn unsteady(pts: &[CurvePt]) -> Vec<String> {
@@ -296,6 +317,9 @@ impl Curve {
     /// some pair changes along `dir` beyond k_m; otherwise inconclusive. The deciding number is
     /// the change from the first point to the last.
     pub fn monotonic(&self, dir: Dir, k: f64) -> Test {
+        if self.has_unsteady() {
+            return self.judged(|c| c.monotonic(dir, k));
+        }
         let p = self.sorted();
         let m = p.len() * p.len().saturating_sub(1) / 2;
         let km = k_family(k, m);
@@ -308,7 +332,36 @@ impl Curve {
             (Some(a), Some(b)) if p.len() >= 2 => b.y.minus(a.y),
             _ => Estimate::new(f64::NAN, f64::NAN),
         };
-        Test::new(
+        let sgn = match dir {
+            Dir::Increasing => 1.0,
+            Dir::Decreasing => -1.0,
+        };
+        // The most reversing pair (rule 9: a refuted part shows its worst point).
+        let mut reversal: Option<(usize, usize, f64)> = None;
+        for i in 0..p.len() {
+            for j in i + 1..p.len() {
+                let against = -sgn * signif(p[i].y, p[j].y);
+                if reversal.is_none_or(|r| against > r.2) {
+                    reversal = Some((i, j, against));
+                }
+            }
+        }
+        let (quantity, value) = match reversal {
+            Some((i, j, _)) if outcome == Outcome::NotReproduced => (
+                format!(
+                    "{} change of the most reversing pair, {} to {}",
+                    self.y_name,
+                    self.where_(&p[i]),
+                    self.where_(&p[j])
+                ),
+                p[j].y.minus(p[i].y),
+            ),
+            _ => (
+                format!("{} change over the sampled range", self.y_name),
+                net,
+            ),
+        };
+        let mut test = Test::new(
             outcome,
             format!(
                 "{y} {word} with {x}: no pair of points reverses beyond {} sigma and some pair changes that way beyond it (k = {} corrected for {m} pairs).",
@@ -318,16 +371,49 @@ impl Curve {
                 x = self.x_name
             ),
         )
-        .deciding(format!("{} change over the sampled range", self.y_name), net)
-.threshold(format!("{word} beyond {} sigma, no pair reversing beyond it", fmt_k(km)))
-        .rows(self.step_rows(&p, km))
-        .gated(&Self::unsteady(&p))
+        .deciding(quantity, value)
+        .threshold(format!("{word} beyond {} sigma, no pair reversing beyond it", fmt_k(km)))
+        .rows(self.directed_step_rows(&p, dir, km));
+        if let Some((_, _, against)) = reversal {
+            test = test.significance(Significance::new(against, k, m));
+        }
+        test.gated(&Self::unsteady(&p))
+    }
+
+    /// Rows of consecutive steps judged against a direction: along it beyond k reproduced,
+    /// against it beyond k not reproduced (a reversing step is never labelled reproduced),
+    /// otherwise inconclusive.
+    fn directed_step_rows(&self, pts: &[CurvePt], dir: Dir, k: f64) -> Vec<Row> {
+        let sgn = match dir {
+            Dir::Increasing => 1.0,
+            Dir::Decreasing => -1.0,
+        };
+        pts.windows(2)
+            .map(|w| {
+                let s = sgn * signif(w[0].y, w[1].y);
+                Row {
+                    at: format!("{} to {}", self.where_(&w[0]), self.where_(&w[1])),
+                    value: w[1].y.minus(w[0].y),
+                    thesis: None,
+                    outcome: if s > k {
+                        Outcome::Reproduced
+                    } else if s < -k {
+                        Outcome::NotReproduced
+                    } else {
+                        Outcome::Inconclusive
+                    },
+                }
+            })
+            .collect()
     }
 
     /// "y is non-monotonic": reproduced when an interior extremum is resolved beyond k_m on both
     /// sides (m = interior points, rule 5), not reproduced when every consecutive step is
     /// resolved beyond k in one direction, otherwise inconclusive.
     pub fn non_monotonic(&self, k: f64) -> Test {
+        if self.has_unsteady() {
+            return self.judged(|c| c.non_monotonic(k));
+        }
         let p = self.sorted();
         let m = p.len().saturating_sub(2).max(1);
         let km = k_family(k, m);
@@ -381,6 +467,9 @@ impl Curve {
     ///   points in [target / factor, target x factor] (and the points just outside it) is
     ///   resolved beyond k in one direction; otherwise inconclusive.
     pub fn extremum_near(&self, kind: Turn, target: f64, factor: f64, k: f64) -> Test {
+        if self.has_unsteady() {
+            return self.judged(|c| c.extremum_near(kind, target, factor, k));
+        }
         let p = self.sorted();
         let what = match kind {
             Turn::Min => "minimum",
@@ -444,6 +533,9 @@ impl Curve {
     /// beyond k_m (m = points, rule 5); not reproduced when every point is beyond k on the same
     /// side; otherwise inconclusive. The deciding number is the crossing, interpolated in log x.
     pub fn sign_change(&self, k: f64) -> Test {
+        if self.has_unsteady() {
+            return self.judged(|c| c.sign_change(k));
+        }
         let p = self.sorted();
         let km = k_family(k, p.len());
         let plain = self.plain();
@@ -548,7 +640,8 @@ impl Curve {
                 .threshold(format!(
                     "every difference above zero beyond {} sigma",
                     fmt_k(k)
-                ));
+                ))
+                .significance(Significance::new(-z(w), k, diffs.len()));
         }
         test.gated(&unsteady)
     }
@@ -581,6 +674,9 @@ impl Curve {
     /// sampled, out of range at this profile (rule 2). The deciding number is the point least
     /// on the claimed side, in sigma.
     pub fn signed(&self, positive: bool, k: f64) -> Test {
+        if self.has_unsteady() {
+            return self.judged(|c| c.signed(positive, k));
+        }
         let p = self.sorted();
         let side = if positive { "above" } else { "below" };
         let base = format!("{} {side} zero at every point: ", self.y_name);
@@ -621,7 +717,8 @@ impl Curve {
             format!("{} at the point least {side} zero, {}", self.y_name, self.where_(weakest)),
             weakest.y,
         )
-.threshold(format!("{side} zero beyond {} sigma", fmt_k(k)))
+        .threshold(format!("{side} zero beyond {} sigma", fmt_k(k)))
+        .significance(Significance::new(-toward(weakest), k, p.len()))
         .rows(
             p.iter()
                 .map(|q| Row {
@@ -710,7 +807,15 @@ impl Curve {
             ),
         )
         .deciding(format!("difference farthest from the band, {}", other.where_(q)), *d)
-.threshold(format!("|difference| within {} beyond {} sigma", fmt_sig(tolerance, 3), fmt_k(k)))
+        .threshold(format!("|difference| within {} beyond {} sigma", fmt_sig(tolerance, 3), fmt_k(k)))
+        .significance(Significance::new(
+            diffs
+                .iter()
+                .map(|(_, d)| (d.value.abs() - tolerance) / d.stderr)
+                .fold(f64::NEG_INFINITY, f64::max),
+            k,
+            diffs.len(),
+        ))
         .rows(
             diffs
                 .iter()
@@ -731,6 +836,9 @@ impl Curve {
     /// (m = pairs, rule 5); not reproduced when every step falls beyond k (the sampled curve is
     /// resolved as falling, so no pair rises: rule 4); otherwise inconclusive.
     pub fn rise(&self, k: f64) -> Test {
+        if self.has_unsteady() {
+            return self.judged(|c| c.rise(k));
+        }
         let p = self.sorted();
         let m = p.len() * p.len().saturating_sub(1) / 2;
         let km = k_family(k, m);
@@ -784,6 +892,9 @@ impl Curve {
     ///   not reproduced when the crossing lies outside it, or (a missing feature, rule 4) when
     ///   every one of those points is beyond k on one side; otherwise inconclusive.
     pub fn sign_change_near(&self, target: f64, factor: f64, k: f64) -> Test {
+        if self.has_unsteady() {
+            return self.judged(|c| c.sign_change_near(target, factor, k));
+        }
         let p = self.sorted();
         let base = format!(
             "{} changes sign near {} {} (within a factor {}): ",
@@ -873,6 +984,9 @@ impl Curve {
     /// * otherwise inconclusive: out of range at this profile (rule 2) when no step lies in the
     ///   window or none on one side of it.
     pub fn plateau_near(&self, target: f64, factor: f64, k: f64) -> Test {
+        if self.has_unsteady() {
+            return self.judged(|c| c.plateau_near(target, factor, k));
+        }
         let p = self.sorted();
         let (lo, hi) = (target / factor, target * factor);
         let (y, x) = (&self.y_name, &self.x_name);
@@ -1040,6 +1154,9 @@ impl Curve {
     /// k_m on the other side (m = points, rule 5); otherwise inconclusive. The deciding number is
     /// the least significant point.
     pub fn of_sign(&self, positive: bool, k: f64) -> Test {
+        if self.has_unsteady() {
+            return self.judged(|c| c.of_sign(positive, k));
+        }
         let p = self.sorted();
         let km = k_family(k, p.len());
         let s = if positive { 1.0 } else { -1.0 };
@@ -1085,7 +1202,8 @@ impl Curve {
                     "{} zero beyond {} sigma",
                     if positive { "above" } else { "below" },
                     fmt_k(k)
-                ));
+                ))
+                .significance(Significance::new(-z(w), k, p.len()));
         }
         test.gated(&Self::unsteady(&p))
     }
@@ -1101,6 +1219,9 @@ impl Curve {
     ///   [target / factor, target x factor] (and the points just outside it) is beyond k and no
     ///   two consecutive ones change sign that way; otherwise inconclusive.
     pub fn directed_sign_change_near(&self, dir: Dir, target: f64, factor: f64, k: f64) -> Test {
+        if self.has_unsteady() {
+            return self.judged(|c| c.directed_sign_change_near(dir, target, factor, k));
+        }
         let p = self.sorted();
         let way = match dir {
             Dir::Increasing => "from negative to positive",
@@ -1311,6 +1432,9 @@ impl Curve {
     /// a claimed plateau without a location may lie beyond the sampled range (rule 4 needs the
     /// thesis's location to refute).
     pub fn saturates(&self, k: f64) -> Test {
+        if self.has_unsteady() {
+            return self.judged(|c| c.saturates(k));
+        }
         let p = self.sorted();
         let km = k_family(k, p.len().saturating_sub(1));
         let start = (1..p.len().saturating_sub(1)).find(|&i| {
@@ -1357,6 +1481,21 @@ impl Curve {
         band: f64,
         k: f64,
     ) -> Test {
+        self.departs_from_reference(name, &reference, band, k)
+    }
+
+    /// [`Curve::departs_from`] on a reference behind a reference (one instance for every
+    /// replay of [`Curve::judged`]).
+    fn departs_from_reference(
+        &self,
+        name: &str,
+        reference: &dyn Fn(f64) -> f64,
+        band: f64,
+        k: f64,
+    ) -> Test {
+        if self.has_unsteady() {
+            return self.judged(|c| c.departs_from_reference(name, reference, band, k));
+        }
         let p = self.sorted();
         let km = k_family(k, p.len());
         let rows: Vec<Row> = p
@@ -1498,8 +1637,52 @@ pub fn sign(what: &str, e: Estimate, positive: bool, k: f64) -> Test {
         "{} zero beyond {} sigma",
         if positive { "above" } else { "below" },
         fmt_k(k)
+    ))
+    .significance(Significance::new(
+        against(if positive { -e.value } else { e.value }, e.stderr),
+        k,
+        1,
     ));
     t.needs = part.needs;
+    t
+}
+
+/// A distance `d` beyond the line between holding and not, in standard errors `s` (infinite
+/// for an exact value off the line).
+fn against(d: f64, s: f64) -> f64 {
+    if s > 0.0 {
+        d / s
+    } else if d == 0.0 {
+        0.0
+    } else {
+        d.signum() * f64::INFINITY
+    }
+}
+
+/// "the estimate exceeds `threshold`" (`above`) or lies below it, beyond k standard errors
+/// either way: the headline is the estimate itself beside that threshold (rule 9), not its
+/// difference from it.
+pub fn beyond(what: &str, e: Estimate, threshold: f64, above: bool, k: f64) -> Test {
+    let side = if above { "above" } else { "below" };
+    let mut t = sign(
+        &format!("{what} - {}", fmt_sig(threshold, 3)),
+        e.minus(Estimate::new(threshold, 0.0)),
+        above,
+        k,
+    );
+    t.criterion = format!(
+        "{what} {side} {} beyond {} sigma (refuted beyond {} sigma the other way).",
+        fmt_sig(threshold, 3),
+        fmt_k(k),
+        fmt_k(k)
+    );
+    t.quantity = what.to_string();
+    t.value = Some(e);
+    t.threshold = Some(format!(
+        "{side} {} beyond {} sigma",
+        fmt_sig(threshold, 3),
+        fmt_k(k)
+    ));
     t
 }
 
@@ -1517,7 +1700,12 @@ pub fn matches(what: &str, e: Estimate, reference: f64, tolerance: f64, k: f64) 
         ),
     )
     .deciding(what, e)
-.threshold(format!("{} +- {} with its {}-sigma interval", fmt_sig(reference, 4), fmt_sig(tolerance, 3), fmt_k(k)));
+    .threshold(format!("{} +- {} with its {}-sigma interval", fmt_sig(reference, 4), fmt_sig(tolerance, 3), fmt_k(k)))
+    .significance(Significance::new(
+        against((e.value - reference).abs() - tolerance, e.stderr),
+        k,
+        1,
+    ));
     t.needs = part.needs;
     t
 }
@@ -1617,6 +1805,28 @@ mod tests {
             far.extremum_near(Turn::Max, 5.0, 1.5, 2.0).outcome,
             Outcome::NotReproduced
         );
+    }
+
+    /// Rule 9 for monotonic tests: a test refuted by a reversal headlines the reversing pair,
+    /// not the net change, and its step table labels the reversing step not reproduced.
+    #[test]
+    fn a_reversal_headlines_the_reversing_step() {
+        let c = curve(&[
+            (1.0, 1.0, 0.01),
+            (2.0, 3.0, 0.01),
+            (3.0, 2.0, 0.01),
+            (4.0, 5.0, 0.01),
+        ]);
+        let t = c.monotonic(Dir::Increasing, 2.0);
+        assert_eq!(t.outcome, Outcome::NotReproduced);
+        assert!(
+            (t.value.unwrap().value + 1.0).abs() < 1e-12,
+            "{:?}",
+            t.value
+        );
+        assert_eq!(t.rows[1].outcome, Outcome::NotReproduced);
+        assert_eq!(t.rows[0].outcome, Outcome::Reproduced);
+        assert!(t.significance.is_some_and(|s| s.family == 6));
     }
 
     /// Rule 3 inside a test: an unsteady point gates the test that uses it.
