@@ -1,15 +1,17 @@
 # grainflow: `make report` replicates the thesis claim by claim; `make test` checks the code.
 PROFILE ?= quick
 JOBS ?=
+OUT ?= .
 BIN := target/release/grainflow
 JOBS_FLAG := $(if $(JOBS),--jobs $(JOBS),)
 
 .PHONY: report test bless bless-verdicts bench criterion clean
 
-## Build (release), run every stage at $(PROFILE), write figures/, REPORT.md and verdicts/$(PROFILE).ron.
+## Build (release), run every stage at $(PROFILE), write figures/, REPORT.md and verdicts/$(PROFILE).ron
+## into $(OUT) (default: the checkout; `make report PROFILE=ci OUT=/tmp/ci` is a one-minute preview).
 report:
 	cargo build --release
-	$(BIN) report --profile $(PROFILE) $(JOBS_FLAG)
+	$(BIN) report --profile $(PROFILE) --out $(OUT) $(JOBS_FLAG)
 
 ## Unit, integration and snapshot tests (ci profile only).
 test:

@@ -35,6 +35,7 @@ fn opts(dir: &std::path::Path, jobs: usize) -> Options {
         results_dir: dir.to_path_buf(),
         jobs,
         progress: false,
+        log_lines: false,
         checkpoint_every_cpp: None,
     }
 }

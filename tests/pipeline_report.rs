@@ -26,6 +26,7 @@ fn report_rows_counts_and_sections() {
         results_dir: scratch("report"),
         jobs: 1,
         progress: false,
+        log_lines: false,
         checkpoint_every_cpp: None,
     };
     let done = pipeline::execute(&plan, &fake_run, &opts).unwrap();
@@ -81,6 +82,7 @@ fn report_costs_the_pipeline_and_each_inconclusive_claim() {
         results_dir: scratch("report-cost"),
         jobs: 1,
         progress: false,
+        log_lines: false,
         checkpoint_every_cpp: None,
     };
     let done = pipeline::execute(&plan, &fake_run, &opts).unwrap();
@@ -156,6 +158,7 @@ fn changes_section_precedes_the_summary() {
         results_dir: scratch("report-changes"),
         jobs: 1,
         progress: false,
+        log_lines: false,
         checkpoint_every_cpp: None,
     };
     let done = pipeline::execute(&plan, &fake_run, &opts).unwrap();

@@ -40,6 +40,7 @@ fn shared() -> &'static (Plan, Executed) {
             results_dir: dir,
             jobs: 2,
             progress: false,
+            log_lines: false,
             checkpoint_every_cpp: None,
         };
         let done = pipeline::execute(&plan, &grainflow::scenes::run, &opts).unwrap();

@@ -158,8 +158,8 @@ fn plan_stages(stages: &[&'static dyn AnyStage], p: &ProfileArgs) -> Result<Plan
     pipeline::plan(stages, &registry::ids(), &profile, p.seed)
 }
 
-/// Execution options from the command line: `--jobs` (default all cores), progress bars
-/// unless `--quiet` or stdout is not a terminal.
+/// Execution options from the command line: `--jobs` (default all cores); unless `--quiet`,
+/// progress bars when stderr is a terminal, else a progress line at most once a minute.
 fn options(p: &ProfileArgs, x: &ExecArgs) -> Options {
     let jobs = x.jobs.map(usize::from).unwrap_or_else(|| {
         std::thread::available_parallelism()
@@ -169,7 +169,8 @@ fn options(p: &ProfileArgs, x: &ExecArgs) -> Options {
     Options {
         results_dir: p.results.clone(),
         jobs,
-        progress: !x.quiet && std::io::stdout().is_terminal(),
+        progress: !x.quiet && std::io::stderr().is_terminal(),
+        log_lines: !x.quiet && !std::io::stderr().is_terminal(),
         checkpoint_every_cpp: (x.checkpoint_every > 0.0).then_some(x.checkpoint_every),
     }
 }
@@ -254,6 +255,14 @@ impl Outcome {
                 }
                 Err(e) => println!("{:<10} failed: {e:#}", planned.stage.id()),
             }
+        }
+    }
+
+    /// The execution's summary on stderr (runs computed and cached, collisions, CPU and
+    /// wall time), unless `--quiet`.
+    fn print_cost(&self, quiet: bool) {
+        if !quiet {
+            eprintln!("{}", self.executed.tally.summary(self.executed.wall));
         }
     }
 

@@ -85,6 +85,7 @@ pub fn main(args: ReportArgs) -> Result<()> {
     write_atomic(&path, md.as_bytes())?;
     let verdict_path = verdicts::write(&file, &args.out)?;
     outcome.print_summary();
+    outcome.print_cost(args.exec.quiet);
     if !args.exec.quiet {
         eprintln!("wrote {} and {}", shown(&path), shown(&verdict_path));
     }

@@ -35,6 +35,7 @@ pub fn main(args: RunArgs) -> Result<()> {
     }
     let outcome = run_stages(&stages, &args.profile, &args.exec, &[], false)?;
     outcome.print_summary();
+    outcome.print_cost(args.exec.quiet);
     outcome.status()
 }
 
@@ -63,6 +64,9 @@ fn run_shard(
         executed.computed.len(),
         executed.failures.len()
     );
+    if !args.exec.quiet {
+        eprintln!("{}", executed.tally.summary(executed.wall));
+    }
     for (hash, e) in &executed.failures {
         println!("run {} failed: {e}", hash.short());
     }

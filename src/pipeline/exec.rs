@@ -1,17 +1,21 @@
 //! Execution: look every planned run up in the cache, compute the missing ones on a rayon
 //! pool of `jobs` worker threads that each take the largest run not yet started (longest-processing-time
 //! order, so the longest runs never wait behind short ones at the end), store each atomically
-//! as soon as it finishes, and show per-run and overall progress bars with ETA.
+//! as soon as it finishes, and show per-run and overall progress bars with ETA on a terminal,
+//! or a progress line at most once a minute in a log ([`super::progress`]).
 
 use std::path::Path;
 use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
-use std::sync::{Arc, Mutex};
+use std::sync::{mpsc, Arc, Mutex};
+use std::time::{Duration, Instant};
 
 use anyhow::{Context, Result};
 use indicatif::{MultiProgress, ProgressBar, ProgressDrawTarget, ProgressStyle};
 
+use super::progress::{Progress, Throttle, LINE_EVERY};
 use super::{
-    estimated_cpu_seconds, Cache, Executed, Lookup, Options, Plan, PlannedRun, Runner, SourceState,
+    estimated_collisions, estimated_cpu_seconds, Cache, Executed, Lookup, Options, Plan,
+    PlannedRun, Runner, SourceState,
 };
 use crate::pipeline::{Run, Timing};
 use crate::scenes::Checkpoints;
@@ -51,9 +55,12 @@ pub fn load_cached(plan: &Plan, results_dir: &Path) -> Executed {
 /// so an interrupted execution resumes with them. A failing run does not stop the others; it
 /// is reported in [`Executed::failures`].
 pub fn execute(plan: &Plan, runner: &dyn Runner, opts: &Options) -> Result<Executed> {
+    let start = Instant::now();
     let cache = Cache::new(&opts.results_dir);
     let (mut done, mut todo) = lookup_all(plan, &cache);
+    done.tally.cached = done.runs.len();
     if todo.is_empty() {
+        done.wall = start.elapsed();
         return Ok(done);
     }
     todo.sort_by(|a, b| {
@@ -70,35 +77,55 @@ pub fn execute(plan: &Plan, runner: &dyn Runner, opts: &Options) -> Result<Execu
     // runs remain (a quick report from an empty cache ran on one core with 78 runs still to go).
     let next = AtomicUsize::new(0);
     let workers = opts.jobs.max(1).min(todo.len());
+    let estimates: Vec<(f64, f64)> = todo
+        .iter()
+        .map(|r| {
+            (
+                estimated_collisions(&r.config),
+                estimated_cpu_seconds(&r.config),
+            )
+        })
+        .collect();
+    let progress = Progress::new(&estimates, done.runs.len(), workers, start);
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(workers)
         .build()
         .context("starting worker threads")?;
-    pool.scope(|scope| {
-        for _ in 0..workers {
-            scope.spawn(|_| loop {
-                let i = next.fetch_add(1, Ordering::Relaxed);
-                let Some(planned) = todo.get(i) else {
-                    break;
-                };
-                let outcome = compute(
-                    planned,
-                    runner,
-                    &cache,
-                    plan.master_seed,
-                    &source,
-                    &bars,
-                    i,
-                    opts.checkpoint_every_cpp,
-                );
-                outcomes
-                    .lock()
-                    .unwrap_or_else(|e| e.into_inner())
-                    .push((planned.hash.clone(), outcome));
-            });
+    let (stop, stopped) = mpsc::channel::<()>();
+    std::thread::scope(|threads| {
+        if opts.log_lines {
+            let progress = &progress;
+            threads.spawn(move || print_lines(progress, &stopped));
         }
+        pool.scope(|scope| {
+            for _ in 0..workers {
+                scope.spawn(|_| loop {
+                    let i = next.fetch_add(1, Ordering::Relaxed);
+                    let Some(planned) = todo.get(i) else {
+                        break;
+                    };
+                    let outcome = compute(
+                        planned,
+                        runner,
+                        &cache,
+                        plan.master_seed,
+                        &source,
+                        (&bars, &progress),
+                        i,
+                        opts.checkpoint_every_cpp,
+                    );
+                    outcomes
+                        .lock()
+                        .unwrap_or_else(|e| e.into_inner())
+                        .push((planned.hash.clone(), outcome));
+                });
+            }
+        });
+        drop(stop);
     });
     bars.finish();
+    done.tally = progress.tally();
+    done.wall = start.elapsed();
 
     let mut outcomes = outcomes.into_inner().unwrap_or_else(|e| e.into_inner());
     outcomes.sort_by(|a, b| a.0.cmp(&b.0));
@@ -117,6 +144,22 @@ pub fn execute(plan: &Plan, runner: &dyn Runner, opts: &Options) -> Result<Execu
     Ok(done)
 }
 
+/// Print a progress line on stderr at most once a minute ([`LINE_EVERY`]), the first at once,
+/// until `stopped` is closed.
+fn print_lines(progress: &Progress, stopped: &mpsc::Receiver<()>) {
+    let mut throttle = Throttle::new(LINE_EVERY);
+    loop {
+        let now = Instant::now();
+        if throttle.due(now) {
+            eprintln!("{}", progress.line(now));
+        }
+        match stopped.recv_timeout(Duration::from_secs(1)) {
+            Err(mpsc::RecvTimeoutError::Timeout) => {}
+            _ => return,
+        }
+    }
+}
+
 type Outcome = Result<Result<Run, crate::scenes::SimError>>;
 
 #[allow(clippy::too_many_arguments)]
@@ -126,7 +169,7 @@ fn compute(
     cache: &Cache,
     master_seed: u64,
     source: &SourceState,
-    bars: &Bars,
+    (bars, progress): (&Bars, &Progress),
     index: usize,
     checkpoint_every_cpp: Option<f64>,
 ) -> Outcome {
@@ -140,6 +183,7 @@ fn compute(
         if pos > prev {
             bars.overall.inc((pos - prev) * weight);
         }
+        progress.advance(index, fraction);
     };
     let stem = cache.checkpoint_stem(&planned.hash, master_seed);
     let checkpoints = checkpoint_every_cpp.map(|every_cpp| Checkpoints {
@@ -156,10 +200,16 @@ fn compute(
     let result = match result {
         Ok(r) => r,
         Err(e) => {
+            progress.fail(index);
             bars.println(format!("run {} failed: {e}", planned.hash.short()));
             return Ok(Err(e));
         }
     };
+    progress.finish(
+        index,
+        result.counters.collisions as f64,
+        result.counters.cpu_seconds,
+    );
     let run = Run {
         hash: planned.hash.clone(),
         master_seed,

@@ -15,6 +15,7 @@ pub mod error;
 mod exec;
 pub mod key;
 pub mod profile;
+pub mod progress;
 pub mod provenance;
 mod shard;
 pub mod source_hash;
@@ -111,8 +112,11 @@ pub struct Options {
     pub results_dir: PathBuf,
     /// Worker threads (>= 1).
     pub jobs: usize,
-    /// Draw progress bars (callers pass false for `--quiet` or a non-terminal stdout).
+    /// Draw progress bars (callers pass false for `--quiet` or a non-terminal stderr).
     pub progress: bool,
+    /// Print a progress line at most once a minute (callers pass true when stderr is not a
+    /// terminal and not `--quiet`: logs, CI, `nohup`).
+    pub log_lines: bool,
     /// Collisions per particle between checkpoints of a long run (`None`: no checkpoints).
     /// Checkpoints never change a result, so this is no part of any run's key.
     pub checkpoint_every_cpp: Option<f64>,
@@ -283,6 +287,10 @@ pub struct Executed {
     pub computed: Vec<RunHash>,
     /// Cache files found corrupt (reported on stderr and recomputed).
     pub corrupt: Vec<RunHash>,
+    /// Runs, collisions and CPU time of what was computed, and how many runs were cached.
+    pub tally: progress::Tally,
+    /// Wall time of the execution.
+    pub wall: std::time::Duration,
 }
 
 /// Cost of a stage's runs.

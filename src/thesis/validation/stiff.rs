@@ -10,9 +10,10 @@
 //! * the fast thermal wall (S15) is an annulus2d run whose snapshots count centres found
 //!   outside the walls ([`crate::observe::result::Counters::outside_walls`]).
 //!
-//! All are small and deterministic except the speed numbers, which are reported in the verdict
-//! details only. Memory (S16) is the engine's heap footprint recorded in the cached run
-//! (deterministic).
+//! All are small and deterministic except the speed numbers (S9, S16), which are timing
+//! diagnostics in the verdict details and the runs' timing sidecars only: no verdict and no
+//! deciding number rests on them, so the verdict file is the same on every machine. Memory
+//! (S16) is the engine's heap footprint recorded in the cached run (deterministic).
 
 use std::f64::consts::PI;
 
@@ -670,9 +671,9 @@ impl Stage for Stiff {
         let wide = one("S9")?;
         let wd = counters(wide);
         let plateau9 = wide.result.transient.plateau_reached;
-        push("S9", wd.overlaps == 0 && wd.outside_walls == 0 && wide.result.temperature.is_finite(), "collisions per CPU second (sampling)", wd.collisions_per_second,
-            "completes, zero overlaps, no centre outside the walls, finite T; plateau flag reported (a few cpp cannot be a steady state)",
-            format!("N = {}, {} collisions, {:.1} CPU s, plateau reached: {plateau9} after {} cpp", wd.n, wd.collisions, wd.cpu_seconds, fmt_sig(wide.result.transient.cpp, 3)),
+        push("S9", wd.overlaps == 0 && wd.outside_walls == 0 && wide.result.temperature.is_finite(), "overlaps plus centres outside the walls", (wd.overlaps + wd.outside_walls) as f64,
+            "completes, zero overlaps, no centre outside the walls, finite T; plateau flag reported (a few cpp cannot be a steady state); the speed is a timing diagnostic, not judged (revised 2026-12-23 after review: a rate differs between machines, so it cannot be a verdict's deciding number)",
+            format!("N = {}, {} collisions, plateau reached: {plateau9} after {} cpp; timing diagnostic (run's timing sidecar): {:.1} CPU s, {} collisions per CPU second", wd.n, wd.collisions, fmt_sig(wide.result.transient.cpp, 3), wd.cpu_seconds, fmt_sig(wd.collisions_per_second, 3)),
             serde_json::json!({"overlaps": wd.overlaps, "outside_walls": wd.outside_walls, "plateau_reached": plateau9}));
         let sl = &one("S10")?.result.transient;
         push(
@@ -758,11 +759,11 @@ impl Stage for Stiff {
         let n_big = big.n;
         let per_particle = big.engine_bytes as f64 / n_big as f64;
         let mem_ok = per_particle * BIG_N <= BIG_MEMORY_LIMIT;
-        push("S16", big.overlaps == 0 && mem_ok, "collisions per CPU second (sampling)", big.collisions_per_second,
-            "completes with zero overlaps; engine heap per particle x 365748 below 2 GiB (the thesis-size system fits in memory)",
-            format!("N = {n_big}: {} collisions in {:.1} CPU s, {} overlaps; engine heap {:.1} MiB ({:.0} B per particle, {:.2} GiB at N = 365748)",
-                big.collisions, big.cpu_seconds, big.overlaps, big.engine_bytes as f64 / 1048576.0, per_particle,
-                per_particle * BIG_N / 1073741824.0),
+        push("S16", big.overlaps == 0 && mem_ok, "engine heap per particle, bytes", per_particle.round(),
+            "completes with zero overlaps; engine heap per particle x 365748 below 2 GiB (the thesis-size system fits in memory); the speed is a timing diagnostic, not judged (revised 2026-12-23 after review: a rate differs between machines, so it cannot be a verdict's deciding number)",
+            format!("N = {n_big}: {} collisions, {} overlaps; engine heap {:.1} MiB ({:.0} B per particle, {:.2} GiB at N = 365748); timing diagnostic (run's timing sidecar): {:.1} CPU s, {} collisions per CPU second",
+                big.collisions, big.overlaps, big.engine_bytes as f64 / 1048576.0, per_particle,
+                per_particle * BIG_N / 1073741824.0, big.cpu_seconds, fmt_sig(big.collisions_per_second, 3)),
             serde_json::json!({"n": n_big, "overlaps": big.overlaps, "engine_bytes_per_particle": per_particle.round(), "memory_ok": mem_ok}));
 
         let failed: Vec<&str> = cases
