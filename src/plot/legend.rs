@@ -1,7 +1,8 @@
 //! Where a panel's legend goes: the first corner of the plot area whose legend box covers no
-//! data, else outside the plot area, to its right. Coverage is counted in data coordinates
-//! (as fractions of the axes, log-aware): every marker and line vertex, every disc centre, and
-//! points every half percent of the axes along each drawn line and error bar.
+//! data, else outside the plot area, below it. Coverage is counted in data coordinates
+//! (as fractions of the axes, log-aware): every marker and line vertex, every disc centre,
+//! points every half percent of the axes along each drawn line, error bar and arrow, and a
+//! grid over every coloured cell of a heatmap or vector field.
 
 use std::ops::Range;
 
@@ -33,7 +34,7 @@ pub const CORNERS: [Corner; 4] = [
 pub enum Placement {
     /// Inside the plot area, in this corner, covering no data.
     Inside(Corner),
-    /// In a strip right of the plot area (every corner would cover data).
+    /// Below the plot area (every corner would cover data).
     Outside,
 }
 
@@ -94,7 +95,46 @@ pub fn data_fractions(panel: &Panel, x: &Range<f64>, y: &Range<f64>) -> Vec<(f64
     for d in &panel.discs {
         out.extend(d.centres.iter().filter_map(|&(cx, cy)| at(cx, cy)));
     }
+    if let Some(h) = &panel.heatmap {
+        let (dx, dy) = (
+            (h.x_range.1 - h.x_range.0) / h.nx.max(1) as f64,
+            (h.y_range.1 - h.y_range.0) / h.ny.max(1) as f64,
+        );
+        for ix in 0..h.nx {
+            for iy in 0..h.ny {
+                if h.values.get(ix * h.ny + iy).is_some_and(|v| v.is_finite()) {
+                    let (x0, y0) = (h.x_range.0 + ix as f64 * dx, h.y_range.0 + iy as f64 * dy);
+                    cell(at(x0, y0), at(x0 + dx, y0 + dy), &mut out);
+                }
+            }
+        }
+    }
+    for a in &panel.arrows {
+        for (cx, cy, _) in a.cells() {
+            cell(at(cx.start, cy.start), at(cx.end, cy.end), &mut out);
+        }
+        for (tail, head) in a.segments() {
+            if let (Some(t), Some(h)) = (at(tail.0, tail.1), at(head.0, head.1)) {
+                out.extend([t, h]);
+                sample(t, h, &mut out);
+            }
+        }
+    }
     out
+}
+
+/// Points covering a coloured cell between two opposite corners (axis fractions): its corners,
+/// centre and a grid every 5 % of the axes, so no legend box fits inside a cell unseen.
+fn cell(a: Option<(f64, f64)>, b: Option<(f64, f64)>, out: &mut Vec<(f64, f64)>) {
+    let (Some(a), Some(b)) = (a, b) else { return };
+    let steps = |d: f64| ((d.abs() / 0.05).ceil() as usize).clamp(1, 200);
+    let (nx, ny) = (steps(b.0 - a.0), steps(b.1 - a.1));
+    for i in 0..=nx {
+        for j in 0..=ny {
+            let (s, t) = (i as f64 / nx as f64, j as f64 / ny as f64);
+            out.push((a.0 + s * (b.0 - a.0), a.1 + t * (b.1 - a.1)));
+        }
+    }
 }
 
 /// The legend box in a corner, as axis fractions `(x0, x1, y0, y1)`; `size` and `inset` are

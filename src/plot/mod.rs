@@ -5,8 +5,13 @@
 //!
 //! What a reviewer can rely on: no two layers of a panel share a colour and marker (or dash)
 //! ([`look`]); log-axis ticks sit at exact powers of ten and read `10⁻⁴`, linear ones read as
-//! short decimals ([`ticks`]); a legend covers no data point, going outside the plot area when
-//! every corner is taken ([`legend`]); discs are drawn at their true radius on equal axes.
+//! short decimals ([`ticks`]); a legend covers no data point, going below the plot area when
+//! every corner is taken ([`legend`]); discs are drawn at their true radius on equal axes; a
+//! vector field taller than wide gets a panel of its region's shape, its cells coloured by the
+//! vectors' x component and a scale arrow ([`arrows`]). Every text is measured with the font
+//! before it is placed: titles wrap, tick labels thin out until they keep apart, long axis
+//! labels shrink, and the boxes drawn are returned by [`render_svg_with_layout`] so a test can
+//! check that none overlap ([`layout`]).
 //!
 //! ```
 //! use grainflow::plot::{Figure, Panel, Series};
@@ -22,7 +27,6 @@ use std::path::Path;
 use std::sync::Once;
 
 use anyhow::{anyhow, Result};
-use plotters::coord::combinators::WithKeyPoints;
 use plotters::coord::ranged1d::{AsRangedCoord, ValueFormatter};
 use plotters::coord::Shift;
 use plotters::element::DashedPathElement;
@@ -35,11 +39,13 @@ use crate::fsutil::temp_sibling;
 pub mod arrows;
 pub mod curves;
 
+pub mod layout;
 pub mod legend;
 pub mod look;
 pub mod ticks;
 
 use arrows::Arrows;
+use layout::{PanelLayout, Rect, TextBox};
 use legend::{Corner, Placement};
 use look::{Dash, Look, Marker};
 
@@ -282,9 +288,51 @@ impl Figure {
 
     /// Pixel size of the whole figure.
     pub fn size(&self) -> (u32, u32) {
+        self.cells().0
+    }
+
+    /// The figure's size and each panel's cell `(x, y, width, height)`: rows of `columns`
+    /// panels, each panel [`PANEL_SIZE`] except a vector field taller than wide, which takes
+    /// its region's shape ([`layout::tall_field`]); a row is as tall as its tallest panel.
+    pub fn cells(&self) -> ((u32, u32), Vec<(i32, i32, u32, u32)>) {
         let cols = self.columns.max(1);
-        let rows = self.panels.len().div_ceil(cols).max(1);
-        (PANEL_SIZE.0 * cols as u32, PANEL_SIZE.1 * rows as u32)
+        let mut cells = Vec::with_capacity(self.panels.len());
+        let (mut width, mut top) = (0u32, 0u32);
+        for row in self.panels.chunks(cols) {
+            let sizes: Vec<(u32, u32)> = row.iter().map(preferred_size).collect();
+            let height = sizes.iter().map(|s| s.1).max().unwrap_or(PANEL_SIZE.1);
+            let mut left = 0u32;
+            for (w, _) in sizes {
+                cells.push((left as i32, top as i32, w, height));
+                left += w;
+            }
+            width = width.max(left);
+            top += height;
+        }
+        if cells.is_empty() {
+            return (PANEL_SIZE, cells);
+        }
+        ((width.max(1), top.max(1)), cells)
+    }
+}
+
+/// Pixels a vector-field panel adds to its plot's width: the y-axis labels, margins and
+/// colour bar.
+const FIELD_SIDE: u32 = 64 + 2 * MARGIN as u32 + BAR_WIDTH;
+/// Pixels a vector-field panel adds to its plot's height: a two-line title, the x-axis labels,
+/// the scale arrow below and margins.
+const FIELD_TOP_BOTTOM: u32 = 56 + 52 + 36 + 2 * MARGIN as u32;
+
+/// A panel's preferred pixel size (see [`Figure::cells`]).
+fn preferred_size(panel: &Panel) -> (u32, u32) {
+    let (x, y) = panel_ranges(panel);
+    match layout::tall_field(panel, &x, &y) {
+        None => PANEL_SIZE,
+        Some(aspect) => {
+            let ph = layout::field_plot_height(aspect);
+            let pw = (f64::from(ph) / aspect).round() as u32;
+            (pw + FIELD_SIDE, ph + FIELD_TOP_BOTTOM)
+        }
     }
 }
 
@@ -300,14 +348,21 @@ fn register_font() {
 
 /// Render to an SVG document.
 pub fn render_svg(fig: &Figure) -> Result<String> {
+    Ok(render_svg_with_layout(fig)?.0)
+}
+
+/// Render to an SVG document and return, beside it, the boxes the renderer placed: each
+/// panel's cell, plot area, colour bar and every text ([`layout::PanelLayout`]).
+pub fn render_svg_with_layout(fig: &Figure) -> Result<(String, Vec<PanelLayout>)> {
     register_font();
     let mut out = String::new();
+    let boxes;
     {
         let root = SVGBackend::with_string(&mut out, fig.size()).into_drawing_area();
-        draw_figure(&root, fig)?;
+        boxes = draw_figure(&root, fig)?;
         root.present().map_err(|e| anyhow!("rendering SVG: {e}"))?;
     }
-    Ok(out)
+    Ok((out, boxes))
 }
 
 /// Render to a PNG file, atomically (temporary file in the same folder, then rename).
@@ -329,23 +384,45 @@ pub fn write_png(fig: &Figure, path: &Path) -> Result<()> {
     result.map_err(|e| e.context(format!("writing {}", path.display())))
 }
 
-fn draw_figure<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, fig: &Figure) -> Result<()> {
+fn draw_figure<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    fig: &Figure,
+) -> Result<Vec<PanelLayout>> {
     root.fill(&WHITE).map_err(|e| anyhow!("plotting: {e}"))?;
-    let cols = fig.columns.max(1);
-    let rows = fig.panels.len().div_ceil(cols).max(1);
-    let areas = root.split_evenly((rows, cols));
-    for (panel, area) in fig.panels.iter().zip(areas.iter()) {
-        draw_panel(area, panel).map_err(|e| e.context(format!("panel `{}`", panel.title)))?;
+    let (_, cells) = fig.cells();
+    let mut boxes = Vec::with_capacity(fig.panels.len());
+    for (panel, &(x, y, w, h)) in fig.panels.iter().zip(cells.iter()) {
+        let area = root.clone().shrink((x, y), (w, h));
+        let mut rec = PanelLayout::default();
+        draw_panel(&area, panel, &mut rec)
+            .map_err(|e| e.context(format!("panel `{}`", panel.title)))?;
+        boxes.push(rec);
     }
-    Ok(())
+    Ok(boxes)
 }
 
 /// Blank space around each panel, pixels.
 const MARGIN: i32 = 12;
-/// Height of the x-axis label area, pixels.
-const X_LABEL_AREA: u32 = 48;
-/// Width of the y-axis label area, pixels.
-const Y_LABEL_AREA: u32 = 64;
+/// Width of the colour-bar strip of a panel with a heatmap or coloured arrows, pixels.
+const BAR_WIDTH: u32 = 110;
+/// Title text size, pixels, and the smallest it shrinks to for a word wider than the panel.
+const TITLE_FONT: u32 = 20;
+/// Tick label text size, pixels.
+const TICK_FONT: u32 = 14;
+/// Axis label text size, pixels, and the smallest it shrinks to when too long for its axis.
+const DESC_FONT: u32 = 16;
+const DESC_FONT_MIN: u32 = 11;
+/// Grid line colours at minor and labelled ticks.
+const LIGHT_GRID: RGBColor = RGBColor(235, 235, 235);
+const BOLD_GRID: RGBColor = RGBColor(200, 200, 200);
+/// Length of a tick mark outside the plot, pixels.
+const TICK_MARK: i32 = 4;
+/// Space between the axis and its tick labels, pixels.
+const TICK_GAP: i32 = 6;
+/// Space between neighbouring texts, pixels.
+const TEXT_GAP: i32 = 6;
+/// Smallest space between two tick labels along the axis, pixels.
+const TICK_SPACING: f64 = 12.0;
 /// Legend text size, pixels.
 const LEGEND_FONT: u32 = 14;
 /// Legend padding inside its box, pixels.
@@ -397,12 +474,17 @@ fn panel_ranges(panel: &Panel) -> (Range<f64>, Range<f64>) {
             })
         })
     };
-    let ends: Vec<(f64, f64)> = panel
+    let mut ends: Vec<(f64, f64)> = panel
         .arrows
         .iter()
         .flat_map(|a| a.segments())
         .flat_map(|(t, h)| [t, h])
         .collect();
+    for a in &panel.arrows {
+        for (x, y, _) in a.cells() {
+            ends.extend([(x.start, y.start), (x.end, y.end)]);
+        }
+    }
     let x = bounds(
         pts()
             .map(|p| p.x)
@@ -424,18 +506,10 @@ fn panel_ranges(panel: &Panel) -> (Range<f64>, Range<f64>) {
     (x, y)
 }
 
-/// Pixel size of the plot area inside a panel area (title already taken off).
-fn plot_size((w, h): (u32, u32)) -> (u32, u32) {
-    (
-        w.saturating_sub(Y_LABEL_AREA).max(1),
-        h.saturating_sub(X_LABEL_AREA).max(1),
-    )
-}
-
 /// Widen the x or the y range about its centre so that one data unit spans the same number
 /// of pixels along both axes of a `plot`-sized area.
-fn equalise(x: Range<f64>, y: Range<f64>, plot: (u32, u32)) -> (Range<f64>, Range<f64>) {
-    let (w, h) = (f64::from(plot.0), f64::from(plot.1));
+fn equalise(x: Range<f64>, y: Range<f64>, plot: (i32, i32)) -> (Range<f64>, Range<f64>) {
+    let (w, h) = (f64::from(plot.0.max(1)), f64::from(plot.1.max(1)));
     let per_pixel = ((x.end - x.start) / w).max((y.end - y.start) / h);
     let widen = |r: Range<f64>, pixels: f64| {
         let (mid, half) = ((r.start + r.end) / 2.0, per_pixel * pixels / 2.0);
@@ -444,22 +518,14 @@ fn equalise(x: Range<f64>, y: Range<f64>, plot: (u32, u32)) -> (Range<f64>, Rang
     (widen(x, w), widen(y, h))
 }
 
-/// The panel's ranges, equalised for a plot area inside `area` when the panel asks for it.
-fn ranges_for(panel: &Panel, area: (u32, u32)) -> (Range<f64>, Range<f64>) {
-    let (x, y) = panel_ranges(panel);
-    if panel.equal_aspect && !panel.log_x && !panel.log_y {
-        equalise(x, y, plot_size(area))
-    } else {
-        (x, y)
-    }
-}
-
 /// One legend line: its text and how its sample is drawn.
 struct Entry {
     label: String,
     look: Look,
     line: bool,
     marks: bool,
+    /// A scale arrow of this many pixels instead of a line or marker.
+    arrow: Option<i32>,
 }
 
 /// Legend entries of the labelled layers; layer `i` (series first, then discs) has look `i`.
@@ -469,6 +535,7 @@ fn entries(panel: &Panel) -> Vec<Entry> {
         look: look::look(i),
         line: matches!(s.style, Style::Line | Style::LinePoints),
         marks: matches!(s.style, Style::Points | Style::LinePoints),
+        arrow: None,
     });
     let n = panel.series.len();
     let discs = panel.discs.iter().enumerate().map(|(j, d)| Entry {
@@ -479,6 +546,7 @@ fn entries(panel: &Panel) -> Vec<Entry> {
         },
         line: false,
         marks: true,
+        arrow: None,
     });
     series
         .chain(discs)
@@ -486,24 +554,59 @@ fn entries(panel: &Panel) -> Vec<Entry> {
         .collect()
 }
 
-/// Pixel size of the legend box and the height of one row.
-fn legend_size<DB: DrawingBackend>(
-    area: &DrawingArea<DB, Shift>,
-    entries: &[Entry],
-) -> Result<((i32, i32), i32)> {
-    let font: TextStyle = (FONT, LEGEND_FONT).into();
-    let (mut text_w, mut text_h) = (0u32, 0u32);
+/// The scale arrows of a panel's vector fields: the longest arrow's length in pixels at
+/// `pixels_per_unit` along x, labelled with the vector length it stands for.
+fn scale_entries(panel: &Panel, pixels_per_unit: f64) -> Vec<Entry> {
+    panel
+        .arrows
+        .iter()
+        .filter(|a| a.max_norm() > 0.0)
+        .map(|a| Entry {
+            label: format!("= {}", ticks::significant(a.max_norm(), 2)),
+            look: look::look(0),
+            line: false,
+            marks: false,
+            arrow: Some((a.longest * pixels_per_unit).round().max(4.0) as i32),
+        })
+        .collect()
+}
+
+/// Width of an entry's sample, pixels.
+fn glyph_width(e: &Entry) -> i32 {
+    e.arrow.map_or(LEGEND_GLYPH, |a| a.max(LEGEND_GLYPH))
+}
+
+/// A legend laid out in `columns` columns (filled top to bottom, then left to right).
+struct LegendBox {
+    size: (i32, i32),
+    row: i32,
+    column: i32,
+    columns: usize,
+}
+
+/// The legend's box for `columns` columns, from each entry's measured text.
+fn legend_box(entries: &[Entry], columns: usize, measure: &Measure<'_>) -> Result<LegendBox> {
+    let (mut text_w, mut text_h) = (0, 0);
+    let mut glyph = LEGEND_GLYPH;
     for e in entries {
-        let (w, h) = area
-            .estimate_text_size(&e.label, &font)
-            .map_err(|e| anyhow!("measuring legend text: {e}"))?;
+        let (w, h) = measure(&e.label, LEGEND_FONT)?;
         text_w = text_w.max(w);
         text_h = text_h.max(h);
+        glyph = glyph.max(glyph_width(e));
     }
-    let row = text_h as i32 + 4;
-    let w = 2 * LEGEND_PAD + LEGEND_GLYPH + LEGEND_PAD + text_w as i32;
-    let h = 2 * LEGEND_PAD + row * entries.len() as i32;
-    Ok(((w, h), row))
+    let columns = columns.clamp(1, entries.len().max(1));
+    let rows = entries.len().div_ceil(columns) as i32;
+    let row = text_h + 4;
+    let column = glyph + LEGEND_PAD + text_w + LEGEND_PAD;
+    Ok(LegendBox {
+        size: (
+            LEGEND_PAD + column * columns as i32,
+            2 * LEGEND_PAD + row * rows,
+        ),
+        row,
+        column,
+        columns,
+    })
 }
 
 /// A marker of shape `m` centred on `at`, for any coordinate system.
@@ -535,45 +638,80 @@ fn path<'a, DB: DrawingBackend + 'a, C: Clone + 'a>(
     }
 }
 
+/// An arrow head at pixel `head` for a shaft along the pixel direction `(dx, dy)`.
+fn arrow_head(head: (i32, i32), (dx, dy): (f64, f64)) -> Option<PathElement<(i32, i32)>> {
+    let len = dx.hypot(dy);
+    if len < 2.0 {
+        return None;
+    }
+    let (ux, uy) = (dx / len, dy / len);
+    let barb = (len * 0.35).min(6.0);
+    let wing = |s: f64| {
+        let x = -ux * barb + s * -uy * barb * 0.5;
+        let y = -uy * barb + s * ux * barb * 0.5;
+        (head.0 + x.round() as i32, head.1 + y.round() as i32)
+    };
+    Some(PathElement::new(
+        vec![wing(1.0), head, wing(-1.0)],
+        BLACK.stroke_width(1),
+    ))
+}
+
 /// Draw the legend box with its top-left corner at `origin` of `area`.
 fn draw_legend<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     origin: (i32, i32),
     entries: &[Entry],
-    ((w, h), row): ((i32, i32), i32),
+    lb: &LegendBox,
 ) -> Result<()> {
     let err = |e: &dyn std::fmt::Display| anyhow!("drawing the legend: {e}");
     let (x0, y0) = origin;
+    let (w, h) = lb.size;
     let frame = [(x0, y0), (x0 + w, y0 + h)];
     area.draw(&Rectangle::new(frame, WHITE.mix(0.85).filled()))
         .map_err(|e| err(&e))?;
     area.draw(&Rectangle::new(frame, BLACK.stroke_width(1)))
         .map_err(|e| err(&e))?;
     let font = (FONT, LEGEND_FONT).into_font().color(&BLACK);
+    let rows = entries.len().div_ceil(lb.columns);
+    let glyph = entries
+        .iter()
+        .map(glyph_width)
+        .max()
+        .unwrap_or(LEGEND_GLYPH);
     for (i, e) in entries.iter().enumerate() {
-        let cy = y0 + LEGEND_PAD + row * i as i32 + row / 2;
-        let gx = x0 + LEGEND_PAD;
+        let (col, row) = ((i / rows) as i32, (i % rows) as i32);
+        let cy = y0 + LEGEND_PAD + lb.row * row + lb.row / 2;
+        let gx = x0 + LEGEND_PAD + lb.column * col;
         let colour = e.look.rgb();
         if e.line {
-            let sample = vec![(gx, cy), (gx + LEGEND_GLYPH, cy)];
+            let sample = vec![(gx, cy), (gx + glyph, cy)];
             area.draw(&path::<DB, _>(sample, e.look.dash, colour.stroke_width(2)))
                 .map_err(|e| err(&e))?;
         }
         if e.marks {
-            let at = (gx + LEGEND_GLYPH / 2, cy);
+            let at = (gx + glyph / 2, cy);
             area.draw(&marker::<DB, _>(e.look.marker, at, colour.filled()))
                 .map_err(|e| err(&e))?;
         }
+        if let Some(px) = e.arrow {
+            let (tail, head) = ((gx + glyph - px, cy), (gx + glyph, cy));
+            area.draw(&PathElement::new(vec![tail, head], BLACK.stroke_width(1)))
+                .map_err(|e| err(&e))?;
+            if let Some(h) = arrow_head(head, (f64::from(px), 0.0)) {
+                area.draw(&h).map_err(|e| err(&e))?;
+            }
+        }
         let text = font.pos(Pos::new(HPos::Left, VPos::Center));
-        area.draw_text(&e.label, &text, (gx + LEGEND_GLYPH + LEGEND_PAD, cy))
+        area.draw_text(&e.label, &text, (gx + glyph + LEGEND_PAD, cy))
             .map_err(|e| err(&e))?;
     }
     Ok(())
 }
 
 /// Top-left pixel of a `size` legend box in `corner` of a `plot`-sized area.
-fn corner_origin(corner: Corner, (w, h): (i32, i32), plot: (u32, u32)) -> (i32, i32) {
-    let (pw, ph) = (plot.0 as i32, plot.1 as i32);
+fn corner_origin(corner: Corner, (w, h): (i32, i32), plot: (i32, i32)) -> (i32, i32) {
+    let (pw, ph) = plot;
     let x = match corner {
         Corner::UpperLeft | Corner::LowerLeft => LEGEND_INSET,
         Corner::UpperRight | Corner::LowerRight => pw - LEGEND_INSET - w,
@@ -585,73 +723,416 @@ fn corner_origin(corner: Corner, (w, h): (i32, i32), plot: (u32, u32)) -> (i32, 
     (x, y)
 }
 
-fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Panel) -> Result<()> {
-    let err = |e: &dyn std::fmt::Display| anyhow!("plotting: {e}");
-    let (plot_area, bar_area) = if panel.heatmap.is_some() {
-        let (w, _) = area.dim_in_pixel();
-        let (a, b) = area.split_horizontally(w.saturating_sub(110));
-        (a, Some(b))
-    } else {
-        (area.clone(), None)
-    };
-    let inner = plot_area
-        .margin(MARGIN, MARGIN, MARGIN, MARGIN)
-        .titled(&panel.title, (FONT, 20))
-        .map_err(|e| err(&e))?;
-    let entries = entries(panel);
-    let legend = if entries.is_empty() {
-        None
-    } else {
-        let size = legend_size(&inner, &entries)?;
-        let (x, y) = ranges_for(panel, inner.dim_in_pixel());
-        let (pw, ph) = plot_size(inner.dim_in_pixel());
-        let (pw, ph) = (f64::from(pw), f64::from(ph));
-        let fraction = (f64::from(size.0 .0) / pw, f64::from(size.0 .1) / ph);
-        let inset = (f64::from(LEGEND_INSET) / pw, f64::from(LEGEND_INSET) / ph);
-        let points = legend::data_fractions(panel, &x, &y);
-        Some((size, legend::place(&points, fraction, inset)))
-    };
-    let (chart_area, strip) = match legend {
-        Some((((w, _), _), Placement::Outside)) => {
-            let (iw, _) = inner.dim_in_pixel();
-            let keep = iw.saturating_sub((w + 2 * LEGEND_INSET) as u32);
-            let (a, b) = inner.split_horizontally(keep);
-            (a, Some(b))
-        }
-        _ => (inner, None),
-    };
-    let (x, y) = ranges_for(panel, chart_area.dim_in_pixel());
-    let named = panel.named_ticks.as_ref();
-    let labels = (
-        TickLabels::new(&x, panel.log_x, named.map(|n| &n.0[..])),
-        TickLabels::new(&y, panel.log_y, named.map(|n| &n.1[..])),
-    );
-    let plotting = match (panel.log_x, panel.log_y) {
-        (false, false) => draw_xy(&chart_area, panel, x, y, labels)?,
-        (true, false) => draw_xy(&chart_area, panel, log_axis(x), y, labels)?,
-        (false, true) => draw_xy(&chart_area, panel, x, log_axis(y), labels)?,
-        (true, true) => draw_xy(&chart_area, panel, log_axis(x), log_axis(y), labels)?,
-    };
-    match (legend, strip) {
-        (Some((size, Placement::Inside(corner))), _) => {
-            let origin = corner_origin(corner, size.0, plotting.dim_in_pixel());
-            draw_legend(&plotting, origin, &entries, size)?;
-        }
-        (Some((size, Placement::Outside)), Some(strip)) => {
-            draw_legend(&strip, (LEGEND_INSET, 0), &entries, size)?;
-        }
-        _ => {}
-    }
-    if let (Some(bar), Some(h)) = (bar_area, &panel.heatmap) {
-        draw_colour_bar(&bar, h)?;
-    }
-    Ok(())
+/// Measures a text at a font size, in pixels.
+type Measure<'a> = dyn Fn(&str, u32) -> Result<(i32, i32)> + 'a;
+
+/// The colour scale of a panel: its heatmap's (viridis over the values' range), else its
+/// first vector field's x component (a diverging map symmetric about zero: for a (r, z)
+/// field, V_r, so in- and outflow read as blue and red).
+struct ColourScale {
+    label: String,
+    lo: f64,
+    hi: f64,
+    map: fn(f64) -> RGBColor,
 }
 
-/// A log axis over `r` with ticks at exact powers of ten ([`ticks::log_ticks`]).
-fn log_axis(r: Range<f64>) -> WithKeyPoints<LogCoord<f64>> {
-    let (bold, light) = ticks::log_ticks(r.start, r.end);
-    r.log_scale().with_key_points(bold).with_light_points(light)
+fn colour_scale(panel: &Panel) -> Option<ColourScale> {
+    if let Some(h) = &panel.heatmap {
+        let (lo, hi) = value_range(h);
+        return Some(ColourScale {
+            label: h.label.clone(),
+            lo,
+            hi,
+            map: colour_map,
+        });
+    }
+    let a = panel.arrows.iter().find(|a| !a.cells().is_empty())?;
+    let top = a
+        .cells()
+        .iter()
+        .map(|c| c.2.abs())
+        .fold(0.0, f64::max)
+        .max(1e-300);
+    Some(ColourScale {
+        label: a
+            .colour_label
+            .clone()
+            .unwrap_or_else(|| format!("arrow component along {}", panel.x_label)),
+        lo: -top,
+        hi: top,
+        map: diverging_map,
+    })
+}
+
+/// The ticks of one axis and the pixel room their labels need.
+struct AxisTicks {
+    bold: Vec<f64>,
+    light: Vec<f64>,
+}
+
+/// Ticks of one axis of `pixels` length whose labels (measured) keep [`TICK_SPACING`] apart
+/// and stay inside `room` (pixels along the axis, from the axis start): linear axes step up
+/// through 1, 2, 5 x 10^k, log and named axes keep every k-th tick.
+fn axis_ticks(
+    r: &Range<f64>,
+    labels: TickLabels<'_>,
+    pixels: f64,
+    vertical: bool,
+    room: (f64, f64),
+    measure: &Measure<'_>,
+) -> AxisTicks {
+    let frac = |v: f64| {
+        if labels.log {
+            (v.ln() - r.start.ln()) / (r.end.ln() - r.start.ln())
+        } else {
+            (v - r.start) / (r.end - r.start)
+        }
+    };
+    let fits = |ticks: &[f64]| {
+        let centres: Vec<f64> = ticks.iter().map(|&v| frac(v) * pixels).collect();
+        let sizes: Vec<f64> = ticks
+            .iter()
+            .map(|&v| {
+                let (w, h) = measure(&labels.label(v), TICK_FONT).unwrap_or((0, 0));
+                f64::from(if vertical { h } else { w })
+            })
+            .collect();
+        layout::spaced(&centres, &sizes, TICK_SPACING, room)
+    };
+    let (bold, light) = if let Some(names) = labels.names {
+        let at: Vec<f64> = names.iter().map(|n| n.0).collect();
+        layout::thin(&at, &fits)
+    } else if labels.log {
+        let (bold, mut light) = ticks::log_ticks(r.start, r.end);
+        let (kept, dropped) = layout::thin(&bold, &fits);
+        light.extend(dropped);
+        (kept, light)
+    } else {
+        layout::linear_ticks(r, &fits)
+    };
+    AxisTicks { bold, light }
+}
+
+/// Where a panel's axes go: ranges, ticks, label areas and the plot rectangle (area pixels).
+struct Axes {
+    x: Range<f64>,
+    y: Range<f64>,
+    x_ticks: AxisTicks,
+    y_ticks: AxisTicks,
+    x_area: i32,
+    y_area: i32,
+    plot: Rect,
+}
+
+/// Lay out the axes in `region` (area pixels): the y-axis label area is as wide as its widest
+/// tick label plus the axis label, the x-axis one as tall as a tick label plus the axis label;
+/// equal-aspect panels are equalised for the resulting plot size.
+fn axes_in(panel: &Panel, region: Rect, measure: &Measure<'_>) -> Result<Axes> {
+    let tick_h = measure("0.9", TICK_FONT)?.1;
+    let desc_h = measure("Ag", DESC_FONT)?.1;
+    let x_area = TICK_GAP + tick_h / 2 + tick_h + TEXT_GAP + desc_h;
+    let named = panel.named_ticks.as_ref();
+    let (x0, y0) = panel_ranges(panel);
+    let mut y_area = 64;
+    let mut last = None;
+    for _ in 0..4 {
+        let (pw, ph) = (region.width() - y_area, region.height() - x_area);
+        let (x, y) = if panel.equal_aspect && !panel.log_x && !panel.log_y {
+            equalise(x0.clone(), y0.clone(), (pw, ph))
+        } else {
+            (x0.clone(), y0.clone())
+        };
+        let y_labels = TickLabels::new(&y, panel.log_y, named.map(|n| &n.1[..]));
+        let top_room = f64::from(region.y0.min(TEXT_GAP));
+        let y_ticks = axis_ticks(
+            &y,
+            y_labels,
+            f64::from(ph),
+            true,
+            (-f64::from(tick_h) / 2.0, f64::from(ph) + top_room),
+            measure,
+        );
+        let mut widest = 0;
+        for &v in &y_ticks.bold {
+            widest = widest.max(measure(&y_labels.label(v), TICK_FONT)?.0);
+        }
+        let needed = TEXT_GAP / 2 + desc_h + TEXT_GAP + widest + TICK_GAP;
+        let done = needed == y_area;
+        last = Some((x, y, y_ticks, pw, ph));
+        if done {
+            break;
+        }
+        y_area = needed;
+    }
+    let (x, y, y_ticks, _, _) = last.ok_or_else(|| anyhow!("laying out the axes"))?;
+    let (pw, ph) = (region.width() - y_area, region.height() - x_area);
+    let x_labels = TickLabels::new(&x, panel.log_x, named.map(|n| &n.0[..]));
+    let left_room = f64::from(y_area - desc_h - TEXT_GAP);
+    let x_ticks = axis_ticks(
+        &x,
+        x_labels,
+        f64::from(pw),
+        false,
+        (-left_room, f64::from(pw + MARGIN - 1)),
+        measure,
+    );
+    Ok(Axes {
+        x,
+        y,
+        x_ticks,
+        y_ticks,
+        x_area,
+        y_area,
+        plot: Rect::at((region.x0 + y_area, region.y0), (pw, ph)),
+    })
+}
+
+/// Fit `text` into `width` pixels by shrinking its font from `size` down to `min`.
+fn fitted(text: &str, width: i32, size: u32, min: u32, measure: &Measure<'_>) -> Result<u32> {
+    let mut s = size;
+    while s > min && measure(text, s)?.0 > width {
+        s -= 1;
+    }
+    Ok(s)
+}
+
+fn draw_panel<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    panel: &Panel,
+    rec: &mut PanelLayout,
+) -> Result<()> {
+    let err = |e: &dyn std::fmt::Display| anyhow!("plotting: {e}");
+    let base = area.get_base_pixel();
+    let (w, h) = area.dim_in_pixel();
+    let (w, h) = (w as i32, h as i32);
+    rec.title = panel.title.clone();
+    rec.panel = Some(Rect::at(base, (w, h)));
+    let measure = |text: &str, size: u32| -> Result<(i32, i32)> {
+        let style: TextStyle = (FONT, size).into();
+        let (tw, th) = area
+            .estimate_text_size(text, &style)
+            .map_err(|e| anyhow!("measuring text `{text}`: {e}"))?;
+        Ok((tw as i32, th as i32))
+    };
+    let abs = |r: Rect| Rect {
+        x0: r.x0 + base.0,
+        y0: r.y0 + base.1,
+        x1: r.x1 + base.0,
+        y1: r.y1 + base.1,
+    };
+    let mut text_at = |role: &'static str, text: &str, size: u32, at: (i32, i32)| -> Result<()> {
+        let (tw, th) = measure(text, size)?;
+        let style = (FONT, size)
+            .into_font()
+            .color(&BLACK)
+            .pos(Pos::new(HPos::Left, VPos::Top));
+        area.draw_text(text, &style, at).map_err(|e| err(&e))?;
+        rec.texts.push(TextBox {
+            role,
+            text: text.to_string(),
+            rect: abs(Rect::at(at, (tw, th))),
+        });
+        Ok(())
+    };
+
+    let scale = colour_scale(panel);
+    let bar = if scale.is_some() { BAR_WIDTH as i32 } else { 0 };
+    let (left, right) = (MARGIN, w - bar - MARGIN);
+
+    // Title, wrapped to the panel's width (a word wider than it shrinks the font).
+    let width = right - left;
+    let longest_word = panel.title.split_whitespace().max_by_key(|s| s.len());
+    let title_font = fitted(longest_word.unwrap_or(""), width, TITLE_FONT, 12, &measure)?;
+    let lines = layout::wrap(&panel.title, width.max(1) as u32, &|s| {
+        measure(s, title_font).map_or(u32::MAX, |m| m.0 as u32)
+    });
+    let line_h = measure("Ag", title_font)?.1 + 2;
+    let mut top = MARGIN;
+    for line in lines.iter().filter(|l| !l.is_empty()) {
+        let tw = measure(line, title_font)?.0;
+        text_at(
+            "title",
+            line,
+            title_font,
+            (left + ((width - tw) / 2).max(0), top),
+        )?;
+        top += line_h;
+    }
+    let tick_h = measure("0.9", TICK_FONT)?.1;
+    top += TEXT_GAP + tick_h / 2;
+    let mut region = Rect {
+        x0: left,
+        y0: top,
+        x1: right,
+        y1: h - MARGIN,
+    };
+
+    // The legend goes inside the plot where a corner is free of data, else below the plot.
+    let mut axes = axes_in(panel, region, &measure)?;
+    let per_unit = |a: &Axes| f64::from(a.plot.width()) / (a.x.end - a.x.start);
+    let mut legend: Vec<Entry> = entries(panel);
+    legend.extend(scale_entries(panel, per_unit(&axes)));
+    let mut placement = None;
+    if !legend.is_empty() {
+        let lb = legend_box(&legend, 1, &measure)?;
+        let (pw, ph) = (f64::from(axes.plot.width()), f64::from(axes.plot.height()));
+        let fraction = (f64::from(lb.size.0) / pw, f64::from(lb.size.1) / ph);
+        let inset = (f64::from(LEGEND_INSET) / pw, f64::from(LEGEND_INSET) / ph);
+        let points = legend::data_fractions(panel, &axes.x, &axes.y);
+        placement = Some(match legend::place(&points, fraction, inset) {
+            Placement::Inside(corner) => (Placement::Inside(corner), lb),
+            Placement::Outside => {
+                let one = legend_box(&legend, 1, &measure)?;
+                let columns = (region.width() - LEGEND_PAD) / one.column.max(1);
+                let lb = legend_box(&legend, columns.max(1) as usize, &measure)?;
+                region.y1 -= lb.size.1 + TEXT_GAP;
+                axes = axes_in(panel, region, &measure)?;
+                legend.retain(|e| e.arrow.is_none());
+                legend.extend(scale_entries(panel, per_unit(&axes)));
+                let lb = legend_box(&legend, lb.columns, &measure)?;
+                (Placement::Outside, lb)
+            }
+        });
+    }
+
+    // Axes, mesh and data.
+    let chart_area = area.clone().shrink(
+        (region.x0, region.y0),
+        (region.width().max(1) as u32, region.height().max(1) as u32),
+    );
+    let (x, y) = (axes.x.clone(), axes.y.clone());
+    let sizes = (axes.x_area as u32, axes.y_area as u32);
+    let colours = scale.as_ref();
+    let drawn = match (panel.log_x, panel.log_y) {
+        (false, false) => draw_xy(&chart_area, panel, x, y, &axes, sizes, colours)?,
+        (true, false) => draw_xy(&chart_area, panel, x.log_scale(), y, &axes, sizes, colours)?,
+        (false, true) => draw_xy(&chart_area, panel, x, y.log_scale(), &axes, sizes, colours)?,
+        (true, true) => draw_xy(
+            &chart_area,
+            panel,
+            x.log_scale(),
+            y.log_scale(),
+            &axes,
+            sizes,
+            colours,
+        )?,
+    };
+    let plot = Rect {
+        x0: drawn.plot.0.start - base.0,
+        y0: drawn.plot.1.start - base.1,
+        x1: drawn.plot.0.end - base.0,
+        y1: drawn.plot.1.end - base.1,
+    };
+    rec.plot = Some(abs(plot));
+
+    // Tick labels and axis labels, measured and placed beside the plot.
+    let named = panel.named_ticks.as_ref();
+    let x_labels = TickLabels::new(&axes.x, panel.log_x, named.map(|n| &n.0[..]));
+    let y_labels = TickLabels::new(&axes.y, panel.log_y, named.map(|n| &n.1[..]));
+    let label_top = plot.y1 + TICK_GAP + tick_h / 2;
+    for (&v, &px) in axes.x_ticks.bold.iter().zip(&drawn.x_ticks) {
+        let text = x_labels.label(v);
+        if text.is_empty() {
+            continue;
+        }
+        let tw = measure(&text, TICK_FONT)?.0;
+        text_at(
+            "x tick",
+            &text,
+            TICK_FONT,
+            (px - base.0 - tw / 2, label_top),
+        )?;
+    }
+    for (&v, &py) in axes.y_ticks.bold.iter().zip(&drawn.y_ticks) {
+        let text = y_labels.label(v);
+        if text.is_empty() {
+            continue;
+        }
+        let (tw, th) = measure(&text, TICK_FONT)?;
+        let at = (plot.x0 - TICK_GAP - tw, py - base.1 - th / 2);
+        text_at("y tick", &text, TICK_FONT, at)?;
+    }
+    if !panel.x_label.is_empty() {
+        let size = fitted(
+            &panel.x_label,
+            region.width(),
+            DESC_FONT,
+            DESC_FONT_MIN,
+            &measure,
+        )?;
+        let tw = measure(&panel.x_label, size)?.0;
+        let cx = ((plot.x0 + plot.x1) / 2).clamp(region.x0 + tw / 2, region.x1 - tw / 2);
+        let at = (cx - tw / 2, label_top + tick_h + TEXT_GAP);
+        text_at("x label", &panel.x_label, size, at)?;
+    }
+    if !panel.y_label.is_empty() {
+        let size = fitted(
+            &panel.y_label,
+            plot.height(),
+            DESC_FONT,
+            DESC_FONT_MIN,
+            &measure,
+        )?;
+        let (tw, th) = measure(&panel.y_label, size)?;
+        let centre = (region.x0 + TEXT_GAP / 2 + th / 2, (plot.y0 + plot.y1) / 2);
+        let style = (FONT, size)
+            .into_font()
+            .color(&BLACK)
+            .transform(FontTransform::Rotate270)
+            .pos(Pos::new(HPos::Center, VPos::Center));
+        area.draw_text(&panel.y_label, &style, centre)
+            .map_err(|e| err(&e))?;
+        rec.texts.push(TextBox {
+            role: "y label",
+            text: panel.y_label.clone(),
+            rect: abs(Rect::at((centre.0 - th / 2, centre.1 - tw / 2), (th, tw))),
+        });
+    }
+
+    // The legend.
+    match placement {
+        Some((Placement::Inside(corner), lb)) => {
+            let plotting = area.clone().shrink(
+                (plot.x0, plot.y0),
+                (plot.width() as u32, plot.height() as u32),
+            );
+            let origin = corner_origin(corner, lb.size, (plot.width(), plot.height()));
+            draw_legend(&plotting, origin, &legend, &lb)?;
+            let at = (plot.x0 + origin.0, plot.y0 + origin.1);
+            rec.texts.push(TextBox {
+                role: "legend",
+                text: String::new(),
+                rect: abs(Rect::at(at, lb.size)),
+            });
+        }
+        Some((Placement::Outside, lb)) => {
+            let x0 = left + ((width - lb.size.0) / 2).max(0);
+            let at = (x0, region.y1 + TEXT_GAP);
+            draw_legend(area, at, &legend, &lb)?;
+            rec.texts.push(TextBox {
+                role: "legend",
+                text: String::new(),
+                rect: abs(Rect::at(at, lb.size)),
+            });
+        }
+        None => {}
+    }
+
+    if let Some(s) = &scale {
+        let strip = Rect::at((w - bar, 0), (bar, h));
+        let bar_area = area.clone().shrink(
+            (strip.x0, strip.y0),
+            (strip.width() as u32, strip.height() as u32),
+        );
+        draw_colour_bar(&bar_area, s)?;
+        rec.colour_bar = Some(abs(strip));
+        rec.texts.push(TextBox {
+            role: "colour bar",
+            text: s.label.clone(),
+            rect: abs(strip),
+        });
+    }
+    Ok(())
 }
 
 /// Viridis-like colour map on [0, 1].
@@ -663,16 +1144,32 @@ fn colour_map(t: f64) -> RGBColor {
         (94.0, 201.0, 98.0),
         (253.0, 231.0, 37.0),
     ];
+    interpolate(&STOPS, t)
+}
+
+/// A diverging (cool-warm) colour map on [0, 1], light grey at 1/2.
+fn diverging_map(t: f64) -> RGBColor {
+    const STOPS: [(f64, f64, f64); 5] = [
+        (59.0, 76.0, 192.0),
+        (141.0, 176.0, 254.0),
+        (236.0, 236.0, 236.0),
+        (244.0, 154.0, 123.0),
+        (180.0, 4.0, 38.0),
+    ];
+    interpolate(&STOPS, t)
+}
+
+fn interpolate(stops: &[(f64, f64, f64)], t: f64) -> RGBColor {
     let t = if t.is_finite() {
         t.clamp(0.0, 1.0)
     } else {
         0.0
     };
-    let s = t * (STOPS.len() - 1) as f64;
-    let i = (s.floor() as usize).min(STOPS.len() - 2);
+    let s = t * (stops.len() - 1) as f64;
+    let i = (s.floor() as usize).min(stops.len() - 2);
     let f = s - i as f64;
     let mix = |a: f64, b: f64| (a + (b - a) * f).round() as u8;
-    let (a, b) = (STOPS[i], STOPS[i + 1]);
+    let (a, b) = (stops[i], stops[i + 1]);
     RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
 }
 
@@ -711,11 +1208,6 @@ impl<'a> TickLabels<'a> {
         }
     }
 
-    /// Ticks to ask for: one per name, else about ten.
-    fn count(self) -> usize {
-        self.names.map_or(10, |n| n.len().max(2))
-    }
-
     fn label(self, v: f64) -> String {
         if let Some(names) = self.names {
             let near = names
@@ -731,15 +1223,24 @@ impl<'a> TickLabels<'a> {
     }
 }
 
-/// Axes, heatmap, discs and series of one panel; returns the plot area (pixel coordinates)
-/// for the legend.
+/// What [`draw_xy`] drew: the plot area and the tick positions, in backend pixels.
+struct Drawn {
+    plot: (Range<i32>, Range<i32>),
+    x_ticks: Vec<i32>,
+    y_ticks: Vec<i32>,
+}
+
+/// Mesh (without labels: the caller measures and places them), heatmap, coloured arrow cells,
+/// discs, arrows and series of one panel.
 fn draw_xy<DB, X, Y>(
     area: &DrawingArea<DB, Shift>,
     panel: &Panel,
     x: X,
     y: Y,
-    (x_labels, y_labels): (TickLabels<'_>, TickLabels<'_>),
-) -> Result<DrawingArea<DB, Shift>>
+    axes: &Axes,
+    (x_area, y_area): (u32, u32),
+    colours: Option<&ColourScale>,
+) -> Result<Drawn>
 where
     DB: DrawingBackend,
     X: AsRangedCoord<Value = f64>,
@@ -749,30 +1250,47 @@ where
 {
     let err = |e: &dyn std::fmt::Display| anyhow!("plotting: {e}");
     let mut chart = ChartBuilder::on(area)
-        .x_label_area_size(X_LABEL_AREA)
-        .y_label_area_size(Y_LABEL_AREA)
+        .x_label_area_size(x_area)
+        .y_label_area_size(y_area)
         .build_cartesian_2d(x, y)
         .map_err(|e| err(&e))?;
-    let x_fmt = |v: &f64| x_labels.label(*v);
-    let y_fmt = |v: &f64| y_labels.label(*v);
     chart
         .configure_mesh()
-        .x_desc(&panel.x_label)
-        .y_desc(&panel.y_label)
-        .x_labels(x_labels.count())
-        .y_labels(y_labels.count())
-        .x_label_formatter(&x_fmt)
-        .y_label_formatter(&y_fmt)
-        .label_style((FONT, 14))
-        .axis_desc_style((FONT, 16))
-        .light_line_style(RGBColor(235, 235, 235))
+        .disable_x_mesh()
+        .disable_y_mesh()
+        .x_labels(0)
+        .y_labels(0)
+        .x_label_formatter(&|_| String::new())
+        .y_label_formatter(&|_| String::new())
         .draw()
+        .map_err(|e| err(&e))?;
+    let (xs, ys) = (&axes.x, &axes.y);
+    let columns = |ticks: &[f64], colour: RGBColor| -> Vec<PathElement<(f64, f64)>> {
+        ticks
+            .iter()
+            .map(|&v| PathElement::new(vec![(v, ys.start), (v, ys.end)], colour.stroke_width(1)))
+            .collect()
+    };
+    let rows = |ticks: &[f64], colour: RGBColor| -> Vec<PathElement<(f64, f64)>> {
+        ticks
+            .iter()
+            .map(|&v| PathElement::new(vec![(xs.start, v), (xs.end, v)], colour.stroke_width(1)))
+            .collect()
+    };
+    let light_x = columns(&axes.x_ticks.light, LIGHT_GRID);
+    let bold_x = columns(&axes.x_ticks.bold, BOLD_GRID);
+    chart.draw_series(light_x).map_err(|e| err(&e))?;
+    chart
+        .draw_series(rows(&axes.y_ticks.light, LIGHT_GRID))
+        .map_err(|e| err(&e))?;
+    chart.draw_series(bold_x).map_err(|e| err(&e))?;
+    chart
+        .draw_series(rows(&axes.y_ticks.bold, BOLD_GRID))
         .map_err(|e| err(&e))?;
     let ok_x = |v: f64| v.is_finite() && (!panel.log_x || v > 0.0);
     let ok_y = |v: f64| v.is_finite() && (!panel.log_y || v > 0.0);
 
-    if let Some(h) = &panel.heatmap {
-        let (lo, hi) = value_range(h);
+    if let (Some(h), Some(c)) = (&panel.heatmap, colours) {
         let dx = (h.x_range.1 - h.x_range.0) / h.nx.max(1) as f64;
         let dy = (h.y_range.1 - h.y_range.0) / h.ny.max(1) as f64;
         let cells = (0..h.nx).flat_map(|ix| (0..h.ny).map(move |iy| (ix, iy)));
@@ -780,11 +1298,19 @@ where
             let v = *h.values.get(ix * h.ny + iy)?;
             let (x0, y0) = (h.x_range.0 + ix as f64 * dx, h.y_range.0 + iy as f64 * dy);
             (v.is_finite() && ok_x(x0) && ok_y(y0)).then(|| {
-                let c = colour_map((v - lo) / (hi - lo));
-                Rectangle::new([(x0, y0), (x0 + dx, y0 + dy)], c.filled())
+                let colour = (c.map)((v - c.lo) / (c.hi - c.lo));
+                Rectangle::new([(x0, y0), (x0 + dx, y0 + dy)], colour.filled())
             })
         });
         chart.draw_series(rects).map_err(|e| err(&e))?;
+    } else if let Some(c) = colours {
+        for a in &panel.arrows {
+            let rects = a.cells().into_iter().map(|(cx, cy, u)| {
+                let colour = (c.map)((u - c.lo) / (c.hi - c.lo));
+                Rectangle::new([(cx.start, cy.start), (cx.end, cy.end)], colour.filled())
+            });
+            chart.draw_series(rects).map_err(|e| err(&e))?;
+        }
     }
 
     let n = panel.series.len();
@@ -811,22 +1337,10 @@ where
             let shaft = PathElement::new(vec![tail, head], style);
             chart.plotting_area().draw(&shaft).map_err(|e| err(&e))?;
             let (t, h) = (chart.backend_coord(&tail), chart.backend_coord(&head));
-            let (dx, dy) = (f64::from(h.0 - t.0), f64::from(h.1 - t.1));
-            let len = dx.hypot(dy);
-            if len >= 2.0 {
-                let (ux, uy) = (dx / len, dy / len);
-                let barb = (len * 0.35).min(5.0);
-                let wing = |s: f64| {
-                    let x = -ux * barb + s * -uy * barb * 0.5;
-                    let y = -uy * barb + s * ux * barb * 0.5;
-                    (x.round() as i32, y.round() as i32)
-                };
-                let head_shape = EmptyElement::at(head)
-                    + PathElement::new(vec![wing(1.0), (0, 0), wing(-1.0)], style);
-                chart
-                    .plotting_area()
-                    .draw(&head_shape)
-                    .map_err(|e| err(&e))?;
+            let base = area.get_base_pixel();
+            let along = (f64::from(h.0 - t.0), f64::from(h.1 - t.1));
+            if let Some(tip) = arrow_head((h.0 - base.0, h.1 - base.1), along) {
+                area.draw(&tip).map_err(|e| err(&e))?;
             }
         }
     }
@@ -870,12 +1384,43 @@ where
             }
         }
     }
-    Ok(chart.plotting_area().strip_coord_spec())
+    let (x_ref, y_ref) = (axes.x.start, axes.y.start);
+    let drawn = Drawn {
+        plot: chart.plotting_area().get_pixel_range(),
+        x_ticks: axes
+            .x_ticks
+            .bold
+            .iter()
+            .map(|&v| chart.backend_coord(&(v, y_ref)).0)
+            .collect(),
+        y_ticks: axes
+            .y_ticks
+            .bold
+            .iter()
+            .map(|&v| chart.backend_coord(&(x_ref, v)).1)
+            .collect(),
+    };
+    let base = area.get_base_pixel();
+    let (bottom, left) = (drawn.plot.1.end - base.1, drawn.plot.0.start - base.0);
+    for &px in &drawn.x_ticks {
+        let px = px - base.0;
+        let mark = PathElement::new(vec![(px, bottom), (px, bottom + TICK_MARK)], BLACK);
+        area.draw(&mark).map_err(|e| err(&e))?;
+    }
+    for &py in &drawn.y_ticks {
+        let py = py - base.1;
+        let mark = PathElement::new(vec![(left - TICK_MARK, py), (left, py)], BLACK);
+        area.draw(&mark).map_err(|e| err(&e))?;
+    }
+    Ok(drawn)
 }
 
-fn draw_colour_bar<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, h: &Heatmap) -> Result<()> {
+fn draw_colour_bar<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    c: &ColourScale,
+) -> Result<()> {
     let err = |e: &dyn std::fmt::Display| anyhow!("plotting colour bar: {e}");
-    let (lo, hi) = value_range(h);
+    let (lo, hi) = (c.lo, c.hi);
     let mut chart = ChartBuilder::on(area)
         .margin_top(44)
         .margin_bottom(60)
@@ -890,7 +1435,7 @@ fn draw_colour_bar<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, h: &Heatma
         .disable_x_mesh()
         .disable_y_mesh()
         .disable_x_axis()
-        .y_desc(&h.label)
+        .y_desc(&c.label)
         .y_label_formatter(&fmt)
         .label_style((FONT, 12))
         .axis_desc_style((FONT, 14))
@@ -899,10 +1444,10 @@ fn draw_colour_bar<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, h: &Heatma
     let steps = 64;
     let strips = (0..steps).map(|i| {
         let (a, b) = (i as f64 / steps as f64, (i + 1) as f64 / steps as f64);
-        let c = colour_map((a + b) / 2.0);
+        let colour = (c.map)((a + b) / 2.0);
         Rectangle::new(
             [(0.0, lo + a * (hi - lo)), (1.0, lo + b * (hi - lo))],
-            c.filled(),
+            colour.filled(),
         )
     });
     chart.draw_series(strips).map_err(|e| err(&e))?;
@@ -986,6 +1531,73 @@ mod tests {
             "radius {} px, {across} px / 8",
             r[0]
         );
+    }
+
+    /// The sample figure's boxes: no overlaps, plots at least half their panels, and the
+    /// heatmap panel's legend-free layout has a colour bar beside the plot.
+    #[test]
+    fn sample_layout_is_clean() {
+        let fig = sample();
+        let (_, boxes) = render_svg_with_layout(&fig).unwrap();
+        assert_eq!(boxes.len(), 3);
+        let d = layout::defects(&boxes, fig.size());
+        assert!(d.is_empty(), "{d:#?}");
+        let bar = boxes[2].colour_bar.expect("heatmap panel has a colour bar");
+        assert!(bar.x0 >= boxes[2].plot.unwrap().x1);
+    }
+
+    /// A legend on a heatmap (which fills the plot, so no corner is free) goes below the
+    /// plot, not over the cells; the plot keeps more than half the panel's height.
+    #[test]
+    fn legend_over_a_heatmap_goes_below() {
+        let panel = Panel::new("(a) grid", "omega_i", "e_n")
+            .heatmap(Heatmap {
+                label: "Delta V_r".into(),
+                x_range: (0.0, 3.0),
+                y_range: (0.0, 2.0),
+                nx: 3,
+                ny: 2,
+                values: vec![1.0, 2.0, 3.0, 4.0, 5.0, 6.0],
+            })
+            .with(Series::points("vortices present", [(0.5, 0.5, None)]))
+            .with(Series::points("undecided", [(1.5, 1.5, None)]));
+        let (_, boxes) = render_svg_with_layout(&Figure::new(vec![panel])).unwrap();
+        let plot = boxes[0].plot.unwrap();
+        let legend = boxes[0].texts.iter().find(|t| t.role == "legend").unwrap();
+        assert!(legend.rect.y0 >= plot.y1, "{legend:?} over {plot:?}");
+        assert!(2 * plot.height() >= boxes[0].panel.unwrap().height());
+    }
+
+    /// A 1 x 4 vector field is laid out at its shape: the panel is taller than wide, the plot
+    /// area's aspect is the region's (equal axes, within 15 %), its cells are coloured (a
+    /// colour bar) and a scale arrow stands in a legend (inside where the padding leaves room
+    /// free of cells, else below).
+    #[test]
+    fn tall_vector_field_fills_its_panel() {
+        let field = (0..5).flat_map(|i| {
+            (0..20).map(move |j| {
+                (
+                    0.1 + 0.2 * i as f64,
+                    0.1 + 0.2 * j as f64,
+                    0.5 - 0.2 * i as f64,
+                    0.1,
+                )
+            })
+        });
+        let panel = Panel::new("(a) e_n = 0.9: 2 vortices", "(r - R_i)/d_w", "z / d_w")
+            .arrows(Arrows::new(field, 0.2))
+            .equal_aspect();
+        let fig = Figure::new(vec![panel]);
+        let (w, h) = fig.size();
+        assert!(h > w, "{w} x {h}");
+        let (_, boxes) = render_svg_with_layout(&fig).unwrap();
+        let b = &boxes[0];
+        let plot = b.plot.unwrap();
+        let aspect = f64::from(plot.height()) / f64::from(plot.width());
+        assert!((aspect / 4.0 - 1.0).abs() < 0.15, "plot {plot:?}");
+        assert!(b.colour_bar.is_some());
+        assert!(b.texts.iter().any(|t| t.role == "legend"));
+        assert!(layout::defects(&boxes, fig.size()).is_empty());
     }
 
     #[test]

@@ -143,6 +143,20 @@ pub fn linear_label(v: f64, span: f64) -> String {
     }
 }
 
+/// `v` to `digits` significant digits, in plain decimals between 1e-3 and 1e5 and in
+/// scientific notation outside (`0.092`, `12`, `3.4e-5`).
+pub fn significant(v: f64, digits: usize) -> String {
+    if v == 0.0 || !v.is_finite() {
+        return format!("{v}");
+    }
+    let exponent = v.abs().log10().floor() as i32;
+    if !(-3..5).contains(&exponent) {
+        return format!("{:.*e}", digits.saturating_sub(1), v);
+    }
+    let decimals = (digits as i32 - 1 - exponent).max(0) as usize;
+    format!("{v:.decimals$}")
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -169,6 +183,15 @@ mod tests {
         assert_eq!(log_label(2e-4, false), "2×10⁻⁴");
         assert_eq!(log_label(3e7, false), "3×10⁷");
         assert!(labels_decades(0.05, 20.0) && !labels_decades(0.15, 3.0));
+    }
+
+    /// Two significant digits read as a reader would round them.
+    #[test]
+    fn significant_digits() {
+        assert_eq!(significant(0.0918834688513, 2), "0.092");
+        assert_eq!(significant(0.107669, 2), "0.11");
+        assert_eq!(significant(12.34, 2), "12");
+        assert_eq!(significant(3.4e-5, 2), "3.4e-5");
     }
 
     /// Linear ticks: float noise removed, no trailing `.0`, zero as `0` (not `-0` or 1e-17).
