@@ -423,8 +423,9 @@ const TICK_GAP: i32 = 6;
 const TEXT_GAP: i32 = 6;
 /// Smallest space between two tick labels along the axis, pixels.
 const TICK_SPACING: f64 = 12.0;
-/// Legend text size, pixels.
+/// Legend text size, pixels, and the smallest it shrinks to below a plot short of room.
 const LEGEND_FONT: u32 = 14;
+const LEGEND_FONT_MIN: u32 = 11;
 /// Legend padding inside its box, pixels.
 const LEGEND_PAD: i32 = 6;
 /// Width of a legend entry's line or marker sample, pixels.
@@ -578,6 +579,7 @@ fn glyph_width(e: &Entry) -> i32 {
 
 /// A legend laid out in `columns` columns (filled top to bottom, then left to right).
 struct LegendBox {
+    font: u32,
     size: (i32, i32),
     row: i32,
     column: i32,
@@ -586,10 +588,20 @@ struct LegendBox {
 
 /// The legend's box for `columns` columns, from each entry's measured text.
 fn legend_box(entries: &[Entry], columns: usize, measure: &Measure<'_>) -> Result<LegendBox> {
+    legend_box_at(entries, columns, LEGEND_FONT, measure)
+}
+
+/// As [`legend_box`], at text size `font`.
+fn legend_box_at(
+    entries: &[Entry],
+    columns: usize,
+    font: u32,
+    measure: &Measure<'_>,
+) -> Result<LegendBox> {
     let (mut text_w, mut text_h) = (0, 0);
     let mut glyph = LEGEND_GLYPH;
     for e in entries {
-        let (w, h) = measure(&e.label, LEGEND_FONT)?;
+        let (w, h) = measure(&e.label, font)?;
         text_w = text_w.max(w);
         text_h = text_h.max(h);
         glyph = glyph.max(glyph_width(e));
@@ -599,6 +611,7 @@ fn legend_box(entries: &[Entry], columns: usize, measure: &Measure<'_>) -> Resul
     let row = text_h + 4;
     let column = glyph + LEGEND_PAD + text_w + LEGEND_PAD;
     Ok(LegendBox {
+        font,
         size: (
             LEGEND_PAD + column * columns as i32,
             2 * LEGEND_PAD + row * rows,
@@ -672,7 +685,7 @@ fn draw_legend<DB: DrawingBackend>(
         .map_err(|e| err(&e))?;
     area.draw(&Rectangle::new(frame, BLACK.stroke_width(1)))
         .map_err(|e| err(&e))?;
-    let font = (FONT, LEGEND_FONT).into_font().color(&BLACK);
+    let font = (FONT, lb.font).into_font().color(&BLACK);
     let rows = entries.len().div_ceil(lb.columns);
     let glyph = entries
         .iter()
@@ -982,14 +995,22 @@ fn draw_panel<DB: DrawingBackend>(
         placement = Some(match legend::place(&points, fraction, inset) {
             Placement::Inside(corner) => (Placement::Inside(corner), lb),
             Placement::Outside => {
-                let one = legend_box(&legend, 1, &measure)?;
-                let columns = (region.width() - LEGEND_PAD) / one.column.max(1);
-                let lb = legend_box(&legend, columns.max(1) as usize, &measure)?;
+                // The largest text (14 down to 11 px) that leaves the plot half the panel.
+                let mut lb = legend_box(&legend, 1, &measure)?;
+                for font in (LEGEND_FONT_MIN..=LEGEND_FONT).rev() {
+                    let one = legend_box_at(&legend, 1, font, &measure)?;
+                    let columns = ((region.width() - LEGEND_PAD) / one.column.max(1)).max(1);
+                    lb = legend_box_at(&legend, columns as usize, font, &measure)?;
+                    let plot_h = region.height() - lb.size.1 - TEXT_GAP - axes.x_area;
+                    if 2 * plot_h >= h {
+                        break;
+                    }
+                }
                 region.y1 -= lb.size.1 + TEXT_GAP;
                 axes = axes_in(panel, region, &measure)?;
                 legend.retain(|e| e.arrow.is_none());
                 legend.extend(scale_entries(panel, per_unit(&axes)));
-                let lb = legend_box(&legend, lb.columns, &measure)?;
+                let lb = legend_box_at(&legend, lb.columns, lb.font, &measure)?;
                 (Placement::Outside, lb)
             }
         });
