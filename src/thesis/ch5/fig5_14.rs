@@ -252,8 +252,10 @@ impl Fig5_14 {
                 for x in &cases {
                     let v = x.field.vortices(ends, K_SIGMA);
                     let title = format!(
-                        "({}) e_n = {}: {} vortices",
+                        "({}) {} ends, L/d_w = {}, e_n = {}: {} vortices",
                         (b'a' + panels.len() as u8) as char,
+                        super::ends_name(ends),
+                        fmt_sig(x.field.length / x.field.gap(), 2),
                         x.spec.e_n,
                         v.range()
                     );

@@ -504,7 +504,7 @@ pub fn vortex_panel(title: &str, f: &Field) -> Panel {
         let (ir, iz) = (i / f.nz, i % f.nz);
         (rr[ir], f.z[iz] / f.gap(), vr[i].value, vz[i].value)
     });
-    let arrows = Arrows::new(pts, 1.2 / f.nr as f64);
+    let arrows = Arrows::new(pts, 1.2 / f.nr as f64).coloured(Quantity::Vr.label());
     let top = arrows.max_norm();
     Panel::new(
         format!("{title} (longest arrow {})", fmt_sig(top, 2)),
