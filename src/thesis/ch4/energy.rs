@@ -6,6 +6,7 @@
 use anyhow::{Context, Result};
 
 use super::runs::{TcCommon, DISSIPATIVE, ELASTIC, WIDE};
+use super::wall_temperature::sweep_runs;
 use super::{Couette, Ident, K_SIGMA};
 use crate::analysis::curve::matches;
 use crate::analysis::relaxation::{window_mean, BLOCKS};
@@ -66,6 +67,7 @@ impl Couette for Fig4_01 {
             let (k, cfg) = c.run(&c.case(2, WIDE, e, c.snapshot_omega));
             set.push(k, cfg);
         }
+        set.extend(sweep_runs(c));
         Ok(set)
     }
 

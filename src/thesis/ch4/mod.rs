@@ -29,6 +29,7 @@ mod overlaps;
 mod profiles;
 mod snapshots;
 mod tables;
+mod wall_temperature;
 
 /// The chapter-4 stages, in report order.
 pub static STAGES: &[&dyn AnyStage] = &[

@@ -839,8 +839,8 @@ impl Couette for Profiles {
             ));
         }
         Ok(out.assume(format!(
-            "R_o = {}, both walls thermal at T_w = {} (the thesis gives no T_w; the drive is omega_i R_i / sqrt(T_w)), t_c = {:e}, {} radial bins; runs {} to {} collisions per particle of transient (until the E(t) plateau) and {} sampled in {} batches; errors are batch means. Thresholds fixed before the runs: {SAME_PROFILE} nu_av (same density profile), {SAME_L} of max |l| (same l), {LINEAR} omega_i R_i (linear V_theta), {SLIP} omega_i R_i (slip), {CLOSE_T} (close temperatures), {AT_MAXIMUM} of the gap (minimum at maximum).",
-            c.r_out, c.t_wall, c.tc, c.bins, c.transient_cpp, c.max_transient_cpp, c.sample_cpp, c.batches
+            "R_o = {}, both walls thermal at T_w = {} (the thesis gives no T_w; the drive is omega_i R_i / sqrt(T_w)), t_c = {:e}, {} radial bins across d_w = {} and {} across d_w = {} (wider than a particle, line 803); runs {} to {} collisions per particle of transient (until the E(t) plateau) and {} sampled in {} batches; errors are batch means. Thresholds fixed before the runs: {SAME_PROFILE} nu_av (same density profile), {SAME_L} of max |l| (same l), {LINEAR} omega_i R_i (linear V_theta), {SLIP} omega_i R_i (slip), {CLOSE_T} (close temperatures), {AT_MAXIMUM} of the gap (minimum at maximum).",
+            c.r_out, c.t_wall, c.tc, c.bins[WIDE], c.gaps[WIDE], c.bins[NARROW], c.gaps[NARROW], c.transient_cpp, c.max_transient_cpp, c.sample_cpp, c.batches
         )))
     }
 }

@@ -67,6 +67,14 @@ pub struct TcCommon {
     pub t_wall: f64,
     /// A second wall temperature, run once to show what the choice changes.
     pub t_wall_check: f64,
+    /// The T_w sweep at Fig. 4.24's point (nu_av = 0.4, d_w = 75, e_n = 0.99, omega_i = 1),
+    /// highest first, [`TcCommon::t_wall`] included: the collision rate at each, against the
+    /// thesis's bound ([`super::wall_temperature`]).
+    pub t_wall_sweep: Vec<f64>,
+    /// The T_w of the reruns that judge the T_w-dependent parts a second time: the largest
+    /// swept T_w whose collision rate is within the thesis's bound, as measured at this profile
+    /// (the stages recompute the selection and say so when it differs).
+    pub t_wall_low: f64,
     /// TC-rule time t_c.
     pub tc: f64,
     /// Minimum transient, collisions per particle.
@@ -81,8 +89,9 @@ pub struct TcCommon {
     pub snapshot_every_cpp: f64,
     /// Batches for batch-means errors.
     pub batches: usize,
-    /// Radial bins across the gap.
-    pub bins: usize,
+    /// Radial bins across each gap of [`TcCommon::gaps`] (the thesis, line 803: bins wider
+    /// than a particle, so at most 9 across d_w = 10).
+    pub bins: Vec<usize>,
     /// Particle frames kept per grid run (the cluster measures over time).
     pub frames: usize,
     /// Independent seeds of the clustering runs (C4.4).
@@ -169,6 +178,22 @@ impl TcCommon {
         if self.densities.iter().any(|d| d.n.len() != 2) {
             bail!("shared.tc: each density lists N for both gaps");
         }
+        if self.bins.len() != self.gaps.len() {
+            bail!("shared.tc: one bin count per gap");
+        }
+        if let Some((g, b)) = self
+            .gaps
+            .iter()
+            .zip(&self.bins)
+            .find(|(&g, &b)| b == 0 || g / b as f64 <= 1.0)
+        {
+            bail!("shared.tc: {b} bins across d_w = {g} are not wider than a particle (the thesis, line 803: w_r > d_p)");
+        }
+        if !self.t_wall_sweep.contains(&self.t_wall)
+            || !self.t_wall_sweep.contains(&self.t_wall_low)
+        {
+            bail!("shared.tc: t_wall_sweep must hold t_wall and t_wall_low");
+        }
         if self.cm.omega.len() != 2 {
             bail!("shared.tc.cm: two omega_i (the thesis: 0.1 and 1)");
         }
@@ -189,6 +214,11 @@ impl TcCommon {
             t_wall: self.t_wall,
             seed: 0,
         }
+    }
+
+    /// `case` at wall temperature `t_wall`.
+    pub fn at_t_wall(&self, case: &Case, t_wall: f64) -> Case {
+        Case { t_wall, ..*case }
     }
 
     /// nu_av of density `nu`.
@@ -252,7 +282,7 @@ impl TcCommon {
             length: self.length(case.seed),
             observe: ObserveConfig {
                 series: true,
-                radial_bins: Some(self.bins),
+                radial_bins: Some(self.bins[case.gap]),
                 collision_intervals: true,
                 frames: Some(self.frames),
                 ..Default::default()
