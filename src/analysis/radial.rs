@@ -109,9 +109,103 @@ pub struct RadialStats {
     /// Per-batch area fractions of each bin, for band averages.
     #[serde(skip)]
     nu_batches: Vec<Vec<f64>>,
+    /// Per-batch scaled temperatures of each bin, for the location of the minimum.
+    #[serde(skip)]
+    t_batches: Vec<Vec<f64>>,
+    /// Per-batch scaled angular momentum of each bin, for the location of its maximum.
+    #[serde(skip)]
+    l_batches: Vec<Vec<f64>>,
     /// Ring areas of the bins.
     #[serde(skip)]
     areas: Vec<f64>,
+    /// Bin edges, R_i first.
+    #[serde(skip)]
+    edges: Vec<f64>,
+}
+
+/// Half a particle diameter (the engine's unit d = 1): the layer beside a wall that no
+/// centre can enter.
+pub const CONTACT: f64 = 0.5;
+
+/// Which profile an extremum is located on (see [`RadialStats::extremum`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Field {
+    /// Own-volume nu(r) (3.19).
+    Nu,
+    /// T(r) (3.22).
+    T,
+    /// l(r) (4.2).
+    L,
+}
+
+/// Where a profile's maximum (or minimum) lies over a range of bins, located per batch.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Located {
+    /// Location in bin-index units (bin i's centre at i), batch means over the batches.
+    pub at: MeanErr,
+    /// Per-batch locations, for differences taken within a batch.
+    pub batches: Vec<f64>,
+    /// Whether the extremum of the mean profile is the first or last bin of the range (then
+    /// located at that bin's centre, not fitted).
+    pub edge: bool,
+}
+
+/// Vertex offset, in bins, of the parabola through (-1, y0), (0, y1), (1, y2), clamped to
+/// [-1, 1] (a flat or wrongly curved triple puts the vertex outside the stencil).
+pub fn parabola_vertex(y0: f64, y1: f64, y2: f64) -> f64 {
+    let curv = y0 - 2.0 * y1 + y2;
+    if curv == 0.0 || !curv.is_finite() {
+        return 0.0;
+    }
+    (0.5 * (y0 - y2) / curv).clamp(-1.0, 1.0)
+}
+
+/// Locate the maximum (`max`) or minimum of a profile over the bins `lo..=hi`: the extreme
+/// bin i of the batch-mean profile fixes the stencil, and in each batch the top of the
+/// parabola through bins i - 1, i, i + 1 locates it; the location is the batch mean of
+/// those, with its batch-means error (rule 6: the error of the located quantity itself).
+/// When i is `lo` or `hi`, the extremum lies at the range's edge and is located at that bin.
+/// `None` when the range has fewer than three bins or no finite value.
+pub fn locate(batches: &[Vec<f64>], lo: usize, hi: usize, max: bool) -> Option<Located> {
+    if hi < lo + 2 || batches.is_empty() {
+        return None;
+    }
+    let mean: Vec<f64> = (lo..=hi)
+        .map(|i| {
+            let v: Vec<f64> = batches
+                .iter()
+                .map(|b| b[i])
+                .filter(|x| x.is_finite())
+                .collect();
+            v.iter().sum::<f64>() / v.len() as f64
+        })
+        .collect();
+    let sign = if max { 1.0 } else { -1.0 };
+    let k = (0..mean.len())
+        .filter(|&k| mean[k].is_finite())
+        .max_by(|&a, &b| (sign * mean[a]).total_cmp(&(sign * mean[b])))?;
+    let i = lo + k;
+    if i == lo || i == hi {
+        let batches = vec![i as f64; batches.len()];
+        return Some(Located {
+            at: MeanErr {
+                mean: i as f64,
+                stderr: 0.0,
+                n: batches.len(),
+            },
+            batches,
+            edge: true,
+        });
+    }
+    let per: Vec<f64> = batches
+        .iter()
+        .map(|b| i as f64 + parabola_vertex(b[i - 1], b[i], b[i + 1]))
+        .collect();
+    Some(Located {
+        at: batch_means(&per),
+        batches: per,
+        edge: false,
+    })
 }
 
 /// Per-bin quantities of one batch, scaled; NaN in an empty bin.
@@ -241,8 +335,11 @@ pub fn analyse(config: &RunConfig, result: &RunResult) -> Result<RadialStats> {
         scales,
         profiles,
         plateau_reached: result.transient.plateau_reached,
+        t_batches: batches.iter().map(|b| b.t.clone()).collect(),
+        l_batches: batches.iter().map(|b| b.l.clone()).collect(),
         nu_batches: batches.into_iter().map(|b| b.nu).collect(),
         areas,
+        edges: e,
     })
 }
 
@@ -310,6 +407,85 @@ impl RadialStats {
             .filter(|x| x.is_finite())
             .collect();
         batch_means(&v)
+    }
+
+    /// nu by (3.27) as printed (thesis line 832): each bin's count over the mean bin area, so a
+    /// uniform gas reads rising in r (as r / ((R_i + R_o)/2)). Batch means.
+    pub fn nu_mean_bin_area(&self) -> Vec<MeanErr> {
+        let mean_area = self.areas.iter().sum::<f64>() / self.areas.len() as f64;
+        self.rescaled(|i| self.areas[i] / mean_area)
+    }
+
+    /// nu over the area of each bin that centres can reach, r in [R_i + d/2, R_o - d/2]:
+    /// the edge bins' own-volume nu reads low by the contact layer alone; this one does not.
+    /// NaN for a bin wholly inside the layer. Batch means.
+    pub fn nu_accessible(&self) -> Vec<MeanErr> {
+        let (a, b) = (self.r_in + CONTACT, self.r_out - CONTACT);
+        let sector = self.areas[0] / (PI * (self.edges[1].powi(2) - self.edges[0].powi(2)));
+        self.rescaled(|i| {
+            let (lo, hi) = (self.edges[i].max(a), self.edges[i + 1].min(b));
+            let acc = if hi > lo {
+                PI * (hi * hi - lo * lo) * sector
+            } else {
+                0.0
+            };
+            self.areas[i] / acc
+        })
+    }
+
+    /// Own-volume nu of each batch times `f(bin)`, by batch means.
+    fn rescaled(&self, f: impl Fn(usize) -> f64) -> Vec<MeanErr> {
+        (0..self.areas.len())
+            .map(|i| {
+                let v: Vec<f64> = self
+                    .nu_batches
+                    .iter()
+                    .map(|b| b[i] * f(i))
+                    .filter(|x| x.is_finite())
+                    .collect();
+                batch_means(&v)
+            })
+            .collect()
+    }
+
+    /// The bins the wall contact layer (half a diameter, [`CONTACT`]) does not cut: the first
+    /// and last such bin, as indices. Shape claims are judged over these (issue 28: (3.27) and
+    /// the edge bins); claims about the wall value keep the wall bins.
+    pub fn uncut(&self) -> (usize, usize) {
+        let (a, b) = (self.r_in + CONTACT, self.r_out - CONTACT);
+        let n = self.areas.len();
+        let lo = (0..n).find(|&i| self.edges[i] >= a - 1e-12).unwrap_or(n);
+        let hi = (0..n)
+            .rev()
+            .find(|&i| self.edges[i + 1] <= b + 1e-12)
+            .unwrap_or(0);
+        (lo, hi)
+    }
+
+    /// The maximum (`max`) or minimum of a profile over the uncut bins ([`RadialStats::uncut`]),
+    /// located by [`locate`], as a fraction of the gap (0: inner wall, 1: outer wall).
+    pub fn extremum(&self, field: Field, max: bool) -> Option<Located> {
+        let (lo, hi) = self.uncut();
+        let batches = match field {
+            Field::Nu => &self.nu_batches,
+            Field::T => &self.t_batches,
+            Field::L => &self.l_batches,
+        };
+        let n = self.areas.len() as f64;
+        locate(batches, lo, hi, max).map(|l| Located {
+            at: MeanErr {
+                mean: (l.at.mean + 0.5) / n,
+                stderr: l.at.stderr / n,
+                ..l.at
+            },
+            batches: l.batches.iter().map(|x| (x + 0.5) / n).collect(),
+            edge: l.edge,
+        })
+    }
+
+    /// One bin's width as a fraction of the gap.
+    pub fn bin_fraction(&self) -> f64 {
+        1.0 / self.areas.len() as f64
     }
 
     /// One-line label `N = 6320, R_i = 22, R_o = 132`.
@@ -469,6 +645,78 @@ mod tests {
         let m = s.mean_radius();
         assert!((m.mean - (0.25 * 12.5 + 0.75 * 35.0) / 47.5).abs() < 1e-12);
         assert_eq!(m.stderr, 0.0, "identical batches");
+    }
+
+    /// The parabola through three samples of a parabola has its top exactly at the
+    /// parabola's: a peak at bin 4.3 is found at 4.3 with no spread over identical batches.
+    #[test]
+    fn parabola_top_of_exact_parabola() {
+        let prof: Vec<f64> = (0..10)
+            .map(|x| 1.0 - 0.1 * (x as f64 - 4.3).powi(2))
+            .collect();
+        let l = locate(&vec![prof.clone(); 5], 0, 9, true).unwrap();
+        assert!((l.at.mean - 4.3).abs() < 1e-12 && l.at.stderr == 0.0 && !l.edge);
+        // The same profile upside down has its minimum there.
+        let neg: Vec<f64> = prof.iter().map(|y| -y).collect();
+        let m = locate(&vec![neg; 5], 0, 9, false).unwrap();
+        assert!((m.at.mean - 4.3).abs() < 1e-12);
+    }
+
+    /// With noise of 2 % of the peak height per bin and batch (a fixed pseudo-random
+    /// sequence), the located top lies within 3 of its standard errors of the true 4.3 and
+    /// the error is non-zero and below a bin: the error measures the spread it should.
+    #[test]
+    fn parabola_top_with_noise_has_honest_error() {
+        let mut seed: u64 = 12345;
+        let mut noise = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 0.04 * 3f64.sqrt()
+        };
+        let batches: Vec<Vec<f64>> = (0..40)
+            .map(|_| {
+                (0..10)
+                    .map(|x| 1.0 - 0.05 * (x as f64 - 4.3).powi(2) + noise())
+                    .collect()
+            })
+            .collect();
+        let l = locate(&batches, 0, 9, true).unwrap();
+        assert!(l.at.stderr > 0.0 && l.at.stderr < 1.0, "{:?}", l.at);
+        assert!((l.at.mean - 4.3).abs() < 3.0 * l.at.stderr, "{:?}", l.at);
+    }
+
+    /// A profile rising over the whole range has its maximum at the range's last bin, flagged
+    /// as an edge rather than fitted; a range of fewer than three bins locates nothing.
+    #[test]
+    fn extremum_at_range_edge_is_flagged() {
+        let prof: Vec<f64> = (0..10).map(|x| x as f64).collect();
+        let l = locate(&vec![prof.clone(); 3], 1, 8, true).unwrap();
+        assert!(l.edge && l.at.mean == 8.0);
+        assert!(locate(&vec![prof; 3], 2, 3, true).is_none());
+    }
+
+    /// A uniform gas of area fraction 0.3 in the accessible ring [10.5, 19.5] of the test
+    /// annulus: the accessible-volume nu reads 0.3 in both bins; the own-volume nu reads low
+    /// by each bin's accessible share of its area (the contact layer alone); (3.27) reads it
+    /// times the bin's area over the mean bin area (rising in r); both bins are cut.
+    #[test]
+    fn edge_bins_and_mean_bin_area() {
+        let acc = [
+            15.0f64.powi(2) - 10.5f64.powi(2),
+            19.5f64.powi(2) - 15.0f64.powi(2),
+        ];
+        // Centres per snapshot: 0.3 x accessible area pi (...) / (pi/4); 10 snapshots a batch.
+        let count = |a: f64| 0.3 * a * 4.0 * 10.0;
+        let s = analyse(&config(190), &result([[count(acc[0]), count(acc[1])]; 2])).unwrap();
+        let own = [125.0, 175.0];
+        for i in 0..2 {
+            assert!((s.nu_accessible()[i].mean - 0.3).abs() < 1e-12);
+            assert!((s.profiles.nu[i].mean - 0.3 * acc[i] / own[i]).abs() < 1e-12);
+            let m = s.nu_mean_bin_area()[i].mean;
+            assert!((m - 0.3 * acc[i] / 150.0).abs() < 1e-12);
+        }
+        assert_eq!(s.uncut(), (1, 0), "both bins touch a wall's contact layer");
     }
 
     /// At rest the velocity scale is the wall's thermal speed.

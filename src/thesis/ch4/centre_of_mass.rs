@@ -11,6 +11,7 @@
 use anyhow::{Context, Result};
 
 use super::runs::{Case, TcCommon, DISSIPATIVE, MILD, WIDE};
+use super::wall_temperature::{judged_at_both, low, sweep_runs, Sweep};
 use super::{Couette, Ident, K_SIGMA};
 use crate::analysis::centre_of_mass::{halves_drift, polar};
 use crate::analysis::curve::{matches, out_of_range, sign};
@@ -98,46 +99,65 @@ fn steady(what: &str, d: Option<Estimate>, why: &str) -> Test {
     }
 }
 
-fn claim(c: &TcCommon, r: &Keyed<'_, Run>) -> Result<Claim> {
+/// C4.9's four parts at wall temperature `t_wall`. "Drifts" and "fluctuates about a mean"
+/// are judged on the same window (after the first [`SKIP`] of the series) with matched
+/// criteria: the halves' difference beyond [`STILL`] d against within it.
+fn parts_at(c: &TcCommon, r: &Keyed<'_, Run>, t_wall: f64) -> Result<[Test; 4]> {
     let what = "mean r_cm, second half - first half (d)";
-    let a = series(c, r, &case(c, DISSIPATIVE, false))?;
-    let drift = match halves_drift(&a, 0.0) {
-        Some(d) => sign(what, d, true, K_SIGMA),
+    let at = |e, high| c.at_t_wall(&case(c, e, high), t_wall);
+    let a = series(c, r, &at(DISSIPATIVE, false))?;
+    let from = SKIP * a.last().map_or(0.0, |p| p.0);
+    let drift = match halves_drift(&a, from) {
+        Some(d) => sign(
+            &format!("{what} minus {STILL}"),
+            d.minus(Estimate::new(STILL, 0.0)),
+            true,
+            K_SIGMA,
+        ),
         None => out_of_range(what, Estimate::new(f64::NAN, f64::NAN), "too few points"),
     };
-    let b = series(c, r, &case(c, DISSIPATIVE, true))?;
+    let b = series(c, r, &at(DISSIPATIVE, true))?;
     let t_end = b.last().map_or(0.0, |p| p.0);
     let quasi = steady(
         what,
         halves_drift(&b, QUASI_T).filter(|_| t_end >= 2.0 * QUASI_T),
         &format!("the series ends at t = {t_end:.1}, before 2 x {QUASI_T}"),
     );
-    let mut claim = Claim::new(&CLAIMS[0])
-        .part(
-            format!(
-                "e_n = {}, omega_i = {}: r_cm drifts outward",
-                c.e_n[DISSIPATIVE], c.cm.omega[0]
-            ),
-            drift,
-        )
-        .part(
-            format!(
-                "e_n = {}, omega_i = {}: quasi-steady after t = {QUASI_T}",
-                c.e_n[DISSIPATIVE], c.cm.omega[1]
-            ),
-            quasi,
-        );
+    let mut fl = Vec::new();
     for high in [false, true] {
-        let k = case(c, MILD, high);
-        let s = series(c, r, &k)?;
+        let s = series(c, r, &at(MILD, high))?;
         let from = SKIP * s.last().map_or(0.0, |p| p.0);
-        claim = claim.part(
-            format!(
-                "e_n = {}, omega_i = {}: r_cm fluctuates about a mean",
-                k.e_n, k.omega
-            ),
-            steady(what, halves_drift(&s, from), "too few points"),
-        );
+        fl.push(steady(what, halves_drift(&s, from), "too few points"));
+    }
+    let [f0, f1]: [Test; 2] = fl.try_into().map_err(|_| anyhow::anyhow!("two series"))?;
+    Ok([drift, quasi, f0, f1])
+}
+
+fn claim(c: &TcCommon, r: &Keyed<'_, Run>) -> Result<Claim> {
+    let main = parts_at(c, r, c.t_wall)?;
+    let low = parts_at(c, r, c.t_wall_low)?;
+    let sweep = Sweep::measure(c, r)?;
+    let names = [
+        format!(
+            "e_n = {}, omega_i = {}: r_cm drifts outward",
+            c.e_n[DISSIPATIVE], c.cm.omega[0]
+        ),
+        format!(
+            "e_n = {}, omega_i = {}: quasi-steady after t = {QUASI_T}",
+            c.e_n[DISSIPATIVE], c.cm.omega[1]
+        ),
+        format!(
+            "e_n = {}, omega_i = {}: r_cm fluctuates about a mean",
+            c.e_n[MILD], c.cm.omega[0]
+        ),
+        format!(
+            "e_n = {}, omega_i = {}: r_cm fluctuates about a mean",
+            c.e_n[MILD], c.cm.omega[1]
+        ),
+    ];
+    let mut claim = Claim::new(&CLAIMS[0]);
+    for ((name, m), l) in names.into_iter().zip(main).zip(low) {
+        claim = claim.part(name, judged_at_both(c, &sweep, m, l));
     }
     Ok(claim)
 }
@@ -162,6 +182,13 @@ impl Couette for CmFigure {
                 let (k, cfg) = c.cm_run(&case(c, e, high));
                 set.push(k, cfg);
             }
+            if self.ident.owns {
+                let (k, cfg) = c.cm_run(&low(c, &case(c, e, high)));
+                set.push(k, cfg);
+            }
+        }
+        if self.ident.owns {
+            set.extend(sweep_runs(c));
         }
         Ok(set)
     }
@@ -202,8 +229,8 @@ impl Couette for CmFigure {
             c.t_wall
         ));
         if self.ident.owns {
-            out = out.verdict(claim(c, r)?.verdict()).assume(format!(
-                "C4.9's numbers, fixed before the runs: the mean r_cm over the second half of a stretch of the series minus over its first half ({BLOCKS} blocks per half for the errors). Drift = that difference above zero beyond {K_SIGMA} sigma over the whole series; quasi-steady (after t = {QUASI_T}) and fluctuating about a mean (after the first {SKIP} of the series) = within {STILL} d of zero."
+            out = out.verdict(claim(c, r)?.verdict()).assume(Sweep::measure(c, r)?.statement(c)).assume(format!(
+                "C4.9's numbers: the mean r_cm over the second half of a stretch of the series minus over its first half ({BLOCKS} blocks per half for the errors). Drift = that difference above {STILL} d beyond {K_SIGMA} sigma, fluctuating about a mean = within {STILL} d of zero, both over the series after its first {SKIP} (revised 2026-12-23 after review; from thesis lines 1150 and 1158: drift was 'above zero over the whole series', a criterion and window unmatched to 'fluctuates'); quasi-steady (after t = {QUASI_T}) = within {STILL} d of zero after t = {QUASI_T}. Judged at T_w = {} and at T_w = {} (the T_w sweep, fig4_01).", c.t_wall, c.t_wall_low
             ));
         }
         Ok(out)

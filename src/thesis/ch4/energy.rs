@@ -6,11 +6,11 @@
 use anyhow::{Context, Result};
 
 use super::runs::{TcCommon, DISSIPATIVE, ELASTIC, WIDE};
-use super::wall_temperature::sweep_runs;
+use super::wall_temperature::{judged_at_both, low, sweep_runs, Sweep};
 use super::{Couette, Ident, K_SIGMA};
-use crate::analysis::curve::matches;
+use crate::analysis::curve::{matches, out_of_range};
 use crate::analysis::relaxation::{window_mean, BLOCKS};
-use crate::analysis::{Claim, ClaimSpec, Estimate, Keyed, Needs, Outcome, RunSet, Test};
+use crate::analysis::{fmt_sig, Claim, ClaimSpec, Estimate, Keyed, Needs, Outcome, RunSet, Test};
 use crate::pipeline::{Run, StageOutput};
 use crate::plot::{Figure, Panel, Series, Style};
 
@@ -67,68 +67,108 @@ impl Couette for Fig4_01 {
             let (k, cfg) = c.run(&c.case(2, WIDE, e, c.snapshot_omega));
             set.push(k, cfg);
         }
+        let (k, cfg) = c.run(&low(
+            c,
+            &c.case(2, WIDE, c.e_n[DISSIPATIVE], c.snapshot_omega),
+        ));
+        set.push(k, cfg);
         set.extend(sweep_runs(c));
         Ok(set)
     }
 
     fn analyse(&self, c: &TcCommon, r: &Keyed<'_, Run>) -> Result<StageOutput> {
+        let sweep = Sweep::measure(c, r)?;
         let mut claim = Claim::new(&CLAIMS[0]);
         let mut panels = Vec::new();
         let mut metrics = Vec::new();
+        let mut detector = Vec::new();
         for (letter, e) in [("a", c.e_n[DISSIPATIVE]), ("b", c.e_n[ELASTIC])] {
-            let case = c.case(2, WIDE, e, c.snapshot_omega);
-            let run = c.get(r, &case)?;
-            let label = c.label(&case);
-            let s = run
-                .result
-                .series
-                .as_ref()
-                .context("grid run has no E(t) series")?;
-            let t0 = run.result.transient.cpp;
-            let window: Vec<f64> = s
-                .cpp
-                .iter()
-                .zip(&s.energy)
-                .filter(|(&x, _)| x >= t0)
-                .map(|(_, &e)| e)
-                .collect();
-            let half = window.len() / 2;
-            let ratio = window_mean(&window[half..]).ratio(window_mean(&window[..half]));
-            claim = claim
-                .part(
-                    format!("({letter}) {label}: E(t) plateau"),
-                    plateau(run, c.max_transient_cpp),
-                )
-                .part(
-                    format!("({letter}) {label}: E flat over the sampling window"),
+            let mut flat = Vec::new();
+            let tws: &[f64] = if e == c.e_n[DISSIPATIVE] {
+                &[c.t_wall, c.t_wall_low]
+            } else {
+                &[c.t_wall]
+            };
+            for &tw in tws {
+                let case = c.at_t_wall(&c.case(2, WIDE, e, c.snapshot_omega), tw);
+                let run = c.get(r, &case)?;
+                let s = run
+                    .result
+                    .series
+                    .as_ref()
+                    .context("grid run has no E(t) series")?;
+                let t0 = run.result.transient.cpp;
+                let window: Vec<f64> = s
+                    .cpp
+                    .iter()
+                    .zip(&s.energy)
+                    .filter(|(&x, _)| x >= t0)
+                    .map(|(_, &e)| e)
+                    .collect();
+                let half = window.len() / 2;
+                let ratio = window_mean(&window[half..]).ratio(window_mean(&window[..half]));
+                let p = plateau(run, c.max_transient_cpp);
+                detector.push(format!(
+                    "{} at T_w = {tw}: {} ({} collisions per particle of transient)",
+                    c.label(&case),
+                    p.outcome,
+                    fmt_sig(t0, 4)
+                ));
+                let window_start = if t0 <= FEW_HUNDRED {
                     matches(
                         "mean E, second half / first half of the window",
                         ratio,
                         1.0,
                         FLAT,
                         K_SIGMA,
-                    ),
-                );
-            panels.push(
-                Panel::new(format!("({letter}) e_n = {e}"), "t", "E(t)").with(Series::new(
-                    "simulation",
-                    Style::Line,
-                    s.t.iter().zip(&s.energy).map(|(&t, &e)| (t, e, None)),
-                )),
+                    )
+                } else {
+                    out_of_range(
+                        "mean E, second half / first half of the window",
+                        ratio,
+                        &format!("the window starts after {FEW_HUNDRED} collisions per particle"),
+                    )
+                };
+                flat.push(window_start);
+                if tw == c.t_wall {
+                    panels.push(
+                        Panel::new(format!("({letter}) e_n = {e}"), "t", "E(t)").with(Series::new(
+                            "simulation",
+                            Style::Line,
+                            s.t.iter().zip(&s.energy).map(|(&t, &e)| (t, e, None)),
+                        )),
+                    );
+                }
+                metrics.push(serde_json::json!({
+                    "e_n": e,
+                    "t_wall": tw,
+                    "transient_cpp": t0,
+                    "plateau_reached": run.result.transient.plateau_reached,
+                    "halves_ratio": ratio,
+                }));
+            }
+            let mut flat = flat.into_iter();
+            let main = flat.next().context("no T_w")?;
+            let test = match flat.next() {
+                Some(low) => judged_at_both(c, &sweep, main, low),
+                None => main,
+            };
+            let label = c.label(&c.case(2, WIDE, e, c.snapshot_omega));
+            claim = claim.part(
+                format!("({letter}) {label}: steady after a few hundred collisions per particle"),
+                test,
             );
-            metrics.push(serde_json::json!({
-                "e_n": e,
-                "transient_cpp": t0,
-                "plateau_reached": run.result.transient.plateau_reached,
-                "halves_ratio": ratio,
-            }));
         }
+        metrics.push(serde_json::json!({
+            "t_wall_sweep": sweep.rates.iter().map(|(t, e)| serde_json::json!({"t_wall": t, "collision_rate": e})).collect::<Vec<_>>(),
+        }));
         Ok(StageOutput::new(&metrics)?
             .verdict(claim.verdict())
             .figure(Figure::new(panels))
             .assume(format!(
-                "omega_i is not given for Fig. 4.1: omega_i = {} (the snapshot runs'). Steady = the engine's E(t) plateau test passed within {FEW_HUNDRED} collisions per particle, and the window's second-half mean E within {FLAT} of its first-half mean ({BLOCKS} blocks per half for the errors). T_w = {}.",
-                c.snapshot_omega, c.t_wall
-            )))
+                "omega_i is not given for Fig. 4.1: omega_i = {} (the snapshot runs'). Steady after a few hundred collisions per particle = the sampling window, which starts by {FEW_HUNDRED} collisions per particle, has its second-half mean E within {FLAT} of its first-half mean ({BLOCKS} blocks per half for the errors); revised 2026-12-23 after review; from thesis line 949 (transients 'till a few hundreds of collisions per particle'): the engine's E(t) plateau detector, a strict numerical stopping rule with no counterpart in the thesis, is now a diagnostic only (it decided (b) before): {}. T_w = {}.",
+                c.snapshot_omega, detector.join("; "), c.t_wall
+            ))
+            .assume(sweep.statement(c)))
     }
 }

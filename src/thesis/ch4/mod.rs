@@ -27,6 +27,7 @@ mod centre_of_mass;
 mod energy;
 mod overlaps;
 mod profiles;
+mod shape;
 mod snapshots;
 mod tables;
 mod wall_temperature;

@@ -15,7 +15,7 @@ use super::runs::{tol_name, Case, TcCommon, DISSIPATIVE, NARROW, WIDE};
 use super::{curve, r_tilde, Couette, Ident, K_SIGMA};
 use crate::analysis::collision_times::{normalised_distribution, sigma_tcol};
 use crate::analysis::radial;
-use crate::analysis::{fmt_sig, Claim, ClaimSpec, Estimate, Keyed, Outcome, RunSet, Test};
+use crate::analysis::{fmt_sig, Claim, ClaimSpec, Estimate, Keyed, Needs, Outcome, RunSet, Test};
 use crate::pipeline::{Run, StageOutput};
 use crate::plot::curves::{annulus_snapshot, profile_series};
 use crate::plot::{Figure, Panel, Series, Style};
@@ -59,6 +59,15 @@ fn case(c: &TcCommon, dr_tol: Option<f64>) -> Case {
     let mut k = c.case(2, WIDE, c.e_n[DISSIPATIVE], c.snapshot_omega);
     k.dr_tol = dr_tol;
     k
+}
+
+/// The null reference of "overlap changes nu(r)": the dr_tol = 1e-12 run with another seed,
+/// so that two runs at equal dr_tol show how far nu(r) differs by chance.
+fn null_twin(c: &TcCommon) -> Case {
+    Case {
+        seed: 1,
+        ..case(c, Some(c.dr_tol))
+    }
 }
 
 /// The stiffest runs: nu_av = 0.4, e_n = 0.6, both gaps, every omega_i.
@@ -216,9 +225,39 @@ impl Overlap {
             .filter(|x| x.0)
             .map(|x| x.1.to_string())
             .collect();
-        let changes = curve(zero, "nu(r), dr_tol = 0", &zero.profiles.nu)
-            .coincides(&curve(tol, "nu(r), dr_tol = 1e-12", &tol.profiles.nu), SAME_NU, K_SIGMA)
-            .negated(format!("nu(r) with dr_tol = 0 and with 1e-12 differ: they do not coincide within {SAME_NU} (the coincidence test, reversed)"))
+        let twin_run = c.get(r, &null_twin(c))?;
+        let twin = radial::analyse(&twin_run.config, &twin_run.result)?;
+        let mut gate = gate;
+        if !twin_run.result.transient.plateau_reached {
+            gate.push("dr_tol = 1e-12, seed 1".to_string());
+        }
+        let differ = curve(zero, "nu(r), dr_tol = 0", &zero.profiles.nu).coincides(
+            &curve(tol, "nu(r), dr_tol = 1e-12", &tol.profiles.nu),
+            SAME_NU,
+            K_SIGMA,
+        );
+        let null = curve(&twin, "nu(r), dr_tol = 1e-12, seed 1", &twin.profiles.nu).coincides(
+            &curve(tol, "nu(r), dr_tol = 1e-12", &tol.profiles.nu),
+            SAME_NU,
+            K_SIGMA,
+        );
+        let criterion = format!(
+            "nu(r) with dr_tol = 0 and with 1e-12 differ (they do not coincide within {SAME_NU}: {}), while two seeds at dr_tol = 1e-12 coincide within it (the null reference: {}); reproduced only then, not reproduced when dr_tol = 0 coincides with 1e-12, inconclusive when the two seeds differ as much; revised 2026-12-23 after review (issue 28: no null reference)",
+            differ.outcome, null.outcome
+        );
+        let outcome = match (differ.outcome, null.outcome) {
+            (Outcome::Reproduced, _) => Outcome::NotReproduced,
+            (Outcome::NotReproduced, Outcome::Reproduced) => Outcome::Reproduced,
+            _ => Outcome::Inconclusive,
+        };
+        let mut changes = Test::new(outcome, criterion).rows(differ.rows.clone());
+        if let Some(v) = differ.value {
+            changes = changes.deciding(differ.quantity.clone(), v);
+        }
+        let changes = changes
+            .needs(Needs::Other(
+                "two seeds at equal dr_tol that coincide, and longer runs".into(),
+            ))
             .gated(&gate);
         let claim = Claim::new(&CLAIMS[0])
             .part(
@@ -261,7 +300,9 @@ impl Couette for Overlap {
     fn runs(&self, c: &TcCommon) -> Result<RunSet> {
         let mut set = RunSet::new();
         let cases: Vec<Case> = if self.ident.owns {
-            tolerances(c).iter().map(|&t| case(c, t)).collect()
+            let mut v: Vec<Case> = tolerances(c).iter().map(|&t| case(c, t)).collect();
+            v.push(null_twin(c));
+            v
         } else {
             stiffest(c)
         };

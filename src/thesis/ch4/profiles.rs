@@ -11,12 +11,14 @@
 use anyhow::Result;
 
 use super::runs::{unsteady, Case, TcCommon, DISSIPATIVE, ELASTIC, MILD, NARROW, WIDE};
+use super::shape::{same_maximum, same_slopes};
+use super::wall_temperature::{high_omegas, judged_at_both, low, sweep_runs, Sweep, HIGH_OMEGA};
 use super::{at_fraction, curve, r_tilde, Couette, Ident, K_SIGMA};
-use crate::analysis::curve::{matches, sign};
-use crate::analysis::radial::{self, RadialStats};
+use crate::analysis::curve::{matches, out_of_range, sign};
+use crate::analysis::radial::{self, Field as Profile, RadialStats};
 use crate::analysis::trend::Dir;
 use crate::analysis::{Claim, ClaimSpec, Curve, CurvePt, Estimate, Keyed, Outcome, RunSet, Test};
-use crate::observe::stats::MeanErr;
+use crate::observe::stats::{batch_means, MeanErr};
 use crate::pipeline::{Run, StageOutput};
 use crate::plot::curves::profile_series;
 use crate::plot::{Figure, Panel};
@@ -353,26 +355,13 @@ impl Profiles {
         Ok(panels)
     }
 
-    /// C4.3 on nu_av = 0.05 (index 0) and 0.4 (index 2).
+    /// C4.3 on nu_av = 0.05 (index 0) and 0.4 (index 2). The T_w-dependent parts (omega_i >=
+    /// 0.5) are judged at T_w and at [`TcCommon::t_wall_low`] ([`judged_at_both`]).
     fn density(&self, c: &TcCommon, r: &Keyed<'_, Run>) -> Result<Claim> {
-        let mut outward = Vec::new();
-        for &e in &c.e_n {
-            let mut cur = Curve::new("mean radius of the density / d_w", "omega_i");
-            for &w in &c.omega {
-                let g = got(c, r, &c.case(0, WIDE, e, w))?;
-                cur.push(CurvePt {
-                    x: w,
-                    ours: None,
-                    y: Estimate::from(g.s.mean_radius()),
-                    unsteady: g.gate.first().cloned(),
-                    at: g.label,
-                });
-            }
-            outward.push((
-                format!("e_n = {e}"),
-                cur.monotonic(Dir::Increasing, K_SIGMA),
-            ));
-        }
+        let sweep = Sweep::measure(c, r)?;
+        let main = self.density_parts(c, r, c.t_wall, &c.omega)?;
+        let high = high_omegas(c);
+        let lo = self.density_parts(c, r, c.t_wall_low, &high)?;
         let low = got(c, r, &c.case(0, WIDE, c.e_n[DISSIPATIVE], c.omega[0]))?;
         let band = |g: &Got, b: (f64, f64)| Estimate::from(g.s.band_nu(b.0, b.1));
         let peak = FIFTHS[1..4]
@@ -380,9 +369,10 @@ impl Profiles {
             .copied()
             .max_by(|a, b| band(&low, *a).value.total_cmp(&band(&low, *b).value))
             .unwrap_or(FIFTHS[2]);
+        let cut = low.s.bin_fraction();
         let inside = every(
-            "the densest interior fifth of the gap is denser than both wall fifths (batch means of the per-batch difference), each beyond K sigma",
-            [FIFTHS[0], FIFTHS[4]]
+            "the densest interior fifth of the gap is denser than both wall fifths without their cut wall bins (batch means of the per-batch difference), each beyond K sigma; wall bins left out revised 2026-12-23 after review (issue 28: the contact layer lowers their own-volume nu)",
+            [(FIFTHS[0].0 + cut, FIFTHS[0].1), (FIFTHS[4].0, FIFTHS[4].1 - cut)]
                 .iter()
                 .map(|&w| {
                     let d = Estimate::from(low.s.band_contrast(peak, w));
@@ -394,51 +384,12 @@ impl Profiles {
                 .collect(),
         );
         let top = *c.omega.last().unwrap_or(&1.0);
-        let mut outer = Vec::new();
-        for e in [c.e_n[MILD], c.e_n[ELASTIC]] {
-            let g = got(c, r, &c.case(0, WIDE, e, top))?;
-            for &b in &FIFTHS[..4] {
-                let d = Estimate::from(g.s.band_contrast(FIFTHS[4], b));
-                outer.push((
-                    format!("e_n = {e}, outer fifth against {}-{}", b.0, b.1),
-                    sign("nu(outer fifth) - nu(other fifth)", d, true, K_SIGMA).gated(&g.gate),
-                ));
-            }
-        }
-        let mut narrow = Vec::new();
-        let mut inward = Vec::new();
-        for &w in &c.omega {
-            let a = got(c, r, &c.case(0, NARROW, c.e_n[DISSIPATIVE], w))?;
-            let b = got(c, r, &c.case(0, NARROW, c.e_n[ELASTIC], w))?;
-            let gate = [a.gate.clone(), b.gate.clone()].concat();
-            narrow.push((
-                format!("omega_i = {w}"),
-                curve(&a.s, "nu(r), e_n = 0.6", &a.s.profiles.nu)
-                    .coincides(
-                        &curve(&b.s, "nu(r), e_n = 1", &b.s.profiles.nu),
-                        SAME_PROFILE * c.nu_av(0),
-                        K_SIGMA,
-                    )
-                    .gated(&gate),
-            ));
-            let d = got(c, r, &c.case(2, WIDE, c.e_n[DISSIPATIVE], w))?;
-            let m = got(c, r, &c.case(2, WIDE, c.e_n[MILD], w))?;
-            let diff = Estimate::from(m.s.mean_radius()).minus(Estimate::from(d.s.mean_radius()));
-            inward.push((
-                format!("omega_i = {w}"),
-                sign(
-                    "mean radius(e_n = 0.99) - mean radius(e_n = 0.6)",
-                    diff,
-                    true,
-                    K_SIGMA,
-                )
-                .gated(&[d.gate, m.gate].concat()),
-            ));
-        }
+        let [o_m, out_m, n_m, i_m] = main;
+        let [o_l, out_l, n_l, i_l] = lo;
         Ok(Claim::new(&C4_3[0])
             .part(
-                format!("d_w = {}, nu_av = {}: the density moves outward as omega_i rises (every e_n)", c.gaps[WIDE], c.nu_av(0)),
-                every("the density's mean radius rises with omega_i at every e_n", outward),
+                format!("d_w = {}, nu_av = {}: the density peak moves outward as omega_i rises (every e_n)", c.gaps[WIDE], c.nu_av(0)),
+                judged_at_both(c, &sweep, o_m, o_l),
             )
             .part(
                 format!("d_w = {}, nu_av = {}, e_n = {}, omega_i = {}: a peak inside the gap", c.gaps[WIDE], c.nu_av(0), c.e_n[DISSIPATIVE], c.omega[0]),
@@ -446,101 +397,213 @@ impl Profiles {
             )
             .part(
                 format!("d_w = {}, nu_av = {}, omega_i = {top}: densest at the outer wall (e_n = 0.99, 1)", c.gaps[WIDE], c.nu_av(0)),
-                every("the outer fifth denser than each other fifth, each beyond K sigma", outer),
+                judged_at_both(c, &sweep, out_m, out_l),
             )
             .part(
                 format!("d_w = {}, nu_av = {}: nu(r) independent of e_n", c.gaps[NARROW], c.nu_av(0)),
-                every(&format!("nu(r) at e_n = 0.6 and 1 coincide within {SAME_PROFILE} nu_av at every omega_i"), narrow),
+                judged_at_both(c, &sweep, n_m, n_l),
             )
             .part(
-                format!("d_w = {}, nu_av = {}: the density sits further in at e_n = 0.6 than at 0.99", c.gaps[WIDE], c.nu_av(2)),
-                every("mean radius at e_n = 0.99 above that at e_n = 0.6 at every omega_i", inward),
+                format!("d_w = {}, nu_av = {}: the density peak sits further in at e_n = 0.6 than at 0.99", c.gaps[WIDE], c.nu_av(2)),
+                judged_at_both(c, &sweep, i_m, i_l),
             ))
+    }
+
+    /// C4.3's T_w-dependent parts at wall temperature `t_wall` over the omega_i `ws`: the peak
+    /// moving outward, densest at the outer wall (at the highest omega_i, if in `ws`), the
+    /// narrow gap's e_n independence, the peak further in at e_n = 0.6 (nu_av = 0.4).
+    fn density_parts(
+        &self,
+        c: &TcCommon,
+        r: &Keyed<'_, Run>,
+        t_wall: f64,
+        ws: &[f64],
+    ) -> Result<[Test; 4]> {
+        let at = |nu, gap, e, w| c.at_t_wall(&c.case(nu, gap, e, w), t_wall);
+        let peak = |g: &Got| {
+            g.s.extremum(Profile::Nu, true)
+                .map_or(Estimate::new(f64::NAN, f64::NAN), |l| Estimate::from(l.at))
+        };
+        let mut outward = Vec::new();
+        for &e in &c.e_n {
+            let mut cur = Curve::new("location of the density maximum (gap fraction)", "omega_i");
+            for &w in ws {
+                let g = got(c, r, &at(0, WIDE, e, w))?;
+                cur.push(CurvePt {
+                    x: w,
+                    ours: None,
+                    y: peak(&g),
+                    unsteady: g.gate.first().cloned(),
+                    at: g.label,
+                });
+            }
+            outward.push((
+                format!("e_n = {e}, T_w = {t_wall}"),
+                cur.monotonic(Dir::Increasing, K_SIGMA),
+            ));
+        }
+        let top = *c.omega.last().unwrap_or(&1.0);
+        let mut outer = Vec::new();
+        for e in [c.e_n[MILD], c.e_n[ELASTIC]] {
+            let g = got(c, r, &at(0, WIDE, e, top))?;
+            for &b in &FIFTHS[..4] {
+                let d = Estimate::from(g.s.band_contrast(FIFTHS[4], b));
+                outer.push((
+                    format!(
+                        "e_n = {e}, T_w = {t_wall}, outer fifth against {}-{}",
+                        b.0, b.1
+                    ),
+                    sign("nu(outer fifth) - nu(other fifth)", d, true, K_SIGMA).gated(&g.gate),
+                ));
+            }
+        }
+        let mut narrow = Vec::new();
+        let mut inward = Vec::new();
+        for &w in ws {
+            let a = got(c, r, &at(0, NARROW, c.e_n[DISSIPATIVE], w))?;
+            let b = got(c, r, &at(0, NARROW, c.e_n[ELASTIC], w))?;
+            let gate = [a.gate.clone(), b.gate.clone()].concat();
+            let (na, nb) = (&a.s.profiles.nu, &b.s.profiles.nu);
+            narrow.push((
+                format!("omega_i = {w}, T_w = {t_wall}: slopes"),
+                same_slopes("nu(r), e_n = 0.6 against 1", na, nb, a.s.uncut(), K_SIGMA)
+                    .gated(&gate),
+            ));
+            narrow.push((
+                format!("omega_i = {w}, T_w = {t_wall}: maximum"),
+                same_maximum(
+                    "nu(r), e_n = 0.6 against 1",
+                    &a.s,
+                    &b.s,
+                    Profile::Nu,
+                    K_SIGMA,
+                )
+                .gated(&gate),
+            ));
+            let d = got(c, r, &at(2, WIDE, c.e_n[DISSIPATIVE], w))?;
+            let m = got(c, r, &at(2, WIDE, c.e_n[MILD], w))?;
+            inward.push((
+                format!("omega_i = {w}, T_w = {t_wall}"),
+                sign(
+                    "location of the density maximum, e_n = 0.99 minus e_n = 0.6 (gap fraction)",
+                    peak(&m).minus(peak(&d)),
+                    true,
+                    K_SIGMA,
+                )
+                .gated(&[d.gate, m.gate].concat()),
+            ));
+        }
+        Ok([
+            every("the location of the density maximum (top of the parabola through the three densest uncut bins of the own-volume nu, per batch; batch-means error) rises with omega_i at every e_n; revised 2026-12-23 after review; from thesis lines 976 and 1122 (a peak, not a mean radius)", outward),
+            every("the outer fifth (wall bin kept: a claim about the wall value) denser than each other fifth, each beyond K sigma", outer),
+            every("same shape, not a 10 % band: the same sign of slope at every resolved step and the maximum within a bin, at every omega_i; revised 2026-12-23 after review; from thesis line 981 (\"similar behaviour, independent of dissipation\": no number)", narrow),
+            every("the located density maximum further out at e_n = 0.99 than at e_n = 0.6 beyond K sigma at every omega_i; revised 2026-12-23 after review; from thesis lines 976 and 1122 (a peak, not a mean radius)", inward),
+        ])
+    }
+
+    /// The equally spaced stencil of three uncut bins spanning the uncut range (first, middle,
+    /// last), so that the steep inner region is inside it.
+    fn stencil(s: &RadialStats) -> [usize; 3] {
+        let (lo, hi) = s.uncut();
+        let step = (hi.saturating_sub(lo)) / 2;
+        [lo, lo + step, lo + 2 * step]
     }
 
     /// C4.5 on nu_av = 0.05.
     fn velocity(&self, c: &TcCommon, r: &Keyed<'_, Run>) -> Result<Claim> {
-        let (mut convex, mut linear, mut still, mut slips) = (vec![], vec![], vec![], vec![]);
-        for &e in &c.e_n {
-            for &w in &c.omega {
-                for gap in [WIDE, NARROW] {
-                    let g = got(c, r, &c.case(0, gap, e, w))?;
-                    let v = &g.s.profiles.v_theta;
-                    // V_theta / (d_w omega_i) over the wall speed omega_i R_i.
-                    let per_wall = c.gaps[gap] / g.s.r_in;
-                    let second = at_fraction(v, 0.2)
-                        .minus(at_fraction(v, 0.5).scale(2.0))
-                        .minus(at_fraction(v, 0.8).scale(-1.0))
-                        .scale(per_wall);
-                    let at = format!("e_n = {e}, omega_i = {w}");
-                    if gap == WIDE {
-                        convex.push((
-                            at.clone(),
-                            sign(
-                                "V(0.2) + V(0.8) - 2 V(0.5) over omega_i R_i",
-                                second,
-                                true,
-                                K_SIGMA,
-                            )
-                            .gated(&g.gate),
-                        ));
-                        let slip = at_fraction(v, 1.0).scale(per_wall);
-                        if e == c.e_n[ELASTIC] {
-                            still.push((
-                                at,
-                                matches(
-                                    "outer-bin V_theta / (omega_i R_i)",
-                                    slip,
-                                    0.0,
-                                    SLIP,
-                                    K_SIGMA,
-                                )
-                                .gated(&g.gate),
-                            ));
-                        } else if e == c.e_n[DISSIPATIVE] {
-                            slips.push((
-                                at,
-                                sign(
-                                    "outer-bin V_theta / (omega_i R_i) - 0.05",
-                                    slip.minus(Estimate::new(SLIP, 0.0)),
-                                    true,
-                                    K_SIGMA,
-                                )
-                                .gated(&g.gate),
-                            ));
-                        }
-                    } else {
-                        linear.push((
-                            at,
-                            matches(
-                                "V(0.2) + V(0.8) - 2 V(0.5) over omega_i R_i",
-                                second,
-                                0.0,
-                                LINEAR,
-                                K_SIGMA,
-                            )
-                            .gated(&g.gate),
-                        ));
-                    }
+        let sweep = Sweep::measure(c, r)?;
+        let (mut convex, mut still, mut slips) = (vec![], vec![], vec![]);
+        let second = |g: &Got, gap: usize| {
+            let v = &g.s.profiles.v_theta;
+            // V_theta / (d_w omega_i) over the wall speed omega_i R_i.
+            let per_wall = c.gaps[gap] / g.s.r_in;
+            let [a, m, b] = Self::stencil(&g.s);
+            Estimate::from(v[a])
+                .minus(Estimate::from(v[m]).scale(2.0))
+                .minus(Estimate::from(v[b]).scale(-1.0))
+                .scale(per_wall)
+        };
+        let linear = |t_wall: f64| -> Result<Vec<(String, Test)>> {
+            let mut out = Vec::new();
+            for &e in &c.e_n {
+                for &w in &c.omega {
+                    let g = got(c, r, &c.at_t_wall(&c.case(0, NARROW, e, w), t_wall))?;
+                    out.push((
+                        format!("e_n = {e}, omega_i = {w}, T_w = {t_wall}"),
+                        matches(
+                            "V(first) + V(last) - 2 V(middle uncut bin) over omega_i R_i",
+                            second(&g, NARROW),
+                            0.0,
+                            LINEAR,
+                            K_SIGMA,
+                        )
+                        .gated(&g.gate),
+                    ));
                 }
             }
+            Ok(out)
+        };
+        for &w in &c.omega {
+            for &e in &c.e_n {
+                let g = got(c, r, &c.case(0, WIDE, e, w))?;
+                let at = format!("e_n = {e}, omega_i = {w}");
+                convex.push((
+                    at.clone(),
+                    sign(
+                        "V(first) + V(last) - 2 V(middle uncut bin) over omega_i R_i",
+                        second(&g, WIDE),
+                        true,
+                        K_SIGMA,
+                    )
+                    .gated(&g.gate),
+                ));
+            }
+            let el = got(c, r, &c.case(0, WIDE, c.e_n[ELASTIC], w))?;
+            let per_wall = c.gaps[WIDE] / el.s.r_in;
+            let slip_el = at_fraction(&el.s.profiles.v_theta, 1.0).scale(per_wall);
+            still.push((
+                format!("omega_i = {w}"),
+                matches(
+                    "outer-bin V_theta / (omega_i R_i)",
+                    slip_el,
+                    0.0,
+                    SLIP,
+                    K_SIGMA,
+                )
+                .gated(&el.gate),
+            ));
+            let d = got(c, r, &c.case(0, WIDE, c.e_n[DISSIPATIVE], w))?;
+            let slip_d = at_fraction(&d.s.profiles.v_theta, 1.0).scale(per_wall);
+            slips.push((
+                format!("omega_i = {w}"),
+                sign(
+                    "outer-bin V_theta / (omega_i R_i), e_n = 0.6 minus e_n = 1",
+                    slip_d.minus(slip_el),
+                    true,
+                    K_SIGMA,
+                )
+                .gated(&[d.gate, el.gate].concat()),
+            ));
         }
+        let linear_test = |pts| {
+            every(&format!("second difference over the stencil of the first, middle and last uncut bins within {LINEAR} omega_i R_i of zero, every e_n and omega_i; stencil revised 2026-12-23 after review; from thesis line 1077 (the linear fall across the narrow gap)"), pts)
+        };
         Ok(Claim::new(&C4_5[0])
             .part(
                 format!("d_w = {}: V_theta(r) convex, as ~1/r", c.gaps[WIDE]),
-                every("second difference V(0.2) + V(0.8) - 2 V(0.5) of the gap above zero beyond K sigma, every e_n and omega_i", convex),
+                every("second difference V(first) + V(last) - 2 V(middle) over the first, middle and last uncut bins (the steep inner region inside the stencil) above zero beyond K sigma, every e_n and omega_i; stencil revised 2026-12-23 after review; from thesis line 1003 (V_theta ~ 1/r)", convex),
             )
             .part(
                 format!("d_w = {}: V_theta(r) linear", c.gaps[NARROW]),
-                every(&format!("second difference within {LINEAR} omega_i R_i of zero, every e_n and omega_i"), linear),
+                judged_at_both(c, &sweep, linear_test(linear(c.t_wall)?), linear_test(linear(c.t_wall_low)?)),
             )
             .part(
                 format!("d_w = {}, e_n = 1: outer-wall slip near zero", c.gaps[WIDE]),
-                every(&format!("outer-bin V_theta within {SLIP} omega_i R_i of zero at every omega_i"), still),
+                every(&format!("outer-bin V_theta (wall bin kept: a wall value) within {SLIP} omega_i R_i of zero at every omega_i"), still),
             )
             .part(
                 format!("d_w = {}, e_n = {}: outer-wall slip finite", c.gaps[WIDE], c.e_n[DISSIPATIVE]),
-                every(&format!("outer-bin V_theta above {SLIP} omega_i R_i beyond K sigma at every omega_i"), slips),
+                every("outer-bin V_theta (wall bin kept) at e_n = 0.6 above that at e_n = 1, beyond K sigma, at every omega_i; revised 2026-12-23 after review; from thesis line 1005 (slip compared with the elastic case, not an absolute cut)", slips),
             ))
     }
 
@@ -561,22 +624,22 @@ impl Profiles {
             }
             let a = got(c, r, &c.case(0, NARROW, c.e_n[DISSIPATIVE], w))?;
             let b = got(c, r, &c.case(0, NARROW, c.e_n[ELASTIC], w))?;
-            let scale =
-                b.s.profiles
-                    .l
-                    .iter()
-                    .filter(|m| m.mean.is_finite())
-                    .map(|m| m.mean.abs())
-                    .fold(0.0, f64::max);
+            let gate = [a.gate.clone(), b.gate.clone()].concat();
             same.push((
-                format!("omega_i = {w}"),
-                curve(&a.s, "l(r), e_n = 0.6", &a.s.profiles.l)
-                    .coincides(
-                        &curve(&b.s, "l(r), e_n = 1", &b.s.profiles.l),
-                        SAME_L * scale,
-                        K_SIGMA,
-                    )
-                    .gated(&[a.gate, b.gate].concat()),
+                format!("omega_i = {w}: slopes"),
+                same_slopes(
+                    "l(r), e_n = 0.6 against 1",
+                    &a.s.profiles.l,
+                    &b.s.profiles.l,
+                    a.s.uncut(),
+                    K_SIGMA,
+                )
+                .gated(&gate),
+            ));
+            same.push((
+                format!("omega_i = {w}: maximum"),
+                same_maximum("l(r), e_n = 0.6 against 1", &a.s, &b.s, Profile::L, K_SIGMA)
+                    .gated(&gate),
             ));
         }
         Ok(Claim::new(&C4_6[0])
@@ -586,39 +649,79 @@ impl Profiles {
             )
             .part(
                 format!("d_w = {}, nu_av = {}: l(r) independent of e_n", c.gaps[NARROW], c.nu_av(0)),
-                every(&format!("l(r) at e_n = 0.6 and 1 coincide within {SAME_L} of the elastic profile's largest |l| at every omega_i"), same),
+                every("same shape, not a 10 % band: the same sign of slope at every resolved step and the maximum within a bin, over the uncut bins, at every omega_i; revised 2026-12-23 after review; from thesis line 1013 (\"nearly independent of e_n\": no number)", same),
             ))
     }
 
-    /// C4.7 on nu_av = 0.05 and 0.4.
-    fn temperature(&self, c: &TcCommon, r: &Keyed<'_, Run>) -> Result<Claim> {
+    /// C4.7's parts on nu_av = 0.05 at wall temperature `t_wall` over the omega_i `ws`: T lower
+    /// at e_n = 0.6, and e_n = 0.99 shaped as the elastic T(r).
+    fn temperature_parts(
+        &self,
+        c: &TcCommon,
+        r: &Keyed<'_, Run>,
+        t_wall: f64,
+        ws: &[f64],
+    ) -> Result<[Test; 2]> {
+        let at = |gap, e, w| c.at_t_wall(&c.case(0, gap, e, w), t_wall);
         let (mut lower, mut close) = (vec![], vec![]);
-        for &w in &c.omega {
-            let d = got(c, r, &c.case(0, WIDE, c.e_n[DISSIPATIVE], w))?;
-            let el = got(c, r, &c.case(0, WIDE, c.e_n[ELASTIC], w))?;
+        for &w in ws {
+            let d = got(c, r, &at(WIDE, c.e_n[DISSIPATIVE], w))?;
+            let el = got(c, r, &at(WIDE, c.e_n[ELASTIC], w))?;
             let diff = profile_mean(&el.s.profiles.t).minus(profile_mean(&d.s.profiles.t));
             lower.push((
-                format!("omega_i = {w}"),
+                format!("omega_i = {w}, T_w = {t_wall}"),
                 sign("mean T(e_n = 1) - mean T(e_n = 0.6)", diff, true, K_SIGMA)
                     .gated(&[d.gate, el.gate].concat()),
             ));
             for gap in [WIDE, NARROW] {
-                let m = got(c, r, &c.case(0, gap, c.e_n[MILD], w))?;
-                let el = got(c, r, &c.case(0, gap, c.e_n[ELASTIC], w))?;
-                let ratio = profile_mean(&m.s.profiles.t).ratio(profile_mean(&el.s.profiles.t));
+                let m = got(c, r, &at(gap, c.e_n[MILD], w))?;
+                let el = got(c, r, &at(gap, c.e_n[ELASTIC], w))?;
+                let gate = [m.gate.clone(), el.gate.clone()].concat();
+                let where_ = format!("d_w = {}, omega_i = {w}, T_w = {t_wall}", c.gaps[gap]);
                 close.push((
-                    format!("d_w = {}, omega_i = {w}", c.gaps[gap]),
-                    matches(
-                        "mean T(e_n = 0.99) / mean T(e_n = 1)",
-                        ratio,
-                        1.0,
-                        CLOSE_T,
+                    format!("{where_}: slopes"),
+                    same_slopes(
+                        "T(r), e_n = 0.99 against 1",
+                        &m.s.profiles.t,
+                        &el.s.profiles.t,
+                        m.s.uncut(),
                         K_SIGMA,
                     )
-                    .gated(&[m.gate, el.gate].concat()),
+                    .gated(&gate),
+                ));
+                close.push((
+                    format!("{where_}: maximum"),
+                    same_maximum(
+                        "T(r), e_n = 0.99 against 1",
+                        &m.s,
+                        &el.s,
+                        Profile::T,
+                        K_SIGMA,
+                    )
+                    .gated(&gate),
                 ));
             }
         }
+        Ok([
+            every("mean T over the bins lower at e_n = 0.6, beyond K sigma, at every omega_i", lower),
+            every("same shape, not a 10 % band on the ratio of means: the same sign of slope at every resolved step and the maximum within a bin, over the uncut bins, both gaps, every omega_i; revised 2026-12-23 after review; from thesis line 1022 (\"does not affect the temperature\": no number)", close),
+        ])
+    }
+
+    /// C4.7 on nu_av = 0.05 and 0.4; its omega_i >= 0.5 parts judged at T_w and at
+    /// [`TcCommon::t_wall_low`].
+    fn temperature(&self, c: &TcCommon, r: &Keyed<'_, Run>) -> Result<Claim> {
+        let sweep = Sweep::measure(c, r)?;
+        let low_ws: Vec<f64> = c
+            .omega
+            .iter()
+            .copied()
+            .filter(|w| *w < HIGH_OMEGA)
+            .collect();
+        let high = high_omegas(c);
+        let [lower_lo, close_lo] = self.temperature_parts(c, r, c.t_wall, &low_ws)?;
+        let [lower_hi, close_hi] = self.temperature_parts(c, r, c.t_wall, &high)?;
+        let [lower_tw, close_tw] = self.temperature_parts(c, r, c.t_wall_low, &high)?;
         let b = got(c, r, &c.case(2, WIDE, c.e_n[MILD], c.omega[0]))?;
         let t = &b.s.profiles.t;
         let n = t.len();
@@ -627,7 +730,7 @@ impl Profiles {
             .min_by(|&i, &j| t[i].mean.total_cmp(&t[j].mean))
             .unwrap_or(0);
         let bimodal = every(
-            "T in the first and in the last bin above the interior minimum, each beyond K sigma",
+            "T in the first and in the last bin (wall bins kept: wall values) above the interior minimum, each beyond K sigma",
             [0, n - 1]
                 .iter()
                 .map(|&i| {
@@ -639,25 +742,12 @@ impl Profiles {
                 })
                 .collect(),
         );
+        let nu0 = c.nu_av(0);
         Ok(Claim::new(&C4_7[0])
-            .part(
-                format!(
-                    "d_w = {}, nu_av = {}: T lower at e_n = 0.6 than at e_n = 1",
-                    c.gaps[WIDE],
-                    c.nu_av(0)
-                ),
-                every(
-                    "mean T over the bins lower at e_n = 0.6, beyond K sigma, at every omega_i",
-                    lower,
-                ),
-            )
-            .part(
-                format!("nu_av = {}: e_n = 0.99 close to elastic", c.nu_av(0)),
-                every(
-                    &format!("mean T ratio within {CLOSE_T} of 1, both gaps, every omega_i"),
-                    close,
-                ),
-            )
+            .part(format!("d_w = {}, nu_av = {nu0}, omega_i < {HIGH_OMEGA}: T lower at e_n = 0.6 than at e_n = 1", c.gaps[WIDE]), lower_lo)
+            .part(format!("d_w = {}, nu_av = {nu0}, omega_i >= {HIGH_OMEGA}: T lower at e_n = 0.6 than at e_n = 1", c.gaps[WIDE]), judged_at_both(c, &sweep, lower_hi, lower_tw))
+            .part(format!("nu_av = {nu0}, omega_i < {HIGH_OMEGA}: e_n = 0.99 close to elastic"), close_lo)
+            .part(format!("nu_av = {nu0}, omega_i >= {HIGH_OMEGA}: e_n = 0.99 close to elastic"), judged_at_both(c, &sweep, close_hi, close_tw))
             .part(
                 format!(
                     "nu_av = {}, d_w = {}, e_n = 0.99, omega_i = {}: bimodal T(r)",
@@ -675,35 +765,30 @@ impl Profiles {
         for nu in [1, 2] {
             for w in [c.omega[0], c.omega[c.omega.len() - 1]] {
                 let g = got(c, r, &c.case(nu, WIDE, c.e_n[MILD], w))?;
-                let x = r_tilde(&g.s);
-                let arg = |v: &[MeanErr], max: bool| {
-                    (0..v.len())
-                        .filter(|&i| v[i].mean.is_finite())
-                        .max_by(|&i, &j| {
-                            let o = v[i].mean.total_cmp(&v[j].mean);
-                            if max {
-                                o
-                            } else {
-                                o.reverse()
-                            }
-                        })
-                        .map_or(f64::NAN, |i| x[i])
+                let at = format!("nu_av = {}, omega_i = {w}", c.nu_av(nu));
+                let what = "location of the T minimum minus that of the nu maximum (gap fraction)";
+                let test = match (
+                    g.s.extremum(Profile::T, false),
+                    g.s.extremum(Profile::Nu, true),
+                ) {
+                    (Some(t), Some(n)) => {
+                        // Both located in the same batches of one run: the per-batch difference.
+                        let d: Vec<f64> = t
+                            .batches
+                            .iter()
+                            .zip(&n.batches)
+                            .map(|(a, b)| a - b)
+                            .collect();
+                        let d = Estimate::from(batch_means(&d));
+                        matches(what, d, 0.0, g.s.bin_fraction(), K_SIGMA)
+                    }
+                    _ => out_of_range(
+                        what,
+                        Estimate::new(f64::NAN, f64::NAN),
+                        "fewer than three uncut bins",
+                    ),
                 };
-                let d = (arg(&g.s.profiles.t, false) - arg(&g.s.profiles.nu, true)).abs();
-                let outcome = if d <= AT_MAXIMUM {
-                    Outcome::Reproduced
-                } else {
-                    Outcome::NotReproduced
-                };
-                pts.push((
-                    format!("nu_av = {}, omega_i = {w}", c.nu_av(nu)),
-                    Test::new(
-                        outcome,
-                        format!("the bin of lowest T within {AT_MAXIMUM} of the gap of the densest bin (bin locations, no error)"),
-                    )
-                    .deciding("|r~(T minimum) - r~(nu maximum)|", Estimate::new(d, 0.0))
-                    .gated(&g.gate),
-                ));
+                pts.push((at, test.gated(&g.gate)));
             }
         }
         Ok(Claim::new(&C4_8[0]).part(
@@ -711,8 +796,37 @@ impl Profiles {
                 "d_w = {}, e_n = 0.99: T minimum at the density maximum",
                 c.gaps[WIDE]
             ),
-            every("at nu_av = 0.1 and 0.4, lowest and highest omega_i", pts),
+            every("at nu_av = 0.1 and 0.4, lowest and highest omega_i: the T minimum and the nu maximum, each the top of the parabola through the three extreme uncut bins of its own-volume profile per batch, at the same place within one bin (batch means of the per-batch difference); revised 2026-12-23 after review; from thesis line 1208 (\"sits at\": no number; was the arg-max bins within 0.15 of the gap, no error)", pts),
         ))
+    }
+
+    /// The runs of the T_w-dependent parts this figure judges, at [`TcCommon::t_wall_low`]:
+    /// C4.3 and C4.7 at omega_i >= 0.5, C4.5's narrow-gap part at every omega_i.
+    fn low_cases(&self, c: &TcCommon) -> Vec<Case> {
+        let high = high_omegas(c);
+        let mut cases = Vec::new();
+        let mut add = |nu: usize, gap: usize, es: &[f64], ws: &[f64]| {
+            for &e in es {
+                for &w in ws {
+                    cases.push(low(c, &c.case(nu, gap, e, w)));
+                }
+            }
+        };
+        let (d, m, el) = (c.e_n[DISSIPATIVE], c.e_n[MILD], c.e_n[ELASTIC]);
+        match self.owns {
+            Owns::Density => {
+                add(0, WIDE, &c.e_n, &high);
+                add(0, NARROW, &[d, el], &high);
+                add(2, WIDE, &[d, m], &high);
+            }
+            Owns::Velocity => add(0, NARROW, &c.e_n, &c.omega),
+            Owns::Temperature => {
+                add(0, WIDE, &c.e_n, &high);
+                add(0, NARROW, &[m, el], &high);
+            }
+            Owns::Nothing | Owns::Momentum | Owns::Minimum => {}
+        }
+        cases
     }
 
     /// The T_w check on Fig. 4.2: nu(r) at (T_w', omega_i) against (T_w, omega_i sqrt(T_w/T_w')),
@@ -754,6 +868,16 @@ impl Couette for Profiles {
             let (k, cfg) = c.run(&hot);
             set.push(k, cfg);
         }
+        if matches!(
+            self.owns,
+            Owns::Density | Owns::Velocity | Owns::Temperature
+        ) {
+            set.extend(sweep_runs(c));
+        }
+        for case in self.low_cases(c) {
+            let (k, cfg) = c.run(&case);
+            set.push(k, cfg);
+        }
         Ok(set)
     }
 
@@ -764,14 +888,22 @@ impl Couette for Profiles {
             for &e in &c.e_n {
                 for &w in &c.omega {
                     let g = got(c, r, &c.case(self.nu, gap, e, w))?;
-                    metrics.insert(
-                        g.label.clone(),
-                        serde_json::json!({
-                            "mean_radius": Estimate::from(g.s.mean_radius()),
-                            "mean_T": profile_mean(&g.s.profiles.t),
-                            "steady": g.gate.is_empty(),
-                        }),
-                    );
+                    let peak = g.s.extremum(Profile::Nu, true);
+                    let mut m = serde_json::json!({
+                        "mean_radius": Estimate::from(g.s.mean_radius()),
+                        "density_maximum": peak.map(|l| serde_json::json!({"at": Estimate::from(l.at), "edge_of_uncut_bins": l.edge})),
+                        "mean_T": profile_mean(&g.s.profiles.t),
+                        "steady": g.gate.is_empty(),
+                    });
+                    if self.kind == Kind::Grid(Field::Density) {
+                        let means = |v: &[MeanErr]| v.iter().map(|x| x.mean).collect::<Vec<_>>();
+                        m["nu_3_27_mean_bin_area"] =
+                            serde_json::json!(means(&g.s.nu_mean_bin_area()));
+                        m["nu_own_volume"] = serde_json::json!(means(&g.s.profiles.nu));
+                        m["nu_accessible_volume"] = serde_json::json!(means(&g.s.nu_accessible()));
+                        m["uncut_bins"] = serde_json::json!(g.s.uncut());
+                    }
+                    metrics.insert(g.label.clone(), m);
                 }
             }
         }
@@ -825,6 +957,18 @@ impl Couette for Profiles {
             Owns::Minimum => Some(self.minimum(c, r)?),
         };
         let mut out = StageOutput::new(&metrics)?.figure(Figure::new(panels));
+        if matches!(
+            self.owns,
+            Owns::Density | Owns::Velocity | Owns::Temperature
+        ) {
+            out = out.assume(Sweep::measure(c, r)?.statement(c));
+        }
+        if self.kind == Kind::Grid(Field::Density) {
+            out = out.assume(format!(
+                "nu(r) three ways (metrics, per run): (3.27) as printed, each bin's count over the mean bin area (thesis line 832: a uniform gas reads rising in r, by R_o/R_i-like factors across a wide gap); the bin's own-area nu (3.19), drawn here; and the nu over the part of each bin that centres can reach (r in [R_i + d/2, R_o - d/2]: the edge bins' own-area nu reads low by the contact layer alone). Shape claims (peaks, slopes, maxima) are judged on the own-area nu over the bins the contact layer does not cut (bins {}-{} across d_w = {}, {}-{} across d_w = {}); claims about the wall value keep the wall bin; revised 2026-12-23 after review (issue 28).",
+                1, c.bins[WIDE] - 2, c.gaps[WIDE], 1, c.bins[NARROW] - 2, c.gaps[NARROW]
+            ));
+        }
         if let Some(cl) = claim {
             out = out.verdict(cl.verdict());
         }

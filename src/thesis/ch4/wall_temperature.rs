@@ -37,6 +37,24 @@ pub fn sweep_case(c: &TcCommon, t_wall: f64) -> Case {
     c.at_t_wall(&c.case(2, WIDE, c.e_n[MILD], top), t_wall)
 }
 
+/// The omega_i from which a part depends on T_w (the issue: the omega_i >= 0.5 parts of C4.3
+/// and C4.7, where the wall moves at 19-90 times its thermal speed).
+pub const HIGH_OMEGA: f64 = 0.5;
+
+/// `case` at the reruns' wall temperature [`TcCommon::t_wall_low`].
+pub fn low(c: &TcCommon, case: &Case) -> Case {
+    c.at_t_wall(case, c.t_wall_low)
+}
+
+/// The profile's omega_i at and above [`HIGH_OMEGA`].
+pub fn high_omegas(c: &TcCommon) -> Vec<f64> {
+    c.omega
+        .iter()
+        .copied()
+        .filter(|&w| w >= HIGH_OMEGA)
+        .collect()
+}
+
 /// Every run of the sweep.
 pub fn sweep_runs(c: &TcCommon) -> RunSet {
     let mut set = RunSet::new();
@@ -161,21 +179,37 @@ impl Sweep {
 
 /// Rule 13: a T_w-dependent part judged at T_w = 1 (`main`) and at [`TcCommon::t_wall_low`]
 /// (`low`). The same outcome at both stands; one that holds at one and fails at the other is
-/// "inconclusive: T_w not given". When the low T_w is T_w itself, `main` stands.
-pub fn judged_at_both(c: &TcCommon, main: Test, low: Test) -> Test {
-    if c.t_wall_low == c.t_wall {
-        return main;
-    }
-    let both = |t: &Test| (t.outcome, t.value, t.quantity.clone());
-    let (om, vm, qm) = both(&main);
-    let (ol, vl, _) = both(&low);
+/// "inconclusive: T_w not given". When the sweep reaches the thesis's rate at no T_w, the
+/// part says "T_w not inferable" and, with no T_w to judge it at a second time (the profile
+/// then sets t_wall_low = t_wall), stands at T_w = 1.
+pub fn judged_at_both(c: &TcCommon, sweep: &Sweep, main: Test, low: Test) -> Test {
     let shown = |v: Option<Estimate>| {
         v.map_or("-".to_string(), |v| {
             format!("{} +/- {}", fmt_sig(v.value, 3), fmt_sig(v.stderr, 2))
         })
     };
+    let note = match sweep.selection {
+        Selection::NotInferable(rate) => format!(
+            " T_w not inferable: the collision rate at Fig. 4.24's point stays above the thesis's {} at every swept T_w ({} at the lowest), so this T_w-dependent part is judged at T_w = {} alone; revised 2026-12-23 after review; from thesis lines 1134 and 1171 (rule 13).",
+            fmt_sig(rate_bound(), 3),
+            fmt_sig(rate, 3),
+            c.t_wall
+        ),
+        Selection::At(t) if t != c.t_wall_low => format!(
+            " The sweep selects T_w = {t}, but this profile's second judgement is at T_w = {}.",
+            c.t_wall_low
+        ),
+        Selection::At(_) => String::new(),
+    };
+    if c.t_wall_low == c.t_wall {
+        let mut t = main;
+        t.criterion.push_str(&note);
+        return t;
+    }
+    let (om, vm, qm) = (main.outcome, main.value, main.quantity.clone());
+    let (ol, vl) = (low.outcome, low.value);
     let criterion = format!(
-        "{} Judged at T_w = {} ({om}, {qm} = {}) and at T_w = {} ({ol}, {}); revised 2026-12-23 after review; from thesis lines 1134 and 1171 (rule 13: the thesis gives no T_w).",
+        "{} Judged at T_w = {} ({om}, {qm} = {}) and at T_w = {} ({ol}, {}); revised 2026-12-23 after review; from thesis lines 1134 and 1171 (rule 13: the thesis gives no T_w).{note}",
         main.criterion,
         c.t_wall,
         shown(vm),
@@ -191,7 +225,9 @@ pub fn judged_at_both(c: &TcCommon, main: Test, low: Test) -> Test {
     t.criterion = criterion;
     if split {
         t.outcome = Outcome::Inconclusive;
-        t.needs = Some(Needs::Other("T_w not given: the outcome differs between T_w = 1 and the T_w of the thesis's collision rate".into()));
+        t.needs = Some(Needs::Other(
+            "T_w not given: the outcome differs between T_w = 1 and the T_w of the thesis's collision rate".into(),
+        ));
     } else if ol == Outcome::Inconclusive && om != Outcome::Inconclusive {
         t.outcome = Outcome::Inconclusive;
         t.needs = low.needs;
