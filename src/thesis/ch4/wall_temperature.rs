@@ -216,23 +216,42 @@ pub fn judged_at_both(c: &TcCommon, sweep: &Sweep, main: Test, low: Test) -> Tes
         c.t_wall_low,
         shown(vl)
     );
-    let split = matches!(
-        (om, ol),
-        (Outcome::Reproduced, Outcome::NotReproduced)
-            | (Outcome::NotReproduced, Outcome::Reproduced)
-    );
     let mut t = main;
     t.criterion = criterion;
-    if split {
-        t.outcome = Outcome::Inconclusive;
-        t.needs = Some(Needs::Other(
-            "T_w not given: the outcome differs between T_w = 1 and the T_w of the thesis's collision rate".into(),
-        ));
-    } else if ol == Outcome::Inconclusive && om != Outcome::Inconclusive {
-        t.outcome = Outcome::Inconclusive;
-        t.needs = low.needs;
+    match rule13(om, ol) {
+        Rule13::Stands => {}
+        Rule13::TwNotGiven => {
+            t.outcome = Outcome::Inconclusive;
+            t.needs = Some(Needs::Other(
+                "T_w not given: the outcome differs between T_w = 1 and the T_w of the thesis's collision rate".into(),
+            ));
+        }
+        Rule13::UndecidedAtLow => {
+            t.outcome = Outcome::Inconclusive;
+            t.needs = low.needs;
+        }
     }
     t
+}
+
+/// How rule 13 combines the outcomes at the two T_w.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Rule13 {
+    /// The outcome at T_w = 1 stands (the same at both, or undecided at T_w = 1).
+    Stands,
+    /// Holds at one T_w and fails at the other: "inconclusive: T_w not given".
+    TwNotGiven,
+    /// Decided at T_w = 1, undecided at the other: inconclusive, needing what that one needs.
+    UndecidedAtLow,
+}
+
+fn rule13(main: Outcome, low: Outcome) -> Rule13 {
+    use Outcome::*;
+    match (main, low) {
+        (Reproduced, NotReproduced) | (NotReproduced, Reproduced) => Rule13::TwNotGiven,
+        (Reproduced | NotReproduced, Inconclusive) => Rule13::UndecidedAtLow,
+        _ => Rule13::Stands,
+    }
 }
 
 #[cfg(test)]
@@ -268,6 +287,19 @@ mod tests {
         );
         let flat = vec![(1.0, e(6.4)), (0.1, e(5.9)), (0.01, e(5.8))];
         assert_eq!(select(&flat, 2.37), Selection::NotInferable(5.8));
+    }
+
+    /// Rule 13: a part that holds at one T_w and fails at the other is "T_w not given"; the
+    /// same outcome at both stands; undecided at the second T_w leaves it undecided.
+    #[test]
+    fn rule_13_combines_two_wall_temperatures() {
+        use Outcome::*;
+        assert_eq!(rule13(Reproduced, NotReproduced), Rule13::TwNotGiven);
+        assert_eq!(rule13(NotReproduced, Reproduced), Rule13::TwNotGiven);
+        assert_eq!(rule13(Reproduced, Reproduced), Rule13::Stands);
+        assert_eq!(rule13(NotReproduced, NotReproduced), Rule13::Stands);
+        assert_eq!(rule13(Reproduced, Inconclusive), Rule13::UndecidedAtLow);
+        assert_eq!(rule13(Inconclusive, Reproduced), Rule13::Stands);
     }
 
     /// A series at a constant rate of 3 collisions per particle per unit time gives 3 with a
