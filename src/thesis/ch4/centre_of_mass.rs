@@ -10,7 +10,7 @@
 
 use anyhow::{Context, Result};
 
-use super::runs::{Case, TcCommon, DISSIPATIVE, MILD, WIDE};
+use super::runs::{add_new, Case, TcCommon, DISSIPATIVE, MILD, WIDE};
 use super::wall_temperature::{judged_at_both, low, sweep_runs, Sweep};
 use super::{Couette, Ident, K_SIGMA};
 use crate::analysis::centre_of_mass::{halves_drift, polar};
@@ -184,11 +184,11 @@ impl Couette for CmFigure {
             }
             if self.ident.owns {
                 let (k, cfg) = c.cm_run(&low(c, &case(c, e, high)));
-                set.push(k, cfg);
+                add_new(&mut set, RunSet::new().with(k, cfg));
             }
         }
         if self.ident.owns {
-            set.extend(sweep_runs(c));
+            add_new(&mut set, sweep_runs(c));
         }
         Ok(set)
     }

@@ -5,7 +5,7 @@
 
 use anyhow::{Context, Result};
 
-use super::runs::{TcCommon, DISSIPATIVE, ELASTIC, WIDE};
+use super::runs::{add_new, TcCommon, DISSIPATIVE, ELASTIC, WIDE};
 use super::wall_temperature::{judged_at_both, low, sweep_runs, Sweep};
 use super::{Couette, Ident, K_SIGMA};
 use crate::analysis::curve::{matches, out_of_range};
@@ -71,8 +71,8 @@ impl Couette for Fig4_01 {
             c,
             &c.case(2, WIDE, c.e_n[DISSIPATIVE], c.snapshot_omega),
         ));
-        set.push(k, cfg);
-        set.extend(sweep_runs(c));
+        add_new(&mut set, RunSet::new().with(k, cfg));
+        add_new(&mut set, sweep_runs(c));
         Ok(set)
     }
 

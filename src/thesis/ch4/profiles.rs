@@ -10,7 +10,7 @@
 
 use anyhow::Result;
 
-use super::runs::{unsteady, Case, TcCommon, DISSIPATIVE, ELASTIC, MILD, NARROW, WIDE};
+use super::runs::{add_new, unsteady, Case, TcCommon, DISSIPATIVE, ELASTIC, MILD, NARROW, WIDE};
 use super::shape::{same_maximum, same_slopes};
 use super::wall_temperature::{high_omegas, judged_at_both, low, sweep_runs, Sweep, HIGH_OMEGA};
 use super::{at_fraction, curve, r_tilde, Couette, Ident, K_SIGMA};
@@ -872,11 +872,11 @@ impl Couette for Profiles {
             self.owns,
             Owns::Density | Owns::Velocity | Owns::Temperature
         ) {
-            set.extend(sweep_runs(c));
+            add_new(&mut set, sweep_runs(c));
         }
         for case in self.low_cases(c) {
             let (k, cfg) = c.run(&case);
-            set.push(k, cfg);
+            add_new(&mut set, RunSet::new().with(k, cfg));
         }
         Ok(set)
     }

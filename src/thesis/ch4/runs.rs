@@ -344,6 +344,16 @@ impl TcCommon {
     }
 }
 
+/// Add the runs of `other` whose keys `set` does not hold yet (the T_w sweep and the reruns
+/// at t_wall_low share runs with the grid when a T_w coincides).
+pub fn add_new(set: &mut RunSet, other: RunSet) {
+    for (k, cfg) in other.runs {
+        if !set.runs.iter().any(|(have, _)| *have == k) {
+            set.push(k, cfg);
+        }
+    }
+}
+
 /// The run's label when it missed its E(t) plateau, for [`crate::analysis::Test::gated`].
 pub fn unsteady(run: &Run, label: &str) -> Vec<String> {
     (!run.result.transient.plateau_reached)
