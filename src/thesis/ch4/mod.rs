@@ -27,8 +27,10 @@ mod centre_of_mass;
 mod energy;
 mod overlaps;
 mod profiles;
+mod shape;
 mod snapshots;
 mod tables;
+mod wall_temperature;
 
 /// The chapter-4 stages, in report order.
 pub static STAGES: &[&dyn AnyStage] = &[
