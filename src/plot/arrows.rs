@@ -47,7 +47,7 @@ impl Arrows {
             .iter()
             .filter(|(x, y, u, _)| x.is_finite() && y.is_finite() && u.is_finite())
             .collect();
-        let spacing = |coord: &dyn Fn(&(f64, f64, f64, f64)) -> f64| {
+        let spacing = |coord: fn(&(f64, f64, f64, f64)) -> f64| {
             let mut c: Vec<f64> = finite.iter().map(|p| coord(p)).collect();
             c.sort_by(f64::total_cmp);
             c.dedup_by(|a, b| (*a - *b).abs() <= 1e-12 * b.abs().max(1.0));
@@ -55,7 +55,7 @@ impl Arrows {
                 .map(|w| w[1] - w[0])
                 .fold(f64::INFINITY, f64::min)
         };
-        let (dx, dy) = (spacing(&|p| p.0), spacing(&|p| p.1));
+        let (dx, dy) = (spacing(|p| p.0), spacing(|p| p.1));
         let (dx, dy) = match (dx.is_finite(), dy.is_finite()) {
             (true, true) => (dx, dy),
             (true, false) => (dx, dx),

@@ -294,7 +294,7 @@ impl Figure {
     /// The figure's size and each panel's cell `(x, y, width, height)`: rows of `columns`
     /// panels, each panel [`PANEL_SIZE`] except a vector field taller than wide, which takes
     /// its region's shape ([`layout::tall_field`]); a row is as tall as its tallest panel.
-    pub fn cells(&self) -> ((u32, u32), Vec<(i32, i32, u32, u32)>) {
+    pub fn cells(&self) -> ((u32, u32), Vec<Cell>) {
         let cols = self.columns.max(1);
         let mut cells = Vec::with_capacity(self.panels.len());
         let (mut width, mut top) = (0u32, 0u32);
@@ -315,6 +315,9 @@ impl Figure {
         ((width.max(1), top.max(1)), cells)
     }
 }
+
+/// A panel's cell in a figure, in pixels: `(left, top, width, height)`.
+pub type Cell = (i32, i32, u32, u32);
 
 /// Pixels a vector-field panel adds to its plot's width: the y-axis labels, margins and
 /// colour bar.
