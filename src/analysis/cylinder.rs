@@ -702,16 +702,29 @@ impl Field {
 
     /// Delta q = q_max - q_min of the axial profile q(z) (sec. 5.2: Delta nu, Delta T,
     /// Delta V_r), its bins fixed by the window's mean profile and its error the batch means
-    /// of that difference.
+    /// of that difference. Every bin counts, the wall and end bins included.
     pub fn axial_contrast(&self, q: Quantity) -> Contrast {
-        let prof = self.axial(q);
-        let by = |a: &&(usize, &Estimate), b: &&(usize, &Estimate)| a.1.value.total_cmp(&b.1.value);
-        let finite: Vec<(usize, &Estimate)> = prof
+        let (rs, zs): (Vec<usize>, Vec<usize>) = ((0..self.nr).collect(), (0..self.nz).collect());
+        self.contrast_over(q, &rs, &zs)
+    }
+
+    /// [`Field::axial_contrast`] over the bins the contact layer does not cut
+    /// ([`Field::uncut_r`], [`Field::uncut_z`]): the shape of q(z) without the end bins that
+    /// read low in nu only because centres cannot enter their outer half-diameter (issue 28's
+    /// reading of (3.27), thesis line 832). Delta nu/nu_av and Delta T/T_av of C5.9 use it.
+    pub fn axial_contrast_uncut(&self, q: Quantity) -> Contrast {
+        self.contrast_over(q, &self.uncut_r(), &self.uncut_z())
+    }
+
+    /// Delta q over the axial bins `zs`, each bin's value averaged over the radial bins `rs`.
+    fn contrast_over(&self, q: Quantity, rs: &[usize], zs: &[usize]) -> Contrast {
+        let prof: Vec<(usize, Estimate)> = zs
             .iter()
-            .enumerate()
+            .map(|&iz| (iz, self.average(q, |ir, j| j == iz && rs.contains(&ir))))
             .filter(|(_, e)| e.value.is_finite())
             .collect();
-        let (Some(hi), Some(lo)) = (finite.iter().max_by(by), finite.iter().min_by(by)) else {
+        let by = |a: &&(usize, Estimate), b: &&(usize, Estimate)| a.1.value.total_cmp(&b.1.value);
+        let (Some(hi), Some(lo)) = (prof.iter().max_by(by), prof.iter().min_by(by)) else {
             return Contrast {
                 delta: Estimate::new(f64::NAN, f64::NAN),
                 mean: Estimate::new(f64::NAN, f64::NAN),
@@ -720,25 +733,23 @@ impl Field {
             };
         };
         let (ih, il) = (hi.0, lo.0);
+        let at = |b, v: &[f64], iz: usize| {
+            weighted(rs.iter().map(|&ir| {
+                let i = ir * self.nz + iz;
+                (v[i], Self::weight(b, q, i))
+            }))
+        };
         let delta = self.over_batches(self.batches.iter().map(|b| {
             let v = self.bin_values(b, q);
-            let at = |iz: usize| {
-                weighted((0..self.nr).map(|ir| {
-                    let i = ir * self.nz + iz;
-                    (v[i], Self::weight(b, q, i))
-                }))
-            };
-            at(ih) - at(il)
+            at(b, &v, ih) - at(b, &v, il)
         }));
         let mean = self.over_batches(self.batches.iter().map(|b| {
             let v = self.bin_values(b, q);
-            let profile = (0..self.nz).map(|iz| {
-                weighted((0..self.nr).map(|ir| {
-                    let i = ir * self.nz + iz;
-                    (v[i], Self::weight(b, q, i))
-                }))
-            });
-            let vals: Vec<f64> = profile.filter(|x| x.is_finite()).collect();
+            let vals: Vec<f64> = zs
+                .iter()
+                .map(|&iz| at(b, &v, iz))
+                .filter(|x| x.is_finite())
+                .collect();
             vals.iter().sum::<f64>() / vals.len() as f64
         }));
         Contrast {
@@ -1394,6 +1405,15 @@ mod tests {
         assert_eq!(f.uncut_z(), (1..nz - 1).collect::<Vec<_>>());
         let periodic = Field::from_sums(&s, 0.1).unwrap().at_ends(Ends::Periodic);
         assert_eq!(periodic.uncut_z().len(), nz);
+        // C5.9's Delta nu of this gas, uniform where centres can go: the end bins alone make a
+        // contrast over every bin; over the uncut bins nu(z) is flat (zero to round-off).
+        let all = f.axial_contrast(Quantity::Nu);
+        let inner = f.axial_contrast_uncut(Quantity::Nu);
+        assert!(all.delta.value > 0.1 * all.mean.value, "{all:?}");
+        assert!(
+            inner.delta.value.abs() < 1e-9 * inner.mean.value,
+            "{inner:?}"
+        );
         // (3.27) of a gas uniform in the bulk (count proportional to own volume):
         let mut u = sums(nr, nz, 1.0, 0.0, 0.0, 3);
         for bt in &mut u.batches {

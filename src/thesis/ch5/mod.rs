@@ -919,9 +919,11 @@ pub fn profile_panels(x: &Case<'_>) -> Vec<Panel> {
 }
 
 /// Delta nu/nu_av (nu_av the nominal mean volume fraction, as the thesis divides by 0.2) or
-/// Delta T/T_av (T_av the mean of T(z)) of one case.
+/// Delta T/T_av (T_av the mean of T(z)) of one case, over the bins the contact layer does not
+/// cut (revised 2026-12-23 after review; from thesis line 832: the end bins of reflecting
+/// ends read low in nu by their inaccessible half-diameter, which alone inflates Delta nu).
 pub fn band(x: &Case<'_>, q: Quantity, nu_av: f64) -> Estimate {
-    let c = x.field.axial_contrast(q);
+    let c = x.field.axial_contrast_uncut(q);
     match q {
         Quantity::Nu => c.delta.scale(1.0 / nu_av),
         _ => c.relative(),
