@@ -131,22 +131,25 @@ pub fn markdown_with(
                 for (c, v) in r.claims.iter().zip(&r.verdicts) {
                     let which = is_check(&v.claim);
                     counts[which][v.verdict as usize] += 1;
-                    let row = |statement: &str| {
+                    let row = |headline: &str, statement: &str| {
                         format!(
                             "| {} | {} | {} | {} | {} | [{}](#{}) |",
                             v.claim,
                             r.id,
                             verdict_cell(v),
-                            cell(&measured(v)),
+                            cell(headline),
                             part_count(v),
                             cell(statement),
                             anchor(r.id)
                         )
                     };
-                    // The statement gets what the row leaves of the line limit.
-                    let room = LINE_LIMIT.saturating_sub(row("").chars().count() + 3);
+                    // The headline keeps room for a 30-character statement (the stage's
+                    // section gives both whole); the statement gets what is left.
+                    let spare = LINE_LIMIT.saturating_sub(row("", &" ".repeat(30)).chars().count());
+                    let headline = clip(&measured(v), spare.saturating_sub(10));
+                    let room = LINE_LIMIT.saturating_sub(row(&headline, "").chars().count() + 3);
                     let clipped = clip(c.statement, STATEMENT_CELL.min(room.max(30)));
-                    let _ = writeln!(rows[which], "{}", row(&clipped));
+                    let _ = writeln!(rows[which], "{}", row(&headline, &clipped));
                 }
             }
             Err(e) => {
