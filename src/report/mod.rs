@@ -59,6 +59,8 @@ fn cell(text: &str) -> String {
 const LINE_LIMIT: usize = 400;
 /// Longest claim statement in a table cell.
 const STATEMENT_CELL: usize = 110;
+/// Longest headline in a stage's claim table (the claim's parts below give it whole).
+const HEADLINE_CELL: usize = 200;
 
 /// `text` cut at a word boundary to at most `max` characters, with an ellipsis when cut.
 fn clip(text: &str, max: usize) -> String {
@@ -319,7 +321,7 @@ fn stage_section(md: &mut String, r: &StageReport) {
             "| {} | {} | {} | {} |",
             c.id,
             cell(&clip(&thesis, STATEMENT_CELL)),
-            cell(&measured(v)),
+            cell(&clip(&measured(v), HEADLINE_CELL)),
             verdict_cell(v)
         );
     }
