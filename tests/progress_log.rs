@@ -4,20 +4,11 @@
 
 mod common;
 
-use std::process::Command;
-
-use common::scratch;
+use common::{grainflow_ok, scratch};
 
 /// stderr of the binary run in `dir` with stdout and stderr piped (not terminals).
 fn stderr_of(dir: &std::path::Path, args: &[&str]) -> String {
-    let out = Command::new(env!("CARGO_BIN_EXE_grainflow"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .expect("the binary runs");
-    let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
-    assert!(out.status.success(), "{args:?}: {stderr}");
-    stderr
+    String::from_utf8_lossy(&grainflow_ok(dir, args).stderr).into_owned()
 }
 
 /// `box_eos` at ci has 7 runs: the first progress line names all 7 as left, and the summary

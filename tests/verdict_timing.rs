@@ -4,24 +4,8 @@
 
 mod common;
 
-use std::path::Path;
-use std::process::Command;
-
-use common::scratch;
+use common::{grainflow_ok, scratch};
 use grainflow::pipeline::Timing;
-
-fn grainflow(dir: &Path, args: &[&str]) {
-    let out = Command::new(env!("CARGO_BIN_EXE_grainflow"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .expect("the binary runs");
-    assert!(
-        out.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-}
 
 /// Every `*.timing.ron` sidecar rewritten with CPU seconds 7 times larger and rates 7 times smaller (a machine
 /// 7 times slower): the report from the cache writes a byte-identical verdict file, while the
@@ -34,7 +18,7 @@ fn verdict_file_ignores_timing_sidecars() {
         let mut args = vec!["report", "stiff", "--out", out];
         args.extend(base);
         args.extend(extra);
-        grainflow(&dir, &args);
+        grainflow_ok(&dir, &args);
         std::fs::read(dir.join(out).join("verdicts/ci.ron")).unwrap()
     };
     let before = report("a", &[]);
