@@ -415,6 +415,10 @@ const TICK_FONT: u32 = 14;
 /// Axis label text size, pixels, and the smallest it shrinks to when too long for its axis.
 const DESC_FONT: u32 = 16;
 const DESC_FONT_MIN: u32 = 11;
+/// The colour bar's name: its font and its top inside the bar strip's top margin (the strip's
+/// chart starts 44 px down, and its top tick label reaches about 8 px above that).
+const BAR_LABEL_FONT: u32 = 14;
+const BAR_LABEL_TOP: i32 = 12;
 /// Grid line colours at minor and labelled ticks.
 const LIGHT_GRID: RGBColor = RGBColor(235, 235, 235);
 const BOLD_GRID: RGBColor = RGBColor(200, 200, 200);
@@ -1149,11 +1153,31 @@ fn draw_panel<DB: DrawingBackend>(
             (strip.width() as u32, strip.height() as u32),
         );
         draw_colour_bar(&bar_area, s)?;
+        // The scale's name, upright above the strip inside its top margin: drawn as the
+        // chart's rotated axis description it landed beside the next panel's y label.
+        let room = strip.width() - 2 * TEXT_GAP;
+        let size = fitted(&s.label, room, BAR_LABEL_FONT, DESC_FONT_MIN, &measure)?;
+        let (tw, th) = measure(&s.label, size)?;
+        let at = (strip.x0 + TEXT_GAP, strip.y0 + BAR_LABEL_TOP);
+        let style = (FONT, size)
+            .into_font()
+            .color(&BLACK)
+            .pos(Pos::new(HPos::Left, VPos::Top));
+        area.draw_text(&s.label, &style, at).map_err(|e| err(&e))?;
+        rec.texts.push(TextBox {
+            role: "colour bar label",
+            text: s.label.clone(),
+            rect: abs(Rect::at(at, (tw, th))),
+        });
+        let ticks = Rect::at(
+            (strip.x0, at.1 + th + 1),
+            (strip.width(), strip.height() - (at.1 + th + 1 - strip.y0)),
+        );
         rec.colour_bar = Some(abs(strip));
         rec.texts.push(TextBox {
             role: "colour bar",
-            text: s.label.clone(),
-            rect: abs(strip),
+            text: String::new(),
+            rect: abs(ticks),
         });
     }
     Ok(())
@@ -1459,7 +1483,6 @@ fn draw_colour_bar<DB: DrawingBackend>(
         .disable_x_mesh()
         .disable_y_mesh()
         .disable_x_axis()
-        .y_desc(&c.label)
         .y_label_formatter(&fmt)
         .label_style((FONT, 12))
         .axis_desc_style((FONT, 14))
@@ -1558,7 +1581,8 @@ mod tests {
     }
 
     /// The sample figure's boxes: no overlaps, plots at least half their panels, and the
-    /// heatmap panel's legend-free layout has a colour bar beside the plot.
+    /// heatmap panel's legend-free layout has a colour bar beside the plot, its name drawn
+    /// inside the bar's own strip (so it cannot reach the next panel's y label).
     #[test]
     fn sample_layout_is_clean() {
         let fig = sample();
@@ -1568,6 +1592,20 @@ mod tests {
         assert!(d.is_empty(), "{d:#?}");
         let bar = boxes[2].colour_bar.expect("heatmap panel has a colour bar");
         assert!(bar.x0 >= boxes[2].plot.unwrap().x1);
+        let name = boxes[2]
+            .texts
+            .iter()
+            .find(|t| t.role == "colour bar label")
+            .expect("the colour bar's name is a recorded text");
+        assert!(!name.text.is_empty());
+        assert!(
+            name.rect.x0 >= bar.x0
+                && name.rect.x1 <= bar.x1
+                && name.rect.y0 >= bar.y0
+                && name.rect.y1 <= bar.y1,
+            "name {:?} outside the strip {bar:?}",
+            name.rect
+        );
     }
 
     /// A legend on a heatmap (which fills the plot, so no corner is free) goes below the

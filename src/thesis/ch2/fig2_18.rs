@@ -13,7 +13,7 @@ use super::channel::{
 use super::{ChRun, Channel, K_SIGMA};
 use crate::analysis::curve::{matches, out_of_range};
 use crate::analysis::temperature::{shape_assumption, tij_santos_assumption, Quantity, Shaped};
-use crate::analysis::{key, Claim, ClaimSpec, Keyed, Outcome, RunSet, Test};
+use crate::analysis::{key, Claim, ClaimSpec, Keyed, Needs, Outcome, RunSet, Test};
 use crate::pipeline::StageOutput;
 use crate::plot::curves::curve_series;
 use crate::plot::{Figure, Panel, Series};
@@ -22,7 +22,9 @@ use crate::theory::tij_santos::{excess_temperature_over_fr0_sq, ratio_on_maxwell
 /// Relative band about the theory within which a point "agrees": covers the uncertainty of
 /// the lambda_0 definition (flight length versus Tij & Santos's v_0/nu_0).
 const THEORY_BAND: f64 = 0.3;
-/// Kn_0 near e_n = 1 "~ 0.05": within +-0.025.
+/// Why the Kn_0 value part is reported, not judged (as Table 2.1's Kn in `tab2_1`).
+const NO_LAMBDA: &str = "the thesis does not define lambda";
+/// Kn_0 near e_n = 1 "~ 0.05": within +-0.025 (shown beside the value, not judged).
 const KN0_ELASTIC: (f64, f64) = (0.05, 0.025);
 /// The Kn_0 maximum "near e_n = 0.7": within this factor in e_n.
 const KN0_MAX_FACTOR: f64 = 1.3;
@@ -82,7 +84,19 @@ impl Channel for Fig2_18 {
             Some(x) if first.is(THESIS_CHANNEL) => {
                 let (v, tol) = KN0_ELASTIC;
                 let what = format!("Kn_0 at e_n = {}", x.s.e_n);
-                matches(&what, x.sh.kn0, v, tol, K_SIGMA).gated(&unsteady([x.s]))
+                let enskog = matches(&what, x.sh.kn0, v, tol, K_SIGMA).gated(&unsteady([x.s]));
+                Test::new(
+                    Outcome::Inconclusive,
+                    format!(
+                        "reported, not judged: the thesis does not define lambda (revised \
+                         2026-12-23 after review; from thesis lines 382 and 615, as Table 2.1's \
+                         Kn); matched to {v} +- {tol} on the Enskog lambda it would read {}",
+                        enskog.outcome
+                    ),
+                )
+                .deciding(&what, x.sh.kn0)
+                .threshold(NO_LAMBDA)
+                .needs(Needs::Other(NO_LAMBDA.to_string()))
             }
             Some(x) => out_of_range(
                 &format!("Kn_0 at e_n = {} (W/d = {})", x.s.e_n, first.width),

@@ -15,6 +15,7 @@ use super::wall_temperature::{judged_at_both, low, sweep_runs, Sweep};
 use super::{Couette, Ident, K_SIGMA};
 use crate::analysis::centre_of_mass::{halves_drift, polar};
 use crate::analysis::curve::{matches, out_of_range, sign};
+use crate::analysis::readings::judged_under;
 use crate::analysis::relaxation::BLOCKS;
 use crate::analysis::{fmt_sig, Claim, ClaimSpec, Estimate, Keyed, RunSet, Test};
 use crate::pipeline::{Run, StageOutput};
@@ -99,6 +100,28 @@ fn steady(what: &str, d: Option<Estimate>, why: &str) -> Test {
     }
 }
 
+/// "r_cm drifts" (thesis line 1150: "a continual movement of the cluster towards the outer
+/// wall") under its two readings (rule 12): (A) any resolved outward change of the mean r_cm;
+/// (B) an outward change beyond [`STILL`] d, the scale that "fluctuates about a mean" allows,
+/// so that the two statements cannot both hold of one series. The thesis gives no size.
+fn drifts(what: &str, d: Estimate) -> Test {
+    judged_under(vec![
+        (
+            "A, any resolved outward movement".into(),
+            sign(what, d, true, K_SIGMA),
+        ),
+        (
+            format!("B, outward beyond the {STILL} d a steady state allows"),
+            sign(
+                &format!("{what} minus {STILL}"),
+                d.minus(Estimate::new(STILL, 0.0)),
+                true,
+                K_SIGMA,
+            ),
+        ),
+    ])
+}
+
 /// C4.9's four parts at wall temperature `t_wall`. "Drifts" and "fluctuates about a mean"
 /// are judged on the same window (after the first [`SKIP`] of the series) with matched
 /// criteria: the halves' difference beyond [`STILL`] d against within it.
@@ -108,12 +131,7 @@ fn parts_at(c: &TcCommon, r: &Keyed<'_, Run>, t_wall: f64) -> Result<[Test; 4]> 
     let a = series(c, r, &at(DISSIPATIVE, false))?;
     let from = SKIP * a.last().map_or(0.0, |p| p.0);
     let drift = match halves_drift(&a, from) {
-        Some(d) => sign(
-            &format!("{what} minus {STILL}"),
-            d.minus(Estimate::new(STILL, 0.0)),
-            true,
-            K_SIGMA,
-        ),
+        Some(d) => drifts(what, d),
         None => out_of_range(what, Estimate::new(f64::NAN, f64::NAN), "too few points"),
     };
     let b = series(c, r, &at(DISSIPATIVE, true))?;
@@ -230,7 +248,7 @@ impl Couette for CmFigure {
         ));
         if self.ident.owns {
             out = out.verdict(claim(c, r)?.verdict()).assume(Sweep::measure(c, r)?.statement(c)).assume(format!(
-                "C4.9's numbers: the mean r_cm over the second half of a stretch of the series minus over its first half ({BLOCKS} blocks per half for the errors). Drift = that difference above {STILL} d beyond {K_SIGMA} sigma, fluctuating about a mean = within {STILL} d of zero, both over the series after its first {SKIP} (revised 2026-12-23 after review; from thesis lines 1150 and 1158: drift was 'above zero over the whole series', a criterion and window unmatched to 'fluctuates'); quasi-steady (after t = {QUASI_T}) = within {STILL} d of zero after t = {QUASI_T}. Judged at T_w = {} and at T_w = {} (the T_w sweep, fig4_01).", c.t_wall, c.t_wall_low
+                "C4.9's numbers: the mean r_cm over the second half of a stretch of the series minus over its first half ({BLOCKS} blocks per half for the errors). Drift (thesis line 1150: 'a continual movement of the cluster towards the outer wall', no size given) is judged under two readings (rule 12): A, that difference above zero beyond {K_SIGMA} sigma; B, above {STILL} d beyond {K_SIGMA} sigma, the scale 'fluctuates about a mean' allows; where they disagree the part is inconclusive (revised 2026-12-23 after review, twice: first from 'above zero over the whole series' to reading B alone, then to both readings, since the {STILL} d scale is ours, not the thesis's). Fluctuating about a mean = within {STILL} d of zero. Both over the series after its first {SKIP}; quasi-steady (after t = {QUASI_T}) = within {STILL} d of zero after t = {QUASI_T}. Judged at T_w = {} and at T_w = {} (the T_w sweep, fig4_01).", c.t_wall, c.t_wall_low
             ));
         }
         Ok(out)

@@ -17,7 +17,7 @@ use super::clusters::{
 use super::runs::{unsteady, Case, TcCommon, DISSIPATIVE, ELASTIC, MILD, WIDE};
 use super::{Couette, Ident, K_SIGMA};
 use crate::analysis::clusters::{over_frames, CONTACT, MIN_CLUSTER};
-use crate::analysis::curve::sign;
+use crate::analysis::curve::beyond;
 use crate::analysis::{fmt_sig, Claim, ClaimSpec, Estimate, Keyed, RunSet, Test};
 use crate::pipeline::{Run, StageOutput};
 use crate::plot::curves::annulus_snapshot;
@@ -225,28 +225,14 @@ impl Snapshots {
     }
 }
 
+/// "`what` above `thr`", with the threshold in the headline (not only in the criterion).
 fn above(what: &str, e: Estimate, thr: f64) -> Test {
-    let mut t = sign(
-        &format!("{what} - {}", fmt_sig(thr, 3)),
-        e.minus(Estimate::new(thr, 0.0)),
-        true,
-        K_SIGMA,
-    );
-    t.quantity = what.to_string();
-    t.value = Some(e);
-    t
+    beyond(what, e, thr, true, K_SIGMA)
 }
 
+/// "`what` below `thr`", as [`above`].
 fn below(what: &str, e: Estimate, thr: f64) -> Test {
-    let mut t = sign(
-        &format!("{what} - {}", fmt_sig(thr, 3)),
-        e.minus(Estimate::new(thr, 0.0)),
-        false,
-        K_SIGMA,
-    );
-    t.quantity = what.to_string();
-    t.value = Some(e);
-    t
+    beyond(what, e, thr, false, K_SIGMA)
 }
 
 impl Couette for Snapshots {
