@@ -51,6 +51,7 @@ mod tests {
             n: 0,
             block: 1,
             block_min: Vec::new(),
+            batches: Vec::new(),
         };
         for &v in values {
             let k = ((v.log10() + 16.0) * 10.0).floor() as usize;

@@ -3,6 +3,7 @@
 //! scenes) and the thesis stages, and knows nothing of the pipeline or of plots.
 
 pub mod axis;
+pub mod blocking;
 pub mod centre_of_mass;
 pub mod channel;
 pub mod claim;
@@ -20,6 +21,7 @@ pub mod radial;
 pub mod readings;
 pub mod relaxation;
 pub mod spectrum;
+pub mod steadiness;
 pub mod temperature;
 pub mod trend;
 pub mod verdict;

@@ -569,6 +569,7 @@ mod tests {
                 cpp: 1.0,
                 time: 1.0,
                 plateau_reached: true,
+                plateau: None,
             },
             temperature: 1.0,
             temperature_final: 1.0,

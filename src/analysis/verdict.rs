@@ -65,12 +65,46 @@ pub struct Estimate {
     pub value: f64,
     /// Standard error (one sigma).
     pub stderr: f64,
+    /// Degrees of freedom of the error (blocks - 1 at the blocking level the error carries,
+    /// [`super::blocking::BatchBlocking::dof`]), for t quantiles
+    /// ([`super::multiplicity::k_t`]); `None`: a normal quantile. Left out of the text when
+    /// `None`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub dof: Option<f64>,
 }
 
 impl Estimate {
-    /// A value with its standard error.
+    /// A value with its standard error (normal quantiles: no degrees of freedom).
     pub fn new(value: f64, stderr: f64) -> Self {
-        Estimate { value, stderr }
+        Estimate {
+            value,
+            stderr,
+            dof: None,
+        }
+    }
+
+    /// The same estimate with its error's degrees of freedom.
+    pub fn with_dof(self, dof: f64) -> Self {
+        Estimate {
+            dof: Some(dof),
+            ..self
+        }
+    }
+
+    /// [`Estimate::from_samples`] of batch values, carrying batches - 1 degrees of freedom.
+    pub fn from_batches(batches: &[f64]) -> Self {
+        Estimate::from_samples(batches).with_dof(batches.len().saturating_sub(1) as f64)
+    }
+
+    /// Welch-Satterthwaite degrees of freedom of a combination whose variance is the sum of
+    /// `va` (from an error of `da` dof) and `vb` (of `db`); `None` (normal) counts as infinite,
+    /// and two normal errors give `None`.
+    fn combined_dof(va: f64, da: Option<f64>, vb: f64, db: Option<f64>) -> Option<f64> {
+        if da.is_none() && db.is_none() {
+            return None;
+        }
+        let term = |v: f64, d: Option<f64>| d.map_or(0.0, |d| v * v / d);
+        Some((va + vb).powi(2) / (term(va, da) + term(vb, db)))
     }
 
     /// Mean and standard error of the mean of independent samples (e.g. batch means). A
@@ -86,20 +120,37 @@ impl Estimate {
     }
 
     /// `self - other`, errors added in quadrature (independent estimates).
+    /// Degrees of freedom follow Welch-Satterthwaite ([`super::multiplicity::welch_dof`]).
     pub fn minus(self, other: Estimate) -> Estimate {
-        Estimate::new(self.value - other.value, self.stderr.hypot(other.stderr))
+        Estimate {
+            dof: Self::combined_dof(
+                self.stderr.powi(2),
+                self.dof,
+                other.stderr.powi(2),
+                other.dof,
+            ),
+            ..Estimate::new(self.value - other.value, self.stderr.hypot(other.stderr))
+        }
     }
 
-    /// `self / other` with first-order error propagation (independent estimates).
+    /// `self / other` with first-order error propagation (independent estimates), degrees of
+    /// freedom by Welch-Satterthwaite on the relative variances.
     pub fn ratio(self, other: Estimate) -> Estimate {
         let r = self.value / other.value;
-        let rel = (self.stderr / self.value).hypot(other.stderr / other.value);
-        Estimate::new(r, (r * rel).abs())
+        let (ra, rb) = (self.stderr / self.value, other.stderr / other.value);
+        let rel = ra.hypot(rb);
+        Estimate {
+            dof: Self::combined_dof(ra * ra, self.dof, rb * rb, other.dof),
+            ..Estimate::new(r, (r * rel).abs())
+        }
     }
 
-    /// Scale value and error by a constant.
+    /// Scale value and error by a constant (the degrees of freedom stay).
     pub fn scale(self, factor: f64) -> Estimate {
-        Estimate::new(self.value * factor, (self.stderr * factor).abs())
+        Estimate {
+            dof: self.dof,
+            ..Estimate::new(self.value * factor, (self.stderr * factor).abs())
+        }
     }
 
     /// Verdict on "this quantity is positive" (`expect_positive = true`) or negative: the
@@ -439,6 +490,28 @@ impl Verdict {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn degrees_of_freedom_follow_the_batches_and_welch() {
+        // 20 batch values carry 19 dof; plain estimates carry none (normal quantiles). The
+        // difference of two equal errors at 19 and 9 dof has Welch's (2 v)^2 / (v^2/19 +
+        // v^2/9) = 24.4 dof; against a normal error of the same size, 4 / (1/19) = 76; two
+        // normal errors stay normal. Scaling keeps the dof. Exact arithmetic, 1e-9.
+        let values: Vec<f64> = (0..20).map(|i| i as f64).collect();
+        let a = Estimate::from_batches(&values);
+        assert_eq!(a.dof, Some(19.0));
+        assert_eq!(Estimate::from_samples(&values).dof, None);
+        let b = Estimate::new(1.0, a.stderr).with_dof(9.0);
+        let welch = 4.0 / (1.0 / 19.0 + 1.0 / 9.0);
+        assert!((a.minus(b).dof.unwrap() - welch).abs() < 1e-9);
+        let normal = Estimate::new(1.0, a.stderr);
+        assert!((a.minus(normal).dof.unwrap() - 76.0).abs() < 1e-9);
+        assert_eq!(normal.minus(normal).dof, None);
+        assert_eq!(a.scale(-2.0).dof, Some(19.0));
+        // A dof of None leaves the text of an estimate as it was.
+        let text = ron::to_string(&normal).unwrap();
+        assert!(!text.contains("dof"), "{text}");
+    }
 
     #[test]
     fn sign_test_needs_k_sigma() {

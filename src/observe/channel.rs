@@ -3,7 +3,7 @@
 //! power spectrum (2.27)-(2.28). Stages turn the sums into profiles with their errors.
 
 use super::probe::Probe;
-use super::result::{ChannelBatch, ChannelSums, RunResult, SpectrumSums};
+use super::result::{ChannelBatch, ChannelSums, RunResult, SpectrumBatch, SpectrumSums};
 use super::spectrum::{coarse_density, SpectrumPlanner};
 use crate::engine::{Observer, Vect};
 
@@ -59,6 +59,13 @@ impl ChannelProbe {
                         ny,
                         snapshots: 0,
                         power: vec![0.0; nx * ny],
+                        batches: vec![
+                            SpectrumBatch {
+                                snapshots: 0,
+                                power: vec![0.0; nx * ny],
+                            };
+                            batches
+                        ],
                     },
                 )
             }),
@@ -150,6 +157,13 @@ impl Probe<2> for ChannelProbe {
                 .zip(out.iter())
                 .for_each(|(s, p)| *s += p);
             sums.snapshots += 1;
+            let batch = &mut sums.batches[b];
+            batch
+                .power
+                .iter_mut()
+                .zip(out.iter())
+                .for_each(|(s, p)| *s += p);
+            batch.snapshots += 1;
         }
     }
 

@@ -112,6 +112,45 @@ pub struct Transient {
     /// off), and the sampling window was not cut short by a collision rate that grew beyond
     /// the driver's `WINDOW_OVERRUN`.
     pub plateau_reached: bool,
+    /// The last E(t) plateau test of the transient, `None` when detection is off (and in
+    /// results from before the test was recorded).
+    #[serde(default)]
+    pub plateau: Option<PlateauCheck>,
+}
+
+/// How the E(t) plateau test of the transient's last half came out (the driver's `plateau`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum PlateauBy {
+    /// The linear trend across the last half is within 3 standard errors of zero.
+    Trend,
+    /// The trend is resolved, but its 2-sigma interval lies within +-1 % of E (the
+    /// equivalence margin): a slow relaxation a large system's small errors resolve.
+    Margin,
+    /// Neither: the transient ended at its longest without a plateau.
+    NotReached,
+}
+
+/// The E(t) plateau test of the transient's last half: its verdict, and the trend it judged.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PlateauCheck {
+    pub by: PlateauBy,
+    /// Change of E per particle across the last half (the fitted line's), and its standard
+    /// error from block means.
+    pub change: f64,
+    pub stderr: f64,
+    /// Mean E per particle over the last half.
+    pub mean: f64,
+    /// Snapshots in the last half, snapshots per block, and blocks.
+    pub snapshots: usize,
+    pub block: usize,
+    pub blocks: usize,
+}
+
+impl Transient {
+    /// Whether the transient passed its plateau test only by the equivalence margin.
+    pub fn by_margin_only(&self) -> bool {
+        self.plateau.is_some_and(|p| p.by == PlateauBy::Margin)
+    }
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -169,6 +208,31 @@ pub struct SpectrumSums {
     pub snapshots: u64,
     /// Row-major `[kx][ky]` sum over snapshots of |rho_k|^2 (mean density removed).
     pub power: Vec<f64>,
+    /// The same sums per batch of the sampling window, so that halves of the window can be
+    /// compared (empty in results from before batching).
+    #[serde(default)]
+    pub batches: Vec<SpectrumBatch>,
+}
+
+/// One batch's share of a [`SpectrumSums`]: its snapshots and summed power, same layout.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct SpectrumBatch {
+    pub snapshots: u64,
+    pub power: Vec<f64>,
+}
+
+impl SpectrumSums {
+    /// Mean power per snapshot (layout of `power`) over the batches in `range`; `None` when
+    /// they hold no snapshot (or the result has no batches).
+    pub fn mean_over(&self, range: std::ops::Range<usize>) -> Option<Vec<f64>> {
+        let batches = self.batches.get(range)?;
+        let snapshots: u64 = batches.iter().map(|b| b.snapshots).sum();
+        (snapshots > 0).then(|| {
+            (0..self.power.len())
+                .map(|i| batches.iter().map(|b| b.power[i]).sum::<f64>() / snapshots as f64)
+                .collect()
+        })
+    }
 }
 
 /// Radial (and optionally axial) bin sums for annulus and cylinder scenes.
@@ -218,6 +282,32 @@ pub struct IntervalHistogram {
     /// sampling window, in order (the collision-time series of Fig. 3.10, decimated).
     #[serde(default)]
     pub block_min: Vec<f64>,
+    /// The histogram per batch of the sampling window, so that halves of the window can be
+    /// compared (empty in results from before batching).
+    #[serde(default)]
+    pub batches: Vec<IntervalBatch>,
+}
+
+/// One batch's share of an [`IntervalHistogram`]: counts on the same bins, and the sums.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct IntervalBatch {
+    pub counts: Vec<u64>,
+    pub sum: f64,
+    pub sum_sq: f64,
+    pub n: u64,
+}
+
+impl IntervalHistogram {
+    /// The counts summed over the batches in `range` (bins of `counts`); `None` past the
+    /// batches the result holds.
+    pub fn counts_over(&self, range: std::ops::Range<usize>) -> Option<Vec<u64>> {
+        let batches = self.batches.get(range)?;
+        Some(
+            (0..self.counts.len())
+                .map(|i| batches.iter().map(|b| b.counts[i]).sum())
+                .collect(),
+        )
+    }
 }
 
 /// Particle positions at K equally spaced sampling snapshots: frame k is the last snapshot of
@@ -243,5 +333,36 @@ impl Frames {
             .chunks_exact(self.dim)
             .map(|c| (c[0] as f64, c[1] as f64))
             .collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn spectrum_mean_over_batches_weights_by_snapshots() {
+        // Batch 0: 1 snapshot of power 2; batch 1: 3 snapshots summing to 12. Over both the
+        // mean per snapshot is 14 / 4 = 3.5; over the second alone 4; past the batches, none.
+        let sums = SpectrumSums {
+            nx: 1,
+            ny: 1,
+            snapshots: 4,
+            power: vec![14.0],
+            batches: vec![
+                SpectrumBatch {
+                    snapshots: 1,
+                    power: vec![2.0],
+                },
+                SpectrumBatch {
+                    snapshots: 3,
+                    power: vec![12.0],
+                },
+            ],
+        };
+        assert_eq!(sums.mean_over(0..2), Some(vec![3.5]));
+        assert_eq!(sums.mean_over(1..2), Some(vec![4.0]));
+        assert_eq!(sums.mean_over(1..3), None);
+        assert_eq!(sums.mean_over(1..1), None);
     }
 }

@@ -191,6 +191,142 @@ pub fn tau_int(series: &[f64], dt: f64) -> Option<f64> {
     Some(dt * n * plateau.stderr.powi(2) / (2.0 * var))
 }
 
+/// Sokal's window constant: the autocorrelation sum stops at the first lag W with
+/// W >= c tau(W) (A. D. Sokal, "Monte Carlo methods in statistical mechanics", Cargese
+/// lectures 1996, sec. 3; c = 4-6 for exponentially decaying correlations, the larger c the
+/// smaller the bias from the cut-off tail, e^-c, and the larger the noise).
+const SOKAL_WINDOW: f64 = 6.0;
+
+/// Statistical inefficiency g = 1 + 2 sum_{k>=1} rho_k of a series: the number of
+/// consecutive samples worth one independent sample (g = 2 tau_int / dt in the convention of
+/// [`tau_int`]; J. D. Chodera, J. Chem. Theory Comput. 12, 1799 (2016), eq. (6)). The sum is
+/// cut by Sokal's automatic window ([`SOKAL_WINDOW`]); it runs to lag n/2 at most, and g is at
+/// least 1 (1 for a constant series, which has no correlation to measure). NaN for fewer than
+/// 4 samples.
+pub fn statistical_inefficiency(series: &[f64]) -> f64 {
+    let n = series.len();
+    if n < 4 {
+        return f64::NAN;
+    }
+    let mean = series.iter().sum::<f64>() / n as f64;
+    let dev: Vec<f64> = series.iter().map(|x| x - mean).collect();
+    let c0 = dev.iter().map(|d| d * d).sum::<f64>() / n as f64;
+    if c0 == 0.0 {
+        return 1.0;
+    }
+    let mut g = 1.0;
+    for lag in 1..=n / 2 {
+        let c = dev[..n - lag]
+            .iter()
+            .zip(&dev[lag..])
+            .map(|(a, b)| a * b)
+            .sum::<f64>()
+            / n as f64;
+        g += 2.0 * c / c0;
+        // tau(W) = g(W) / 2 in the convention tau = 1/2 + sum rho_k.
+        if lag as f64 >= SOKAL_WINDOW * 0.5 * g {
+            break;
+        }
+    }
+    g.max(1.0)
+}
+
+/// The linear trend of a correlated series over its whole span, with a standard error from
+/// block means: [`blocked_trend`].
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct BlockedTrend {
+    /// Change of the fitted line from the first sample to the last.
+    pub change: f64,
+    /// Its standard error.
+    pub stderr: f64,
+    /// Mean of the series.
+    pub mean: f64,
+    /// Statistical inefficiency of the series about its fitted line
+    /// ([`statistical_inefficiency`]).
+    pub inefficiency: f64,
+    /// Samples per block, and blocks fitted.
+    pub block: usize,
+    pub blocks: usize,
+}
+
+/// Least-squares line through (x_i, y_i): slope, intercept and the slope's standard error
+/// from the residual variance RSS/(n - 2) (NaN for fewer than 3 points).
+fn line_fit(x: &[f64], y: &[f64]) -> (f64, f64, f64) {
+    let n = x.len() as f64;
+    let (mx, my) = (x.iter().sum::<f64>() / n, y.iter().sum::<f64>() / n);
+    let sxx: f64 = x.iter().map(|a| (a - mx).powi(2)).sum();
+    let sxy: f64 = x.iter().zip(y).map(|(a, b)| (a - mx) * (b - my)).sum();
+    let slope = sxy / sxx;
+    let intercept = my - slope * mx;
+    let rss: f64 = x
+        .iter()
+        .zip(y)
+        .map(|(a, b)| (b - intercept - slope * a).powi(2))
+        .sum();
+    let se = if x.len() > 2 {
+        (rss / (n - 2.0) / sxx).sqrt()
+    } else {
+        f64::NAN
+    };
+    (slope, intercept, se)
+}
+
+/// Blocks of this many statistical inefficiencies: neighbouring block means of an AR(1)
+/// series with long correlations are then correlated by r = (1 - e^-x)^2 / (2x - 2(1 - e^-x))
+/// at x = 2 b / g, 0.16 here (0.33 at one inefficiency), so the standard error from the
+/// block means is low by sqrt((1 + r)/(1 - r)) ~ 1.17 at most (1.41 at one inefficiency).
+pub const BLOCK_INEFFICIENCIES: f64 = 2.0;
+
+/// The linear trend of a correlated series (equally spaced samples) across its whole span, with
+/// its standard error from block means (batch means, as in Flyvbjerg & Petersen, J. Chem.
+/// Phys. 91, 461 (1989), with the block length set from the measured correlation time instead
+/// of scanned). The statistical inefficiency g is measured on the residuals about the series'
+/// own least-squares line, so a drift does not pass for correlation (which would lengthen the
+/// blocks and blunt the test); blocks hold [`BLOCK_INEFFICIENCIES`] x g samples, shortened where
+/// needed so that at least `min_blocks` fit (the oldest samples left over are dropped). A line
+/// fitted to the block means gives the slope and its error (residual variance, blocks - 2
+/// degrees of freedom); the change is the slope times the span, n - 1 sample spacings. `None`
+/// for fewer than `max(min_blocks, 4)` samples.
+pub fn blocked_trend(series: &[f64], min_blocks: usize) -> Option<BlockedTrend> {
+    let n = series.len();
+    let min_blocks = min_blocks.max(3);
+    if n < min_blocks.max(4) {
+        return None;
+    }
+    let x: Vec<f64> = (0..n).map(|i| i as f64).collect();
+    let (slope, intercept, _) = line_fit(&x, series);
+    let residuals: Vec<f64> = series
+        .iter()
+        .enumerate()
+        .map(|(i, y)| y - intercept - slope * i as f64)
+        .collect();
+    let g = statistical_inefficiency(&residuals);
+    if !g.is_finite() {
+        return None;
+    }
+    let block = ((BLOCK_INEFFICIENCIES * g).ceil() as usize).clamp(1, n / min_blocks);
+    let blocks = n / block;
+    let skip = n - blocks * block;
+    let (bx, by): (Vec<f64>, Vec<f64>) = series[skip..]
+        .chunks_exact(block)
+        .enumerate()
+        .map(|(j, c)| {
+            let centre = skip as f64 + (j * block) as f64 + 0.5 * (block - 1) as f64;
+            (centre, c.iter().sum::<f64>() / block as f64)
+        })
+        .unzip();
+    let (block_slope, _, se) = line_fit(&bx, &by);
+    let span = (n - 1) as f64;
+    Some(BlockedTrend {
+        change: block_slope * span,
+        stderr: se * span,
+        mean: series.iter().sum::<f64>() / n as f64,
+        inefficiency: g,
+        block,
+        blocks,
+    })
+}
+
 /// A fitted polynomial `sum_k coeffs[k] x^powers[k]` with the covariance of its coefficients.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Poly {
@@ -606,14 +742,14 @@ pub fn chi_square_normal(
     })
 }
 
+/// Seeded synthetic series for the tests of this module and of the driver's plateau test.
 #[cfg(test)]
-mod tests {
-    use super::*;
+pub(crate) mod synthetic {
     use rand::{Rng, SeedableRng};
     use rand_chacha::ChaCha8Rng;
 
     /// Standard normal deviates by Box-Muller, seeded so every test is deterministic.
-    fn gaussians(seed: u64, n: usize) -> Vec<f64> {
+    pub fn gaussians(seed: u64, n: usize) -> Vec<f64> {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         (0..n)
             .map(|_| {
@@ -625,7 +761,7 @@ mod tests {
     }
 
     /// AR(1) process x_t = phi x_{t-1} + sqrt(1 - phi^2) eta_t with unit stationary variance.
-    fn ar1(seed: u64, n: usize, phi: f64) -> Vec<f64> {
+    pub fn ar1(seed: u64, n: usize, phi: f64) -> Vec<f64> {
         let noise = gaussians(seed, n);
         let mut x = noise[0];
         noise
@@ -636,6 +772,14 @@ mod tests {
             })
             .collect()
     }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::synthetic::{ar1, gaussians};
+    use super::*;
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
 
     #[test]
     fn batch_means_matches_hand_computation() {
@@ -726,6 +870,44 @@ mod tests {
         assert!(blocking_plateau(&blocking(&ramp)).is_none());
         assert!(tau_int(&ramp, 1.0).is_none());
         assert!(blocked_mean(&ramp).is_none());
+    }
+
+    #[test]
+    fn statistical_inefficiency_of_ar1_and_white_noise() {
+        // AR(1) with rho_k = phi^k has g = (1 + phi)/(1 - phi): 9 at phi = 0.8. Sokal's window
+        // at c = 6 cuts the tail at lag ~27, where phi^27 ~ 2e-3, so the bias is negligible
+        // against the estimate's scatter, ~ g sqrt(2 (2W + 1)/n) = 7 % at n = 2^14; allow 20 %.
+        // White noise has g = 1 (the window closes at lag 3; allow 20 % for the noise of the
+        // first lags' sum).
+        let g = statistical_inefficiency(&ar1(3, 1 << 14, 0.8));
+        assert!((g / 9.0 - 1.0).abs() < 0.2, "g = {g}");
+        let w = statistical_inefficiency(&gaussians(4, 1 << 14));
+        assert!((w - 1.0).abs() < 0.2, "g = {w}");
+        assert_eq!(statistical_inefficiency(&[2.0; 10]), 1.0);
+        assert!(statistical_inefficiency(&[1.0, 2.0]).is_nan());
+    }
+
+    #[test]
+    fn blocked_trend_recovers_a_planted_line() {
+        // A line of change 0.5 across the span plus AR(1) noise (phi = 0.8, unit variance) over
+        // 4000 samples: the error of the change is about sqrt(12 g / n) = 0.16; the estimate
+        // must fall within 4 of its own standard errors of 0.5, and that error within a factor
+        // 2 of 0.16 (the block means' correlation and the fit's few degrees of freedom).
+        let n = 4000;
+        let y: Vec<f64> = ar1(5, n, 0.8)
+            .iter()
+            .enumerate()
+            .map(|(i, x)| 10.0 + 0.5 * i as f64 / (n - 1) as f64 + x)
+            .collect();
+        let t = blocked_trend(&y, 8).expect("long series");
+        assert!((t.change - 0.5).abs() < 4.0 * t.stderr, "{t:?}");
+        assert!((0.08..0.32).contains(&t.stderr), "{t:?}");
+        assert_eq!(t.block, (2.0 * t.inefficiency).ceil() as usize);
+        assert!(blocked_trend(&y[..3], 8).is_none());
+        // An exact line has no noise: its change is resolved with zero error.
+        let ramp: Vec<f64> = (0..64).map(|i| i as f64).collect();
+        let r = blocked_trend(&ramp, 8).unwrap();
+        assert!((r.change - 63.0).abs() < 1e-9 && r.stderr < 1e-9, "{r:?}");
     }
 
     #[test]

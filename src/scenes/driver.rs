@@ -9,6 +9,8 @@
 //! the newest readable one. Checkpoints change nothing in the trajectory: a run resumed from
 //! any of them ends with the same result, bit for bit, as one never interrupted.
 
+use std::ops::ControlFlow;
+
 use serde::{Deserialize, Serialize};
 
 use super::checkpoint::{self, Checkpoints};
@@ -22,28 +24,51 @@ use crate::engine::walls::Walls;
 use crate::engine::{Sim, Vect};
 use crate::observe::probe::Probe;
 use crate::observe::result::{
-    CentreOfMass, CollapseRecord, Counters, Frames, RunResult, Series, Transient,
+    CentreOfMass, CollapseRecord, Counters, Frames, PlateauBy, PlateauCheck, RunResult, Series,
+    Transient,
 };
+use crate::observe::stats::blocked_trend;
 use crate::observe::{energy_per_particle, temperature};
 
-/// Whether the E(t) series has reached a plateau: the means of the two halves of its last
-/// half agree within 3 standard errors or 1 %.
-fn plateau(energy: &[f64]) -> bool {
+/// Fewest blocks the plateau test fits its line to: 6 degrees of freedom for the slope's
+/// error, whose own relative error is then 1/sqrt(2 x 6) = 29 % (the block length is set by the
+/// correlation time first; only a last half shorter than 8 of those blocks gets shorter ones).
+const PLATEAU_MIN_BLOCKS: usize = 8;
+
+/// Half-width of the equivalence margin, relative to E: a trend whose 2-sigma interval lies
+/// inside +-1 % of E passes even when resolved (issue 29; the 1 % of the earlier test).
+const PLATEAU_MARGIN: f64 = 0.01;
+
+/// The E(t) plateau test on the last half of the transient's energy series (2.15): the linear
+/// trend across the whole half, with a standard error from block means of a length set by E's
+/// measured statistical inefficiency ([`blocked_trend`]: Sokal's windowed integrated
+/// autocorrelation time, blocks of two inefficiencies). A plateau by trend when the change
+/// across the half is within 3 standard errors of zero; by margin when it is not, but its
+/// 2-sigma interval lies within +-[`PLATEAU_MARGIN`] of E (at large N the errors resolve any
+/// slow relaxation). `None` for a series of fewer than 16 snapshots (no test).
+fn plateau(energy: &[f64]) -> Option<PlateauCheck> {
     let m = energy.len();
     if m < 16 {
-        return false;
+        return None;
     }
-    let tail = &energy[m / 2..];
-    let (a, b) = tail.split_at(tail.len() / 2);
-    let stats = |x: &[f64]| {
-        let mean = x.iter().sum::<f64>() / x.len() as f64;
-        let var = x.iter().map(|e| (e - mean).powi(2)).sum::<f64>() / (x.len() - 1).max(1) as f64;
-        (mean, var)
+    let half = &energy[m / 2..];
+    let t = blocked_trend(half, PLATEAU_MIN_BLOCKS)?;
+    let by = if t.change.abs() <= 3.0 * t.stderr {
+        PlateauBy::Trend
+    } else if t.change.abs() + 2.0 * t.stderr <= PLATEAU_MARGIN * t.mean.abs() {
+        PlateauBy::Margin
+    } else {
+        PlateauBy::NotReached
     };
-    let ((ma, va), (mb, vb)) = (stats(a), stats(b));
-    // Snapshots are correlated; treat each half as ~4 independent blocks.
-    let se = ((va + vb) / 4.0).sqrt();
-    (ma - mb).abs() <= (3.0 * se).max(0.01 * 0.5 * (ma + mb).abs())
+    Some(PlateauCheck {
+        by,
+        change: t.change,
+        stderr: t.stderr,
+        mean: t.mean,
+        snapshots: half.len(),
+        block: t.block,
+        blocks: t.blocks,
+    })
 }
 
 /// Target cell widths over the same region as `old` with cells of the same volume, in
@@ -273,6 +298,8 @@ impl Driver<'_> {
         }
     }
 
+    /// Run the phases in turn, warm-up, transient, sampling window and final state, from the
+    /// start or from the newest checkpoint.
     pub fn run<const D: usize, S: Streaming<D>, W: Walls<D>, P: Probe<D>>(
         &self,
         mut sim: Sim<D, S, W>,
@@ -280,275 +307,362 @@ impl Driver<'_> {
     ) -> Result<RunResult, SimError> {
         let start = thread_cpu_seconds();
         let n = sim.n();
-        let nf = n as f64;
-        let len = &self.cfg.length;
-        let total_cpp = len.transient_cpp + len.sample_cpp;
-        let mut buf = Buffers {
-            r: Vec::with_capacity(n),
-            v: Vec::with_capacity(n),
-        };
-        let cpp = |sim: &Sim<D, S, W>| sim.counters.collisions as f64 / nf;
-        // A detected collapse fails the run, or ends it when the run is there to record one.
-        let collapse = |sim: &Sim<D, S, W>| {
-            let record = CollapseRecord {
-                time: sim.time(),
-                collisions: sim.counters.collisions,
-                why: format!(
-                    "{} collisions at intervals below 1e-12 (minimum {:.3e}); enable the TC-rule (--tc)",
-                    sim.counters.tiny_intervals, sim.counters.min_interval
-                ),
-            };
-            if self.cfg.observe.collapse {
-                Ok(record)
-            } else {
-                Err(SimError::Collapse {
-                    time: record.time,
-                    collisions: record.collisions,
-                    why: record.why,
-                })
-            }
-        };
-        let rate = |dc: u64, dt: f64| (dc as f64 / dt.max(1e-300)).max(1e-300);
         let resumed = self.resume::<D, S, W, P>(&mut sim);
         let is_resumed = resumed.is_some();
         let e0 = sim.energy_per_particle();
-        let (mut st, mut probe) = resumed.unwrap_or_else(|| {
-            let st = RunState {
-                phase: Phase::Transient {
-                    target: len.transient_cpp,
-                },
-                e0,
-                dt_snap: 0.0,
-                series: Series::default(),
-                overlaps: 0,
-                outside: 0,
-                overlapped: vec![false; n],
-                frames: self.cfg.observe.frames.map(|_| Frames {
-                    dim: D,
-                    t: Vec::new(),
-                    cpp: Vec::new(),
-                    positions: Vec::new(),
-                }),
-                centre_of_mass: self.cfg.observe.centre_of_mass.then(CentreOfMass::default),
-                transient: Transient {
-                    cpp: 0.0,
-                    time: sim.time(),
-                    plateau_reached: false,
-                },
-                snapshots: 0,
-                batch: 0,
-                t_sample0: sim.time(),
-                c_sample0: 0,
-                e_sample0: e0,
-                t_sum: 0.0,
-                sampled: 0,
-                cpu_loop: 0.0,
-                cpu_before: 0.0,
-                cell_target: None,
-                checkpoints: 0,
-                next_checkpoint: 0,
-            };
-            (st, probe)
-        });
-        if let Some(ck) = &self.checkpoints {
-            if !is_resumed {
-                st.next_checkpoint = (ck.every_cpp * nf).ceil() as u64;
+        let (mut st, probe) = resumed.unwrap_or_else(|| (self.fresh_state(&sim, e0), probe));
+        if let (Some(ck), false) = (&self.checkpoints, is_resumed) {
+            st.next_checkpoint = (ck.every_cpp * n as f64).ceil() as u64;
+        }
+        let mut live = Live {
+            sim,
+            probe,
+            st,
+            buf: Buffers {
+                r: Vec::with_capacity(n),
+                v: Vec::with_capacity(n),
+            },
+            start,
+        };
+        let collapsed = match self.phases(&mut live, is_resumed)? {
+            Flow::Break(record) => Some(record),
+            Flow::Continue(()) => None,
+        };
+        Ok(self.final_state(live, collapsed))
+    }
+
+    /// The state of a run that starts from its initial configuration.
+    fn fresh_state<const D: usize, S: Streaming<D>, W: Walls<D>>(
+        &self,
+        sim: &Sim<D, S, W>,
+        e0: f64,
+    ) -> RunState<D> {
+        RunState {
+            phase: Phase::Transient {
+                target: self.cfg.length.transient_cpp,
+            },
+            e0,
+            dt_snap: 0.0,
+            series: Series::default(),
+            overlaps: 0,
+            outside: 0,
+            overlapped: vec![false; sim.n()],
+            frames: self.cfg.observe.frames.map(|_| Frames {
+                dim: D,
+                t: Vec::new(),
+                cpp: Vec::new(),
+                positions: Vec::new(),
+            }),
+            centre_of_mass: self.cfg.observe.centre_of_mass.then(CentreOfMass::default),
+            transient: Transient {
+                cpp: 0.0,
+                time: sim.time(),
+                plateau_reached: false,
+                plateau: None,
+            },
+            snapshots: 0,
+            batch: 0,
+            t_sample0: sim.time(),
+            c_sample0: 0,
+            e_sample0: e0,
+            t_sum: 0.0,
+            sampled: 0,
+            cpu_loop: 0.0,
+            cpu_before: 0.0,
+            cell_target: None,
+            checkpoints: 0,
+            next_checkpoint: 0,
+        }
+    }
+
+    /// Warm-up (skipped on resume), transient and sampling window, each phase where the
+    /// state (or a checkpoint) left off; a collapse ends the run at once.
+    fn phases<const D: usize, S: Streaming<D>, W: Walls<D>, P: Probe<D>>(
+        &self,
+        live: &mut Live<D, S, W, P>,
+        is_resumed: bool,
+    ) -> Result<Flow, SimError> {
+        if !is_resumed {
+            if let Flow::Break(record) = self.warm_up(live)? {
+                return Ok(Flow::Break(record));
             }
         }
-        let mut collapsed = None;
-        let mut stop;
-
-        'run: {
-            if !is_resumed {
-                // Warm-up: measure the collision rate to set the snapshot spacing.
-                probe.set_batch(None);
-                let warm = (0.2 * nf).ceil().max(1.0) as u64;
-                let t_warm_start = sim.time();
-                stop = sim.run_until(f64::INFINITY, warm, &mut probe);
-                if stop == Stop::Collapse {
-                    collapsed = Some(collapse(&sim)?);
-                    break 'run;
-                }
-                if stop == Stop::Idle || sim.counters.collisions == 0 {
-                    return Err(SimError::invalid(
-                        "n",
-                        n,
-                        "a system whose particles collide (this one never does)",
-                    ));
-                }
-                // Cells shaped to the motion: crossings along axis a cost <|v_a|>/w_a, so
-                // widths follow <|v_a|> at fixed volume (the streaming channel gets long, thin
-                // cells).
-                let t_now = sim.time();
-                sim.sync(t_now);
-                if let Some(target) = reshape_cells(&mut sim, n) {
-                    st.cell_target = Some(target);
-                }
-                st.dt_snap = len.snapshot_every_cpp * nf
-                    / rate(sim.counters.collisions, sim.time() - t_warm_start);
+        if let Phase::Transient { target } = live.st.phase {
+            if let Flow::Break(record) = self.transient(live, target)? {
+                return Ok(Flow::Break(record));
             }
+            self.open_window(live);
+        }
+        self.window(live)
+    }
 
-            if let Phase::Transient { mut target } = st.phase {
-                probe.set_batch(None);
-                let mut plateau_reached = !len.detect_plateau;
-                loop {
-                    while cpp(&sim) < target {
-                        let c_before = sim.counters.collisions;
-                        let t_next = sim.time() + st.dt_snap;
-                        stop = sim.run_until(t_next, u64::MAX, &mut probe);
-                        if stop == Stop::Collapse {
-                            collapsed = Some(collapse(&sim)?);
-                            break 'run;
-                        }
-                        st.snapshot(&mut sim, &mut probe, &mut buf, t_next, false);
-                        let regridded = reshape_cells(&mut sim, n);
-                        if regridded.is_some() {
-                            st.cell_target = regridded;
-                        }
-                        // Follow the collision rate while the system heats or cools, so
-                        // transient snapshots stay about `snapshot_every_cpp` apart (by at
-                        // most a factor 4 per step); the sampling window below uses one fixed
-                        // spacing.
-                        let dc = sim.counters.collisions - c_before;
-                        if dc > 0 {
-                            let wanted = len.snapshot_every_cpp * nf / rate(dc, st.dt_snap);
-                            st.dt_snap = wanted.clamp(0.25 * st.dt_snap, 4.0 * st.dt_snap);
-                        }
-                        (self.progress)((cpp(&sim) / total_cpp).min(0.999));
-                        if regridded.is_none() {
-                            st.phase = Phase::Transient { target };
-                            self.checkpoint(&sim, &probe, &mut st, start)?;
-                        }
-                    }
-                    if !len.detect_plateau {
-                        break;
-                    }
-                    if plateau(&st.series.energy) {
-                        plateau_reached = true;
-                        break;
-                    }
-                    if target >= len.max_transient_cpp {
-                        break;
-                    }
-                    target = (target * 1.25).max(target + 1.0).min(len.max_transient_cpp);
+    /// A detected collapse: the record that ends a run there to record one, else the error
+    /// that fails the run.
+    fn collapse<const D: usize, S: Streaming<D>, W: Walls<D>>(
+        &self,
+        sim: &Sim<D, S, W>,
+    ) -> Result<Flow, SimError> {
+        let record = CollapseRecord {
+            time: sim.time(),
+            collisions: sim.counters.collisions,
+            why: format!(
+                "{} collisions at intervals below 1e-12 (minimum {:.3e}); enable the TC-rule (--tc)",
+                sim.counters.tiny_intervals, sim.counters.min_interval
+            ),
+        };
+        if self.cfg.observe.collapse {
+            Ok(Flow::Break(record))
+        } else {
+            Err(SimError::Collapse {
+                time: record.time,
+                collisions: record.collisions,
+                why: record.why,
+            })
+        }
+    }
+
+    /// The completed fraction of the planned collisions, to `progress`.
+    fn report_progress<const D: usize, S: Streaming<D>, W: Walls<D>>(&self, sim: &Sim<D, S, W>) {
+        let len = &self.cfg.length;
+        let total_cpp = len.transient_cpp + len.sample_cpp;
+        (self.progress)((cpp(sim) / total_cpp).min(0.999));
+    }
+
+    /// Warm-up: 0.2 collisions per particle to measure the collision rate, which sets the
+    /// snapshot spacing, and cells shaped to the motion.
+    fn warm_up<const D: usize, S: Streaming<D>, W: Walls<D>, P: Probe<D>>(
+        &self,
+        live: &mut Live<D, S, W, P>,
+    ) -> Result<Flow, SimError> {
+        let Live { sim, probe, st, .. } = live;
+        let n = sim.n();
+        probe.set_batch(None);
+        let warm = (0.2 * n as f64).ceil().max(1.0) as u64;
+        let t_warm_start = sim.time();
+        let stop = sim.run_until(f64::INFINITY, warm, probe);
+        if stop == Stop::Collapse {
+            return self.collapse(sim);
+        }
+        if stop == Stop::Idle || sim.counters.collisions == 0 {
+            return Err(SimError::invalid(
+                "n",
+                n,
+                "a system whose particles collide (this one never does)",
+            ));
+        }
+        // Cells shaped to the motion: crossings along axis a cost <|v_a|>/w_a, so widths
+        // follow <|v_a|> at fixed volume (the streaming channel gets long, thin cells).
+        let t_now = sim.time();
+        sim.sync(t_now);
+        if let Some(target) = reshape_cells(sim, n) {
+            st.cell_target = Some(target);
+        }
+        st.dt_snap = self.cfg.length.snapshot_every_cpp * n as f64
+            / rate(sim.counters.collisions, sim.time() - t_warm_start);
+        Ok(Flow::Continue(()))
+    }
+
+    /// The transient: snapshots about `snapshot_every_cpp` apart up to `target` collisions per
+    /// particle; with plateau detection, extended by a quarter at a time (up to
+    /// `max_transient_cpp`) until E(t) passes [`plateau`]. Records the transient's end.
+    fn transient<const D: usize, S: Streaming<D>, W: Walls<D>, P: Probe<D>>(
+        &self,
+        live: &mut Live<D, S, W, P>,
+        mut target: f64,
+    ) -> Result<Flow, SimError> {
+        let len = &self.cfg.length;
+        live.probe.set_batch(None);
+        let mut reached = !len.detect_plateau;
+        let mut check = None;
+        loop {
+            while cpp(&live.sim) < target {
+                if let Flow::Break(record) = self.transient_step(live, target)? {
+                    return Ok(Flow::Break(record));
                 }
-                st.transient = Transient {
-                    cpp: cpp(&sim),
-                    time: sim.time(),
-                    plateau_reached,
-                };
-
-                // Re-measure the rate over the last quarter of the transient series, if any.
-                let series = &st.series;
-                if series.t.len() >= 4 {
-                    let k = series.t.len() * 3 / 4;
-                    let dc = (series.cpp[series.t.len() - 1] - series.cpp[k]) * nf;
-                    let dt = series.t[series.t.len() - 1] - series.t[k];
-                    if dc > 0.0 {
-                        st.dt_snap = len.snapshot_every_cpp * nf / rate(dc as u64, dt);
-                    }
-                }
-
-                // Sampling window: equally spaced snapshots, split evenly into batches.
-                st.snapshots = (len.sample_cpp / len.snapshot_every_cpp)
-                    .round()
-                    .max(len.batches as f64) as usize;
-                st.t_sample0 = sim.time();
-                st.c_sample0 = sim.counters.collisions;
-                st.e_sample0 = sim.energy_per_particle();
-                st.phase = Phase::Sampling { next: 0 };
             }
-            let first = match st.phase {
-                Phase::Sampling { next } => next,
-                Phase::Transient { .. } => 0,
-            };
-            let snapshots = st.snapshots;
-            // Frame j is the last snapshot of the j-th of K equal parts of the window.
-            let frame_at = |k: usize| {
-                self.cfg
-                    .observe
-                    .frames
-                    .is_some_and(|kf| (k + 1) * kf / snapshots > k * kf / snapshots)
-            };
-            let overrun = WINDOW_OVERRUN * len.sample_cpp * nf;
-            for k in first..snapshots {
-                // Batches follow the snapshot count, or the collision count where that runs
-                // ahead (a growing rate), by at most one batch per snapshot so none is empty.
-                let made = (sim.counters.collisions - st.c_sample0) as f64;
-                let by_collisions = (made / overrun * len.batches as f64) as usize;
-                let batch = (k * len.batches / snapshots).max(by_collisions);
-                let batch = if k == 0 { 0 } else { batch.min(st.batch + 1) };
-                if batch >= len.batches {
-                    st.transient.plateau_reached = false;
-                    break;
-                }
-                st.batch = batch;
-                probe.set_batch(Some(batch));
-                let t_next = st.t_sample0 + (k + 1) as f64 * st.dt_snap;
-                let t0 = thread_cpu_seconds();
-                stop = sim.run_until(t_next, u64::MAX, &mut probe);
-                st.cpu_loop += thread_cpu_seconds() - t0;
-                if stop == Stop::Collapse {
-                    collapsed = Some(collapse(&sim)?);
-                    break 'run;
-                }
-                st.snapshot(&mut sim, &mut probe, &mut buf, t_next, frame_at(k));
-                st.t_sum += *st.series.temperature.last().unwrap_or(&0.0);
-                st.sampled += 1;
-                (self.progress)((cpp(&sim) / total_cpp).min(0.999));
-                st.phase = Phase::Sampling { next: k + 1 };
-                self.checkpoint(&sim, &probe, &mut st, start)?;
+            if !len.detect_plateau {
+                break;
+            }
+            check = plateau(&live.st.series.energy);
+            if check.is_some_and(|c| c.by != PlateauBy::NotReached) {
+                reached = true;
+                break;
+            }
+            if target >= len.max_transient_cpp {
+                break;
+            }
+            target = (target * 1.25).max(target + 1.0).min(len.max_transient_cpp);
+        }
+        live.st.transient = Transient {
+            cpp: cpp(&live.sim),
+            time: live.sim.time(),
+            plateau_reached: reached,
+            plateau: check,
+        };
+        Ok(Flow::Continue(()))
+    }
+
+    /// One transient snapshot, the cells re-shaped if the motion asks for it, the spacing
+    /// following the collision rate, and a checkpoint where one is due.
+    fn transient_step<const D: usize, S: Streaming<D>, W: Walls<D>, P: Probe<D>>(
+        &self,
+        live: &mut Live<D, S, W, P>,
+        target: f64,
+    ) -> Result<Flow, SimError> {
+        let n = live.sim.n();
+        let Live {
+            sim,
+            probe,
+            st,
+            buf,
+            start,
+        } = live;
+        let c_before = sim.counters.collisions;
+        let t_next = sim.time() + st.dt_snap;
+        if sim.run_until(t_next, u64::MAX, probe) == Stop::Collapse {
+            return self.collapse(sim);
+        }
+        st.snapshot(sim, probe, buf, t_next, false);
+        let regridded = reshape_cells(sim, n);
+        if regridded.is_some() {
+            st.cell_target = regridded;
+        }
+        // Follow the collision rate while the system heats or cools, so transient snapshots
+        // stay about `snapshot_every_cpp` apart (by at most a factor 4 per step); the sampling
+        // window uses one fixed spacing.
+        let dc = sim.counters.collisions - c_before;
+        if dc > 0 {
+            let wanted = self.cfg.length.snapshot_every_cpp * n as f64 / rate(dc, st.dt_snap);
+            st.dt_snap = wanted.clamp(0.25 * st.dt_snap, 4.0 * st.dt_snap);
+        }
+        self.report_progress(sim);
+        if regridded.is_none() {
+            st.phase = Phase::Transient { target };
+            self.checkpoint(sim, probe, st, *start)?;
+        }
+        Ok(Flow::Continue(()))
+    }
+
+    /// Open the sampling window: the snapshot spacing re-measured over the last quarter of the
+    /// transient series (if any), and the window's snapshot count, start and energy.
+    fn open_window<const D: usize, S: Streaming<D>, W: Walls<D>, P: Probe<D>>(
+        &self,
+        live: &mut Live<D, S, W, P>,
+    ) {
+        let len = &self.cfg.length;
+        let Live { sim, st, .. } = live;
+        let nf = sim.n() as f64;
+        let series = &st.series;
+        if series.t.len() >= 4 {
+            let last = series.t.len() - 1;
+            let k = series.t.len() * 3 / 4;
+            let dc = (series.cpp[last] - series.cpp[k]) * nf;
+            let dt = series.t[last] - series.t[k];
+            if dc > 0.0 {
+                st.dt_snap = len.snapshot_every_cpp * nf / rate(dc as u64, dt);
             }
         }
+        // Equally spaced snapshots, split evenly into batches.
+        st.snapshots = (len.sample_cpp / len.snapshot_every_cpp)
+            .round()
+            .max(len.batches as f64) as usize;
+        st.t_sample0 = sim.time();
+        st.c_sample0 = sim.counters.collisions;
+        st.e_sample0 = sim.energy_per_particle();
+        st.phase = Phase::Sampling { next: 0 };
+    }
+
+    /// The sampling window: equally spaced snapshots in batches, from the snapshot the state
+    /// (or a checkpoint) left off at. A collision rate that outgrows the window
+    /// ([`WINDOW_OVERRUN`]) ends it early and marks the run unsteady.
+    fn window<const D: usize, S: Streaming<D>, W: Walls<D>, P: Probe<D>>(
+        &self,
+        live: &mut Live<D, S, W, P>,
+    ) -> Result<Flow, SimError> {
+        let len = &self.cfg.length;
+        let Live {
+            sim,
+            probe,
+            st,
+            buf,
+            start,
+        } = live;
+        let first = match st.phase {
+            Phase::Sampling { next } => next,
+            Phase::Transient { .. } => 0,
+        };
+        let snapshots = st.snapshots;
+        // Frame j is the last snapshot of the j-th of K equal parts of the window.
+        let frame_at = |k: usize| {
+            self.cfg
+                .observe
+                .frames
+                .is_some_and(|kf| (k + 1) * kf / snapshots > k * kf / snapshots)
+        };
+        let overrun = WINDOW_OVERRUN * len.sample_cpp * sim.n() as f64;
+        for k in first..snapshots {
+            // Batches follow the snapshot count, or the collision count where that runs ahead
+            // (a growing rate), by at most one batch per snapshot so none is empty.
+            let made = (sim.counters.collisions - st.c_sample0) as f64;
+            let by_collisions = (made / overrun * len.batches as f64) as usize;
+            let batch = (k * len.batches / snapshots).max(by_collisions);
+            let batch = if k == 0 { 0 } else { batch.min(st.batch + 1) };
+            if batch >= len.batches {
+                st.transient.plateau_reached = false;
+                break;
+            }
+            st.batch = batch;
+            probe.set_batch(Some(batch));
+            let t_next = st.t_sample0 + (k + 1) as f64 * st.dt_snap;
+            let t0 = thread_cpu_seconds();
+            let stop = sim.run_until(t_next, u64::MAX, probe);
+            st.cpu_loop += thread_cpu_seconds() - t0;
+            if stop == Stop::Collapse {
+                return self.collapse(sim);
+            }
+            st.snapshot(sim, probe, buf, t_next, frame_at(k));
+            st.t_sum += *st.series.temperature.last().unwrap_or(&0.0);
+            st.sampled += 1;
+            self.report_progress(sim);
+            st.phase = Phase::Sampling { next: k + 1 };
+            self.checkpoint(sim, probe, st, *start)?;
+        }
+        Ok(Flow::Continue(()))
+    }
+
+    /// The final state: the run's counters and summaries, and the probe's sums moved into the
+    /// result. The end of the run, where the system stands at the end of its window (or of
+    /// its collapse).
+    fn final_state<const D: usize, S: Streaming<D>, W: Walls<D>, P: Probe<D>>(
+        &self,
+        live: Live<D, S, W, P>,
+        collapsed: Option<CollapseRecord>,
+    ) -> RunResult {
+        let Live {
+            sim,
+            probe,
+            st,
+            start,
+            ..
+        } = live;
+        let counters = counters(&sim, &st, start);
         let RunState {
             e0,
             series,
-            overlaps,
-            outside,
-            overlapped,
             frames,
             centre_of_mass,
             transient,
             t_sample0,
-            c_sample0,
             e_sample0,
             t_sum,
             sampled,
-            cpu_loop,
-            cpu_before,
             ..
         } = st;
         let sample_time = sim.time() - t_sample0;
         let e_end = sim.energy_per_particle();
-        let c = &sim.counters;
-        let cpu = cpu_before + thread_cpu_seconds() - start;
         let last_t = *series.temperature.last().unwrap_or(&0.0);
         let mut result = RunResult {
-            counters: Counters {
-                n,
-                collisions: c.collisions,
-                wall_collisions: c.wall_collisions,
-                cell_crossings: c.cell_crossings,
-                list_rebuilds: c.list_rebuilds,
-                events: c.events,
-                tc_activations: c.tc_activations,
-                overlaps,
-                overlapped_particles: overlapped.iter().filter(|&&o| o).count() as u64,
-                outside_walls: outside,
-                min_collision_interval: if c.min_interval.is_finite() {
-                    c.min_interval
-                } else {
-                    0.0
-                },
-                sim_time: sim.time(),
-                cpu_seconds: cpu,
-                collisions_per_second: if sampled > 0 {
-                    (c.collisions - c_sample0) as f64 / cpu_loop.max(1e-9)
-                } else {
-                    0.0
-                },
-                engine_bytes: sim.heap_bytes() as u64,
-            },
+            counters,
             transient,
             temperature: if sampled > 0 {
                 t_sum / sampled as f64
@@ -574,6 +688,150 @@ impl Driver<'_> {
         };
         probe.finish(&mut result, sample_time);
         (self.progress)(1.0);
-        Ok(result)
+        result
+    }
+}
+
+/// How a phase ended: `Continue` to the next, or `Break` with the collapse that ended the run.
+type Flow = ControlFlow<CollapseRecord>;
+
+/// A run in progress: the engine, the probe, the driver's state, the snapshot buffers and the
+/// CPU clock at the start of this session.
+struct Live<const D: usize, S: Streaming<D>, W: Walls<D>, P> {
+    sim: Sim<D, S, W>,
+    probe: P,
+    st: RunState<D>,
+    buf: Buffers<D>,
+    start: f64,
+}
+
+/// Collisions per particle so far.
+fn cpp<const D: usize, S: Streaming<D>, W: Walls<D>>(sim: &Sim<D, S, W>) -> f64 {
+    sim.counters.collisions as f64 / sim.n() as f64
+}
+
+/// Collision rate of `dc` collisions in `dt`, kept positive.
+fn rate(dc: u64, dt: f64) -> f64 {
+    (dc as f64 / dt.max(1e-300)).max(1e-300)
+}
+
+/// The run's counters at its end; `start` is this session's CPU clock at its start.
+fn counters<const D: usize, S: Streaming<D>, W: Walls<D>>(
+    sim: &Sim<D, S, W>,
+    st: &RunState<D>,
+    start: f64,
+) -> Counters {
+    let c = &sim.counters;
+    Counters {
+        n: sim.n(),
+        collisions: c.collisions,
+        wall_collisions: c.wall_collisions,
+        cell_crossings: c.cell_crossings,
+        list_rebuilds: c.list_rebuilds,
+        events: c.events,
+        tc_activations: c.tc_activations,
+        overlaps: st.overlaps,
+        overlapped_particles: st.overlapped.iter().filter(|&&o| o).count() as u64,
+        outside_walls: st.outside,
+        min_collision_interval: if c.min_interval.is_finite() {
+            c.min_interval
+        } else {
+            0.0
+        },
+        sim_time: sim.time(),
+        cpu_seconds: st.cpu_before + thread_cpu_seconds() - start,
+        collisions_per_second: if st.sampled > 0 {
+            (c.collisions - st.c_sample0) as f64 / st.cpu_loop.max(1e-9)
+        } else {
+            0.0
+        },
+        engine_bytes: sim.heap_bytes() as u64,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::observe::stats::synthetic::ar1;
+
+    /// E(t) of `m` snapshots: `e` plus AR(1) noise of standard deviation `sigma` (phi = 0.8,
+    /// a statistical inefficiency of 9 snapshots, E's 10-30 collisions per particle at 5 per
+    /// snapshot), plus a line whose change across the last half is `drift`.
+    fn energy(seed: u64, m: usize, e: f64, sigma: f64, drift: f64) -> Vec<f64> {
+        let slope = drift / (m - m / 2 - 1) as f64;
+        ar1(seed, m, 0.8)
+            .iter()
+            .enumerate()
+            .map(|(i, x)| e + sigma * x + slope * i as f64)
+            .collect()
+    }
+
+    /// How often each outcome came up over `seeds` series from `make`.
+    fn outcomes(seeds: u64, make: impl Fn(u64) -> Vec<f64>) -> [usize; 3] {
+        let mut count = [0; 3];
+        for seed in 0..seeds {
+            let by = plateau(&make(seed)).expect("long enough").by;
+            count[by as usize] += 1;
+        }
+        count
+    }
+
+    #[test]
+    fn stationary_ar1_passes_by_its_trend() {
+        // A steady E: 400 snapshots, noise 2 % of E (so the margin cannot rescue a false
+        // alarm: the trend's error is ~ sqrt(12 g / 200) 2 % = 1.5 % of E). The test at 3 se
+        // with ~10 blocks (t_9: 1.5 % two-sided) and block means correlated by <= 0.16
+        // (errors low by <= 17 %, t_9 beyond 2.6: 3 %) should reject a few per cent; allow 8 %
+        // of 400 seeds (binomial sd 0.9 % at 3 %), which the earlier quarter test's 4 assumed
+        // blocks would not meet.
+        let [trend, margin, not] = outcomes(400, |s| energy(s, 400, 1.0, 0.02, 0.0));
+        assert!(
+            not <= 32,
+            "trend {trend}, margin {margin}, not reached {not}"
+        );
+        assert!(
+            trend >= 368,
+            "trend {trend}, margin {margin}, not reached {not}"
+        );
+    }
+
+    #[test]
+    fn slow_drift_of_a_few_se_is_caught() {
+        // The same noise with a drift of 0.075 E across the last half, 5 of the trend's
+        // standard errors (~0.015): a t_9 statistic centred at 5 exceeds 3 with probability
+        // ~ 0.9; require 80 % of 400 seeds caught. The earlier test compared the two quarters'
+        // means within max(3 se, 1 %) and missed most of them.
+        let [trend, margin, not] = outcomes(400, |s| energy(s, 400, 1.0, 0.02, 0.075));
+        assert!(
+            not >= 320,
+            "trend {trend}, margin {margin}, not reached {not}"
+        );
+    }
+
+    #[test]
+    fn large_system_drift_within_the_margin_passes_by_margin_only() {
+        // Large N: noise 0.05 % of E, so the trend's error is ~ 0.04 % and a 0.3 % drift is
+        // ~ 8 se, while change + 2 se ~ 0.38 % lies inside the 1 % margin: every one of 200
+        // seeds passes, and by the margin only in all but a few (the error is itself
+        // estimated from ~10 block means, so a seed with a long correlated stretch can
+        // inflate it; 1 of 200 passed by its trend). Allow 5 of 200.
+        let [trend, margin, not] = outcomes(200, |s| energy(s, 400, 1.0, 5e-4, 0.003));
+        assert_eq!(not, 0, "trend {trend}, margin {margin}");
+        assert!(margin >= 195, "trend {trend}, margin {margin}");
+        let check = plateau(&energy(1, 400, 1.0, 5e-4, 0.003)).unwrap();
+        let transient = Transient {
+            cpp: 0.0,
+            time: 0.0,
+            plateau_reached: true,
+            plateau: Some(check),
+        };
+        assert!(transient.by_margin_only());
+    }
+
+    #[test]
+    fn short_series_get_no_test() {
+        // Fewer than 16 snapshots: no plateau test, so the transient goes on.
+        assert!(plateau(&[1.0; 15]).is_none());
+        assert_eq!(plateau(&[1.0; 16]).unwrap().by, PlateauBy::Trend);
     }
 }

@@ -82,7 +82,7 @@ pub fn run_checkpointed(
     let intervals = cfg
         .observe
         .collision_intervals
-        .then(|| IntervalProbe::new(cfg.scene.n()));
+        .then(|| IntervalProbe::new(cfg.scene.n(), nb));
     let nu = cfg.scene.nu_av();
     match cfg.scene {
         SceneConfig::Box { dim: 2, n, .. } => {
@@ -101,44 +101,19 @@ pub fn run_checkpointed(
             e_w,
             g,
         } => {
-            let yc = 0.5 * width - 0.5;
-            let lo = SVector::<f64, 2>::new(0.0, -yc);
-            let len = SVector::<f64, 2>::new(length, 2.0 * yc);
-            let region = Region {
-                lo,
-                len,
-                periodic: [true, false],
-                inside: &|_| true,
-            };
-            let r = place(n, nu, cfg.model.init, &region, &mut rng)?;
-            // Start at the flow's temperature scale g W (2.12)-(2.14), near the steady state,
-            // rather than at an arbitrary unit temperature far below it.
-            let v = velocities::<2>(n, (g * width).max(1.0), false, &mut rng);
             let walls = ChannelWalls {
-                y_contact: yc,
+                y_contact: 0.5 * width - 0.5,
                 beta_w,
                 e_w,
             };
-            let cells = grid(lo, len, [true, false], n, length * width);
-            let probe = Both(
-                ChannelProbe::new(
-                    n,
-                    cfg.observe.channel_bins,
-                    cfg.observe.spectrum,
-                    width,
-                    length,
-                    nb,
-                ),
-                intervals,
-            );
-            if g > 0.0 {
-                driver.run(
-                    Sim::new(r, v, cells, Gravity { g }, walls, rule, rng),
-                    probe,
-                )
-            } else {
-                driver.run(Sim::new(r, v, cells, Free, walls, rule, rng), probe)
-            }
+            let channel = Channel {
+                n,
+                width,
+                length,
+                g,
+                walls,
+            };
+            run_channel(&driver, channel, rule, rng, intervals)
         }
         SceneConfig::Annulus2d {
             n,
@@ -248,6 +223,67 @@ pub fn run_checkpointed(
             t_end,
             checks,
         } => placed::run(side, r, v, t_end, checks, rule, rng),
+    }
+}
+
+/// A channel scene's geometry, drive and walls.
+struct Channel {
+    n: usize,
+    width: f64,
+    length: f64,
+    g: f64,
+    walls: ChannelWalls,
+}
+
+/// The channel scene (2.1)-(2.6): flat walls at y = +-(W - 1)/2 with the roughness rule
+/// beta_w, periodic along the flow, under gravity g along x (or none).
+fn run_channel(
+    driver: &Driver<'_>,
+    channel: Channel,
+    rule: PairRule,
+    mut rng: EngineRng,
+    intervals: Option<IntervalProbe>,
+) -> Result<RunResult, SimError> {
+    let cfg = driver.cfg;
+    let Channel {
+        n,
+        width,
+        length,
+        g,
+        walls,
+    } = channel;
+    let yc = walls.y_contact;
+    let lo = SVector::<f64, 2>::new(0.0, -yc);
+    let len = SVector::<f64, 2>::new(length, 2.0 * yc);
+    let region = Region {
+        lo,
+        len,
+        periodic: [true, false],
+        inside: &|_| true,
+    };
+    let r = place(n, cfg.scene.nu_av(), cfg.model.init, &region, &mut rng)?;
+    // Start at the flow's temperature scale g W (2.12)-(2.14), near the steady state, rather
+    // than at an arbitrary unit temperature far below it.
+    let v = velocities::<2>(n, (g * width).max(1.0), false, &mut rng);
+    let cells = grid(lo, len, [true, false], n, length * width);
+    let probe = Both(
+        ChannelProbe::new(
+            n,
+            cfg.observe.channel_bins,
+            cfg.observe.spectrum,
+            width,
+            length,
+            cfg.length.batches,
+        ),
+        intervals,
+    );
+    if g > 0.0 {
+        driver.run(
+            Sim::new(r, v, cells, Gravity { g }, walls, rule, rng),
+            probe,
+        )
+    } else {
+        driver.run(Sim::new(r, v, cells, Free, walls, rule, rng), probe)
     }
 }
 

@@ -86,6 +86,7 @@ pub(super) fn run(
             cpp: 0.0,
             time: 0.0,
             plateau_reached: true,
+            plateau: None,
         },
         temperature: t_final,
         temperature_final: t_final,

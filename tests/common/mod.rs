@@ -95,6 +95,7 @@ pub fn fake_run(
             cpp: cfg.length.transient_cpp,
             time: 1.0,
             plateau_reached: true,
+            plateau: None,
         },
         temperature: 1.0,
         temperature_final: 1.0,
