@@ -144,7 +144,7 @@ mod tests {
         assert!((listed[0].change - 0.002).abs() < 1e-12);
         assert!((listed[0].z - 6.0).abs() < 1e-9);
         assert!(
-            listed[0].describe().contains("0.2 %"),
+            listed[0].describe().contains("0.20 %"),
             "{}",
             listed[0].describe()
         );

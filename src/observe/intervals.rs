@@ -106,8 +106,7 @@ mod tests {
         // intervals are powers of 2, so their sums are exact in any order).
         let mut p = IntervalProbe::new(4, 2);
         let z = Vect::<2>::zeros();
-        let hit =
-            |p: &mut IntervalProbe, x: f64| Observer::<2>::pair(p, 0.0, 0, 1, &z, &z, &z, x);
+        let hit = |p: &mut IntervalProbe, x: f64| Observer::<2>::pair(p, 0.0, 0, 1, &z, &z, &z, x);
         Probe::<2>::set_batch(&mut p, None);
         hit(&mut p, 0.5);
         Probe::<2>::set_batch(&mut p, Some(0));

@@ -1,6 +1,7 @@
-//! The run driver: warm-up, a transient with optional E(t) plateau detection, then a sampling
-//! window of equally spaced snapshots split into batches. At each snapshot every particle is
-//! brought to the same time and the clock is rebased.
+//! The run driver, in phases: warm-up, a transient with optional E(t) plateau detection
+//! ([`plateau`]), a sampling window of equally spaced snapshots split into batches, and the
+//! final state, where the result is assembled. At each snapshot every particle is brought to
+//! the same time and the clock is rebased.
 //!
 //! With [`Checkpoints`], the driver saves the engine, the probe and its own state at
 //! snapshots where the engine has just re-sorted its particles (every 4 collisions per
