@@ -62,6 +62,7 @@ fn channel() -> RunConfig {
             frames: Some(3),
             ..Default::default()
         },
+        replica: 0,
     }
 }
 
@@ -82,6 +83,7 @@ fn annulus() -> RunConfig {
             radial_bins: Some(6),
             ..Default::default()
         },
+        replica: 0,
     }
 }
 
@@ -101,6 +103,7 @@ fn dense_box() -> RunConfig {
             collision_intervals: true,
             ..Default::default()
         },
+        replica: 0,
     }
 }
 
@@ -122,6 +125,7 @@ fn quadrant() -> RunConfig {
             radial_bins: Some(5),
             ..Default::default()
         },
+        replica: 0,
     }
 }
 

@@ -177,6 +177,7 @@ fn equation_of_state_matches_henderson_and_carnahan_starling() {
             model: elastic(init),
             length: length(50.0, 400.0, 10.0),
             observe: ObserveConfig::default(),
+            replica: 0,
         };
         let r = run(&cfg, 3, &|_| {}).expect("run");
         let z = r.pressure_z.expect("box reports Z");
@@ -246,6 +247,7 @@ fn collision_frequency_matches_enskog() {
             series: true,
             ..Default::default()
         },
+        replica: 0,
     };
     let r = run(&cfg, 8, &|_| {}).expect("run");
     let s = r.series.expect("series");
@@ -282,6 +284,7 @@ fn homogeneous_cooling_follows_haff() {
                 series: true,
                 ..Default::default()
             },
+            replica: 0,
         };
         let r = run(&cfg, 21, &|_| {}).expect("run");
         let s = r.series.expect("series");
@@ -320,6 +323,7 @@ fn thermal_walls_relax_gas_to_wall_temperature() {
         model: elastic(Init::Random),
         length: length(100.0, 400.0, 2.0),
         observe: ObserveConfig::default(),
+        replica: 0,
     };
     let r = run(&cfg, 4, &|_| {}).expect("run");
     assert!(
@@ -353,6 +357,7 @@ fn runs_are_deterministic() {
             channel_bins: Some(10),
             ..Default::default()
         },
+        replica: 0,
     };
     let mut a = run(&cfg, 7, &|_| {}).expect("run");
     let mut b = run(&cfg, 7, &|_| {}).expect("run");
@@ -381,6 +386,7 @@ fn inelastic_collapse_is_detected_and_tc_rule_prevents_it() {
         },
         length: length(0.0, 200.0, 5.0),
         observe: ObserveConfig::default(),
+        replica: 0,
     };
     match run(&cfg, 2, &|_| {}) {
         Err(SimError::Collapse { .. }) => {}
@@ -595,6 +601,7 @@ fn quadrant_reproduces_the_full_annulus() {
             model: elastic(Init::Random),
             length: length(100.0, 400.0, 1.0),
             observe: observe.clone(),
+            replica: 0,
         };
         let r = run(&cfg, 11, &|_| {}).expect("run");
         assert_eq!(r.counters.overlaps, 0);
@@ -640,6 +647,7 @@ fn centre_of_mass_is_the_mean_position_and_costs_nothing_when_off() {
             frames: Some(4),
             ..Default::default()
         },
+        replica: 0,
     };
     let off = ron::to_string(&cfg).unwrap();
     assert!(!off.contains("centre_of_mass"), "{off}");

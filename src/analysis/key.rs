@@ -362,6 +362,7 @@ mod tests {
                 batches: 2,
             },
             observe: ObserveConfig::default(),
+            replica: 0,
         }
     }
 

@@ -544,6 +544,7 @@ mod tests {
                 radial_bins: Some(2),
                 ..Default::default()
             },
+            replica: 0,
         }
     }
 

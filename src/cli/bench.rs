@@ -59,6 +59,7 @@ fn config(scene: SceneConfig, e_n: f64, init: Init, transient: f64, sample: f64)
             batches: 2,
         },
         observe: ObserveConfig::default(),
+        replica: 0,
     }
 }
 

@@ -248,6 +248,7 @@ impl SimArgs {
                 series: true,
                 ..Default::default()
             },
+            replica: 0,
         })
     }
 }

@@ -12,6 +12,17 @@ pub struct RunConfig {
     pub model: CollisionModel,
     pub length: RunLength,
     pub observe: ObserveConfig,
+    /// Replica index: an independent seed of the same system. A run's seed derives from the
+    /// canonical text of its configuration ([`crate::pipeline::key`]), so replica r > 0 has
+    /// its own seed and nothing else differs; replica 0 is left out of the text, so every
+    /// configuration without replicas keeps its text, its hash and its seed.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub replica: usize,
+}
+
+/// Whether a replica index is the default 0 (left out of the configuration's text).
+fn is_zero(r: &usize) -> bool {
+    *r == 0
 }
 
 /// The geometry and driving of the system.
@@ -428,5 +439,38 @@ impl SceneConfig {
             nu,
             "below 0.85 (2D) or 0.6 (3D)",
         )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::pipeline::key::{canonical_ron, ConfigHash};
+
+    /// A box configuration as earlier versions wrote it, before the replica index existed.
+    const OLD_TEXT: &str = "(scene:Box(dim:2,n:400,nu:0.3),model:(e_n:1.0,tc:0.0,dr_tol:None,init:Random),length:(transient_cpp:50.0,detect_plateau:false,max_transient_cpp:50.0,sample_cpp:1000.0,snapshot_every_cpp:10.0,batches:10),observe:(series:true,channel_bins:None,spectrum:None,radial_bins:None,axial_bins:None,collision_intervals:false))";
+
+    /// Replica 0 is the configuration as it was: an existing text parses as replica 0 and
+    /// serialises back to the same bytes, so its hash and seed are unchanged; replicas 1..5
+    /// change the text, and the six seeds are distinct.
+    #[test]
+    fn replica_zero_keeps_the_text_and_other_replicas_get_their_own_seeds() {
+        let cfg: RunConfig = ron::from_str(OLD_TEXT).unwrap();
+        assert_eq!(cfg.replica, 0);
+        assert_eq!(canonical_ron(&cfg).unwrap(), OLD_TEXT);
+        let mut seeds = Vec::new();
+        for r in 0..6 {
+            let c = RunConfig {
+                replica: r,
+                ..cfg.clone()
+            };
+            let text = canonical_ron(&c).unwrap();
+            assert_eq!(text.contains("replica"), r > 0, "{text}");
+            seeds.push(ConfigHash::of(&c).unwrap().seed(0));
+        }
+        let mut unique = seeds.clone();
+        unique.sort_unstable();
+        unique.dedup();
+        assert_eq!(unique.len(), 6, "seeds {seeds:?}");
     }
 }

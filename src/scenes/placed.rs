@@ -129,6 +129,7 @@ mod tests {
             },
             length,
             observe: ObserveConfig::default(),
+            replica: 0,
         }
     }
 

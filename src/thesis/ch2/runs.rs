@@ -568,6 +568,7 @@ pub fn channel_run_exact(
             channel_bins: Some(common.bins(width)),
             ..Default::default()
         },
+        replica: 0,
     }
 }
 

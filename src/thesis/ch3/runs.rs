@@ -164,6 +164,7 @@ impl MmCommon {
             },
             length,
             observe,
+            replica: 0,
         };
         let k = key!(
             n = case.n,

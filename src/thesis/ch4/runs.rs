@@ -128,7 +128,8 @@ pub struct Case {
     pub dr_tol: Option<f64>,
     /// Wall temperature.
     pub t_wall: f64,
-    /// Independent seed (0 for the shared runs).
+    /// Independent seed: the run's replica index ([`RunConfig::replica`]; 0 for the shared
+    /// runs).
     pub seed: usize,
 }
 
@@ -227,16 +228,14 @@ impl TcCommon {
     }
 
     /// The grid runs' length.
-    pub fn length(&self, seed: usize) -> RunLength {
+    pub fn length(&self) -> RunLength {
         RunLength {
             transient_cpp: self.transient_cpp,
             detect_plateau: self.detect_plateau,
             max_transient_cpp: self.max_transient_cpp,
             sample_cpp: self.sample_cpp,
             snapshot_every_cpp: self.snapshot_every_cpp,
-            // An independent seed: the seed is a hash of the configuration, so seed s runs
-            // s more batches (as the conv stage's replicas do).
-            batches: self.batches + seed,
+            batches: self.batches,
         }
     }
 
@@ -279,7 +278,7 @@ impl TcCommon {
         let cfg = RunConfig {
             scene: self.scene(case),
             model: self.model(case),
-            length: self.length(case.seed),
+            length: self.length(),
             observe: ObserveConfig {
                 series: true,
                 radial_bins: Some(self.bins[case.gap]),
@@ -287,6 +286,7 @@ impl TcCommon {
                 frames: Some(self.frames),
                 ..Default::default()
             },
+            replica: case.seed,
         };
         (self.key(case, "grid"), cfg)
     }
@@ -309,6 +309,7 @@ impl TcCommon {
                 centre_of_mass: true,
                 ..Default::default()
             },
+            replica: case.seed,
         };
         (self.key(case, "cm"), cfg)
     }

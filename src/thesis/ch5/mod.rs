@@ -426,6 +426,7 @@ fn cylinder_config(
             axial_bins: Some(nz),
             ..Default::default()
         },
+        replica: 0,
     }
 }
 

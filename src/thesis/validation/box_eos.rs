@@ -134,6 +134,7 @@ impl Stage for BoxEos {
                     series: true,
                     ..Default::default()
                 },
+                replica: 0,
             };
             set.push(key!(dim = dim, nu = nu), cfg);
         }

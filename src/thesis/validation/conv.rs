@@ -82,8 +82,8 @@ pub struct Ch5 {
 pub struct Params {
     /// Independent runs per metric.
     pub replicas: usize,
-    /// Fine batches per run (replica r uses `batches + r`, which is what makes its content
-    /// hash, and so its seed, differ).
+    /// Fine batches per run (every replica the same; the replicas differ by their replica
+    /// index, [`RunConfig::replica`], which gives each its own seed).
     pub batches: usize,
     /// Minimum transient, collisions per particle (plateau detection extends it).
     pub transient_cpp: f64,
@@ -169,14 +169,14 @@ impl Params {
             .expect("conv: with_shared fills the channel settings")
     }
 
-    fn length(&self, replica: usize) -> RunLength {
+    fn length(&self) -> RunLength {
         RunLength {
             transient_cpp: self.transient_cpp,
             detect_plateau: true,
             max_transient_cpp: self.max_transient_cpp,
             sample_cpp: self.sample_cpp,
             snapshot_every_cpp: self.snapshot_every_cpp,
-            batches: self.batches + replica,
+            batches: self.batches,
         }
     }
 
@@ -184,8 +184,8 @@ impl Params {
     fn replica_runs(&self, m: Metric) -> Vec<RunConfig> {
         (0..self.replicas)
             .map(|r| {
-                let len = self.length(r);
-                match m {
+                let len = self.length();
+                let cfg = match m {
                     Metric::Q | Metric::DeltaT => {
                         let mut c = self.common().clone();
                         c.transient_cpp = len.transient_cpp;
@@ -197,7 +197,8 @@ impl Params {
                         metric_channel_run(&c, m, true)
                     }
                     Metric::Contrast => cylinder_run(&self.ch5, self.common().tc, len),
-                }
+                };
+                RunConfig { replica: r, ..cfg }
             })
             .collect()
     }
@@ -256,6 +257,7 @@ fn cylinder_run(c: &Ch5, tc: f64, length: RunLength) -> RunConfig {
             radial_bins: Some(c.bins),
             ..Default::default()
         },
+        replica: 0,
     }
 }
 
@@ -797,9 +799,9 @@ impl Stage for Conv {
             .figure(Figure::new(vec![err_cpp, err_cpu, sys]))
             .assume(format!(
                 "Error versus cost comes from prefixes (1/8, 1/4, 1/2, all) of each run's sampling window, each split into {COARSE} batches; \
-                 the replicas differ only in their batch count ({}..{}), which gives them distinct content hashes and so independent seeds.",
-                p.batches,
-                p.batches + p.replicas - 1
+                 the replicas differ only in their replica index (0..{}), which gives them distinct content hashes and so independent seeds; each runs {} fine batches.",
+                p.replicas - 1,
+                p.batches
             ))
             .assume("tau_int is from Flyvbjerg-Petersen blocking of the fine batch means (stats::tau_int), in collisions per particle; it is biased low when a fine batch is not much shorter than tau_int.")
             .assume(format!(

@@ -136,6 +136,7 @@ fn box_run(dim: usize, n: usize, nu: f64, m: CollisionModel, len: RunLength) -> 
         model: m,
         length: len,
         observe: ObserveConfig::default(),
+        replica: 0,
     }
 }
 
@@ -199,6 +200,7 @@ impl Params {
             model: model(0.6, 1e-9, dr_tol, Init::Lattice),
             length: length(0.0, self.dense_cpp, 20.0, 4),
             observe: ObserveConfig::default(),
+            replica: 0,
         }
     }
 
@@ -268,6 +270,7 @@ impl Params {
             model: model(1.0, 0.0, None, Init::Random),
             length: length(0.0, self.big_cpp, 2.0, 2),
             observe: ObserveConfig::default(),
+            replica: 0,
         }
     }
 }
@@ -395,6 +398,7 @@ impl PlacedCase {
             model: model(1.0, 0.0, self.dr_tol, Init::Random),
             length: RunLength::NONE,
             observe: ObserveConfig::default(),
+            replica: 0,
         }
     }
 
@@ -462,6 +466,7 @@ impl Params {
                 series: true,
                 ..Default::default()
             },
+            replica: 0,
         }
     }
 }
