@@ -19,6 +19,7 @@ pub mod multiplicity;
 pub mod radial;
 pub mod readings;
 pub mod relaxation;
+pub mod seed_ratio;
 pub mod spectrum;
 pub mod temperature;
 pub mod trend;

@@ -5,14 +5,13 @@
 //! the hard-sphere equation of Kolafa, Labik & Malijevsky (2004).
 
 use anyhow::{Context, Result};
-use serde::Deserialize;
 
+use super::boxes::Params;
 use crate::analysis::curve::matches;
 use crate::analysis::{fmt_sig, key, Claim, ClaimSpec, Estimate, Keyed, Row, RunSet};
 use crate::pipeline::Run;
 use crate::pipeline::{Scene, StageOutput};
 use crate::plot::{Figure, Panel, Series};
-use crate::scenes::{CollisionModel, Init, ObserveConfig, RunConfig, RunLength, SceneConfig};
 use crate::theory::eos::{carnahan_starling_z, disk_virial_z, henderson_z, kolafa_z};
 use crate::thesis::Stage;
 
@@ -25,34 +24,6 @@ const K_SIGMA: f64 = 3.0;
 /// The `box_eos` stage.
 pub struct BoxEos;
 
-/// Packing fractions for one dimension.
-#[derive(Clone, Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Sweep {
-    /// Particles per run.
-    pub n: usize,
-    /// Packing fractions.
-    pub nu: Vec<f64>,
-}
-
-/// Profile block of `box_eos`.
-#[derive(Clone, Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Params {
-    /// 2D runs (hard disks).
-    pub disks: Sweep,
-    /// 3D runs (hard spheres).
-    pub spheres: Sweep,
-    /// Equilibration, collisions per particle.
-    pub transient_cpp: f64,
-    /// Sampling window, collisions per particle.
-    pub sample_cpp: f64,
-    /// Snapshot spacing, collisions per particle.
-    pub snapshot_every_cpp: f64,
-    /// Batches for the batch-means error.
-    pub batches: usize,
-}
-
 static CLAIMS: [ClaimSpec; 2] = [
     ClaimSpec {
         id: "V1",
@@ -63,14 +34,6 @@ static CLAIMS: [ClaimSpec; 2] = [
         statement: "hard-sphere Z matches Carnahan-Starling Z = (1+nu+nu^2-nu^3)/(1-nu)^3 at nu = 0.1..0.3",
     },
 ];
-
-impl Params {
-    fn points(&self) -> impl Iterator<Item = (usize, usize, f64)> + '_ {
-        let disks = self.disks.nu.iter().map(|&nu| (2, self.disks.n, nu));
-        let spheres = self.spheres.nu.iter().map(|&nu| (3, self.spheres.n, nu));
-        disks.chain(spheres)
-    }
-}
 
 /// The accurate reference and its uncertainty: the disk virial series (its uncertainty the
 /// extrapolated remainder) or Kolafa's sphere equation (fitted within about 1e-4, taken as 0).
@@ -113,29 +76,7 @@ impl Stage for BoxEos {
     fn runs(&self, p: &Params) -> Result<RunSet> {
         let mut set = RunSet::new();
         for (dim, n, nu) in p.points() {
-            let lattice = nu >= if dim == 2 { 0.35 } else { 0.25 };
-            let cfg = RunConfig {
-                scene: SceneConfig::Box { dim, n, nu },
-                model: CollisionModel {
-                    e_n: 1.0,
-                    tc: 0.0,
-                    dr_tol: None,
-                    init: if lattice { Init::Lattice } else { Init::Random },
-                },
-                length: RunLength {
-                    transient_cpp: p.transient_cpp,
-                    detect_plateau: false,
-                    max_transient_cpp: p.transient_cpp,
-                    sample_cpp: p.sample_cpp,
-                    snapshot_every_cpp: p.snapshot_every_cpp,
-                    batches: p.batches,
-                },
-                observe: ObserveConfig {
-                    series: true,
-                    ..Default::default()
-                },
-                replica: 0,
-            };
+            let cfg = p.run(dim, n, nu);
             set.push(key!(dim = dim, nu = nu), cfg);
         }
         Ok(set)

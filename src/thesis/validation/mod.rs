@@ -1,15 +1,20 @@
 //! Validation stages (not in the thesis): the engine against known equations of state
-//! (`box_eos`), numerical stability on stiff and extreme cases (`stiff`), and statistical
-//! error against run time (`conv`).
+//! (`box_eos`), numerical stability on stiff and extreme cases (`stiff`), independent seeds
+//! against batch-means errors (`seeds`), and statistical error against run time (`conv`). The
+//! box runs are built in [`boxes`], shared by `box_eos` and `seeds`.
 
 use crate::pipeline::AnyStage;
 
+pub mod boxes;
+
 mod box_eos;
 mod conv;
+mod seeds;
 mod stiff;
 
-/// The validation stages, in report order (`box_eos` first, `stiff` and `conv` last).
+/// The validation stages, in report order (`box_eos` first, `stiff`, `seeds` and `conv`
+/// last).
 pub static FIRST: &[&dyn AnyStage] = &[&box_eos::BoxEos];
 
 /// The engine checks reported after the thesis chapters.
-pub static LAST: &[&dyn AnyStage] = &[&stiff::Stiff, &conv::Conv];
+pub static LAST: &[&dyn AnyStage] = &[&stiff::Stiff, &seeds::Seeds, &conv::Conv];
