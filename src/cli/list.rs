@@ -17,6 +17,12 @@ pub struct ListArgs {
     /// CPU-hours with the longest single run (the README's paper table is this output).
     #[arg(long, value_name = "PROFILE", conflicts_with = "json")]
     markdown: Option<String>,
+    /// Only these stages (ids), e.g. `grainflow list seeds`.
+    #[arg(value_name = "STAGE", conflicts_with = "markdown")]
+    stages: Vec<String>,
+    /// Only this built-in profile's cost.
+    #[arg(long, value_name = "PROFILE", conflicts_with = "markdown")]
+    profile: Option<String>,
 }
 
 #[derive(Serialize)]
@@ -28,6 +34,10 @@ struct Estimate {
     /// Estimated CPU seconds of the stage's longest single run: the least wall time any
     /// number of cores (or cluster tasks) can take.
     longest_run_cpu_seconds: f64,
+    /// Runs no other stage plans at this profile: what the stage adds to the profile's cost.
+    added_runs: usize,
+    /// Their estimated CPU seconds.
+    added_cpu_seconds: f64,
 }
 
 #[derive(Serialize)]
@@ -41,15 +51,41 @@ struct Entry {
 
 /// Print every stage with its claims and estimated cost at each built-in profile.
 pub fn main(args: ListArgs) -> Result<()> {
+    let unknown = |what: &str, allowed: Vec<&str>| {
+        crate::pipeline::UserError::new(format!("{what}; allowed: {}", allowed.join(", ")))
+    };
+    if let Some(id) = args.stages.iter().find(|id| registry::find(id).is_none()) {
+        return Err(unknown(&format!("unknown stage {id}"), registry::ids()).into());
+    }
+    if let Some(p) = args.profile.as_deref() {
+        if !BUILTIN.iter().any(|(n, _)| *n == p) {
+            let names = BUILTIN.iter().map(|(n, _)| *n).collect();
+            return Err(unknown(&format!("--profile {p}: unknown profile"), names).into());
+        }
+    }
     let profiles = BUILTIN
         .iter()
-        .map(|(name, _)| Ok((*name, Profile::resolve(name)?)))
+        .filter(|(name, _)| args.profile.as_deref().is_none_or(|p| p == *name))
+        .map(|(name, _)| {
+            let profile = Profile::resolve(name)?;
+            let whole = pipeline::plan(&REGISTRY, &registry::ids(), &profile, 0)?;
+            Ok((*name, profile, whole))
+        })
         .collect::<Result<Vec<_>>>()?;
     let mut entries = Vec::new();
-    for stage in REGISTRY.iter() {
+    let chosen = REGISTRY
+        .iter()
+        .filter(|s| args.stages.is_empty() || args.stages.iter().any(|id| id == s.id()));
+    for stage in chosen {
         let mut cost = Vec::new();
-        for (name, profile) in &profiles {
+        for (name, profile, whole) in &profiles {
             let plan = pipeline::plan(&[*stage], &registry::ids(), profile, 0)?;
+            let alone: Vec<_> = plan
+                .runs
+                .keys()
+                .filter_map(|h| whole.runs.get(h))
+                .filter(|r| r.stages == [stage.id()])
+                .collect();
             let (collisions, cpu_seconds) = plan.estimated_cost();
             let longest = plan
                 .runs
@@ -62,6 +98,11 @@ pub fn main(args: ListArgs) -> Result<()> {
                 collisions,
                 cpu_seconds,
                 longest_run_cpu_seconds: longest,
+                added_runs: alone.len(),
+                added_cpu_seconds: alone
+                    .iter()
+                    .map(|r| pipeline::estimated_cpu_seconds(&r.config))
+                    .sum(),
             });
         }
         entries.push(Entry {
@@ -88,12 +129,14 @@ pub fn main(args: ListArgs) -> Result<()> {
             .iter()
             .map(|c| {
                 format!(
-                    "{} {} runs ~{:.1e} coll ~{} (longest run ~{})",
+                    "{} {} runs ~{:.1e} coll ~{} (longest run ~{}; {} runs ~{} no other stage plans)",
                     c.profile,
                     c.runs,
                     c.collisions,
                     human_seconds(c.cpu_seconds),
-                    human_seconds(c.longest_run_cpu_seconds)
+                    human_seconds(c.longest_run_cpu_seconds),
+                    c.added_runs,
+                    human_seconds(c.added_cpu_seconds)
                 )
             })
             .collect();

@@ -33,43 +33,76 @@ const K_SIGMA: f64 = 2.0;
 /// The `seeds` stage.
 pub struct Seeds;
 
-/// How one system's configuration is built: by the constructor its owning stage uses.
+/// How one system's configuration is built: by the constructor its owning stage uses. Told
+/// apart by their fields (profile values carry no enum names).
 #[derive(Clone, Debug, PartialEq, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(untagged)]
 pub enum System {
-    /// A chapter-2 channel of the Kn sweeps and profile runs ([`channel_run`]): W/d, N at
-    /// L/d = 500, beta_w, e_n.
-    Channel {
-        width: f64,
-        n: usize,
-        beta_w: f64,
-        e_n: f64,
-    },
     /// The e_n-sweep channel of Figs. 2.17-2.19 ([`ChannelCommon::en_sweep`]) at one e_n.
-    Sweep {
-        length: f64,
-        width: f64,
-        n: usize,
-        beta_w: f64,
-        e_n: f64,
-        spectrum: (usize, usize),
-    },
-    /// A chapter-4 grid run ([`TcCommon::run`]) at density index `density`, the wide gap, e_n
-    /// and the snapshot omega_i.
-    Annulus { density: usize, e_n: f64 },
-    /// A `box_eos` run ([`boxes::Params::run`]) at dimension `dim` and packing fraction `nu`.
-    Box { dim: usize, nu: f64 },
-    /// A chapter-5 case ([`CylinderCommon::config`]) on its own run length: L/d_w, ends,
-    /// e_n, at the profile's omega_i.
-    Cylinder {
-        aspect: f64,
-        periodic: bool,
-        e_n: f64,
-    },
+    Sweep(SweepSystem),
+    /// A chapter-2 channel of the Kn sweeps and profile runs ([`channel_run`]).
+    Channel(ChannelSystem),
+    /// A chapter-4 grid run ([`TcCommon::run`]).
+    Annulus(AnnulusSystem),
+    /// A `box_eos` run ([`boxes::Params::run`]).
+    Box(BoxSystem),
+    /// A chapter-5 case ([`CylinderCommon::config`]) on its own run length.
+    Cylinder(CylinderSystem),
 }
 
-/// A metric a stage decides on, with the estimator that stage uses.
+/// See [`System::Channel`]: W/d, N at L/d = 500, beta_w, e_n.
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ChannelSystem {
+    pub width: f64,
+    pub n: usize,
+    pub beta_w: f64,
+    pub e_n: f64,
+}
+
+/// See [`System::Sweep`]: the channel (L/d, W/d, N exact), beta_w, e_n, spectrum grid.
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SweepSystem {
+    pub length: f64,
+    pub width: f64,
+    pub n: usize,
+    pub beta_w: f64,
+    pub e_n: f64,
+    pub spectrum: (usize, usize),
+}
+
+/// See [`System::Annulus`]: density index into `shared.tc.densities`, the wide gap, e_n, the
+/// snapshot omega_i.
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AnnulusSystem {
+    pub density: usize,
+    pub e_n: f64,
+}
+
+/// See [`System::Box`]: dimension and packing fraction (N from `box_eos`'s block).
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BoxSystem {
+    pub dim: usize,
+    pub nu: f64,
+}
+
+/// See [`System::Cylinder`]: L/d_w, periodic (else reflecting) ends, e_n, at the profile's
+/// omega_i.
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CylinderSystem {
+    pub aspect: f64,
+    pub periodic: bool,
+    pub e_n: f64,
+}
+
+/// A metric a stage decides on, with the estimator that stage uses; named in a profile by
+/// its [`Metric::name`] (profile values carry no enum names).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(try_from = "String")]
 pub enum Metric {
     /// Flow rate Q (2.16), batch means.
     Q,
@@ -92,6 +125,33 @@ pub enum Metric {
     MeanRadius,
     /// Compressibility factor Z = P/(n T), batch means.
     Z,
+}
+
+const METRICS: [Metric; 10] = [
+    Metric::Q,
+    Metric::USlip,
+    Metric::DeltaT,
+    Metric::T2,
+    Metric::T0,
+    Metric::Kn0,
+    Metric::DeltaTFr0,
+    Metric::E,
+    Metric::MeanRadius,
+    Metric::Z,
+];
+
+impl TryFrom<String> for Metric {
+    type Error = String;
+
+    fn try_from(name: String) -> Result<Metric, String> {
+        METRICS
+            .into_iter()
+            .find(|m| m.name() == name)
+            .ok_or_else(|| {
+                let names: Vec<&str> = METRICS.iter().map(|m| m.name()).collect();
+                format!("unknown metric {name:?}; allowed: {}", names.join(", "))
+            })
+    }
 }
 
 impl Metric {
@@ -258,60 +318,47 @@ impl Params {
     /// The configuration of replica 0 of `system`: the owning stage's own run.
     pub fn base(&self, system: &System) -> Result<RunConfig> {
         let s = self.shared();
-        Ok(match *system {
-            System::Channel {
-                width,
-                n,
-                beta_w,
-                e_n,
-            } => channel_run(&s.channel, width, n, beta_w, e_n),
-            System::Sweep {
-                length,
-                width,
-                n,
-                beta_w,
-                e_n,
-                spectrum,
-            } => {
+        Ok(match system {
+            System::Channel(c) => channel_run(&s.channel, c.width, c.n, c.beta_w, c.e_n),
+            System::Sweep(w) => {
                 let sweep = Sweep {
-                    length,
-                    width,
-                    n,
-                    e_n: vec![e_n],
+                    length: w.length,
+                    width: w.width,
+                    n: w.n,
+                    e_n: vec![w.e_n],
                 };
-                let set = s.channel.en_sweep(&sweep, beta_w, spectrum);
+                let set = s.channel.en_sweep(&sweep, w.beta_w, w.spectrum);
                 set.runs
                     .into_iter()
                     .next()
                     .map(|(_, cfg)| cfg)
                     .context("an e_n sweep of one e_n has one run")?
             }
-            System::Annulus { density, e_n } => {
-                if density >= s.tc.densities.len() {
-                    bail!("seeds: annulus density index {density} beyond shared.tc.densities");
+            System::Annulus(a) => {
+                if a.density >= s.tc.densities.len() {
+                    bail!(
+                        "seeds: annulus density index {} beyond shared.tc.densities",
+                        a.density
+                    );
                 }
-                s.tc.run(&s.tc.case(density, WIDE, e_n, s.tc.snapshot_omega))
+                s.tc.run(&s.tc.case(a.density, WIDE, a.e_n, s.tc.snapshot_omega))
                     .1
             }
-            System::Box { dim, nu } => {
-                let n = if dim == 2 {
+            System::Box(b) => {
+                let n = if b.dim == 2 {
                     s.boxes.disks.n
                 } else {
                     s.boxes.spheres.n
                 };
-                s.boxes.run(dim, n, nu)
+                s.boxes.run(b.dim, n, b.nu)
             }
-            System::Cylinder {
-                aspect,
-                periodic,
-                e_n,
-            } => {
-                let ends = if periodic {
+            System::Cylinder(c) => {
+                let ends = if c.periodic {
                     Ends::Periodic
                 } else {
                     Ends::Reflecting
                 };
-                let spec = s.cylinder.spec(aspect, ends, e_n);
+                let spec = s.cylinder.spec(c.aspect, ends, c.e_n);
                 s.cylinder.config(&spec, s.cylinder.length_of(&spec))?
             }
         })
