@@ -20,7 +20,7 @@ use crate::analysis::seed_ratio::{replica_runs, seed_ratio, ReplicaValue, SeedRa
 use crate::analysis::temperature::shape;
 use crate::analysis::{fmt_sig, key, Claim, ClaimSpec, Estimate, Key, Keyed, Needs, RunSet};
 use crate::pipeline::{estimated_cpu_seconds, Profile, Run, Scene, StageOutput};
-use crate::scenes::{Ends, RunConfig};
+use crate::scenes::{Ends, RunConfig, SceneConfig};
 use crate::thesis::ch2::channel::{channel_run, ChannelCommon, Sweep};
 use crate::thesis::ch4::runs::{TcCommon, WIDE};
 use crate::thesis::ch5::Common as CylinderCommon;
@@ -379,6 +379,48 @@ impl Params {
     }
 }
 
+/// The system a configuration runs, in words (at `ci` a stand-in for the claim's system).
+fn describe(cfg: &RunConfig) -> String {
+    let e_n = cfg.model.e_n;
+    match cfg.scene {
+        SceneConfig::Channel2d {
+            n,
+            width,
+            length,
+            beta_w,
+            ..
+        } => format!(
+            "channel W/d = {width}, L/d = {length}, N = {n}, beta_w = {beta_w}, e_n = {e_n}"
+        ),
+        SceneConfig::Annulus2d {
+            n,
+            r_in,
+            r_out,
+            omega_in,
+            ..
+        } => format!(
+            "annulus R_i = {r_in}, R_o = {r_out}, N = {n}, omega_i = {omega_in}, e_n = {e_n}"
+        ),
+        SceneConfig::Cylinder3d {
+            n,
+            r_in,
+            r_out,
+            length,
+            quadrant,
+            ..
+        } => format!(
+            "cylinder R_i = {r_in}, R_o = {r_out}, L = {length}, N = {n}{}, e_n = {e_n}",
+            if quadrant { " (quadrant)" } else { "" }
+        ),
+        ref scene => format!(
+            "{}D box, N = {}, nu = {}",
+            scene.dim(),
+            scene.n(),
+            scene.nu_av()
+        ),
+    }
+}
+
 fn system_key(claim: &str) -> Key {
     key!(system = claim.to_string())
 }
@@ -560,8 +602,8 @@ impl Stage for Seeds {
                 .verdict()
                 .thesis("not a thesis claim: batch errors that hold")
                 .detail(format!(
-                    "N = {}, {} replicas (replica 0 is {}'s own run); {}; {}",
-                    reps[0].config.scene.n(),
+                    "{}, {} replicas (replica 0 is {}'s own run); {}; {}",
+                    describe(&reps[0].config),
                     reps.len(),
                     e.shares,
                     estimand,
@@ -593,7 +635,7 @@ impl Stage for Seeds {
         }
         Ok(out
             .assume(format!(
-                "Replicas differ only in their replica index, so in their seed; replica 0 is the owning stage's own run (the same shared constructor, so the same cache entry). Replicas 1-{} add about {} CPU s at the assumed rates.",
+                "Replicas differ only in their replica index, so in their seed; replica 0 is the owning stage's own run (the same shared constructor, so the same cache entry). Replicas 1-{} cost at most {} CPU s at the assumed rates (less where the owning stage runs some of them itself: fig4_03 runs its own seeds of the e_n = 0.6 annulus; `grainflow list seeds` gives the runs no other stage plans).",
                 p.replicas - 1,
                 fmt_sig(added, 2)
             ))
