@@ -130,6 +130,7 @@ mod tests {
             },
             length,
             observe: ObserveConfig::default(),
+            replica: 0,
         }
     }
 
