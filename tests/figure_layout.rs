@@ -27,6 +27,7 @@ fn no_figure_has_overlapping_text_or_a_squeezed_plot() {
         progress: false,
         log_lines: false,
         checkpoint_every_cpp: None,
+        keep_final_states: false,
     };
     let done = pipeline::execute(&plan, &grainflow::scenes::run, &opts).unwrap();
     let source = SourceState::current();

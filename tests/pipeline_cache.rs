@@ -37,6 +37,7 @@ fn opts(dir: &std::path::Path, jobs: usize) -> Options {
         progress: false,
         log_lines: false,
         checkpoint_every_cpp: None,
+        keep_final_states: false,
     }
 }
 

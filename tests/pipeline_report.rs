@@ -28,6 +28,7 @@ fn report_rows_counts_and_sections() {
         progress: false,
         log_lines: false,
         checkpoint_every_cpp: None,
+        keep_final_states: false,
     };
     let done = pipeline::execute(&plan, &fake_run, &opts).unwrap();
     let source = SourceState::current();
@@ -84,6 +85,7 @@ fn report_costs_the_pipeline_and_each_inconclusive_claim() {
         progress: false,
         log_lines: false,
         checkpoint_every_cpp: None,
+        keep_final_states: false,
     };
     let done = pipeline::execute(&plan, &fake_run, &opts).unwrap();
     let source = SourceState::current();
@@ -160,6 +162,7 @@ fn changes_section_precedes_the_summary() {
         progress: false,
         log_lines: false,
         checkpoint_every_cpp: None,
+        keep_final_states: false,
     };
     let done = pipeline::execute(&plan, &fake_run, &opts).unwrap();
     let source = SourceState::current();

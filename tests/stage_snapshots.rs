@@ -42,6 +42,7 @@ fn shared() -> &'static (Plan, Executed) {
             progress: false,
             log_lines: false,
             checkpoint_every_cpp: None,
+            keep_final_states: false,
         };
         let done = pipeline::execute(&plan, &grainflow::scenes::run, &opts).unwrap();
         (plan, done)

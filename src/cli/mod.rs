@@ -92,6 +92,11 @@ struct ExecArgs {
     /// way.
     #[arg(long, value_name = "CPP", default_value_t = 500.0)]
     checkpoint_every: f64,
+    /// Keep each computed run's final state beside its run file (about 350 bytes per
+    /// particle in 3D, 260 in 2D), so that `grainflow run --extend` continues the run instead
+    /// of recomputing it. The ci and quick profiles keep them anyway; paper only with this.
+    #[arg(long)]
+    keep_final_states: bool,
 }
 
 /// Parse the command line, run it, print a one-line error and pick the exit code.
@@ -172,6 +177,7 @@ fn options(p: &ProfileArgs, x: &ExecArgs) -> Options {
         progress: !x.quiet && std::io::stderr().is_terminal(),
         log_lines: !x.quiet && !std::io::stderr().is_terminal(),
         checkpoint_every_cpp: (x.checkpoint_every > 0.0).then_some(x.checkpoint_every),
+        keep_final_states: x.keep_final_states,
     }
 }
 
@@ -198,15 +204,17 @@ fn cached_only(plan: &Plan, results: &Path) -> Result<Executed> {
 }
 
 /// `outputs`: folders that must be writable before anything is computed, with the option
-/// that chose each. With `no_compute`, nothing is simulated: every run must be cached.
+/// that chose each. With `no_compute`, nothing is simulated: every run must be cached. Every
+/// run is continued by `extensions` windows ([`Plan::extended`]).
 fn run_stages(
     stages: &[&'static dyn AnyStage],
     p: &ProfileArgs,
     x: &ExecArgs,
     outputs: &[(&Path, &str)],
     no_compute: bool,
+    extensions: usize,
 ) -> Result<Outcome> {
-    let plan = plan_stages(stages, p)?;
+    let plan = plan_stages(stages, p)?.extended(extensions);
     let profile = &plan.profile;
     let runs = p.results.join("runs");
     let mut dirs = outputs.to_vec();

@@ -59,6 +59,7 @@ pub fn main(args: ReportArgs) -> Result<()> {
         &args.exec,
         &outputs,
         args.no_compute,
+        0,
     )?;
     for report in &mut outcome.reports {
         if let Ok(r) = report {

@@ -24,6 +24,13 @@ pub struct RunArgs {
     /// one results folder.
     #[arg(long, value_name = "I/N")]
     shard: Option<Shard>,
+    /// Continue every run of the stages by K windows' worth of batches of its own length,
+    /// merged with its own, and judge the stages on the merged runs. Each continuation is
+    /// cached (keyed by the run and K) and starts from the newest final state kept of its
+    /// run (see --keep-final-states), else from the start; the result is the same bytes
+    /// either way.
+    #[arg(long, value_name = "K", default_value_t = 0)]
+    extend: usize,
 }
 
 /// Compute the stages' missing runs, analyse them, print verdicts. Writes no figures: those
@@ -33,7 +40,7 @@ pub fn main(args: RunArgs) -> Result<()> {
     if let Some(shard) = args.shard {
         return run_shard(&stages, &args, shard);
     }
-    let outcome = run_stages(&stages, &args.profile, &args.exec, &[], false)?;
+    let outcome = run_stages(&stages, &args.profile, &args.exec, &[], false, args.extend)?;
     outcome.print_summary();
     outcome.print_cost(args.exec.quiet);
     outcome.status()
@@ -45,7 +52,7 @@ fn run_shard(
     args: &RunArgs,
     shard: Shard,
 ) -> Result<()> {
-    let full = plan_stages(stages, &args.profile)?;
+    let full = plan_stages(stages, &args.profile)?.extended(args.extend);
     let plan = full.shard(shard);
     let runs = args.profile.results.join("runs");
     fsutil::ensure_writable_dirs(&[(&runs, "--results")])?;

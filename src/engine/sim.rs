@@ -800,6 +800,15 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
         }
     }
 
+    /// Re-sort now, due or not (call right after [`Sim::sync`]), so that [`Sim::save`] may be
+    /// taken here: the end of a sampling window, where a run keeps its final state. A system
+    /// re-sorted at that very sync is left as it is.
+    pub fn resort_now(&mut self) {
+        if !self.resorted_now() {
+            self.sort_by_cell();
+        }
+    }
+
     /// Re-store the particles in cell order (all at the current time), remapping partner
     /// indices and rebuilding the cell lists and the tree; pending events stay valid.
     fn sort_by_cell(&mut self) {

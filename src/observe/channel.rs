@@ -30,18 +30,7 @@ impl ChannelProbe {
         batches: usize,
     ) -> Self {
         let bins = bins.unwrap_or(0);
-        let batch = ChannelBatch {
-            count: vec![0.0; bins],
-            cx: vec![0.0; bins],
-            cy: vec![0.0; bins],
-            cxx: vec![0.0; bins],
-            cyy: vec![0.0; bins],
-            cxy: vec![0.0; bins],
-            flights: vec![0.0; bins],
-            flight_len: vec![0.0; bins],
-            flight_time: vec![0.0; bins],
-            ..Default::default()
-        };
+        let batch = empty_batch(bins);
         ChannelProbe {
             bins,
             width,
@@ -114,6 +103,22 @@ impl Observer<2> for ChannelProbe {
     }
 }
 
+/// A batch with nothing recorded in any of its `bins` bins.
+fn empty_batch(bins: usize) -> ChannelBatch {
+    ChannelBatch {
+        count: vec![0.0; bins],
+        cx: vec![0.0; bins],
+        cy: vec![0.0; bins],
+        cxx: vec![0.0; bins],
+        cyy: vec![0.0; bins],
+        cxy: vec![0.0; bins],
+        flights: vec![0.0; bins],
+        flight_len: vec![0.0; bins],
+        flight_time: vec![0.0; bins],
+        ..Default::default()
+    }
+}
+
 impl Probe<2> for ChannelProbe {
     fn set_batch(&mut self, batch: Option<usize>) {
         self.batch = batch;
@@ -151,6 +156,11 @@ impl Probe<2> for ChannelProbe {
                 .for_each(|(s, p)| *s += p);
             sums.snapshots += 1;
         }
+    }
+
+    fn add_batches(&mut self, more: usize) {
+        let total = self.batches.len() + more;
+        self.batches.resize(total, empty_batch(self.bins));
     }
 
     fn finish(self, result: &mut RunResult, _sample_time: f64) {

@@ -74,6 +74,8 @@ impl<const D: usize> Probe<D> for IntervalProbe {
         self.active = batch.is_some();
     }
     fn snapshot(&mut self, _: &[Vect<D>], _: &[Vect<D>]) {}
+    /// One histogram over the whole window (not batched): nothing to add.
+    fn add_batches(&mut self, _: usize) {}
     fn finish(self, result: &mut RunResult, _: f64) {
         result.intervals = Some(self.hist);
     }

@@ -13,6 +13,9 @@ pub trait Probe<const D: usize>: Observer<D> + Serialize + DeserializeOwned {
     fn set_batch(&mut self, batch: Option<usize>);
     /// A snapshot with every particle at the same time.
     fn snapshot(&mut self, r: &[Vect<D>], v: &[Vect<D>]);
+    /// Append `more` empty batches after the existing ones (a continued run samples further
+    /// windows of the same batch count).
+    fn add_batches(&mut self, more: usize);
     /// Move the accumulated sums into the result.
     fn finish(self, result: &mut RunResult, sample_time: f64);
 }
@@ -55,6 +58,11 @@ impl<const D: usize, A: Probe<D>, B: Probe<D>> Probe<D> for Both<A, B> {
         self.1.snapshot(r, v);
     }
 
+    fn add_batches(&mut self, more: usize) {
+        self.0.add_batches(more);
+        self.1.add_batches(more);
+    }
+
     fn finish(self, result: &mut RunResult, sample_time: f64) {
         self.0.finish(result, sample_time);
         self.1.finish(result, sample_time);
@@ -70,6 +78,7 @@ impl<const D: usize> Observer<D> for NoProbe {}
 impl<const D: usize> Probe<D> for NoProbe {
     fn set_batch(&mut self, _: Option<usize>) {}
     fn snapshot(&mut self, _: &[Vect<D>], _: &[Vect<D>]) {}
+    fn add_batches(&mut self, _: usize) {}
     fn finish(self, _: &mut RunResult, _: f64) {}
 }
 
@@ -109,6 +118,12 @@ impl<const D: usize, P: Probe<D>> Probe<D> for Option<P> {
     fn snapshot(&mut self, r: &[Vect<D>], v: &[Vect<D>]) {
         if let Some(p) = self {
             p.snapshot(r, v);
+        }
+    }
+
+    fn add_batches(&mut self, more: usize) {
+        if let Some(p) = self {
+            p.add_batches(more);
         }
     }
 

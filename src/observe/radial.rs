@@ -32,20 +32,7 @@ impl<const D: usize> RadialProbe<D> {
         length: f64,
         batches: usize,
     ) -> Self {
-        let m = bins * axial;
-        let z = vec![0.0; m];
-        let batch = RadialBatch {
-            count: z.clone(),
-            vr: z.clone(),
-            vt: z.clone(),
-            vz: z.clone(),
-            vrr: z.clone(),
-            vtt: z.clone(),
-            vzz: z.clone(),
-            flights: z.clone(),
-            flight_len: z,
-            ..Default::default()
-        };
+        let batch = empty_batch(bins * axial);
         RadialProbe {
             r_in,
             r_out,
@@ -125,6 +112,23 @@ impl<const D: usize> Observer<D> for RadialProbe<D> {
     }
 }
 
+/// A batch with nothing recorded in any of its `m` (r, z) bins.
+fn empty_batch(m: usize) -> RadialBatch {
+    let z = vec![0.0; m];
+    RadialBatch {
+        count: z.clone(),
+        vr: z.clone(),
+        vt: z.clone(),
+        vz: z.clone(),
+        vrr: z.clone(),
+        vtt: z.clone(),
+        vzz: z.clone(),
+        flights: z.clone(),
+        flight_len: z,
+        ..Default::default()
+    }
+}
+
 impl<const D: usize> Probe<D> for RadialProbe<D> {
     fn set_batch(&mut self, batch: Option<usize>) {
         self.batch = batch;
@@ -150,6 +154,12 @@ impl<const D: usize> Probe<D> for RadialProbe<D> {
             acc.vzz[bin] += vz * vz;
         }
         self.batches[b].snapshots += 1;
+    }
+
+    fn add_batches(&mut self, more: usize) {
+        let total = self.batches.len() + more;
+        self.batches
+            .resize(total, empty_batch(self.bins * self.axial));
     }
 
     fn finish(self, result: &mut RunResult, _sample_time: f64) {

@@ -58,6 +58,13 @@ impl<const D: usize> Probe<D> for VirialProbe {
         }
     }
 
+    fn add_batches(&mut self, more: usize) {
+        let total = self.virial.len() + more;
+        self.virial.resize(total, 0.0);
+        self.kinetic.resize(total, 0.0);
+        self.snapshots.resize(total, 0);
+    }
+
     fn finish(self, result: &mut RunResult, sample_time: f64) {
         // Each snapshot closes one equal interval of the window; a batch lasts as many
         // intervals as it holds snapshots.

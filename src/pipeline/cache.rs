@@ -8,6 +8,12 @@
 //! whose configuration and recorded source hash do not key it as its name says is reported
 //! and treated as missing, so it is recomputed; a missing or unreadable sidecar only leaves
 //! the timings unknown (zero).
+//!
+//! A run continued by k windows (`grainflow run --extend k`) is a file of its own,
+//! `<name>.ext<k>.ron`, keyed by (run hash, k); its configuration is the run's own. A run's
+//! final state (the state at the end of its last window, from which a continuation starts)
+//! sits beside its run file as `<name>[.ext<k>].final`, only the newest of each run kept:
+//! about 350 bytes per particle in 3D and 260 in 2D (measured in tests/extend.rs).
 
 use std::fs;
 use std::path::{Path, PathBuf};
@@ -39,6 +45,13 @@ pub struct Run {
     pub config: RunConfig,
     /// What came out.
     pub result: RunResult,
+    /// Windows sampled after the configured one and merged into `result` (0: none).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub extensions: usize,
+}
+
+fn is_zero(k: &usize) -> bool {
+    *k == 0
 }
 
 /// A run's timings: machine-dependent, so kept apart from its result.
@@ -101,24 +114,83 @@ impl Cache {
 
     /// File for one run at one master seed.
     pub fn path(&self, hash: &RunHash, master_seed: u64) -> PathBuf {
-        self.dir.join(format!("{hash}-seed{master_seed}.ron"))
+        self.path_extended(hash, master_seed, 0)
     }
 
-    /// Path stem of the checkpoints of the run for `hash` at `master_seed` (they are named
-    /// `<stem>.ckpt.<k>`).
-    pub fn checkpoint_stem(&self, hash: &RunHash, master_seed: u64) -> PathBuf {
-        self.dir.join(format!("{hash}-seed{master_seed}"))
+    /// File for one run at one master seed continued by `extensions` windows.
+    pub fn path_extended(&self, hash: &RunHash, master_seed: u64, extensions: usize) -> PathBuf {
+        with_suffix(&self.stem(hash, master_seed, extensions), ".ron")
+    }
+
+    /// `<hash>-seed<m>`, with `.ext<k>` for a run continued by k windows.
+    fn stem(&self, hash: &RunHash, master_seed: u64, extensions: usize) -> PathBuf {
+        let ext = match extensions {
+            0 => String::new(),
+            k => format!(".ext{k}"),
+        };
+        self.dir.join(format!("{hash}-seed{master_seed}{ext}"))
+    }
+
+    /// Path stem of the checkpoints of the run for `hash` at `master_seed` continued by
+    /// `extensions` windows (they are named `<stem>.ckpt.<k>`).
+    pub fn checkpoint_stem(&self, hash: &RunHash, master_seed: u64, extensions: usize) -> PathBuf {
+        self.stem(hash, master_seed, extensions)
+    }
+
+    /// Final state of the run for `hash` at `master_seed` after `extensions` continuations.
+    pub fn final_state_path(&self, hash: &RunHash, master_seed: u64, extensions: usize) -> PathBuf {
+        with_suffix(&self.stem(hash, master_seed, extensions), ".final")
+    }
+
+    /// The newest final state on disk of the run for `hash` at `master_seed` after at most
+    /// `extensions` continuations, with its count.
+    pub fn newest_final_state(
+        &self,
+        hash: &RunHash,
+        master_seed: u64,
+        extensions: usize,
+    ) -> Option<(usize, PathBuf)> {
+        (0..=extensions)
+            .rev()
+            .map(|k| (k, self.final_state_path(hash, master_seed, k)))
+            .find(|(_, p)| p.is_file())
+    }
+
+    /// Remove the run's final states after fewer than `extensions` continuations (the one
+    /// after `extensions` serves every further continuation with less to compute).
+    pub fn remove_older_final_states(
+        &self,
+        hash: &RunHash,
+        master_seed: u64,
+        extensions: usize,
+    ) -> Result<()> {
+        for k in 0..extensions {
+            let path = self.final_state_path(hash, master_seed, k);
+            match fs::remove_file(&path) {
+                Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+                    return Err(
+                        anyhow::Error::new(e).context(format!("removing {}", path.display()))
+                    )
+                }
+                _ => {}
+            }
+        }
+        Ok(())
     }
 
     /// Timing sidecar of the run file for `hash` at `master_seed`.
     pub fn timing_path(&self, hash: &RunHash, master_seed: u64) -> PathBuf {
-        self.dir
-            .join(format!("{hash}-seed{master_seed}.timing.ron"))
+        self.timing_path_extended(hash, master_seed, 0)
+    }
+
+    /// Timing sidecar of the run file continued by `extensions` windows.
+    fn timing_path_extended(&self, hash: &RunHash, master_seed: u64, extensions: usize) -> PathBuf {
+        with_suffix(&self.stem(hash, master_seed, extensions), ".timing.ron")
     }
 
     /// The timings stored beside a run file, or zeros when there are none to read.
-    fn timing(&self, hash: &RunHash, master_seed: u64) -> Timing {
-        fs::read_to_string(self.timing_path(hash, master_seed))
+    fn timing(&self, hash: &RunHash, master_seed: u64, extensions: usize) -> Timing {
+        fs::read_to_string(self.timing_path_extended(hash, master_seed, extensions))
             .ok()
             .and_then(|t| ron::from_str(&t).ok())
             .unwrap_or_default()
@@ -131,14 +203,24 @@ impl Cache {
 
     /// Look a run up, checking that the file parses and matches its key.
     pub fn lookup(&self, hash: &RunHash, master_seed: u64) -> Lookup {
-        let path = self.path(hash, master_seed);
+        self.lookup_extended(hash, master_seed, 0)
+    }
+
+    /// Look a run continued by `extensions` windows up, checking that the file parses and
+    /// matches its key (run hash and extensions).
+    pub fn lookup_extended(&self, hash: &RunHash, master_seed: u64, extensions: usize) -> Lookup {
+        let path = self.path_extended(hash, master_seed, extensions);
         let text = match fs::read_to_string(&path) {
             Ok(t) => t,
             Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Lookup::Miss,
             Err(e) => return Lookup::Corrupt(format!("cannot read: {e}")),
         };
-        match parse_checked(&text, hash, master_seed) {
-            Ok(run) => Lookup::Hit(Box::new(run.with_timing(self.timing(hash, master_seed)))),
+        match parse_checked(&text, hash, master_seed, extensions) {
+            Ok(run) => Lookup::Hit(Box::new(run.with_timing(self.timing(
+                hash,
+                master_seed,
+                extensions,
+            )))),
             Err(e) => Lookup::Corrupt(format!("{e:#}")),
         }
     }
@@ -150,14 +232,17 @@ impl Cache {
         fs::create_dir_all(&self.dir)
             .with_context(|| format!("creating {}", self.dir.display()))?;
         let text = serialise(&run.without_timing())?;
-        let back = parse_checked(&text, &run.hash, run.master_seed)
+        let back = parse_checked(&text, &run.hash, run.master_seed, run.extensions)
             .context("re-reading a freshly serialised run")?;
         let timing = ron::ser::to_string(&run.timing).context("serialising run timing")?;
         write_atomic(
-            &self.timing_path(&run.hash, run.master_seed),
+            &self.timing_path_extended(&run.hash, run.master_seed, run.extensions),
             format!("{timing}\n").as_bytes(),
         )?;
-        write_atomic(&self.path(&run.hash, run.master_seed), text.as_bytes())?;
+        write_atomic(
+            &self.path_extended(&run.hash, run.master_seed, run.extensions),
+            text.as_bytes(),
+        )?;
         Ok(back.with_timing(run.timing))
     }
 }
@@ -171,7 +256,14 @@ fn serialise(run: &Run) -> Result<String> {
     Ok(text)
 }
 
-fn parse_checked(text: &str, hash: &RunHash, master_seed: u64) -> Result<Run> {
+/// `path` with `suffix` appended to its file name.
+fn with_suffix(path: &Path, suffix: &str) -> PathBuf {
+    let mut name = path.file_name().unwrap_or_default().to_os_string();
+    name.push(suffix);
+    path.with_file_name(name)
+}
+
+fn parse_checked(text: &str, hash: &RunHash, master_seed: u64, extensions: usize) -> Result<Run> {
     let run: Run = ron::from_str(text).context("does not parse")?;
     let config = ConfigHash::of(&run.config)?;
     let actual = RunHash::keyed(&config, &run.source.source_hash);
@@ -186,6 +278,11 @@ fn parse_checked(text: &str, hash: &RunHash, master_seed: u64) -> Result<Run> {
         "seed mismatch: stored master seed {} / seed {}",
         run.master_seed,
         run.seed
+    );
+    anyhow::ensure!(
+        run.extensions == extensions,
+        "extension mismatch: file holds the run continued by {} windows, its name says {extensions}",
+        run.extensions
     );
     Ok(run)
 }

@@ -3,6 +3,11 @@
 //! order, so the longest runs never wait behind short ones at the end), store each atomically
 //! as soon as it finishes, and show per-run and overall progress bars with ETA on a terminal,
 //! or a progress line at most once a minute in a log ([`super::progress`]).
+//!
+//! In a plan extended by k windows ([`Plan::extended`]) each run is looked up continued by
+//! k windows; a missing one starts from the newest final state of its run after fewer
+//! windows, or from its start when there is none. Each computed run keeps its final state
+//! when the profile or the options ask, and drops its older ones.
 
 use std::path::Path;
 use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
@@ -18,7 +23,7 @@ use super::{
     PlannedRun, Runner, SourceState,
 };
 use crate::pipeline::{Run, Timing};
-use crate::scenes::Checkpoints;
+use crate::scenes::{Checkpoints, Continuation};
 
 /// Progress resolution: positions per run.
 const TICKS: u64 = 1000;
@@ -28,7 +33,7 @@ fn lookup_all<'p>(plan: &'p Plan, cache: &Cache) -> (Executed, Vec<&'p PlannedRu
     let mut done = Executed::default();
     let mut todo = Vec::new();
     for run in plan.runs.values() {
-        match cache.lookup(&run.hash, plan.master_seed) {
+        match cache.lookup_extended(&run.hash, plan.master_seed, plan.extensions) {
             Lookup::Hit(r) => {
                 done.runs.insert(run.hash.clone(), Arc::new(*r));
             }
@@ -36,7 +41,9 @@ fn lookup_all<'p>(plan: &'p Plan, cache: &Cache) -> (Executed, Vec<&'p PlannedRu
             Lookup::Corrupt(why) => {
                 eprintln!(
                     "warning: cache file {} is corrupt ({why}); treating it as missing",
-                    cache.path(&run.hash, plan.master_seed).display()
+                    cache
+                        .path_extended(&run.hash, plan.master_seed, plan.extensions)
+                        .display()
                 );
                 done.corrupt.push(run.hash.clone());
                 todo.push(run);
@@ -70,6 +77,12 @@ pub fn execute(plan: &Plan, runner: &dyn Runner, opts: &Options) -> Result<Execu
     });
 
     let source = SourceState::current();
+    let runs = RunsAs {
+        master_seed: plan.master_seed,
+        extensions: plan.extensions,
+        checkpoint_every_cpp: opts.checkpoint_every_cpp,
+        keep_final_states: opts.keep_final_states || plan.profile.keep_final_states,
+    };
     let bars = Bars::new(opts.progress, &todo);
     let outcomes = Mutex::new(Vec::with_capacity(todo.len()));
     // One shared queue, not a parallel iterator: a parallel iterator splits the list into
@@ -108,11 +121,10 @@ pub fn execute(plan: &Plan, runner: &dyn Runner, opts: &Options) -> Result<Execu
                         planned,
                         runner,
                         &cache,
-                        plan.master_seed,
+                        &runs,
                         &source,
                         (&bars, &progress),
                         i,
-                        opts.checkpoint_every_cpp,
                     );
                     outcomes
                         .lock()
@@ -162,17 +174,26 @@ fn print_lines(progress: &Progress, stopped: &mpsc::Receiver<()>) {
 
 type Outcome = Result<Result<Run, crate::scenes::SimError>>;
 
-#[allow(clippy::too_many_arguments)]
+/// How every run of one execution is computed and kept.
+struct RunsAs {
+    master_seed: u64,
+    /// Windows after the run's own (the plan's extensions).
+    extensions: usize,
+    checkpoint_every_cpp: Option<f64>,
+    keep_final_states: bool,
+}
+
 fn compute(
     planned: &PlannedRun,
     runner: &dyn Runner,
     cache: &Cache,
-    master_seed: u64,
+    runs: &RunsAs,
     source: &SourceState,
     (bars, progress): (&Bars, &Progress),
     index: usize,
-    checkpoint_every_cpp: Option<f64>,
 ) -> Outcome {
+    let master_seed = runs.master_seed;
+    let extensions = runs.extensions;
     let bar = bars.start(planned, index);
     let last = AtomicU64::new(0);
     let weight = bars.weight(planned);
@@ -185,16 +206,38 @@ fn compute(
         }
         progress.advance(index, fraction);
     };
-    let stem = cache.checkpoint_stem(&planned.hash, master_seed);
-    let checkpoints = checkpoint_every_cpp.map(|every_cpp| Checkpoints {
+    let stem = cache.checkpoint_stem(&planned.hash, master_seed, extensions);
+    let checkpoints = runs.checkpoint_every_cpp.map(|every_cpp| Checkpoints {
         stem: &stem,
         every_cpp,
         after: None,
     });
-    let result = match checkpoints {
-        Some(c) => runner.run_checkpointed(&planned.config, planned.seed, &report, c),
-        None => runner.run(&planned.config, planned.seed, &report),
+    let start = match cache.newest_final_state(&planned.hash, master_seed, extensions) {
+        Some((_, path)) => Some(path),
+        None => {
+            if extensions > 0 && cache.contains(&planned.hash, master_seed) {
+                bars.println(format!(
+                    "note: run {} kept no final state; computing its {} windows from the start",
+                    planned.hash.short(),
+                    extensions + 1
+                ));
+            }
+            None
+        }
     };
+    let keep = cache.final_state_path(&planned.hash, master_seed, extensions);
+    let continuation = Continuation {
+        extensions,
+        start: start.as_deref(),
+        keep: runs.keep_final_states.then_some(keep.as_path()),
+    };
+    let result = runner.run_continued(
+        &planned.config,
+        planned.seed,
+        &report,
+        checkpoints,
+        continuation,
+    );
     report(1.0);
     bar.finish_and_clear();
     let result = match result {
@@ -221,10 +264,14 @@ fn compute(
         },
         config: planned.config.clone(),
         result,
+        extensions,
     };
     let stored = cache.store(&run)?;
     if let Some(c) = checkpoints {
         c.remove_all()?;
+    }
+    if runs.keep_final_states && keep.is_file() {
+        cache.remove_older_final_states(&planned.hash, master_seed, extensions)?;
     }
     Ok(Ok(stored))
 }

@@ -41,7 +41,7 @@ pub use stage::{AnyStage, Scene, StageOutput};
 use crate::analysis::{ClaimSpec, Key, Keyed, Verdict};
 use crate::observe::result::RunResult;
 use crate::plot::Figure;
-use crate::scenes::{Checkpoints, RunConfig, SceneConfig, SimError};
+use crate::scenes::{Checkpoints, Continuation, RunConfig, SceneConfig, SimError};
 
 /// Anything that can run one simulation: `scenes::run` in production, a fake in tests.
 pub trait Runner: Sync {
@@ -63,6 +63,30 @@ pub trait Runner: Sync {
         _checkpoints: Checkpoints<'_>,
     ) -> Result<RunResult, SimError> {
         self.run(cfg, seed, progress)
+    }
+
+    /// As [`Runner::run_checkpointed`] (or [`Runner::run`] without checkpoints), sampling
+    /// `continuation.extensions` further windows and keeping or starting from final states
+    /// as it says. Runners without continued runs (the default) refuse extensions.
+    fn run_continued(
+        &self,
+        cfg: &RunConfig,
+        seed: u64,
+        progress: &(dyn Fn(f64) + Sync),
+        checkpoints: Option<Checkpoints<'_>>,
+        continuation: Continuation<'_>,
+    ) -> Result<RunResult, SimError> {
+        if continuation.extensions > 0 {
+            return Err(SimError::invalid(
+                "extensions",
+                continuation.extensions,
+                "0 for a runner without continued runs",
+            ));
+        }
+        match checkpoints {
+            Some(c) => self.run_checkpointed(cfg, seed, progress, c),
+            None => self.run(cfg, seed, progress),
+        }
     }
 }
 
@@ -103,6 +127,17 @@ impl Runner for SceneRunner {
     ) -> Result<RunResult, SimError> {
         crate::scenes::run_checkpointed(cfg, seed, progress, Some(checkpoints))
     }
+
+    fn run_continued(
+        &self,
+        cfg: &RunConfig,
+        seed: u64,
+        progress: &(dyn Fn(f64) + Sync),
+        checkpoints: Option<Checkpoints<'_>>,
+        continuation: Continuation<'_>,
+    ) -> Result<RunResult, SimError> {
+        crate::scenes::run_continued(cfg, seed, progress, checkpoints, continuation)
+    }
 }
 
 /// How to execute a plan.
@@ -120,6 +155,9 @@ pub struct Options {
     /// Collisions per particle between checkpoints of a long run (`None`: no checkpoints).
     /// Checkpoints never change a result, so this is no part of any run's key.
     pub checkpoint_every_cpp: Option<f64>,
+    /// Keep every computed run's final state beside its run file, whatever the profile says
+    /// (`--keep-final-states`; the profile's `keep_final_states` keeps them too).
+    pub keep_final_states: bool,
 }
 
 /// Rough pair-collision count of a run, for cost estimates and scheduling: N x cpp.
@@ -214,6 +252,9 @@ pub struct Plan {
     pub stages: Vec<PlannedStage>,
     /// Unique runs by hash.
     pub runs: BTreeMap<RunHash, PlannedRun>,
+    /// Windows every run samples after its own (`grainflow run --extend K`): the runs looked
+    /// up, computed and analysed are the continued ones, keyed by (run hash, extensions).
+    pub extensions: usize,
 }
 
 /// Plan `stages` at `profile`: read each stage's parameters, build and validate its runs,
@@ -273,7 +314,17 @@ pub fn plan(
         master_seed,
         stages: planned,
         runs,
+        extensions: 0,
     })
+}
+
+impl Plan {
+    /// The same plan with every run continued by `extensions` windows of its own length and
+    /// batch count, merged with its own: stages analyse the merged runs unchanged.
+    pub fn extended(mut self, extensions: usize) -> Plan {
+        self.extensions = extensions;
+        self
+    }
 }
 
 /// What execution produced.

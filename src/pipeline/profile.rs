@@ -40,6 +40,8 @@ struct ProfileFile {
     description: String,
     #[serde(default)]
     shared: BTreeMap<String, ron::Value>,
+    #[serde(default)]
+    keep_final_states: bool,
     stages: BTreeMap<String, ron::Value>,
 }
 
@@ -50,6 +52,10 @@ pub struct Profile {
     pub name: String,
     /// One line saying what the profile is for.
     pub description: String,
+    /// Whether runs keep their final states beside their run files by default, so that
+    /// `grainflow run --extend` continues them instead of recomputing them (ci and quick:
+    /// yes; paper: only with `--keep-final-states`).
+    pub keep_final_states: bool,
     shared: BTreeMap<String, ron::Value>,
     stages: BTreeMap<String, ron::Value>,
 }
@@ -77,6 +83,7 @@ impl Profile {
         Ok(Profile {
             name: name.to_string(),
             description: file.description,
+            keep_final_states: file.keep_final_states,
             shared: file.shared,
             stages: file.stages,
         })

@@ -66,12 +66,7 @@ impl Checkpoints<'_> {
 
     /// Write the k-th checkpoint and remove those older than the (k-1)-th.
     pub fn write<T: Serialize>(&self, k: u64, body: &T) -> Result<()> {
-        let path = self.path(k);
-        let text = ron::ser::to_string(body)
-            .with_context(|| format!("serialising checkpoint {}", path.display()))?;
-        let sum = blake3::hash(text.as_bytes()).to_hex();
-        let file = format!("{FORMAT}\nblake3 {sum} {}\n{text}", text.len());
-        write_atomic(&path, file.as_bytes())?;
+        write_checked(&self.path(k), FORMAT, body)?;
         for (old, p) in self.existing() {
             if old + 1 < k {
                 remove(&p)?;
@@ -97,16 +92,32 @@ fn remove(path: &Path) -> Result<()> {
     }
 }
 
+/// Write `body` to `path` atomically as a `format` line, a checksum line (BLAKE3 of the body
+/// and its length) and the compact RON body.
+pub(super) fn write_checked<T: Serialize>(path: &Path, format: &str, body: &T) -> Result<()> {
+    let text =
+        ron::ser::to_string(body).with_context(|| format!("serialising {}", path.display()))?;
+    let sum = blake3::hash(text.as_bytes()).to_hex();
+    let file = format!("{format}\nblake3 {sum} {}\n{text}", text.len());
+    write_atomic(path, file.as_bytes())
+}
+
 /// Read and check one checkpoint file: its format line, its checksum and length, its body.
 pub fn read<T: DeserializeOwned>(path: &Path) -> Result<T> {
+    read_checked(path, FORMAT)
+}
+
+/// Read a file written by [`write_checked`] with `format`, checking its format line, its
+/// checksum and length, and its body.
+pub(super) fn read_checked<T: DeserializeOwned>(path: &Path, format: &str) -> Result<T> {
     let text = fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
     let mut lines = text.splitn(3, '\n');
-    let (format, check, body) = (lines.next(), lines.next(), lines.next());
-    if format != Some(FORMAT) {
+    let (first, check, body) = (lines.next(), lines.next(), lines.next());
+    if first != Some(format) {
         bail!(
-            "{}: not a checkpoint of this version (first line {:?}, expected {FORMAT:?})",
+            "{}: not a file of this kind and version (first line {:?}, expected {format:?})",
             path.display(),
-            format.unwrap_or_default()
+            first.unwrap_or_default()
         );
     }
     let (Some(check), Some(body)) = (check, body) else {

@@ -12,6 +12,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::checkpoint::{self, Checkpoints};
+use super::final_state::{self, Continuation};
 use super::{RunConfig, SimError};
 use crate::engine::cells::CellGrid;
 use crate::engine::clock::thread_cpu_seconds;
@@ -87,11 +88,12 @@ fn reshape_cells<const D: usize, S: Streaming<D>, W: Walls<D>>(
 pub const WINDOW_OVERRUN: f64 = 2.0;
 
 /// Where a run stands: in the transient, running towards `target` collisions per particle,
-/// or in the sampling window before snapshot `next`.
-#[derive(Clone, Copy, Debug, Serialize, Deserialize)]
+/// in a sampling window before its snapshot `next`, or at the end of a window, re-sorted.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 enum Phase {
     Transient { target: f64 },
     Sampling { next: usize },
+    WindowDone,
 }
 
 /// Everything the driver carries from one snapshot to the next (after the warm-up), so that a
@@ -131,6 +133,17 @@ struct RunState<const D: usize> {
     /// Checkpoints written so far, and the pair-collision count the next waits for.
     checkpoints: u64,
     next_checkpoint: u64,
+    /// Sampling window now sampled (0: the run's own; k: its k-th continuation), with its
+    /// start time and pair-collision count.
+    #[serde(default)]
+    window: usize,
+    #[serde(default)]
+    t_window0: f64,
+    #[serde(default)]
+    c_window0: u64,
+    /// Engine heap bytes at the latest window's end, before its re-sort.
+    #[serde(default)]
+    engine_bytes: u64,
 }
 
 /// What a checkpoint file holds.
@@ -198,9 +211,30 @@ pub(super) struct Driver<'a> {
     /// Whether energy is conserved (elastic, closed), for the drift check.
     pub conservative: bool,
     pub checkpoints: Option<Checkpoints<'a>>,
+    pub continuation: Continuation<'a>,
 }
 
 impl Driver<'_> {
+    /// Restore `saved` into `sim` if it was taken from this run; its state and probe are
+    /// returned.
+    fn restore<const D: usize, S: Streaming<D>, W: Walls<D>, P: Probe<D>>(
+        &self,
+        sim: &mut Sim<D, S, W>,
+        saved: Saved<EngineState<D>, P, RunState<D>>,
+    ) -> anyhow::Result<(RunState<D>, P)> {
+        if saved.seed != self.seed || saved.dim != D || saved.n != sim.n() {
+            anyhow::bail!(
+                "taken from another run (seed {}, {}D, N = {})",
+                saved.seed,
+                saved.dim,
+                saved.n
+            );
+        }
+        sim.restore(saved.engine, saved.driver.cell_target)
+            .map_err(|why| anyhow::anyhow!("{why}"))?;
+        Ok((saved.driver, saved.probe))
+    }
+
     /// The newest readable checkpoint that fits `sim`, restored into it; the state and probe
     /// it holds are returned. Unreadable or unfitting ones are reported and skipped.
     fn resume<const D: usize, S: Streaming<D>, W: Walls<D>, P: Probe<D>>(
@@ -210,27 +244,69 @@ impl Driver<'_> {
         let ck = self.checkpoints.as_ref()?;
         for (_, path) in ck.existing() {
             let restored = checkpoint::read::<Saved<EngineState<D>, P, RunState<D>>>(&path)
-                .and_then(|saved| {
-                    let fits = saved.seed == self.seed && saved.dim == D && saved.n == sim.n();
-                    if !fits {
-                        anyhow::bail!(
-                            "{}: taken from another run (seed {}, {}D, N = {})",
-                            path.display(),
-                            saved.seed,
-                            saved.dim,
-                            saved.n
-                        );
-                    }
-                    sim.restore(saved.engine, saved.driver.cell_target)
-                        .map_err(|why| anyhow::anyhow!("{}: {why}", path.display()))?;
-                    Ok((saved.driver, saved.probe))
-                });
+                .and_then(|saved| self.restore(sim, saved))
+                .map_err(|e| e.context(path.display().to_string()));
             match restored {
                 Ok(found) => return Some(found),
                 Err(e) => eprintln!("warning: skipping checkpoint: {e:#}"),
             }
         }
         None
+    }
+
+    /// The final state the continuation starts from, restored into `sim`: it must be of this
+    /// run, at the end of a window, after no more windows than this run samples.
+    fn start_from_final<const D: usize, S: Streaming<D>, W: Walls<D>, P: Probe<D>>(
+        &self,
+        sim: &mut Sim<D, S, W>,
+        path: &std::path::Path,
+    ) -> Result<(RunState<D>, P), SimError> {
+        let windows = 1 + self.continuation.extensions;
+        final_state::read::<Saved<EngineState<D>, P, RunState<D>>>(path)
+            .and_then(|saved| {
+                let done = saved.driver.window + 1;
+                if saved.driver.phase != Phase::WindowDone || done > windows {
+                    anyhow::bail!(
+                        "it holds {done} sampling windows, not a window's end at or before {windows}"
+                    );
+                }
+                self.restore(sim, saved)
+            })
+            .map_err(|e| SimError::FinalState {
+                path: path.display().to_string(),
+                why: format!("{e:#}"),
+            })
+    }
+
+    /// Keep the final state (the run ended a window and re-sorted) where the continuation
+    /// says, timings zeroed so the file is the same however the run was computed. A final
+    /// state that cannot be written is reported and the run goes on.
+    fn keep_final<const D: usize, S: Streaming<D>, W: Walls<D>, P: Probe<D>>(
+        &self,
+        sim: &Sim<D, S, W>,
+        probe: &P,
+        st: &RunState<D>,
+    ) {
+        let Some(path) = self.continuation.keep else {
+            return;
+        };
+        if st.phase != Phase::WindowDone {
+            return;
+        }
+        let mut driver = st.clone();
+        driver.cpu_loop = 0.0;
+        driver.cpu_before = 0.0;
+        let saved = Saved {
+            seed: self.seed,
+            dim: D,
+            n: sim.n(),
+            engine: sim.save(),
+            probe,
+            driver,
+        };
+        if let Err(e) = final_state::write(path, &saved) {
+            eprintln!("warning: no final state kept: {e:#}");
+        }
     }
 
     /// Write a checkpoint if one is due here: the engine has just re-sorted (so a restore
@@ -282,7 +358,8 @@ impl Driver<'_> {
         let n = sim.n();
         let nf = n as f64;
         let len = &self.cfg.length;
-        let total_cpp = len.transient_cpp + len.sample_cpp;
+        let windows = 1 + self.continuation.extensions;
+        let total_cpp = len.transient_cpp + windows as f64 * len.sample_cpp;
         let mut buf = Buffers {
             r: Vec::with_capacity(n),
             v: Vec::with_capacity(n),
@@ -309,7 +386,10 @@ impl Driver<'_> {
             }
         };
         let rate = |dc: u64, dt: f64| (dc as f64 / dt.max(1e-300)).max(1e-300);
-        let resumed = self.resume::<D, S, W, P>(&mut sim);
+        let resumed = match (self.resume::<D, S, W, P>(&mut sim), self.continuation.start) {
+            (None, Some(path)) => Some(self.start_from_final::<D, S, W, P>(&mut sim, path)?),
+            (found, _) => found,
+        };
         let is_resumed = resumed.is_some();
         let e0 = sim.energy_per_particle();
         let (mut st, mut probe) = resumed.unwrap_or_else(|| {
@@ -347,6 +427,10 @@ impl Driver<'_> {
                 cell_target: None,
                 checkpoints: 0,
                 next_checkpoint: 0,
+                window: 0,
+                t_window0: sim.time(),
+                c_window0: 0,
+                engine_bytes: 0,
             };
             (st, probe)
         });
@@ -456,12 +540,10 @@ impl Driver<'_> {
                 st.t_sample0 = sim.time();
                 st.c_sample0 = sim.counters.collisions;
                 st.e_sample0 = sim.energy_per_particle();
+                st.t_window0 = st.t_sample0;
+                st.c_window0 = st.c_sample0;
                 st.phase = Phase::Sampling { next: 0 };
             }
-            let first = match st.phase {
-                Phase::Sampling { next } => next,
-                Phase::Transient { .. } => 0,
-            };
             let snapshots = st.snapshots;
             // Frame j is the last snapshot of the j-th of K equal parts of the window.
             let frame_at = |k: usize| {
@@ -471,35 +553,64 @@ impl Driver<'_> {
                     .is_some_and(|kf| (k + 1) * kf / snapshots > k * kf / snapshots)
             };
             let overrun = WINDOW_OVERRUN * len.sample_cpp * nf;
-            for k in first..snapshots {
-                // Batches follow the snapshot count, or the collision count where that runs
-                // ahead (a growing rate), by at most one batch per snapshot so none is empty.
-                let made = (sim.counters.collisions - st.c_sample0) as f64;
-                let by_collisions = (made / overrun * len.batches as f64) as usize;
-                let batch = (k * len.batches / snapshots).max(by_collisions);
-                let batch = if k == 0 { 0 } else { batch.min(st.batch + 1) };
-                if batch >= len.batches {
-                    st.transient.plateau_reached = false;
-                    break;
+            // Windows of `snapshots` snapshots in `len.batches` batches each: the run's own, then
+            // its continuations, each ended by a re-sort.
+            loop {
+                let first = match st.phase {
+                    Phase::Sampling { next } => next,
+                    Phase::Transient { .. } => 0,
+                    Phase::WindowDone if st.window + 1 < windows => {
+                        st.window += 1;
+                        probe.add_batches(len.batches);
+                        st.t_window0 = sim.time();
+                        st.c_window0 = sim.counters.collisions;
+                        0
+                    }
+                    Phase::WindowDone => break,
+                };
+                let b0 = st.window * len.batches;
+                for k in first..snapshots {
+                    // Batches follow the snapshot count, or the collision count where that
+                    // runs ahead (a growing rate), by at most one batch per snapshot so none
+                    // is empty.
+                    let made = (sim.counters.collisions - st.c_window0) as f64;
+                    let by_collisions = (made / overrun * len.batches as f64) as usize;
+                    let batch = (k * len.batches / snapshots).max(by_collisions);
+                    let batch = if k == 0 {
+                        0
+                    } else {
+                        batch.min(st.batch - b0 + 1)
+                    };
+                    if batch >= len.batches {
+                        st.transient.plateau_reached = false;
+                        break;
+                    }
+                    st.batch = b0 + batch;
+                    probe.set_batch(Some(st.batch));
+                    let t_next = st.t_window0 + (k + 1) as f64 * st.dt_snap;
+                    let t0 = thread_cpu_seconds();
+                    stop = sim.run_until(t_next, u64::MAX, &mut probe);
+                    st.cpu_loop += thread_cpu_seconds() - t0;
+                    if stop == Stop::Collapse {
+                        collapsed = Some(collapse(&sim)?);
+                        break 'run;
+                    }
+                    st.snapshot(&mut sim, &mut probe, &mut buf, t_next, frame_at(k));
+                    st.t_sum += *st.series.temperature.last().unwrap_or(&0.0);
+                    st.sampled += 1;
+                    (self.progress)((cpp(&sim) / total_cpp).min(0.999));
+                    st.phase = Phase::Sampling { next: k + 1 };
+                    self.checkpoint(&sim, &probe, &mut st, start)?;
                 }
-                st.batch = batch;
-                probe.set_batch(Some(batch));
-                let t_next = st.t_sample0 + (k + 1) as f64 * st.dt_snap;
-                let t0 = thread_cpu_seconds();
-                stop = sim.run_until(t_next, u64::MAX, &mut probe);
-                st.cpu_loop += thread_cpu_seconds() - t0;
-                if stop == Stop::Collapse {
-                    collapsed = Some(collapse(&sim)?);
-                    break 'run;
-                }
-                st.snapshot(&mut sim, &mut probe, &mut buf, t_next, frame_at(k));
-                st.t_sum += *st.series.temperature.last().unwrap_or(&0.0);
-                st.sampled += 1;
-                (self.progress)((cpp(&sim) / total_cpp).min(0.999));
-                st.phase = Phase::Sampling { next: k + 1 };
+                // The window's end, after its last batch: re-sort, so a final state can be
+                // kept here and a continuation re-sorts where this run does.
+                st.engine_bytes = sim.heap_bytes() as u64;
+                sim.resort_now();
+                st.phase = Phase::WindowDone;
                 self.checkpoint(&sim, &probe, &mut st, start)?;
             }
         }
+        self.keep_final(&sim, &probe, &st);
         let RunState {
             e0,
             series,
@@ -516,6 +627,8 @@ impl Driver<'_> {
             sampled,
             cpu_loop,
             cpu_before,
+            phase,
+            engine_bytes,
             ..
         } = st;
         let sample_time = sim.time() - t_sample0;
@@ -547,7 +660,11 @@ impl Driver<'_> {
                 } else {
                     0.0
                 },
-                engine_bytes: sim.heap_bytes() as u64,
+                engine_bytes: if phase == Phase::WindowDone {
+                    engine_bytes
+                } else {
+                    sim.heap_bytes() as u64
+                },
             },
             transient,
             temperature: if sampled > 0 {

@@ -22,6 +22,9 @@ pub enum SimError {
     /// stand-in for a kill); rerunning resumes from it.
     #[error("run stopped after writing checkpoint {checkpoint}")]
     Interrupted { checkpoint: u64 },
+    /// A continued run's final state is missing, damaged or from another run.
+    #[error("cannot continue from final state {path}: {why}; remove the file to compute the run from an earlier final state or from its start")]
+    FinalState { path: String, why: String },
     #[error("inelastic collapse detected at t = {time:.6e} after {collisions} collisions: {why}")]
     Collapse {
         time: f64,

@@ -6,12 +6,14 @@ pub mod checkpoint;
 mod config;
 mod driver;
 mod error;
+pub mod final_state;
 mod placed;
 pub mod placement;
 
 pub use checkpoint::Checkpoints;
 pub use config::*;
 pub use error::SimError;
+pub use final_state::Continuation;
 
 use crate::engine::cells::CellGrid;
 use crate::engine::pair::PairRule;
@@ -63,7 +65,29 @@ pub fn run_checkpointed(
     progress: &(dyn Fn(f64) + Sync),
     checkpoints: Option<Checkpoints<'_>>,
 ) -> Result<RunResult, SimError> {
+    run_continued(cfg, seed, progress, checkpoints, Continuation::default())
+}
+
+/// [`run_checkpointed`], sampling `continuation.extensions` further windows after the run's
+/// own (each of its length and batch count, merged into one result), starting from the final
+/// state `continuation.start` when given and keeping the final state at `continuation.keep`.
+/// The result is the same bit for bit whether the windows are run at once or continued from
+/// a final state, with or without checkpoints.
+pub fn run_continued(
+    cfg: &RunConfig,
+    seed: u64,
+    progress: &(dyn Fn(f64) + Sync),
+    checkpoints: Option<Checkpoints<'_>>,
+    continuation: Continuation<'_>,
+) -> Result<RunResult, SimError> {
     cfg.validate()?;
+    if continuation.extensions > 0 && matches!(cfg.scene, SceneConfig::Placed2d { .. }) {
+        return Err(SimError::invalid(
+            "extensions",
+            continuation.extensions,
+            "0 for a placed2d scene (it has no sampling window to continue)",
+        ));
+    }
     let mut rng = rng_from_seed(seed);
     let rule = PairRule {
         e_n: cfg.model.e_n,
@@ -77,6 +101,7 @@ pub fn run_checkpointed(
         progress,
         conservative,
         checkpoints,
+        continuation,
     };
     let nb = cfg.length.batches;
     let intervals = cfg
