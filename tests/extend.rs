@@ -243,7 +243,7 @@ fn bad_final_states_fail_clearly() {
     let truncated = dir.join("truncated");
     std::fs::write(&truncated, &text[..text.len() / 2]).expect("write");
     let cases: [(&str, PathBuf, usize); 3] = [
-        ("no such file", dir.join("missing"), 2),
+        ("No such file", dir.join("missing"), 2),
         ("checksum", truncated, 2),
         ("sampling windows", good.clone(), 0),
     ];

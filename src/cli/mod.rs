@@ -92,8 +92,8 @@ struct ExecArgs {
     /// way.
     #[arg(long, value_name = "CPP", default_value_t = 500.0)]
     checkpoint_every: f64,
-    /// Keep each computed run's final state beside its run file (about 350 bytes per
-    /// particle in 3D, 260 in 2D), so that `grainflow run --extend` continues the run instead
+    /// Keep each computed run's final state beside its run file (about 250-370 bytes
+    /// per particle in 3D, 280 in 2D), so that `grainflow run --extend` continues the run instead
     /// of recomputing it. The ci and quick profiles keep them anyway; paper only with this.
     #[arg(long)]
     keep_final_states: bool,

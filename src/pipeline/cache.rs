@@ -13,7 +13,8 @@
 //! `<name>.ext<k>.ron`, keyed by (run hash, k); its configuration is the run's own. A run's
 //! final state (the state at the end of its last window, from which a continuation starts)
 //! sits beside its run file as `<name>[.ext<k>].final`, only the newest of each run kept:
-//! about 350 bytes per particle in 3D and 260 in 2D (measured in tests/extend.rs).
+//! 364 bytes per particle for a dense 3D box on neighbour lists, 248 on cells, 284 in a 2D
+//! annulus (measured in tests/extend.rs and on box_eos at ci).
 
 use std::fs;
 use std::path::{Path, PathBuf};

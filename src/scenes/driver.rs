@@ -279,7 +279,8 @@ impl Driver<'_> {
     }
 
     /// Keep the final state (the run ended a window and re-sorted) where the continuation
-    /// says, timings zeroed so the file is the same however the run was computed. A final
+    /// says, timings and checkpoint counts zeroed so the file is the same however the run
+    /// was computed. A final
     /// state that cannot be written is reported and the run goes on.
     fn keep_final<const D: usize, S: Streaming<D>, W: Walls<D>, P: Probe<D>>(
         &self,
@@ -296,6 +297,8 @@ impl Driver<'_> {
         let mut driver = st.clone();
         driver.cpu_loop = 0.0;
         driver.cpu_before = 0.0;
+        driver.checkpoints = 0;
+        driver.next_checkpoint = 0;
         let saved = Saved {
             seed: self.seed,
             dim: D,
@@ -387,7 +390,14 @@ impl Driver<'_> {
         };
         let rate = |dc: u64, dt: f64| (dc as f64 / dt.max(1e-300)).max(1e-300);
         let resumed = match (self.resume::<D, S, W, P>(&mut sim), self.continuation.start) {
-            (None, Some(path)) => Some(self.start_from_final::<D, S, W, P>(&mut sim, path)?),
+            (None, Some(path)) => {
+                let (mut st, probe) = self.start_from_final::<D, S, W, P>(&mut sim, path)?;
+                if let Some(ck) = &self.checkpoints {
+                    st.next_checkpoint =
+                        sim.counters.collisions + (ck.every_cpp * nf).ceil().max(1.0) as u64;
+                }
+                Some((st, probe))
+            }
             (found, _) => found,
         };
         let is_resumed = resumed.is_some();
