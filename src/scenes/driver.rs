@@ -141,9 +141,12 @@ struct RunState<const D: usize> {
     t_window0: f64,
     #[serde(default)]
     c_window0: u64,
-    /// Engine heap bytes at the latest window's end, before its re-sort.
+    /// Engine heap bytes and energy per particle at the latest window's end, before its
+    /// re-sort (which reorders the particles, and so the energy's sum).
     #[serde(default)]
     engine_bytes: u64,
+    #[serde(default)]
+    e_end: f64,
 }
 
 /// What a checkpoint file holds.
@@ -441,6 +444,7 @@ impl Driver<'_> {
                 t_window0: sim.time(),
                 c_window0: 0,
                 engine_bytes: 0,
+                e_end: 0.0,
             };
             (st, probe)
         });
@@ -615,6 +619,7 @@ impl Driver<'_> {
                 // The window's end, after its last batch: re-sort, so a final state can be
                 // kept here and a continuation re-sorts where this run does.
                 st.engine_bytes = sim.heap_bytes() as u64;
+                st.e_end = sim.energy_per_particle();
                 sim.resort_now();
                 st.phase = Phase::WindowDone;
                 self.checkpoint(&sim, &probe, &mut st, start)?;
@@ -639,10 +644,16 @@ impl Driver<'_> {
             cpu_before,
             phase,
             engine_bytes,
+            e_end,
             ..
         } = st;
         let sample_time = sim.time() - t_sample0;
-        let e_end = sim.energy_per_particle();
+        let window_done = phase == Phase::WindowDone;
+        let e_end = if window_done {
+            e_end
+        } else {
+            sim.energy_per_particle()
+        };
         let c = &sim.counters;
         let cpu = cpu_before + thread_cpu_seconds() - start;
         let last_t = *series.temperature.last().unwrap_or(&0.0);
@@ -670,7 +681,7 @@ impl Driver<'_> {
                 } else {
                     0.0
                 },
-                engine_bytes: if phase == Phase::WindowDone {
+                engine_bytes: if window_done {
                     engine_bytes
                 } else {
                     sim.heap_bytes() as u64
