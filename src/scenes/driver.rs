@@ -15,6 +15,7 @@ use std::ops::ControlFlow;
 use serde::{Deserialize, Serialize};
 
 use super::checkpoint::{self, Checkpoints};
+use super::final_state::{self, Continuation};
 use super::{RunConfig, SimError};
 use crate::engine::cells::CellGrid;
 use crate::engine::clock::thread_cpu_seconds;
@@ -113,11 +114,12 @@ fn reshape_cells<const D: usize, S: Streaming<D>, W: Walls<D>>(
 pub const WINDOW_OVERRUN: f64 = 2.0;
 
 /// Where a run stands: in the transient, running towards `target` collisions per particle,
-/// or in the sampling window before snapshot `next`.
-#[derive(Clone, Copy, Debug, Serialize, Deserialize)]
+/// in a sampling window before its snapshot `next`, or at the end of a window, re-sorted.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 enum Phase {
     Transient { target: f64 },
     Sampling { next: usize },
+    WindowDone,
 }
 
 /// Everything the driver carries from one snapshot to the next (after the warm-up), so that a
@@ -157,6 +159,20 @@ struct RunState<const D: usize> {
     /// Checkpoints written so far, and the pair-collision count the next waits for.
     checkpoints: u64,
     next_checkpoint: u64,
+    /// Sampling window now sampled (0: the run's own; k: its k-th continuation), with its
+    /// start time and pair-collision count.
+    #[serde(default)]
+    window: usize,
+    #[serde(default)]
+    t_window0: f64,
+    #[serde(default)]
+    c_window0: u64,
+    /// Engine heap bytes and energy per particle at the latest window's end, before its
+    /// re-sort (which reorders the particles, and so the energy's sum).
+    #[serde(default)]
+    engine_bytes: u64,
+    #[serde(default)]
+    e_end: f64,
 }
 
 /// What a checkpoint file holds.
@@ -224,9 +240,30 @@ pub(super) struct Driver<'a> {
     /// Whether energy is conserved (elastic, closed), for the drift check.
     pub conservative: bool,
     pub checkpoints: Option<Checkpoints<'a>>,
+    pub continuation: Continuation<'a>,
 }
 
 impl Driver<'_> {
+    /// Restore `saved` into `sim` if it was taken from this run; its state and probe are
+    /// returned.
+    fn restore<const D: usize, S: Streaming<D>, W: Walls<D>, P: Probe<D>>(
+        &self,
+        sim: &mut Sim<D, S, W>,
+        saved: Saved<EngineState<D>, P, RunState<D>>,
+    ) -> anyhow::Result<(RunState<D>, P)> {
+        if saved.seed != self.seed || saved.dim != D || saved.n != sim.n() {
+            anyhow::bail!(
+                "taken from another run (seed {}, {}D, N = {})",
+                saved.seed,
+                saved.dim,
+                saved.n
+            );
+        }
+        sim.restore(saved.engine, saved.driver.cell_target)
+            .map_err(|why| anyhow::anyhow!("{why}"))?;
+        Ok((saved.driver, saved.probe))
+    }
+
     /// The newest readable checkpoint that fits `sim`, restored into it; the state and probe
     /// it holds are returned. Unreadable or unfitting ones are reported and skipped.
     fn resume<const D: usize, S: Streaming<D>, W: Walls<D>, P: Probe<D>>(
@@ -236,27 +273,72 @@ impl Driver<'_> {
         let ck = self.checkpoints.as_ref()?;
         for (_, path) in ck.existing() {
             let restored = checkpoint::read::<Saved<EngineState<D>, P, RunState<D>>>(&path)
-                .and_then(|saved| {
-                    let fits = saved.seed == self.seed && saved.dim == D && saved.n == sim.n();
-                    if !fits {
-                        anyhow::bail!(
-                            "{}: taken from another run (seed {}, {}D, N = {})",
-                            path.display(),
-                            saved.seed,
-                            saved.dim,
-                            saved.n
-                        );
-                    }
-                    sim.restore(saved.engine, saved.driver.cell_target)
-                        .map_err(|why| anyhow::anyhow!("{}: {why}", path.display()))?;
-                    Ok((saved.driver, saved.probe))
-                });
+                .and_then(|saved| self.restore(sim, saved))
+                .map_err(|e| e.context(path.display().to_string()));
             match restored {
                 Ok(found) => return Some(found),
                 Err(e) => eprintln!("warning: skipping checkpoint: {e:#}"),
             }
         }
         None
+    }
+
+    /// The final state the continuation starts from, restored into `sim`: it must be of this
+    /// run, at the end of a window, after no more windows than this run samples.
+    fn start_from_final<const D: usize, S: Streaming<D>, W: Walls<D>, P: Probe<D>>(
+        &self,
+        sim: &mut Sim<D, S, W>,
+        path: &std::path::Path,
+    ) -> Result<(RunState<D>, P), SimError> {
+        let windows = 1 + self.continuation.extensions;
+        final_state::read::<Saved<EngineState<D>, P, RunState<D>>>(path)
+            .and_then(|saved| {
+                let done = saved.driver.window + 1;
+                if saved.driver.phase != Phase::WindowDone || done > windows {
+                    anyhow::bail!(
+                        "it holds {done} sampling windows, not a window's end at or before {windows}"
+                    );
+                }
+                self.restore(sim, saved)
+            })
+            .map_err(|e| SimError::FinalState {
+                path: path.display().to_string(),
+                why: format!("{e:#}"),
+            })
+    }
+
+    /// Keep the final state (the run ended a window and re-sorted) where the continuation
+    /// says, timings and checkpoint counts zeroed so the file is the same however the run
+    /// was computed. A final
+    /// state that cannot be written is reported and the run goes on.
+    fn keep_final<const D: usize, S: Streaming<D>, W: Walls<D>, P: Probe<D>>(
+        &self,
+        sim: &Sim<D, S, W>,
+        probe: &P,
+        st: &RunState<D>,
+    ) {
+        let Some(path) = self.continuation.keep else {
+            return;
+        };
+        if st.phase != Phase::WindowDone {
+            return;
+        }
+        let mut driver = st.clone();
+        driver.cpu_loop = 0.0;
+        driver.cpu_before = 0.0;
+        driver.checkpoints = 0;
+        driver.next_checkpoint = 0;
+        let saved = Saved {
+            seed: self.seed,
+            dim: D,
+            n: sim.n(),
+            engine: sim.save(),
+            probe,
+            driver,
+        };
+        if let Err(e) = final_state::write(path, &saved) {
+            eprintln!("warning: no final state kept: {e:#}");
+        }
     }
 
     /// Write a checkpoint if one is due here: the engine has just re-sorted (so a restore
@@ -308,7 +390,17 @@ impl Driver<'_> {
     ) -> Result<RunResult, SimError> {
         let start = thread_cpu_seconds();
         let n = sim.n();
-        let resumed = self.resume::<D, S, W, P>(&mut sim);
+        let resumed = match (self.resume::<D, S, W, P>(&mut sim), self.continuation.start) {
+            (None, Some(path)) => {
+                let (mut st, probe) = self.start_from_final::<D, S, W, P>(&mut sim, path)?;
+                if let Some(ck) = &self.checkpoints {
+                    st.next_checkpoint = sim.counters.collisions
+                        + (ck.every_cpp * n as f64).ceil().max(1.0) as u64;
+                }
+                Some((st, probe))
+            }
+            (found, _) => found,
+        };
         let is_resumed = resumed.is_some();
         let e0 = sim.energy_per_particle();
         let (mut st, probe) = resumed.unwrap_or_else(|| (self.fresh_state(&sim, e0), probe));
@@ -373,6 +465,11 @@ impl Driver<'_> {
             cell_target: None,
             checkpoints: 0,
             next_checkpoint: 0,
+            window: 0,
+            t_window0: sim.time(),
+            c_window0: 0,
+            engine_bytes: 0,
+            e_end: 0.0,
         }
     }
 
@@ -425,7 +522,8 @@ impl Driver<'_> {
     /// The completed fraction of the planned collisions, to `progress`.
     fn report_progress<const D: usize, S: Streaming<D>, W: Walls<D>>(&self, sim: &Sim<D, S, W>) {
         let len = &self.cfg.length;
-        let total_cpp = len.transient_cpp + len.sample_cpp;
+        let windows = 1 + self.continuation.extensions;
+        let total_cpp = len.transient_cpp + windows as f64 * len.sample_cpp;
         (self.progress)((cpp(sim) / total_cpp).min(0.999));
     }
 
@@ -570,15 +668,47 @@ impl Driver<'_> {
         st.t_sample0 = sim.time();
         st.c_sample0 = sim.counters.collisions;
         st.e_sample0 = sim.energy_per_particle();
+        st.t_window0 = st.t_sample0;
+        st.c_window0 = st.c_sample0;
         st.phase = Phase::Sampling { next: 0 };
     }
 
-    /// The sampling window: equally spaced snapshots in batches, from the snapshot the state
-    /// (or a checkpoint) left off at. A collision rate that outgrows the window
+    /// The sampling windows, the run's own and then its continuations: equally spaced
+    /// snapshots in batches, from the snapshot the state (or a checkpoint, or a final state)
+    /// left off at, each window ended by a re-sort. A collision rate that outgrows a window
     /// ([`WINDOW_OVERRUN`]) ends it early and marks the run unsteady.
     fn window<const D: usize, S: Streaming<D>, W: Walls<D>, P: Probe<D>>(
         &self,
         live: &mut Live<D, S, W, P>,
+    ) -> Result<Flow, SimError> {
+        let windows = 1 + self.continuation.extensions;
+        loop {
+            let Live { sim, probe, st, .. } = &mut *live;
+            let first = match st.phase {
+                Phase::Sampling { next } => next,
+                Phase::Transient { .. } => 0,
+                Phase::WindowDone if st.window + 1 < windows => {
+                    st.window += 1;
+                    probe.add_batches(self.cfg.length.batches);
+                    st.t_window0 = sim.time();
+                    st.c_window0 = sim.counters.collisions;
+                    0
+                }
+                Phase::WindowDone => return Ok(Flow::Continue(())),
+            };
+            if let Flow::Break(record) = self.one_window(live, first)? {
+                return Ok(Flow::Break(record));
+            }
+        }
+    }
+
+    /// One window's snapshots from `first` on, then its end: the engine's bytes and energy
+    /// read, a re-sort (so a final state can be kept here and a continuation re-sorts where
+    /// this run does), and a checkpoint where one is due.
+    fn one_window<const D: usize, S: Streaming<D>, W: Walls<D>, P: Probe<D>>(
+        &self,
+        live: &mut Live<D, S, W, P>,
+        first: usize,
     ) -> Result<Flow, SimError> {
         let len = &self.cfg.length;
         let Live {
@@ -588,10 +718,6 @@ impl Driver<'_> {
             buf,
             start,
         } = live;
-        let first = match st.phase {
-            Phase::Sampling { next } => next,
-            Phase::Transient { .. } => 0,
-        };
         let snapshots = st.snapshots;
         // Frame j is the last snapshot of the j-th of K equal parts of the window.
         let frame_at = |k: usize| {
@@ -601,20 +727,25 @@ impl Driver<'_> {
                 .is_some_and(|kf| (k + 1) * kf / snapshots > k * kf / snapshots)
         };
         let overrun = WINDOW_OVERRUN * len.sample_cpp * sim.n() as f64;
+        let b0 = st.window * len.batches;
         for k in first..snapshots {
             // Batches follow the snapshot count, or the collision count where that runs ahead
             // (a growing rate), by at most one batch per snapshot so none is empty.
-            let made = (sim.counters.collisions - st.c_sample0) as f64;
+            let made = (sim.counters.collisions - st.c_window0) as f64;
             let by_collisions = (made / overrun * len.batches as f64) as usize;
             let batch = (k * len.batches / snapshots).max(by_collisions);
-            let batch = if k == 0 { 0 } else { batch.min(st.batch + 1) };
+            let batch = if k == 0 {
+                0
+            } else {
+                batch.min(st.batch - b0 + 1)
+            };
             if batch >= len.batches {
                 st.transient.plateau_reached = false;
                 break;
             }
-            st.batch = batch;
-            probe.set_batch(Some(batch));
-            let t_next = st.t_sample0 + (k + 1) as f64 * st.dt_snap;
+            st.batch = b0 + batch;
+            probe.set_batch(Some(st.batch));
+            let t_next = st.t_window0 + (k + 1) as f64 * st.dt_snap;
             let t0 = thread_cpu_seconds();
             let stop = sim.run_until(t_next, u64::MAX, probe);
             st.cpu_loop += thread_cpu_seconds() - t0;
@@ -628,6 +759,11 @@ impl Driver<'_> {
             st.phase = Phase::Sampling { next: k + 1 };
             self.checkpoint(sim, probe, st, *start)?;
         }
+        st.engine_bytes = sim.heap_bytes() as u64;
+        st.e_end = sim.energy_per_particle();
+        sim.resort_now();
+        st.phase = Phase::WindowDone;
+        self.checkpoint(sim, probe, st, *start)?;
         Ok(Flow::Continue(()))
     }
 
@@ -646,6 +782,7 @@ impl Driver<'_> {
             start,
             ..
         } = live;
+        self.keep_final(&sim, &probe, &st);
         let counters = counters(&sim, &st, start);
         let RunState {
             e0,
@@ -657,10 +794,17 @@ impl Driver<'_> {
             e_sample0,
             t_sum,
             sampled,
+            phase,
+            e_end,
             ..
         } = st;
         let sample_time = sim.time() - t_sample0;
-        let e_end = sim.energy_per_particle();
+        // At a window's end the energy was read before the re-sort, which reorders its sum.
+        let e_end = if phase == Phase::WindowDone {
+            e_end
+        } else {
+            sim.energy_per_particle()
+        };
         let last_t = *series.temperature.last().unwrap_or(&0.0);
         let mut result = RunResult {
             counters,
@@ -746,7 +890,11 @@ fn counters<const D: usize, S: Streaming<D>, W: Walls<D>>(
         } else {
             0.0
         },
-        engine_bytes: sim.heap_bytes() as u64,
+        engine_bytes: if st.phase == Phase::WindowDone {
+            st.engine_bytes
+        } else {
+            sim.heap_bytes() as u64
+        },
     }
 }
 
