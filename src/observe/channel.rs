@@ -175,6 +175,14 @@ impl Probe<2> for ChannelProbe {
     fn add_batches(&mut self, more: usize) {
         let total = self.batches.len() + more;
         self.batches.resize(total, empty_batch(self.bins));
+        if let Some((_, _, sums)) = self.spectrum.as_mut() {
+            let total = sums.batches.len() + more;
+            let empty = SpectrumBatch {
+                snapshots: 0,
+                power: vec![0.0; sums.nx * sums.ny],
+            };
+            sums.batches.resize(total, empty);
+        }
     }
 
     fn finish(self, result: &mut RunResult, _sample_time: f64) {

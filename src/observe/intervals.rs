@@ -90,8 +90,16 @@ impl<const D: usize> Probe<D> for IntervalProbe {
         self.batch = batch;
     }
     fn snapshot(&mut self, _: &[Vect<D>], _: &[Vect<D>]) {}
-    /// One histogram over the whole window (not batched): nothing to add.
-    fn add_batches(&mut self, _: usize) {}
+    /// A continuation's batches, empty, after the earlier windows' ones.
+    fn add_batches(&mut self, more: usize) {
+        let h = &mut self.hist;
+        let total = h.batches.len() + more;
+        let empty = IntervalBatch {
+            counts: vec![0; h.counts.len()],
+            ..Default::default()
+        };
+        h.batches.resize(total, empty);
+    }
     fn finish(self, result: &mut RunResult, _: f64) {
         result.intervals = Some(self.hist);
     }
