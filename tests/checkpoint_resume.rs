@@ -15,7 +15,7 @@ use common::scratch;
 use grainflow::observe::result::RunResult;
 use grainflow::scenes::{
     run, run_checkpointed, Checkpoints, CollisionModel, Ends, Init, ObserveConfig, OuterWall,
-    RunConfig, RunLength, SceneConfig, SimError,
+    RunConfig, RunLength, SceneConfig, SimError, WallKind,
 };
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -74,6 +74,8 @@ fn annulus() -> RunConfig {
             omega_in: 0.3,
             t_wall: 1.0,
             outer: OuterWall::Thermal,
+            omega_out: 0.0,
+            inner: WallKind::Thermal,
         },
         model: model(0.95),
         length: length(20.0, 40.0, false),
@@ -115,6 +117,9 @@ fn quadrant() -> RunConfig {
             t_wall: 1.0,
             ends: Ends::Periodic,
             quadrant: true,
+            omega_out: 0.0,
+            inner: WallKind::Thermal,
+            outer: WallKind::Thermal,
         },
         model: model(0.95),
         length: length(12.0, 40.0, false),

@@ -11,7 +11,7 @@ use grainflow::observe::stats::ks_normal;
 use grainflow::scenes::placement::{place, velocities, Region};
 use grainflow::scenes::{
     run, CollisionModel, Init, ObserveConfig, OuterWall, RunConfig, RunLength, SceneConfig,
-    SimError,
+    SimError, WallKind,
 };
 use grainflow::theory::{enskog, eos};
 use std::f64::consts::PI;
@@ -316,6 +316,8 @@ fn thermal_walls_relax_gas_to_wall_temperature() {
             omega_in: 0.0,
             t_wall: 2.0,
             outer: OuterWall::Thermal,
+            omega_out: 0.0,
+            inner: WallKind::Thermal,
         },
         model: elastic(Init::Random),
         length: length(100.0, 400.0, 2.0),
@@ -396,7 +398,17 @@ fn inelastic_collapse_is_detected_and_tc_rule_prevents_it() {
 struct PairTimes(Vec<f64>);
 
 impl<const D: usize> Observer<D> for PairTimes {
-    fn pair(&mut self, t: f64, _: usize, _: usize, _: &Vect<D>, _: &Vect<D>, _: &Vect<D>, _: f64) {
+    fn pair(
+        &mut self,
+        t: f64,
+        _: usize,
+        _: usize,
+        _: &Vect<D>,
+        _: &Vect<D>,
+        _: &Vect<D>,
+        _: f64,
+        _: f64,
+    ) {
         self.0.push(t);
     }
 }
@@ -582,6 +594,9 @@ fn quadrant_reproduces_the_full_annulus() {
         t_wall: 1.0,
         ends: grainflow::scenes::Ends::Periodic,
         quadrant,
+        omega_out: 0.0,
+        inner: WallKind::Thermal,
+        outer: WallKind::Thermal,
     };
     let observe = ObserveConfig {
         radial_bins: Some(5),
@@ -628,6 +643,8 @@ fn centre_of_mass_is_the_mean_position_and_costs_nothing_when_off() {
             omega_in: 0.5,
             t_wall: 1.0,
             outer: OuterWall::Thermal,
+            omega_out: 0.0,
+            inner: WallKind::Thermal,
         },
         model: CollisionModel {
             e_n: 0.9,

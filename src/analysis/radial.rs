@@ -514,7 +514,7 @@ impl RadialStats {
 mod tests {
     use super::*;
     use crate::observe::result::{Counters, Transient};
-    use crate::scenes::{CollisionModel, Init, ObserveConfig, OuterWall, RunLength};
+    use crate::scenes::{CollisionModel, Init, ObserveConfig, OuterWall, RunLength, WallKind};
 
     fn config(n: usize) -> RunConfig {
         RunConfig {
@@ -525,6 +525,8 @@ mod tests {
                 omega_in: 0.5,
                 t_wall: 1.0,
                 outer: OuterWall::Thermal,
+                omega_out: 0.0,
+                inner: WallKind::Thermal,
             },
             model: CollisionModel {
                 e_n: 0.9,
@@ -591,6 +593,7 @@ mod tests {
             placed: None,
             frames: None,
             centre_of_mass: None,
+            wall_exchange: None,
         }
     }
 

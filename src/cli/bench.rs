@@ -4,6 +4,7 @@
 
 use crate::scenes::{
     self, CollisionModel, Ends, Init, ObserveConfig, OuterWall, RunConfig, RunLength, SceneConfig,
+    WallKind,
 };
 use anyhow::Result;
 use clap::Args;
@@ -146,6 +147,8 @@ fn systems(scale: f64) -> Vec<System> {
                     omega_in: 0.1,
                     t_wall: 1.0,
                     outer: OuterWall::Thermal,
+                    omega_out: 0.0,
+                    inner: WallKind::Thermal,
                 },
                 0.6,
                 Init::Random,
@@ -166,6 +169,9 @@ fn systems(scale: f64) -> Vec<System> {
                     t_wall: 1.0,
                     ends: Ends::Reflecting,
                     quadrant: false,
+                    omega_out: 0.0,
+                    inner: WallKind::Thermal,
+                    outer: WallKind::Thermal,
                 },
                 0.9,
                 Init::Random,
@@ -186,6 +192,9 @@ fn systems(scale: f64) -> Vec<System> {
                     t_wall: 1.0,
                     ends: Ends::Periodic,
                     quadrant: true,
+                    omega_out: 0.0,
+                    inner: WallKind::Thermal,
+                    outer: WallKind::Thermal,
                 },
                 1.0,
                 Init::Random,

@@ -3,6 +3,7 @@
 use crate::pipeline::UserError;
 use crate::scenes::{
     self, CollisionModel, Ends, Init, ObserveConfig, OuterWall, RunConfig, RunLength, SceneConfig,
+    WallKind,
 };
 use anyhow::Result;
 use clap::{Args, ValueEnum};
@@ -199,6 +200,8 @@ impl SimArgs {
                     omega_in: self.omega_in,
                     t_wall: self.t_wall,
                     outer,
+                    omega_out: 0.0,
+                    inner: WallKind::Thermal,
                 }
             }
             SceneKind::Cylinder3d => {
@@ -220,6 +223,9 @@ impl SimArgs {
                     t_wall: self.t_wall,
                     ends,
                     quadrant: self.quadrant,
+                    omega_out: 0.0,
+                    inner: WallKind::Thermal,
+                    outer: WallKind::Thermal,
                 }
             }
         };

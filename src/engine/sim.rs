@@ -191,8 +191,9 @@ pub enum Stop {
 /// Per-event hooks for observables; the default methods do nothing and compile away.
 pub trait Observer<const D: usize> {
     /// A pair collision at absolute time `t`: particles `i`, `j` at `ri`, `rj` (rj - ri is the
-    /// minimum image `rij`), `dv` the velocity change of `i` (j got -dv), `interval` the
-    /// shorter of the two particles' times since their previous collisions.
+    /// minimum image `rij`), `dv` the velocity change of `i` (j got -dv), `e` the restitution
+    /// applied (e_n, or 1 where the TC-rule acted), `interval` the shorter of the two
+    /// particles' times since their previous collisions.
     #[inline(always)]
     #[allow(clippy::too_many_arguments)]
     fn pair(
@@ -203,12 +204,23 @@ pub trait Observer<const D: usize> {
         _ri: &Vect<D>,
         _rij: &Vect<D>,
         _dv: &Vect<D>,
+        _e: f64,
         _interval: f64,
     ) {
     }
-    /// A wall collision at absolute time `t`.
+    /// A wall collision at absolute time `t`, the centre at contact `r` (where the wall rule
+    /// left it), the velocity `before` and `after`.
     #[inline(always)]
-    fn wall(&mut self, _t: f64, _i: usize, _wall: u8, _before: &Vect<D>, _after: &Vect<D>) {}
+    fn wall(
+        &mut self,
+        _t: f64,
+        _i: usize,
+        _wall: u8,
+        _r: &Vect<D>,
+        _before: &Vect<D>,
+        _after: &Vect<D>,
+    ) {
+    }
 }
 
 impl<const D: usize> Observer<D> for () {}
@@ -529,6 +541,7 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
             &self.p[i].r,
             &rij,
             &dv,
+            e,
             interval,
         );
         self.prefetch_neighbourhood(j);
@@ -549,6 +562,7 @@ impl<const D: usize, S: Streaming<D>, W: Walls<D>> Sim<D, S, W> {
             self.epoch + self.t,
             self.id[i] as usize,
             wall,
+            &self.p[i].r,
             &before,
             &self.p[i].v,
         );

@@ -80,19 +80,25 @@ impl Walls<2> for ChannelWalls {
     }
 }
 
-/// What the outer radial wall does.
+/// What a radial wall (either cylinder) does to a particle that meets it.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub enum OuterRule {
-    /// Thermal at the wall temperature, at rest.
+pub enum WallRule {
+    /// Thermal re-emission (3.7)-(3.10) at the wall temperature, moving with the cylinder.
     Thermal,
-    /// Elastic specular reflection (Minguito & Meerson 2007 variant).
+    /// Elastic specular reflection (Minguito & Meerson 2007 variant): the cylinder's
+    /// rotation does not enter.
     Specular,
+    /// Rule (2.6) (thesis line 366, e_w = 1 as line 368 sets it) in the wall's frame: the
+    /// normal component of the velocity relative to the wall is reversed, and every tangential
+    /// one (azimuthal, and axial in 3D) multiplied by -`beta_w`.
+    Rough { beta_w: f64 },
 }
 
 /// Coaxial circular walls about the z axis (2D annulus, or the radial walls of the 3D
 /// cylinder), with optional reflecting axial ends for D = 3 (3.16)-(3.18).
 /// Wall 0 is the inner cylinder, 1 the outer, 2 and 3 the lower and upper ends.
-/// The inner wall is thermal (3.7)-(3.10) and moves tangentially at `omega_in R_i`.
+/// Each cylinder follows its own [`WallRule`] and turns counter-clockwise at its own angular
+/// speed, its surface moving at `omega_in R_i` or `omega_out R_o` (the physical radii).
 #[derive(Clone, Copy, Debug)]
 pub struct RadialWalls {
     pub r_in: f64,
@@ -101,15 +107,18 @@ pub struct RadialWalls {
     pub a: f64,
     pub b: f64,
     pub omega_in: f64,
+    pub omega_out: f64,
     pub t_wall: f64,
-    pub outer: OuterRule,
+    pub inner: WallRule,
+    pub outer: WallRule,
     /// Contact planes z = d/2 and z = L - d/2 of reflecting ends, or `None` when periodic.
     pub ends: Option<(f64, f64)>,
 }
 
 impl RadialWalls {
     /// Thermal re-emission (3.9)-(3.10): normal speed from (3.7) along `inward` (a unit
-    /// vector in the xy plane), tangential and axial Gaussian at T_w, plus the wall speed.
+    /// vector in the xy plane), tangential and axial Gaussian at T_w, plus the wall speed
+    /// along `inward` rotated by +90 degrees.
     fn thermal<const D: usize>(
         &self,
         inward: Vect<D>,
@@ -127,6 +136,31 @@ impl RadialWalls {
         v[1] = vn * inward[1] + vt * ty;
         if D == 3 {
             v[2] = sd * gauss(rng);
+        }
+    }
+
+    /// Specular reflection off the wall with unit normal `inward` (towards the particles),
+    /// applied only to a particle moving out through it.
+    fn specular<const D: usize>(inward: Vect<D>, v: &mut Vect<D>) {
+        let vn = v[0] * inward[0] + v[1] * inward[1];
+        if vn < 0.0 {
+            v[0] -= 2.0 * vn * inward[0];
+            v[1] -= 2.0 * vn * inward[1];
+        }
+    }
+
+    /// Rule (2.6) in the frame of a wall whose surface moves at `wall_speed` along `inward`
+    /// rotated by +90 degrees: relative tangential components times -`beta_w` (the axial one
+    /// too, the wall having no axial motion), the relative normal component reversed with
+    /// e_w = 1 and sent towards the particles (as the channel walls do).
+    fn rough<const D: usize>(inward: Vect<D>, wall_speed: f64, beta_w: f64, v: &mut Vect<D>) {
+        let (tx, ty) = (-inward[1], inward[0]);
+        let vn = (v[0] * inward[0] + v[1] * inward[1]).abs();
+        let vt = wall_speed - beta_w * (v[0] * tx + v[1] * ty - wall_speed);
+        v[0] = vn * inward[0] + vt * tx;
+        v[1] = vn * inward[1] + vt * ty;
+        if D == 3 {
+            v[2] *= -beta_w;
         }
     }
 }
@@ -181,23 +215,17 @@ impl<const D: usize> Walls<D> for RadialWalls {
                 let sign = if wall == 0 { 1.0 } else { -1.0 };
                 inward[0] = sign * ux;
                 inward[1] = sign * uy;
-                if wall == 0 {
-                    self.thermal(inward, self.omega_in * self.r_in, v, rng);
+                // The surface speed along inward rotated by +90 degrees: counter-clockwise
+                // at the inner wall, clockwise at the outer one.
+                let (rule, wall_speed) = if wall == 0 {
+                    (self.inner, self.omega_in * self.r_in)
                 } else {
-                    match self.outer {
-                        OuterRule::Thermal => {
-                            // Outward normal's +90 degree rotation is clockwise; the outer
-                            // wall is at rest, so the Gaussian tangential part is symmetric.
-                            self.thermal(inward, 0.0, v, rng);
-                        }
-                        OuterRule::Specular => {
-                            let vn = v[0] * ux + v[1] * uy;
-                            if vn > 0.0 {
-                                v[0] -= 2.0 * vn * ux;
-                                v[1] -= 2.0 * vn * uy;
-                            }
-                        }
-                    }
+                    (self.outer, -(self.omega_out * self.r_out))
+                };
+                match rule {
+                    WallRule::Thermal => self.thermal(inward, wall_speed, v, rng),
+                    WallRule::Specular => Self::specular(inward, v),
+                    WallRule::Rough { beta_w } => Self::rough(inward, wall_speed, beta_w, v),
                 }
             }
             _ => {

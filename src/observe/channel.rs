@@ -100,6 +100,7 @@ impl Observer<2> for ChannelProbe {
         ri: &Vect<2>,
         rij: &Vect<2>,
         _dv: &Vect<2>,
+        _e: f64,
         _interval: f64,
     ) {
         self.flight(i, t, *ri);
@@ -107,7 +108,15 @@ impl Observer<2> for ChannelProbe {
     }
 
     #[inline(always)]
-    fn wall(&mut self, _t: f64, _i: usize, _wall: u8, _before: &Vect<2>, _after: &Vect<2>) {
+    fn wall(
+        &mut self,
+        _t: f64,
+        _i: usize,
+        _wall: u8,
+        _r: &Vect<2>,
+        _before: &Vect<2>,
+        _after: &Vect<2>,
+    ) {
         if let Some(b) = self.batch {
             self.batches[b].wall_hits += 1;
         }

@@ -47,6 +47,7 @@ impl<const D: usize> Observer<D> for IntervalProbe {
         _ri: &Vect<D>,
         _rij: &Vect<D>,
         _dv: &Vect<D>,
+        _e: f64,
         interval: f64,
     ) {
         if !self.active || !interval.is_finite() {

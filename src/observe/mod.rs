@@ -9,6 +9,7 @@ pub mod result;
 pub mod spectrum;
 pub mod stats;
 pub mod virial;
+pub mod wall_exchange;
 
 use crate::engine::Vect;
 

@@ -31,16 +31,17 @@ impl<const D: usize, A: Observer<D>, B: Observer<D>> Observer<D> for Both<A, B> 
         ri: &Vect<D>,
         rij: &Vect<D>,
         dv: &Vect<D>,
+        e: f64,
         interval: f64,
     ) {
-        self.0.pair(t, i, j, ri, rij, dv, interval);
-        self.1.pair(t, i, j, ri, rij, dv, interval);
+        self.0.pair(t, i, j, ri, rij, dv, e, interval);
+        self.1.pair(t, i, j, ri, rij, dv, e, interval);
     }
 
     #[inline(always)]
-    fn wall(&mut self, t: f64, i: usize, wall: u8, before: &Vect<D>, after: &Vect<D>) {
-        self.0.wall(t, i, wall, before, after);
-        self.1.wall(t, i, wall, before, after);
+    fn wall(&mut self, t: f64, i: usize, wall: u8, r: &Vect<D>, before: &Vect<D>, after: &Vect<D>) {
+        self.0.wall(t, i, wall, r, before, after);
+        self.1.wall(t, i, wall, r, before, after);
     }
 }
 
@@ -84,17 +85,18 @@ impl<const D: usize, P: Observer<D>> Observer<D> for Option<P> {
         ri: &Vect<D>,
         rij: &Vect<D>,
         dv: &Vect<D>,
+        e: f64,
         interval: f64,
     ) {
         if let Some(p) = self {
-            p.pair(t, i, j, ri, rij, dv, interval);
+            p.pair(t, i, j, ri, rij, dv, e, interval);
         }
     }
 
     #[inline(always)]
-    fn wall(&mut self, t: f64, i: usize, wall: u8, before: &Vect<D>, after: &Vect<D>) {
+    fn wall(&mut self, t: f64, i: usize, wall: u8, r: &Vect<D>, before: &Vect<D>, after: &Vect<D>) {
         if let Some(p) = self {
-            p.wall(t, i, wall, before, after);
+            p.wall(t, i, wall, r, before, after);
         }
     }
 }

@@ -118,6 +118,7 @@ impl<const D: usize> Observer<D> for RadialProbe<D> {
         ri: &Vect<D>,
         rij: &Vect<D>,
         _dv: &Vect<D>,
+        _e: f64,
         _interval: f64,
     ) {
         self.flight(i, *ri);

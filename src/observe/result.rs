@@ -40,6 +40,59 @@ pub struct RunResult {
     /// Centre of mass (4.3) at every snapshot, transient included (`observe.centre_of_mass`).
     #[serde(default)]
     pub centre_of_mass: Option<CentreOfMass>,
+    /// Annulus and cylinder runs: the energy and angular impulse each radial wall gives the
+    /// particles, and the pair dissipation ([`WallExchange`]); always recorded there.
+    #[serde(default)]
+    pub wall_exchange: Option<WallExchange>,
+}
+
+/// What the radial walls give the particles (wall 0 the inner cylinder, 1 the outer) and
+/// the pair collisions dissipate, per batch and over the sampling window. Unit masses.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct WallExchange {
+    /// Time between two sampling snapshots: a batch lasts `snapshots` of them.
+    pub snapshot_time: f64,
+    pub batches: Vec<ExchangeBatch>,
+    /// From the first sampling snapshot to the last.
+    pub window: Balance,
+}
+
+/// One batch's exchanges.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct ExchangeBatch {
+    /// Sampling snapshots in the batch (its length in `snapshot_time`).
+    pub snapshots: u64,
+    /// Kinetic energy given to the particles by (inner, outer) wall.
+    pub energy: [f64; 2],
+    /// Angular impulse m (r_centre x Delta v)_z given to the particles by (inner, outer) wall:
+    /// minus the angular impulse on that cylinder.
+    pub angular: [f64; 2],
+    /// Wall collisions at (inner, outer) wall.
+    pub hits: [u64; 2],
+    /// Kinetic energy lost in pair collisions, sum of (1 - e^2)(m/4) g_n^2.
+    pub dissipation: f64,
+}
+
+/// The energy and angular-momentum books between two snapshots: the states at both ends and
+/// what the walls and pairs moved in between.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Balance {
+    /// Total kinetic energy at (start, end).
+    pub energy: [f64; 2],
+    /// Total L_z about the axis at (start, end).
+    pub angular: [f64; 2],
+    /// Energy given by (inner, outer) wall.
+    pub wall_energy: [f64; 2],
+    /// Angular impulse given by (inner, outer) wall.
+    pub wall_angular: [f64; 2],
+    /// Pair dissipation.
+    pub dissipation: f64,
+    /// Sum of the magnitudes of every energy change counted: |Delta E| of each wall
+    /// collision, each pair's dissipation, and m|Delta v|^2/2 of each particle of a pair
+    /// (the energy a pair collision moves, the scale of its round-off).
+    pub energy_scale: f64,
+    /// Sum of |Delta L_z| of every wall collision and of both particles of every pair.
+    pub angular_scale: f64,
 }
 
 /// The centre of mass (4.3) of all particles (equal masses) at every snapshot time.

@@ -38,6 +38,7 @@ impl<const D: usize> Observer<D> for VirialProbe {
         _ri: &Vect<D>,
         rij: &Vect<D>,
         dv: &Vect<D>,
+        _e: f64,
         _interval: f64,
     ) {
         if let Some(b) = self.batch {

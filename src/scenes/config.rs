@@ -30,8 +30,11 @@ pub enum SceneConfig {
         e_w: f64,
         g: f64,
     },
-    /// Chapters 3-4: annulus R_i < r < R_o, inner wall thermal at `t_wall` rotating at
-    /// `omega_in`; outer wall thermal at rest or specular.
+    /// Chapters 3-4: annulus R_i < r < R_o, the inner cylinder turning at `omega_in` and the
+    /// outer at `omega_out` (counter-clockwise positive), each wall thermal at `t_wall`,
+    /// specular or rough ([`WallKind`]). The chapters' annuli have a thermal inner wall and
+    /// an outer one at rest; the fields that say otherwise are left out of the configuration's
+    /// text when at those values, so existing runs keep their hash and seed.
     Annulus2d {
         n: usize,
         r_in: f64,
@@ -39,10 +42,17 @@ pub enum SceneConfig {
         omega_in: f64,
         t_wall: f64,
         outer: OuterWall,
+        #[serde(default, skip_serializing_if = "is_zero")]
+        omega_out: f64,
+        #[serde(default, skip_serializing_if = "WallKind::is_thermal")]
+        inner: WallKind,
     },
-    /// Chapters 3, 5: coaxial cylinders of length `length`, thermal radial walls; with
-    /// `quadrant`, one quarter of the annulus (x, y >= 0) with 90-degree rotating periodic
-    /// seams (Hirshfeld & Rapaport 1998), `n` counting the quarter's particles.
+    /// Chapters 3, 5: coaxial cylinders of length `length`, thermal radial walls, the inner
+    /// turning at `omega_in`; with `quadrant`, one quarter of the annulus (x, y >= 0) with
+    /// 90-degree rotating periodic seams (Hirshfeld & Rapaport 1998), `n` counting the
+    /// quarter's particles. The outer cylinder may turn at `omega_out` and either wall be
+    /// specular or rough ([`WallKind`]); those fields are left out of the configuration's
+    /// text at their defaults (outer at rest, both thermal), so existing runs keep their seed.
     Cylinder3d {
         n: usize,
         r_in: f64,
@@ -53,6 +63,12 @@ pub enum SceneConfig {
         ends: Ends,
         #[serde(default)]
         quadrant: bool,
+        #[serde(default, skip_serializing_if = "is_zero")]
+        omega_out: f64,
+        #[serde(default, skip_serializing_if = "WallKind::is_thermal")]
+        inner: WallKind,
+        #[serde(default, skip_serializing_if = "WallKind::is_thermal")]
+        outer: WallKind,
     },
     /// Hand-placed disks in a periodic square of side `side`, positions `r` and velocities
     /// `v` given, followed to time `t_end` with `checks` synchronised checks of the closest
@@ -67,10 +83,43 @@ pub enum SceneConfig {
     },
 }
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-pub enum OuterWall {
+/// What a cylinder of an annulus or a Taylor-Couette cell does to the particles it meets.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub enum WallKind {
+    /// Thermal at `t_wall` (3.7)-(3.10), moving with the cylinder.
+    #[default]
     Thermal,
+    /// Elastic specular reflection.
     Specular,
+    /// Rule (2.6) (thesis line 366, e_w = 1) in the wall's frame with tangential restitution
+    /// beta_w in [-1, 1]: -1 is specular, 1 reverses the velocity relative to the wall.
+    Rough(f64),
+}
+
+impl WallKind {
+    fn is_thermal(&self) -> bool {
+        *self == WallKind::Thermal
+    }
+
+    /// Reject a rough wall's beta_w outside [-1, 1], naming the wall's field.
+    fn validate(self, field: &'static str) -> Result<(), SimError> {
+        match self {
+            WallKind::Rough(beta_w) => check(
+                (-1.0..=1.0).contains(&beta_w),
+                field,
+                beta_w,
+                "Rough(beta_w) with beta_w in [-1, 1]",
+            ),
+            WallKind::Thermal | WallKind::Specular => Ok(()),
+        }
+    }
+}
+
+/// The outer wall's kind: the name the annulus's `outer` field has always had.
+pub type OuterWall = WallKind;
+
+fn is_zero(x: &f64) -> bool {
+    *x == 0.0
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -357,12 +406,18 @@ impl SceneConfig {
                 r_out,
                 omega_in,
                 t_wall,
+                outer,
+                omega_out,
+                inner,
                 ..
             } => {
                 check(r_in > 0.0, "r_in", r_in, "> 0")?;
                 check(r_out > r_in + 1.0, "r_out", r_out, "> r_in + 1")?;
                 check(omega_in.abs() < 1e6, "omega_in", omega_in, "finite")?;
+                check(omega_out.abs() < 1e6, "omega_out", omega_out, "finite")?;
                 check(t_wall > 0.0, "t_wall", t_wall, "> 0")?;
+                inner.validate("inner")?;
+                outer.validate("outer")?;
             }
             SceneConfig::Cylinder3d {
                 r_in,
@@ -371,6 +426,9 @@ impl SceneConfig {
                 omega_in,
                 t_wall,
                 ends,
+                omega_out,
+                inner,
+                outer,
                 ..
             } => {
                 check(r_in > 0.0, "r_in", r_in, "> 0")?;
@@ -378,7 +436,10 @@ impl SceneConfig {
                 let min = if ends == Ends::Periodic { 5.0 } else { 2.0 };
                 check(length >= min, "length", length, ">= 5 with periodic ends (five cells of one diameter), >= 2 with reflecting ends")?;
                 check(omega_in.abs() < 1e6, "omega_in", omega_in, "finite")?;
+                check(omega_out.abs() < 1e6, "omega_out", omega_out, "finite")?;
                 check(t_wall > 0.0, "t_wall", t_wall, "> 0")?;
+                inner.validate("inner")?;
+                outer.validate("outer")?;
             }
             SceneConfig::Placed2d {
                 side,

@@ -571,6 +571,7 @@ impl Driver<'_> {
             placed: None,
             frames,
             centre_of_mass,
+            wall_exchange: None,
         };
         probe.finish(&mut result, sample_time);
         (self.progress)(1.0);

@@ -17,7 +17,7 @@ use crate::engine::cells::CellGrid;
 use crate::engine::pair::PairRule;
 use crate::engine::random::{rng_from_seed, EngineRng};
 use crate::engine::streaming::{Free, Gravity};
-use crate::engine::walls::{ChannelWalls, NoWalls, OuterRule, RadialWalls};
+use crate::engine::walls::{ChannelWalls, NoWalls, RadialWalls, WallRule};
 use crate::engine::{Sim, Vect};
 use crate::observe::channel::ChannelProbe;
 use crate::observe::intervals::IntervalProbe;
@@ -25,6 +25,7 @@ use crate::observe::probe::Both;
 use crate::observe::radial::RadialProbe;
 use crate::observe::result::RunResult;
 use crate::observe::virial::VirialProbe;
+use crate::observe::wall_exchange::WallExchangeProbe;
 use driver::Driver;
 use nalgebra::SVector;
 use placement::{place, velocities, Region};
@@ -147,8 +148,16 @@ pub fn run_checkpointed(
             omega_in,
             t_wall,
             outer,
+            omega_out,
+            inner,
         } => {
-            let walls = radial_walls(r_in, r_out, omega_in, t_wall, outer, None);
+            let walls = radial_walls(
+                (r_in, r_out),
+                (omega_in, omega_out),
+                t_wall,
+                (inner, outer),
+                None,
+            );
             let (b, a) = (walls.b, walls.a);
             let lo = SVector::<f64, 2>::new(-b, -b);
             let len = SVector::<f64, 2>::new(2.0 * b, 2.0 * b);
@@ -168,7 +177,7 @@ pub fn run_checkpointed(
                 .map(|bins| RadialProbe::<2>::new(n, r_in, r_out, bins, 1, 0.0, nb));
             driver.run(
                 Sim::new(r, v, cells, Free, walls, rule, rng),
-                Both(radial, intervals),
+                Both(Both(radial, intervals), WallExchangeProbe::new(nb)),
             )
         }
         SceneConfig::Cylinder3d {
@@ -180,15 +189,17 @@ pub fn run_checkpointed(
             t_wall,
             ends,
             quadrant,
+            omega_out,
+            inner,
+            outer,
         } => {
             let reflecting = ends == Ends::Reflecting;
             let ends_planes = reflecting.then_some((0.5, length - 0.5));
             let walls = radial_walls(
-                r_in,
-                r_out,
-                omega_in,
+                (r_in, r_out),
+                (omega_in, omega_out),
                 t_wall,
-                OuterWall::Thermal,
+                (inner, outer),
                 ends_planes,
             );
             let (b, a) = (walls.b, walls.a);
@@ -238,7 +249,7 @@ pub fn run_checkpointed(
             });
             driver.run(
                 Sim::new(r, v, cells, Free, walls, rule, rng),
-                Both(radial, intervals),
+                Both(Both(radial, intervals), WallExchangeProbe::new(nb)),
             )
         }
         SceneConfig::Placed2d {
@@ -251,25 +262,31 @@ pub fn run_checkpointed(
     }
 }
 
+/// The annulus's or cylinder's radial walls: radii (R_i, R_o), angular speeds (inner, outer),
+/// wall temperature, the kinds of (inner, outer) wall, and the contact planes of reflecting
+/// ends.
 fn radial_walls(
-    r_in: f64,
-    r_out: f64,
-    omega_in: f64,
+    (r_in, r_out): (f64, f64),
+    (omega_in, omega_out): (f64, f64),
     t_wall: f64,
-    outer: OuterWall,
+    (inner, outer): (WallKind, WallKind),
     ends: Option<(f64, f64)>,
 ) -> RadialWalls {
+    let rule = |kind| match kind {
+        WallKind::Thermal => WallRule::Thermal,
+        WallKind::Specular => WallRule::Specular,
+        WallKind::Rough(beta_w) => WallRule::Rough { beta_w },
+    };
     RadialWalls {
         r_in,
         r_out,
         a: r_in + 0.5,
         b: r_out - 0.5,
         omega_in,
+        omega_out,
         t_wall,
-        outer: match outer {
-            OuterWall::Thermal => OuterRule::Thermal,
-            OuterWall::Specular => OuterRule::Specular,
-        },
+        inner: rule(inner),
+        outer: rule(outer),
         ends,
     }
 }

@@ -103,6 +103,7 @@ pub(super) fn run(
         }),
         frames: None,
         centre_of_mass: None,
+        wall_exchange: None,
     })
 }
 

@@ -113,5 +113,6 @@ pub fn fake_run(
         placed: None,
         frames: None,
         centre_of_mass: None,
+        wall_exchange: None,
     })
 }

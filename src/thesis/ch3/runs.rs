@@ -9,7 +9,7 @@ use serde::{Deserialize, Serialize};
 use crate::analysis::{key, Key, RunSet};
 use crate::pipeline::Profile;
 use crate::scenes::{
-    CollisionModel, Init, ObserveConfig, OuterWall, RunConfig, RunLength, SceneConfig,
+    CollisionModel, Init, ObserveConfig, OuterWall, RunConfig, RunLength, SceneConfig, WallKind,
 };
 
 /// One annulus of the Minguito & Meerson set-up: N disks, radius ratio Omega = R_o / R_i.
@@ -155,6 +155,8 @@ impl MmCommon {
                 omega_in: 0.0,
                 t_wall,
                 outer: OuterWall::Specular,
+                omega_out: 0.0,
+                inner: WallKind::Thermal,
             },
             model: CollisionModel {
                 e_n: self.e_n,

@@ -13,7 +13,7 @@ use serde::{Deserialize, Serialize};
 use crate::analysis::{key, Key, RunSet};
 use crate::pipeline::{Profile, Run};
 use crate::scenes::{
-    CollisionModel, Init, ObserveConfig, OuterWall, RunConfig, RunLength, SceneConfig,
+    CollisionModel, Init, ObserveConfig, OuterWall, RunConfig, RunLength, SceneConfig, WallKind,
 };
 
 /// One mean density of Tables 4.1-4.3 with the tables' N for the wide and the narrow gap.
@@ -249,6 +249,8 @@ impl TcCommon {
             omega_in: case.omega,
             t_wall: case.t_wall,
             outer: OuterWall::Thermal,
+            omega_out: 0.0,
+            inner: WallKind::Thermal,
         }
     }
 

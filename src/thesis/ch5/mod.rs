@@ -18,7 +18,9 @@ use crate::analysis::{
 use crate::pipeline::{AnyStage, Profile, Run};
 use crate::plot::arrows::Arrows;
 use crate::plot::{Heatmap, Panel, Series, Style};
-use crate::scenes::{CollisionModel, Ends, Init, ObserveConfig, RunConfig, RunLength, SceneConfig};
+use crate::scenes::{
+    CollisionModel, Ends, Init, ObserveConfig, RunConfig, RunLength, SceneConfig, WallKind,
+};
 
 mod annulus;
 mod fig5_02;
@@ -412,6 +414,9 @@ fn cylinder_config(
             t_wall,
             ends: s.ends,
             quadrant: s.quadrant,
+            omega_out: 0.0,
+            inner: WallKind::Thermal,
+            outer: WallKind::Thermal,
         },
         model: CollisionModel {
             e_n: s.e_n,

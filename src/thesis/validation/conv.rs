@@ -26,7 +26,9 @@ use crate::observe::result::RadialBatch;
 use crate::observe::stats::{batch_means, mean_std, tau_int};
 use crate::pipeline::{Profile, Run};
 use crate::plot::{Figure, Panel, Series, Style};
-use crate::scenes::{CollisionModel, Ends, Init, ObserveConfig, RunConfig, RunLength, SceneConfig};
+use crate::scenes::{
+    CollisionModel, Ends, Init, ObserveConfig, RunConfig, RunLength, SceneConfig, WallKind,
+};
 use crate::thesis::ch2::channel::{self, channel_run, channel_run_exact, ChannelCommon};
 use crate::thesis::{
     fmt_sig, round_sig, ClaimSpec, Estimate, Needs, Outcome, Scene, Stage, StageOutput, Verdict,
@@ -243,6 +245,9 @@ fn cylinder_run(c: &Ch5, tc: f64, length: RunLength) -> RunConfig {
             t_wall: 1.0,
             ends: Ends::Periodic,
             quadrant: false,
+            omega_out: 0.0,
+            inner: WallKind::Thermal,
+            outer: WallKind::Thermal,
         },
         model: CollisionModel {
             e_n: c.e_n,

@@ -25,6 +25,7 @@ use crate::pipeline::{Profile, Run};
 use crate::plot::{Figure, Panel, Series};
 use crate::scenes::{
     CollisionModel, Ends, Init, ObserveConfig, OuterWall, RunConfig, RunLength, SceneConfig,
+    WallKind,
 };
 use crate::thesis::ch2::channel::{channel_run_exact, ChannelCommon};
 use crate::thesis::{fmt_sig, ClaimSpec, Estimate, Outcome, Scene, Stage, StageOutput, Verdict};
@@ -151,6 +152,9 @@ fn big_scene(length: f64) -> SceneConfig {
         t_wall: 1.0,
         ends: Ends::Periodic,
         quadrant: false,
+        omega_out: 0.0,
+        inner: WallKind::Thermal,
+        outer: WallKind::Thermal,
     }
 }
 
@@ -195,6 +199,8 @@ impl Params {
                 omega_in: 0.1,
                 t_wall: 1.0,
                 outer: OuterWall::Thermal,
+                omega_out: 0.0,
+                inner: WallKind::Thermal,
             },
             model: model(0.6, 1e-9, dr_tol, Init::Lattice),
             length: length(0.0, self.dense_cpp, 20.0, 4),
@@ -455,6 +461,8 @@ impl Params {
                 omega_in: FAST_WALL / r_in,
                 t_wall: 1.0,
                 outer: OuterWall::Thermal,
+                omega_out: 0.0,
+                inner: WallKind::Thermal,
             },
             model: model(0.9, 1e-9, None, Init::Random),
             length: length(0.0, 2000.0, 40.0, 4),
