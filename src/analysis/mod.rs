@@ -21,6 +21,7 @@ pub mod readings;
 pub mod relaxation;
 pub mod spectrum;
 pub mod temperature;
+pub mod torque;
 pub mod trend;
 pub mod verdict;
 

@@ -242,3 +242,94 @@ impl<const D: usize> Walls<D> for RadialWalls {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::engine::random::rng_from_seed;
+    use nalgebra::vector;
+
+    fn walls(inner: WallRule, outer: WallRule, omega: (f64, f64)) -> RadialWalls {
+        RadialWalls {
+            r_in: 10.0,
+            r_out: 20.0,
+            a: 10.5,
+            b: 19.5,
+            omega_in: omega.0,
+            omega_out: omega.1,
+            t_wall: 1.0,
+            inner,
+            outer,
+            ends: None,
+        }
+    }
+
+    /// Rule (2.6) in the wall's frame at the inner wall, contact at (a, 0, z) where the
+    /// surface moves at omega R_i along +y: with beta_w = 1 the velocity relative to the
+    /// wall is reversed in every component (bounce-back); with beta_w = -1 only the normal
+    /// one (specular, the same as the specular rule whatever the wall speed); beta_w = 0.5
+    /// halves and reverses the tangential relative components. Exact arithmetic on these
+    /// values, so equality is exact.
+    #[test]
+    fn rough_rule_acts_in_the_wall_frame() {
+        let mut rng = rng_from_seed(1);
+        let speed = 0.5 * 10.0;
+        for (beta_w, expect) in [
+            (1.0, vector![1.0, 2.0 * speed - 3.0, -2.0]),
+            (-1.0, vector![1.0, 3.0, 2.0]),
+            (0.5, vector![1.0, speed - 0.5 * (3.0 - speed), -1.0]),
+        ] {
+            let mut w = walls(WallRule::Rough { beta_w }, WallRule::Thermal, (0.5, 0.0));
+            let mut r = vector![10.5, 0.0, 4.0];
+            let mut v = vector![-1.0, 3.0, 2.0];
+            Walls::<3>::collide(&mut w, 0, &mut r, &mut v, &mut rng);
+            assert_eq!(v, expect, "beta_w = {beta_w}");
+        }
+        let mut spec = walls(WallRule::Specular, WallRule::Thermal, (0.5, 0.0));
+        let (mut r, mut v) = (vector![10.5, 0.0, 4.0], vector![-1.0, 3.0, 2.0]);
+        Walls::<3>::collide(&mut spec, 0, &mut r, &mut v, &mut rng);
+        assert_eq!(v, vector![1.0, 3.0, 2.0]);
+    }
+
+    /// The outer wall turning counter-clockwise at omega_out: at contact (0, b) its surface
+    /// moves along -x at u = omega_out R_o. A perfectly rough wall (beta_w = 1) sends a
+    /// particle without tangential motion back with tangential velocity -2u (its velocity
+    /// relative to the wall reversed); a particle moving with the wall keeps its tangential
+    /// velocity, its normal one reversed.
+    #[test]
+    fn rough_outer_wall_turns_counter_clockwise() {
+        let mut rng = rng_from_seed(2);
+        let mut w = walls(
+            WallRule::Thermal,
+            WallRule::Rough { beta_w: 1.0 },
+            (0.0, 0.25),
+        );
+        let u = 0.25 * 20.0;
+        let mut r = vector![0.0, 19.5];
+        let mut v = vector![0.0, 1.0];
+        Walls::<2>::collide(&mut w, 1, &mut r, &mut v, &mut rng);
+        assert_eq!(v, vector![-2.0 * u, -1.0]);
+        let mut v = vector![-u, 1.0];
+        Walls::<2>::collide(&mut w, 1, &mut r, &mut v, &mut rng);
+        assert_eq!(v, vector![-u, -1.0]);
+    }
+
+    /// A thermal outer wall turning at omega_out re-emits with mean tangential velocity
+    /// omega_out R_o counter-clockwise: the mean over 20000 emissions at (b, 0) of v_y is
+    /// omega_out R_o within 5 standard errors of the unit-variance Gaussian part.
+    #[test]
+    fn thermal_outer_wall_carries_its_speed() {
+        let mut rng = rng_from_seed(3);
+        let mut w = walls(WallRule::Thermal, WallRule::Thermal, (0.0, 0.1));
+        let n = 20000;
+        let mut sum = 0.0;
+        for _ in 0..n {
+            let (mut r, mut v) = (vector![19.5, 0.0], vector![1.0, 0.0]);
+            Walls::<2>::collide(&mut w, 1, &mut r, &mut v, &mut rng);
+            assert!(v[0] < 0.0);
+            sum += v[1];
+        }
+        let mean = sum / n as f64;
+        assert!((mean - 2.0).abs() < 5.0 / (n as f64).sqrt(), "mean {mean}");
+    }
+}

@@ -491,3 +491,116 @@ impl SceneConfig {
         )
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn with_scene(scene: SceneConfig) -> RunConfig {
+        RunConfig {
+            scene,
+            model: CollisionModel {
+                e_n: 0.9,
+                tc: 1e-9,
+                dr_tol: None,
+                init: Init::Random,
+            },
+            length: RunLength {
+                transient_cpp: 10.0,
+                detect_plateau: false,
+                max_transient_cpp: 10.0,
+                sample_cpp: 20.0,
+                snapshot_every_cpp: 1.0,
+                batches: 4,
+            },
+            observe: ObserveConfig::default(),
+        }
+    }
+
+    fn annulus(omega_out: f64, inner: WallKind, outer: WallKind) -> SceneConfig {
+        SceneConfig::Annulus2d {
+            n: 100,
+            r_in: 10.0,
+            r_out: 20.0,
+            omega_in: 0.1,
+            t_wall: 1.0,
+            outer,
+            omega_out,
+            inner,
+        }
+    }
+
+    fn cylinder(omega_out: f64, inner: WallKind, outer: WallKind) -> SceneConfig {
+        SceneConfig::Cylinder3d {
+            n: 100,
+            r_in: 10.0,
+            r_out: 20.0,
+            length: 10.0,
+            omega_in: 0.1,
+            t_wall: 1.0,
+            ends: Ends::Periodic,
+            quadrant: true,
+            omega_out,
+            inner,
+            outer,
+        }
+    }
+
+    /// An annulus and a cylinder with a thermal inner wall and an outer one at rest serialise
+    /// to the text they had before the wall kinds and omega_out existed (the text written
+    /// out here), so every existing run keeps its key and seed; a rough rotating one writes
+    /// the new fields and reads back the same.
+    #[test]
+    fn existing_configs_keep_their_text() -> Result<(), ron::Error> {
+        let text = |s| ron::ser::to_string(&with_scene(s));
+        let tail = "model:(e_n:0.9,tc:1e-9,dr_tol:None,init:Random),length:(transient_cpp:10.0,detect_plateau:false,max_transient_cpp:10.0,sample_cpp:20.0,snapshot_every_cpp:1.0,batches:4),observe:(series:false,channel_bins:None,spectrum:None,radial_bins:None,axial_bins:None,collision_intervals:false))";
+        assert_eq!(
+            text(annulus(0.0, WallKind::Thermal, WallKind::Thermal))?,
+            format!("(scene:Annulus2d(n:100,r_in:10.0,r_out:20.0,omega_in:0.1,t_wall:1.0,outer:Thermal),{tail}")
+        );
+        assert_eq!(
+            text(cylinder(0.0, WallKind::Thermal, WallKind::Thermal))?,
+            format!("(scene:Cylinder3d(n:100,r_in:10.0,r_out:20.0,length:10.0,omega_in:0.1,t_wall:1.0,ends:Periodic,quadrant:true),{tail}")
+        );
+        for scene in [
+            annulus(-0.05, WallKind::Rough(0.5), WallKind::Specular),
+            cylinder(0.2, WallKind::Specular, WallKind::Rough(-0.25)),
+        ] {
+            let written = text(scene.clone())?;
+            assert!(written.contains("omega_out:") && written.contains("Rough("));
+            let back: RunConfig = ron::from_str(&written).map_err(|e| e.code)?;
+            assert_eq!(back.scene, scene);
+        }
+        Ok(())
+    }
+
+    /// A rough wall's beta_w outside [-1, 1] is refused with the wall's field named; the ends
+    /// of the range are accepted.
+    #[test]
+    fn rough_beta_w_is_checked() {
+        for (scene, field) in [
+            (
+                annulus(0.0, WallKind::Rough(1.5), WallKind::Thermal),
+                "inner",
+            ),
+            (
+                cylinder(0.0, WallKind::Thermal, WallKind::Rough(-1.01)),
+                "outer",
+            ),
+        ] {
+            let err = with_scene(scene)
+                .validate()
+                .expect_err("beta_w out of range");
+            let text = err.to_string();
+            assert!(text.contains(field) && text.contains("[-1, 1]"), "{text}");
+        }
+        for beta_w in [-1.0, 1.0] {
+            let cfg = with_scene(cylinder(
+                0.3,
+                WallKind::Rough(beta_w),
+                WallKind::Rough(beta_w),
+            ));
+            assert!(cfg.validate().is_ok());
+        }
+    }
+}
