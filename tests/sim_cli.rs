@@ -113,7 +113,7 @@ fn every_scene_prints_the_contract_keys() {
 /// Bad arguments and impossible states: exit 2, one line, the option named.
 #[test]
 fn bad_arguments_name_the_option() {
-    let cases: [(&[&str], &str); 10] = [
+    let cases: [(&[&str], &str); 12] = [
         (&["box", "--quadrant"], "--quadrant"),
         (&["channel2d", "--n", "10", "--beta-w", "-3"], "beta_w"),
         (&["channel2d", "--n", "10", "--length", "3"], "length"),
@@ -128,6 +128,23 @@ fn bad_arguments_name_the_option() {
         ),
         (&["cylinder3d", "--r-in", "10", "--r-out", "5"], "--r-out"),
         (&["cylinder3d", "--r-in", "0", "--n", "50"], "--r-in"),
+        // A rough wall's beta_w outside [-1, 1], named by the wall it belongs to.
+        (
+            &[
+                "annulus2d",
+                "--n",
+                "50",
+                "--inner",
+                "rough",
+                "--beta-w",
+                "1.5",
+            ],
+            "inner",
+        ),
+        (
+            &["cylinder3d", "--n", "50", "--outer", "rough", "--beta-w=-2"],
+            "outer",
+        ),
         // A negative length gives N = 0 too; the length is reported.
         (&["channel2d", "--nu", "0.2", "--length=-3"], "length"),
     ];
@@ -145,5 +162,87 @@ fn bad_arguments_name_the_option() {
             "{err}"
         );
         assert!(!err.contains("panicked"));
+    }
+}
+
+/// Rough and rotating walls from the command line: both cylinders turning, rough walls on
+/// either side, in the annulus and the quadrant cylinder. The output carries the torques on
+/// both cylinders with their errors and the energy and angular-momentum books, which close to
+/// round-off (1e-9 of what moved: a wall whose exchange went unrecorded would leave a residual
+/// of order one).
+#[test]
+fn rough_rotating_walls_report_torques_and_closed_books() {
+    let runs: [&[&str]; 2] = [
+        &[
+            "annulus2d",
+            "--r-in",
+            "5",
+            "--r-out",
+            "12",
+            "--n",
+            "60",
+            "--e-n",
+            "0.8",
+            "--inner",
+            "rough",
+            "--outer",
+            "rough",
+            "--beta-w",
+            "0.5",
+            "--omega-out=-0.05",
+            "--collisions-per-particle",
+            "40",
+        ],
+        &[
+            "cylinder3d",
+            "--r-in",
+            "5",
+            "--r-out",
+            "10",
+            "--length",
+            "6",
+            "--quadrant",
+            "--n",
+            "80",
+            "--outer",
+            "rough",
+            "--beta-w",
+            "0.3",
+            "--omega-out",
+            "0.05",
+            "--ends",
+            "reflecting",
+            "--collisions-per-particle",
+            "40",
+        ],
+    ];
+    for args in runs {
+        let v = json(args);
+        for key in [
+            "torque_inner",
+            "torque_inner_stderr",
+            "torque_outer",
+            "torque_outer_stderr",
+        ] {
+            assert!(
+                v[key].as_f64().is_some_and(f64::is_finite),
+                "{args:?}: {key} = {}",
+                v[key]
+            );
+        }
+        for key in ["energy_books_residual", "angular_books_residual"] {
+            let r = v[key].as_f64().unwrap_or(f64::NAN);
+            assert!(r.abs() < 1e-9, "{args:?}: {key} = {r}");
+        }
+    }
+}
+
+/// `--help` describes the wall options.
+#[test]
+fn help_describes_the_wall_options() {
+    let out = sim(&["--help"]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    for option in ["--omega-out", "--inner", "--outer", "rough", "--beta-w"] {
+        assert!(text.contains(option), "--help lacks {option}");
     }
 }

@@ -1,9 +1,10 @@
 //! `grainflow sim <scene>`: one simulation from command-line options, one JSON object out.
 
+use crate::analysis::torque::{angular_residual, energy_residual, torques, Torques};
+use crate::analysis::Estimate;
 use crate::pipeline::UserError;
 use crate::scenes::{
-    self, CollisionModel, Ends, Init, ObserveConfig, OuterWall, RunConfig, RunLength, SceneConfig,
-    WallKind,
+    self, CollisionModel, Ends, Init, ObserveConfig, RunConfig, RunLength, SceneConfig, WallKind,
 };
 use anyhow::Result;
 use clap::{Args, ValueEnum};
@@ -16,7 +17,7 @@ pub enum SceneKind {
     Box,
     /// Chapter 2: gravity-driven channel with walls at y = +-W/2.
     Channel2d,
-    /// Chapters 3-4: 2D annulus with a rotating thermal inner wall.
+    /// Chapters 3-4: 2D annulus between two cylinders (inner thermal and turning by default).
     Annulus2d,
     /// Chapters 3, 5: 3D coaxial cylinders.
     Cylinder3d,
@@ -28,10 +29,15 @@ pub enum InitKind {
     Lattice,
 }
 
+/// What a cylinder's wall does to the particles it meets.
 #[derive(Clone, Copy, Debug, ValueEnum)]
-pub enum OuterKind {
+pub enum WallKindArg {
+    /// Thermal at --t-wall (3.7)-(3.10), moving with the cylinder.
     Thermal,
+    /// Elastic specular reflection.
     Specular,
+    /// Rule (2.6) in the wall's frame with tangential restitution --beta-w.
+    Rough,
 }
 
 #[derive(Clone, Copy, Debug, ValueEnum)]
@@ -85,7 +91,8 @@ pub struct SimArgs {
     /// channel2d: periodic length L/d (default 500); cylinder3d: axial length (default 100).
     #[arg(long)]
     pub length: Option<f64>,
-    /// channel2d: wall roughness beta_w in [-1, 1], rule (2.6).
+    /// Wall roughness beta_w in [-1, 1], rule (2.6): the channel's walls, and in annulus2d /
+    /// cylinder3d every wall given as `rough` (--inner, --outer), applied in the wall's frame.
     #[arg(long = "beta-w", default_value_t = -0.95, allow_negative_numbers = true)]
     pub beta_w: f64,
     /// channel2d: wall-normal restitution e_w, rule (2.6).
@@ -100,7 +107,8 @@ pub struct SimArgs {
     /// annulus2d / cylinder3d: outer radius R_o.
     #[arg(long = "r-out", default_value_t = 100.0)]
     pub r_out: f64,
-    /// annulus2d / cylinder3d: inner-wall angular velocity omega_i.
+    /// annulus2d / cylinder3d: inner-cylinder angular velocity omega_i (counter-clockwise
+    /// positive; the wall moves at omega_i R_i).
     #[arg(
         long = "omega-in",
         default_value_t = 0.1,
@@ -110,9 +118,21 @@ pub struct SimArgs {
     /// Thermal-wall temperature T_w.
     #[arg(long = "t-wall", default_value_t = 1.0)]
     pub t_wall: f64,
-    /// annulus2d: outer wall rule (`--omega-in 0 --outer specular` is Minguito & Meerson).
-    #[arg(long, value_enum, default_value_t = OuterKind::Thermal)]
-    pub outer: OuterKind,
+    /// annulus2d / cylinder3d: outer-cylinder angular velocity omega_o (counter-clockwise
+    /// positive; the wall moves at omega_o R_o).
+    #[arg(
+        long = "omega-out",
+        default_value_t = 0.0,
+        allow_negative_numbers = true
+    )]
+    pub omega_out: f64,
+    /// annulus2d / cylinder3d: inner wall rule.
+    #[arg(long, value_enum, default_value_t = WallKindArg::Thermal)]
+    pub inner: WallKindArg,
+    /// annulus2d / cylinder3d: outer wall rule (`--omega-in 0 --outer specular` is Minguito &
+    /// Meerson).
+    #[arg(long, value_enum, default_value_t = WallKindArg::Thermal)]
+    pub outer: WallKindArg,
     /// cylinder3d: axial ends.
     #[arg(long, value_enum, default_value_t = EndsKind::Periodic)]
     pub ends: EndsKind,
@@ -156,6 +176,15 @@ impl SimArgs {
         Ok(())
     }
 
+    /// A radial wall of the kind asked for, rough ones with --beta-w.
+    fn wall(&self, kind: WallKindArg) -> WallKind {
+        match kind {
+            WallKindArg::Thermal => WallKind::Thermal,
+            WallKindArg::Specular => WallKind::Specular,
+            WallKindArg::Rough => WallKind::Rough(self.beta_w),
+        }
+    }
+
     /// The run configuration these options describe.
     pub fn config(&self) -> Result<RunConfig> {
         if self.quadrant && !matches!(self.scene, SceneKind::Cylinder3d) {
@@ -189,19 +218,15 @@ impl SimArgs {
                 self.check_radii()?;
                 let area = self.r_out * self.r_out - self.r_in * self.r_in;
                 let n = count(self.n, self.nu, 4.0 * area, "annulus2d")?;
-                let outer = match self.outer {
-                    OuterKind::Thermal => OuterWall::Thermal,
-                    OuterKind::Specular => OuterWall::Specular,
-                };
                 SceneConfig::Annulus2d {
                     n,
                     r_in: self.r_in,
                     r_out: self.r_out,
                     omega_in: self.omega_in,
                     t_wall: self.t_wall,
-                    outer,
-                    omega_out: 0.0,
-                    inner: WallKind::Thermal,
+                    outer: self.wall(self.outer),
+                    omega_out: self.omega_out,
+                    inner: self.wall(self.inner),
                 }
             }
             SceneKind::Cylinder3d => {
@@ -223,9 +248,9 @@ impl SimArgs {
                     t_wall: self.t_wall,
                     ends,
                     quadrant: self.quadrant,
-                    omega_out: 0.0,
-                    inner: WallKind::Thermal,
-                    outer: WallKind::Thermal,
+                    omega_out: self.omega_out,
+                    inner: self.wall(self.inner),
+                    outer: self.wall(self.outer),
                 }
             }
         };
@@ -284,6 +309,16 @@ pub fn main(args: SimArgs) -> Result<()> {
         "min_collision_interval": c.min_collision_interval,
         "tc_activations": c.tc_activations,
     });
+    if let Some(x) = &result.wall_exchange {
+        let t = torques(x);
+        let pick = |f: fn(&Torques) -> Estimate| t.as_ref().map(f);
+        out["torque_inner"] = json!(pick(|t| t.inner).map(|e| e.value));
+        out["torque_inner_stderr"] = json!(pick(|t| t.inner).map(|e| e.stderr));
+        out["torque_outer"] = json!(pick(|t| t.outer).map(|e| e.value));
+        out["torque_outer_stderr"] = json!(pick(|t| t.outer).map(|e| e.stderr));
+        out["energy_books_residual"] = json!(energy_residual(&x.window));
+        out["angular_books_residual"] = json!(angular_residual(&x.window));
+    }
     if args.series {
         if let Some(s) = &result.series {
             out["series"] = json!({ "t": s.t, "temperature": s.temperature, "energy": s.energy });

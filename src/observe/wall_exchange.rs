@@ -38,6 +38,11 @@ impl WallExchangeProbe {
             window: None,
         }
     }
+
+    /// The books from the first sampling snapshot to the latest (`None` before the second).
+    pub fn window(&self) -> Option<&Balance> {
+        self.window.as_ref().filter(|w| w.energy_scale > 0.0)
+    }
 }
 
 impl<const D: usize> Observer<D> for WallExchangeProbe {
