@@ -42,18 +42,50 @@ pub fn torques(x: &WallExchange) -> Option<Torques> {
     })
 }
 
-/// "inner, outer" torques as a table cell: value +- standard error each.
-pub fn torque_cell(x: Option<&WallExchange>) -> String {
-    match x.and_then(torques) {
-        Some(t) => format!(
-            "{} +- {}, {} +- {}",
-            fmt_sig(t.inner.value, 3),
-            fmt_sig(t.inner.stderr, 2),
-            fmt_sig(t.outer.value, 3),
-            fmt_sig(t.outer.stderr, 2)
-        ),
-        None => "n/a".to_string(),
+/// How many runs a stage's torque note lists by name (all are in its metrics).
+const NOTE_RUNS: usize = 4;
+
+/// The torques of a stage's runs (labelled), for its metrics and its one-line note: the
+/// measured torques every chapter 3-5 stage shows beside its claims. Runs without a wall
+/// exchange (results from before it was recorded) are left out; `None` when none has one.
+pub fn stage_torques(
+    runs: impl IntoIterator<Item = (String, Option<WallExchange>)>,
+) -> Option<(serde_json::Value, String)> {
+    let measured: Vec<(String, Torques)> = runs
+        .into_iter()
+        .filter_map(|(run, x)| Some((run, torques(&x?)?)))
+        .collect();
+    if measured.is_empty() {
+        return None;
     }
+    let metrics = measured
+        .iter()
+        .map(|(run, t)| serde_json::json!({"run": run, "inner": t.inner, "outer": t.outer}))
+        .collect();
+    let shown: Vec<String> = measured
+        .iter()
+        .take(NOTE_RUNS)
+        .map(|(run, t)| {
+            format!(
+                "{run}: {} +- {}, {} +- {}",
+                fmt_sig(t.inner.value, 3),
+                fmt_sig(t.inner.stderr, 2),
+                fmt_sig(t.outer.value, 3),
+                fmt_sig(t.outer.stderr, 2)
+            )
+        })
+        .collect();
+    let more = measured.len().saturating_sub(NOTE_RUNS);
+    let tail = if more > 0 {
+        format!("; {more} more runs in the metrics")
+    } else {
+        String::new()
+    };
+    let note = format!(
+        "Measured torques about the axis on the simulated (inner, outer) cylinder, minus the angular impulse each wall gives the particles per unit time (+- batch s.e.): {}{tail}.",
+        shown.join("; ")
+    );
+    Some((serde_json::Value::Array(metrics), note))
 }
 
 /// The energy books over a window, relative to the energy moved: (E(end) - E(start) -

@@ -15,7 +15,7 @@ use anyhow::Result;
 use serde::de::DeserializeOwned;
 
 pub use crate::analysis::{fmt_sig, round_sig, ClaimSpec, Estimate, Needs, Outcome, Part, Verdict};
-use crate::analysis::{Keyed, RunSet};
+use crate::analysis::{torque, Keyed, RunSet};
 use crate::pipeline::{AnyStage, Profile, Run};
 pub use crate::pipeline::{Scene, StageOutput};
 
@@ -63,6 +63,33 @@ impl<S: Stage> AnyStage for S {
     }
     fn analyse_for(&self, profile: &Profile, runs: &Keyed<'_, Run>) -> Result<StageOutput> {
         let params = profile.params::<S::Params>(Stage::id(self))?;
-        self.analyse(&self.with_shared(params, profile)?, runs)
+        let out = self.analyse(&self.with_shared(params, profile)?, runs)?;
+        Ok(with_torques(Stage::id(self), out, runs))
     }
+}
+
+/// A chapter 3-5 stage's output with the measured torques on its cylinders: a `torques`
+/// metric (beside the stage's own, which move under `metrics` when they are not an object)
+/// and one note listing them.
+fn with_torques(id: &str, mut out: StageOutput, runs: &Keyed<'_, Run>) -> StageOutput {
+    let chapter = ["fig3", "tab3", "fig4", "tab4", "fig5", "tab5"]
+        .iter()
+        .any(|c| id.starts_with(c));
+    if !chapter {
+        return out;
+    }
+    let labelled = runs
+        .iter()
+        .map(|(key, run)| (key.to_string(), run.result.wall_exchange.clone()));
+    let Some((torques, note)) = torque::stage_torques(labelled) else {
+        return out;
+    };
+    out.metrics = match out.metrics {
+        serde_json::Value::Object(mut m) => {
+            m.insert("torques".into(), torques);
+            serde_json::Value::Object(m)
+        }
+        other => serde_json::json!({"metrics": other, "torques": torques}),
+    };
+    out.assume(note)
 }
