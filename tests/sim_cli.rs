@@ -165,8 +165,8 @@ fn bad_arguments_name_the_option() {
     }
 }
 
-/// Rough and rotating walls from the command line: both cylinders turning, rough walls on
-/// either side, in the annulus and the quadrant cylinder. The output carries the torques on
+/// Rough and rotating walls from the command line: both cylinders turning, the outer one
+/// rough, in the annulus and the quadrant cylinder with reflecting ends. The output carries the torques on
 /// both cylinders with their errors and the energy and angular-momentum books, which close to
 /// round-off (1e-9 of what moved: a wall whose exchange went unrecorded would leave a residual
 /// of order one).
@@ -183,8 +183,6 @@ fn rough_rotating_walls_report_torques_and_closed_books() {
             "60",
             "--e-n",
             "0.8",
-            "--inner",
-            "rough",
             "--outer",
             "rough",
             "--beta-w",

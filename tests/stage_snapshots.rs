@@ -185,12 +185,12 @@ macro_rules! stages {
 
 stages!(
     box_eos, tab2_1, fig2_04, fig2_05, fig2_06, fig2_07, fig2_08, fig2_09, fig2_10, fig2_11,
-    fig2_12, fig2_13, fig2_14, fig2_15, fig2_16, fig2_17, fig2_18, fig2_19, fig2_20, stiff, conv,
-    fig3_06, fig3_08, fig3_09, fig3_10, fig3_11, tab3_1, fig3_12, fig3_13, fig3_14, tab4_1, tab4_2,
-    tab4_3, fig4_01, fig4_02, fig4_03, fig4_04, fig4_05, fig4_06, fig4_07, fig4_08, fig4_09,
-    fig4_10, fig4_11, fig4_12, fig4_13, fig4_14, fig4_15, fig4_16, fig4_17, fig4_18, fig4_19,
-    fig4_20, fig4_21, fig4_22, fig4_23, fig4_24, fig4_25, fig4_26, fig4_27, fig4_28, fig4_29,
-    fig4_30, fig5_02, fig5_04, fig5_05, fig5_07, fig5_08, fig5_09, fig5_10, fig5_11, fig5_12,
-    fig5_13, fig5_14, fig5_15, fig5_16, fig5_17, fig5_18, fig5_19, fig5_20, fig5_21, fig5_22,
-    fig5_23, fig5_24, fig5_25, fig5_26,
+    fig2_12, fig2_13, fig2_14, fig2_15, fig2_16, fig2_17, fig2_18, fig2_19, fig2_20, stiff,
+    identities, conv, fig3_06, fig3_08, fig3_09, fig3_10, fig3_11, tab3_1, fig3_12, fig3_13,
+    fig3_14, tab4_1, tab4_2, tab4_3, fig4_01, fig4_02, fig4_03, fig4_04, fig4_05, fig4_06, fig4_07,
+    fig4_08, fig4_09, fig4_10, fig4_11, fig4_12, fig4_13, fig4_14, fig4_15, fig4_16, fig4_17,
+    fig4_18, fig4_19, fig4_20, fig4_21, fig4_22, fig4_23, fig4_24, fig4_25, fig4_26, fig4_27,
+    fig4_28, fig4_29, fig4_30, fig5_02, fig5_04, fig5_05, fig5_07, fig5_08, fig5_09, fig5_10,
+    fig5_11, fig5_12, fig5_13, fig5_14, fig5_15, fig5_16, fig5_17, fig5_18, fig5_19, fig5_20,
+    fig5_21, fig5_22, fig5_23, fig5_24, fig5_25, fig5_26,
 );

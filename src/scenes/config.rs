@@ -553,7 +553,7 @@ mod tests {
     #[test]
     fn existing_configs_keep_their_text() -> Result<(), ron::Error> {
         let text = |s| ron::ser::to_string(&with_scene(s));
-        let tail = "model:(e_n:0.9,tc:1e-9,dr_tol:None,init:Random),length:(transient_cpp:10.0,detect_plateau:false,max_transient_cpp:10.0,sample_cpp:20.0,snapshot_every_cpp:1.0,batches:4),observe:(series:false,channel_bins:None,spectrum:None,radial_bins:None,axial_bins:None,collision_intervals:false))";
+        let tail = "model:(e_n:0.9,tc:0.000000001,dr_tol:None,init:Random),length:(transient_cpp:10.0,detect_plateau:false,max_transient_cpp:10.0,sample_cpp:20.0,snapshot_every_cpp:1.0,batches:4),observe:(series:false,channel_bins:None,spectrum:None,radial_bins:None,axial_bins:None,collision_intervals:false))";
         assert_eq!(
             text(annulus(0.0, WallKind::Thermal, WallKind::Thermal))?,
             format!("(scene:Annulus2d(n:100,r_in:10.0,r_out:20.0,omega_in:0.1,t_wall:1.0,outer:Thermal),{tail}")
