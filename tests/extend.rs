@@ -71,6 +71,8 @@ fn annulus() -> RunConfig {
             omega_in: 0.3,
             t_wall: 1.0,
             outer: OuterWall::Thermal,
+            omega_out: 0.0,
+            inner: OuterWall::Thermal,
         },
         model: model(0.95, Init::Random),
         length: length(10.0, 16.0),

@@ -24,6 +24,7 @@ pub mod seed_ratio;
 pub mod spectrum;
 pub mod steadiness;
 pub mod temperature;
+pub mod torque;
 pub mod trend;
 pub mod verdict;
 

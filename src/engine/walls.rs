@@ -80,19 +80,25 @@ impl Walls<2> for ChannelWalls {
     }
 }
 
-/// What the outer radial wall does.
+/// What a radial wall (either cylinder) does to a particle that meets it.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub enum OuterRule {
-    /// Thermal at the wall temperature, at rest.
+pub enum WallRule {
+    /// Thermal re-emission (3.7)-(3.10) at the wall temperature, moving with the cylinder.
     Thermal,
-    /// Elastic specular reflection (Minguito & Meerson 2007 variant).
+    /// Elastic specular reflection (Minguito & Meerson 2007 variant): the cylinder's
+    /// rotation does not enter.
     Specular,
+    /// Rule (2.6) (thesis line 366, e_w = 1 as line 368 sets it) in the wall's frame: the
+    /// normal component of the velocity relative to the wall is reversed, and every tangential
+    /// one (azimuthal, and axial in 3D) multiplied by -`beta_w`.
+    Rough { beta_w: f64 },
 }
 
 /// Coaxial circular walls about the z axis (2D annulus, or the radial walls of the 3D
 /// cylinder), with optional reflecting axial ends for D = 3 (3.16)-(3.18).
 /// Wall 0 is the inner cylinder, 1 the outer, 2 and 3 the lower and upper ends.
-/// The inner wall is thermal (3.7)-(3.10) and moves tangentially at `omega_in R_i`.
+/// Each cylinder follows its own [`WallRule`] and turns counter-clockwise at its own angular
+/// speed, its surface moving at `omega_in R_i` or `omega_out R_o` (the physical radii).
 #[derive(Clone, Copy, Debug)]
 pub struct RadialWalls {
     pub r_in: f64,
@@ -101,15 +107,18 @@ pub struct RadialWalls {
     pub a: f64,
     pub b: f64,
     pub omega_in: f64,
+    pub omega_out: f64,
     pub t_wall: f64,
-    pub outer: OuterRule,
+    pub inner: WallRule,
+    pub outer: WallRule,
     /// Contact planes z = d/2 and z = L - d/2 of reflecting ends, or `None` when periodic.
     pub ends: Option<(f64, f64)>,
 }
 
 impl RadialWalls {
     /// Thermal re-emission (3.9)-(3.10): normal speed from (3.7) along `inward` (a unit
-    /// vector in the xy plane), tangential and axial Gaussian at T_w, plus the wall speed.
+    /// vector in the xy plane), tangential and axial Gaussian at T_w, plus the wall speed
+    /// along `inward` rotated by +90 degrees.
     fn thermal<const D: usize>(
         &self,
         inward: Vect<D>,
@@ -127,6 +136,31 @@ impl RadialWalls {
         v[1] = vn * inward[1] + vt * ty;
         if D == 3 {
             v[2] = sd * gauss(rng);
+        }
+    }
+
+    /// Specular reflection off the wall with unit normal `inward` (towards the particles),
+    /// applied only to a particle moving out through it.
+    fn specular<const D: usize>(inward: Vect<D>, v: &mut Vect<D>) {
+        let vn = v[0] * inward[0] + v[1] * inward[1];
+        if vn < 0.0 {
+            v[0] -= 2.0 * vn * inward[0];
+            v[1] -= 2.0 * vn * inward[1];
+        }
+    }
+
+    /// Rule (2.6) in the frame of a wall whose surface moves at `wall_speed` along `inward`
+    /// rotated by +90 degrees: relative tangential components times -`beta_w` (the axial one
+    /// too, the wall having no axial motion), the relative normal component reversed with
+    /// e_w = 1 and sent towards the particles (as the channel walls do).
+    fn rough<const D: usize>(inward: Vect<D>, wall_speed: f64, beta_w: f64, v: &mut Vect<D>) {
+        let (tx, ty) = (-inward[1], inward[0]);
+        let vn = (v[0] * inward[0] + v[1] * inward[1]).abs();
+        let vt = wall_speed - beta_w * (v[0] * tx + v[1] * ty - wall_speed);
+        v[0] = vn * inward[0] + vt * tx;
+        v[1] = vn * inward[1] + vt * ty;
+        if D == 3 {
+            v[2] *= -beta_w;
         }
     }
 }
@@ -181,23 +215,17 @@ impl<const D: usize> Walls<D> for RadialWalls {
                 let sign = if wall == 0 { 1.0 } else { -1.0 };
                 inward[0] = sign * ux;
                 inward[1] = sign * uy;
-                if wall == 0 {
-                    self.thermal(inward, self.omega_in * self.r_in, v, rng);
+                // The surface speed along inward rotated by +90 degrees: counter-clockwise
+                // at the inner wall, clockwise at the outer one.
+                let (rule, wall_speed) = if wall == 0 {
+                    (self.inner, self.omega_in * self.r_in)
                 } else {
-                    match self.outer {
-                        OuterRule::Thermal => {
-                            // Outward normal's +90 degree rotation is clockwise; the outer
-                            // wall is at rest, so the Gaussian tangential part is symmetric.
-                            self.thermal(inward, 0.0, v, rng);
-                        }
-                        OuterRule::Specular => {
-                            let vn = v[0] * ux + v[1] * uy;
-                            if vn > 0.0 {
-                                v[0] -= 2.0 * vn * ux;
-                                v[1] -= 2.0 * vn * uy;
-                            }
-                        }
-                    }
+                    (self.outer, -(self.omega_out * self.r_out))
+                };
+                match rule {
+                    WallRule::Thermal => self.thermal(inward, wall_speed, v, rng),
+                    WallRule::Specular => Self::specular(inward, v),
+                    WallRule::Rough { beta_w } => Self::rough(inward, wall_speed, beta_w, v),
                 }
             }
             _ => {
@@ -212,5 +240,96 @@ impl<const D: usize> Walls<D> for RadialWalls {
                 }
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::engine::random::rng_from_seed;
+    use nalgebra::vector;
+
+    fn walls(inner: WallRule, outer: WallRule, omega: (f64, f64)) -> RadialWalls {
+        RadialWalls {
+            r_in: 10.0,
+            r_out: 20.0,
+            a: 10.5,
+            b: 19.5,
+            omega_in: omega.0,
+            omega_out: omega.1,
+            t_wall: 1.0,
+            inner,
+            outer,
+            ends: None,
+        }
+    }
+
+    /// Rule (2.6) in the wall's frame at the inner wall, contact at (a, 0, z) where the
+    /// surface moves at omega R_i along +y: with beta_w = 1 the velocity relative to the
+    /// wall is reversed in every component (bounce-back); with beta_w = -1 only the normal
+    /// one (specular, the same as the specular rule whatever the wall speed); beta_w = 0.5
+    /// halves and reverses the tangential relative components. Exact arithmetic on these
+    /// values, so equality is exact.
+    #[test]
+    fn rough_rule_acts_in_the_wall_frame() {
+        let mut rng = rng_from_seed(1);
+        let speed = 0.5 * 10.0;
+        for (beta_w, expect) in [
+            (1.0, vector![1.0, 2.0 * speed - 3.0, -2.0]),
+            (-1.0, vector![1.0, 3.0, 2.0]),
+            (0.5, vector![1.0, speed - 0.5 * (3.0 - speed), -1.0]),
+        ] {
+            let mut w = walls(WallRule::Rough { beta_w }, WallRule::Thermal, (0.5, 0.0));
+            let mut r = vector![10.5, 0.0, 4.0];
+            let mut v = vector![-1.0, 3.0, 2.0];
+            Walls::<3>::collide(&mut w, 0, &mut r, &mut v, &mut rng);
+            assert_eq!(v, expect, "beta_w = {beta_w}");
+        }
+        let mut spec = walls(WallRule::Specular, WallRule::Thermal, (0.5, 0.0));
+        let (mut r, mut v) = (vector![10.5, 0.0, 4.0], vector![-1.0, 3.0, 2.0]);
+        Walls::<3>::collide(&mut spec, 0, &mut r, &mut v, &mut rng);
+        assert_eq!(v, vector![1.0, 3.0, 2.0]);
+    }
+
+    /// The outer wall turning counter-clockwise at omega_out: at contact (0, b) its surface
+    /// moves along -x at u = omega_out R_o. A perfectly rough wall (beta_w = 1) sends a
+    /// particle without tangential motion back with tangential velocity -2u (its velocity
+    /// relative to the wall reversed); a particle moving with the wall keeps its tangential
+    /// velocity, its normal one reversed.
+    #[test]
+    fn rough_outer_wall_turns_counter_clockwise() {
+        let mut rng = rng_from_seed(2);
+        let mut w = walls(
+            WallRule::Thermal,
+            WallRule::Rough { beta_w: 1.0 },
+            (0.0, 0.25),
+        );
+        let u = 0.25 * 20.0;
+        let mut r = vector![0.0, 19.5];
+        let mut v = vector![0.0, 1.0];
+        Walls::<2>::collide(&mut w, 1, &mut r, &mut v, &mut rng);
+        assert_eq!(v, vector![-2.0 * u, -1.0]);
+        let mut v = vector![-u, 1.0];
+        Walls::<2>::collide(&mut w, 1, &mut r, &mut v, &mut rng);
+        assert_eq!(v, vector![-u, -1.0]);
+    }
+
+    /// A thermal outer wall turning at omega_out re-emits with mean tangential velocity
+    /// omega_out R_o counter-clockwise: the mean over 20000 emissions at (b, 0) of v_y is
+    /// omega_out R_o within 5 standard errors of the unit-variance Gaussian part.
+    #[test]
+    fn thermal_outer_wall_carries_its_speed() {
+        let mut rng = rng_from_seed(3);
+        let mut w = walls(WallRule::Thermal, WallRule::Thermal, (0.0, 0.1));
+        let n = 20000;
+        let mut sum = 0.0;
+        for _ in 0..n {
+            let (mut r, mut v) = (vector![19.5, 0.0], vector![1.0, 0.0]);
+            Walls::<2>::collide(&mut w, 1, &mut r, &mut v, &mut rng);
+            assert!(v[0] < 0.0);
+            sum += v[1];
+        }
+        let mean = sum / n as f64;
+        assert!((mean - 2.0).abs() < 5.0 / (n as f64).sqrt(), "mean {mean}");
     }
 }

@@ -41,8 +41,11 @@ pub enum SceneConfig {
         e_w: f64,
         g: f64,
     },
-    /// Chapters 3-4: annulus R_i < r < R_o, inner wall thermal at `t_wall` rotating at
-    /// `omega_in`; outer wall thermal at rest or specular.
+    /// Chapters 3-4: annulus R_i < r < R_o, the inner cylinder turning at `omega_in` and the
+    /// outer at `omega_out` (counter-clockwise positive), each wall thermal at `t_wall`,
+    /// specular or rough ([`WallKind`]). The chapters' annuli have a thermal inner wall and
+    /// an outer one at rest; the fields that say otherwise are left out of the configuration's
+    /// text when at those values, so existing runs keep their hash and seed.
     Annulus2d {
         n: usize,
         r_in: f64,
@@ -50,10 +53,17 @@ pub enum SceneConfig {
         omega_in: f64,
         t_wall: f64,
         outer: OuterWall,
+        #[serde(default, skip_serializing_if = "is_at_rest")]
+        omega_out: f64,
+        #[serde(default, skip_serializing_if = "WallKind::is_thermal")]
+        inner: WallKind,
     },
-    /// Chapters 3, 5: coaxial cylinders of length `length`, thermal radial walls; with
-    /// `quadrant`, one quarter of the annulus (x, y >= 0) with 90-degree rotating periodic
-    /// seams (Hirshfeld & Rapaport 1998), `n` counting the quarter's particles.
+    /// Chapters 3, 5: coaxial cylinders of length `length`, thermal radial walls, the inner
+    /// turning at `omega_in`; with `quadrant`, one quarter of the annulus (x, y >= 0) with
+    /// 90-degree rotating periodic seams (Hirshfeld & Rapaport 1998), `n` counting the
+    /// quarter's particles. The outer cylinder may turn at `omega_out` and either wall be
+    /// specular or rough ([`WallKind`]); those fields are left out of the configuration's
+    /// text at their defaults (outer at rest, both thermal), so existing runs keep their seed.
     Cylinder3d {
         n: usize,
         r_in: f64,
@@ -64,6 +74,12 @@ pub enum SceneConfig {
         ends: Ends,
         #[serde(default)]
         quadrant: bool,
+        #[serde(default, skip_serializing_if = "is_at_rest")]
+        omega_out: f64,
+        #[serde(default, skip_serializing_if = "WallKind::is_thermal")]
+        inner: WallKind,
+        #[serde(default, skip_serializing_if = "WallKind::is_thermal")]
+        outer: WallKind,
     },
     /// Hand-placed disks in a periodic square of side `side`, positions `r` and velocities
     /// `v` given, followed to time `t_end` with `checks` synchronised checks of the closest
@@ -78,10 +94,44 @@ pub enum SceneConfig {
     },
 }
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-pub enum OuterWall {
+/// What a cylinder of an annulus or a Taylor-Couette cell does to the particles it meets.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub enum WallKind {
+    /// Thermal at `t_wall` (3.7)-(3.10), moving with the cylinder.
+    #[default]
     Thermal,
+    /// Elastic specular reflection.
     Specular,
+    /// Rule (2.6) (thesis line 366, e_w = 1) in the wall's frame with tangential restitution
+    /// beta_w in [-1, 1]: -1 is specular, 1 reverses the velocity relative to the wall.
+    Rough(f64),
+}
+
+impl WallKind {
+    fn is_thermal(&self) -> bool {
+        *self == WallKind::Thermal
+    }
+
+    /// Reject a rough wall's beta_w outside [-1, 1], naming the wall's field.
+    fn validate(self, field: &'static str) -> Result<(), SimError> {
+        match self {
+            WallKind::Rough(beta_w) => check(
+                (-1.0..=1.0).contains(&beta_w),
+                field,
+                beta_w,
+                "Rough(beta_w) with beta_w in [-1, 1]",
+            ),
+            WallKind::Thermal | WallKind::Specular => Ok(()),
+        }
+    }
+}
+
+/// The outer wall's kind: the name the annulus's `outer` field has always had.
+pub type OuterWall = WallKind;
+
+/// Whether a cylinder's angular speed is the default 0, at rest (left out of the text).
+fn is_at_rest(x: &f64) -> bool {
+    *x == 0.0
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -368,12 +418,18 @@ impl SceneConfig {
                 r_out,
                 omega_in,
                 t_wall,
+                outer,
+                omega_out,
+                inner,
                 ..
             } => {
                 check(r_in > 0.0, "r_in", r_in, "> 0")?;
                 check(r_out > r_in + 1.0, "r_out", r_out, "> r_in + 1")?;
                 check(omega_in.abs() < 1e6, "omega_in", omega_in, "finite")?;
+                check(omega_out.abs() < 1e6, "omega_out", omega_out, "finite")?;
                 check(t_wall > 0.0, "t_wall", t_wall, "> 0")?;
+                inner.validate("inner")?;
+                outer.validate("outer")?;
             }
             SceneConfig::Cylinder3d {
                 r_in,
@@ -382,6 +438,9 @@ impl SceneConfig {
                 omega_in,
                 t_wall,
                 ends,
+                omega_out,
+                inner,
+                outer,
                 ..
             } => {
                 check(r_in > 0.0, "r_in", r_in, "> 0")?;
@@ -389,7 +448,10 @@ impl SceneConfig {
                 let min = if ends == Ends::Periodic { 5.0 } else { 2.0 };
                 check(length >= min, "length", length, ">= 5 with periodic ends (five cells of one diameter), >= 2 with reflecting ends")?;
                 check(omega_in.abs() < 1e6, "omega_in", omega_in, "finite")?;
+                check(omega_out.abs() < 1e6, "omega_out", omega_out, "finite")?;
                 check(t_wall > 0.0, "t_wall", t_wall, "> 0")?;
+                inner.validate("inner")?;
+                outer.validate("outer")?;
             }
             SceneConfig::Placed2d {
                 side,
@@ -472,5 +534,114 @@ mod tests {
         unique.sort_unstable();
         unique.dedup();
         assert_eq!(unique.len(), 6, "seeds {seeds:?}");
+    }
+
+    fn with_scene(scene: SceneConfig) -> RunConfig {
+        RunConfig {
+            scene,
+            model: CollisionModel {
+                e_n: 0.9,
+                tc: 1e-9,
+                dr_tol: None,
+                init: Init::Random,
+            },
+            length: RunLength {
+                transient_cpp: 10.0,
+                detect_plateau: false,
+                max_transient_cpp: 10.0,
+                sample_cpp: 20.0,
+                snapshot_every_cpp: 1.0,
+                batches: 4,
+            },
+            observe: ObserveConfig::default(),
+            replica: 0,
+        }
+    }
+
+    fn annulus(omega_out: f64, inner: WallKind, outer: WallKind) -> SceneConfig {
+        SceneConfig::Annulus2d {
+            n: 100,
+            r_in: 10.0,
+            r_out: 20.0,
+            omega_in: 0.1,
+            t_wall: 1.0,
+            outer,
+            omega_out,
+            inner,
+        }
+    }
+
+    fn cylinder(omega_out: f64, inner: WallKind, outer: WallKind) -> SceneConfig {
+        SceneConfig::Cylinder3d {
+            n: 100,
+            r_in: 10.0,
+            r_out: 20.0,
+            length: 10.0,
+            omega_in: 0.1,
+            t_wall: 1.0,
+            ends: Ends::Periodic,
+            quadrant: true,
+            omega_out,
+            inner,
+            outer,
+        }
+    }
+
+    /// An annulus and a cylinder with a thermal inner wall and an outer one at rest serialise
+    /// to the text they had before the wall kinds and omega_out existed (the text written
+    /// out here), so every existing run keeps its key and seed; a rough rotating one writes
+    /// the new fields and reads back the same.
+    #[test]
+    fn existing_configs_keep_their_text() -> Result<(), ron::Error> {
+        let text = |s| ron::ser::to_string(&with_scene(s));
+        let tail = "model:(e_n:0.9,tc:0.000000001,dr_tol:None,init:Random),length:(transient_cpp:10.0,detect_plateau:false,max_transient_cpp:10.0,sample_cpp:20.0,snapshot_every_cpp:1.0,batches:4),observe:(series:false,channel_bins:None,spectrum:None,radial_bins:None,axial_bins:None,collision_intervals:false))";
+        assert_eq!(
+            text(annulus(0.0, WallKind::Thermal, WallKind::Thermal))?,
+            format!("(scene:Annulus2d(n:100,r_in:10.0,r_out:20.0,omega_in:0.1,t_wall:1.0,outer:Thermal),{tail}")
+        );
+        assert_eq!(
+            text(cylinder(0.0, WallKind::Thermal, WallKind::Thermal))?,
+            format!("(scene:Cylinder3d(n:100,r_in:10.0,r_out:20.0,length:10.0,omega_in:0.1,t_wall:1.0,ends:Periodic,quadrant:true),{tail}")
+        );
+        for scene in [
+            annulus(-0.05, WallKind::Rough(0.5), WallKind::Specular),
+            cylinder(0.2, WallKind::Specular, WallKind::Rough(-0.25)),
+        ] {
+            let written = text(scene.clone())?;
+            assert!(written.contains("omega_out:") && written.contains("Rough("));
+            let back: RunConfig = ron::from_str(&written).map_err(|e| e.code)?;
+            assert_eq!(back.scene, scene);
+        }
+        Ok(())
+    }
+
+    /// A rough wall's beta_w outside [-1, 1] is refused with the wall's field named; the ends
+    /// of the range are accepted.
+    #[test]
+    fn rough_beta_w_is_checked() {
+        for (scene, field) in [
+            (
+                annulus(0.0, WallKind::Rough(1.5), WallKind::Thermal),
+                "inner",
+            ),
+            (
+                cylinder(0.0, WallKind::Thermal, WallKind::Rough(-1.01)),
+                "outer",
+            ),
+        ] {
+            let err = with_scene(scene)
+                .validate()
+                .expect_err("beta_w out of range");
+            let text = err.to_string();
+            assert!(text.contains(field) && text.contains("[-1, 1]"), "{text}");
+        }
+        for beta_w in [-1.0, 1.0] {
+            let cfg = with_scene(cylinder(
+                0.3,
+                WallKind::Rough(beta_w),
+                WallKind::Rough(beta_w),
+            ));
+            assert!(cfg.validate().is_ok());
+        }
     }
 }

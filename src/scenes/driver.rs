@@ -394,8 +394,8 @@ impl Driver<'_> {
             (None, Some(path)) => {
                 let (mut st, probe) = self.start_from_final::<D, S, W, P>(&mut sim, path)?;
                 if let Some(ck) = &self.checkpoints {
-                    st.next_checkpoint = sim.counters.collisions
-                        + (ck.every_cpp * n as f64).ceil().max(1.0) as u64;
+                    st.next_checkpoint =
+                        sim.counters.collisions + (ck.every_cpp * n as f64).ceil().max(1.0) as u64;
                 }
                 Some((st, probe))
             }
@@ -830,6 +830,7 @@ impl Driver<'_> {
             placed: None,
             frames,
             centre_of_mass,
+            wall_exchange: None,
         };
         probe.finish(&mut result, sample_time);
         (self.progress)(1.0);

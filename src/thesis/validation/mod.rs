@@ -1,7 +1,8 @@
 //! Validation stages (not in the thesis): the engine against known equations of state
-//! (`box_eos`), numerical stability on stiff and extreme cases (`stiff`), independent seeds
-//! against batch-means errors (`seeds`), and statistical error against run time (`conv`). The
-//! box runs are built in [`boxes`], shared by `box_eos` and `seeds`.
+//! (`box_eos`), numerical stability on stiff and extreme cases (`stiff`), the exact energy and
+//! angular-momentum books of the walls with the torque balance (`identities`), independent
+//! seeds against batch-means errors (`seeds`), and statistical error against run time
+//! (`conv`). The box runs are built in [`boxes`], shared by `box_eos` and `seeds`.
 
 use crate::pipeline::AnyStage;
 
@@ -9,6 +10,7 @@ pub mod boxes;
 
 mod box_eos;
 mod conv;
+mod identities;
 mod seeds;
 mod stiff;
 
@@ -17,4 +19,9 @@ mod stiff;
 pub static FIRST: &[&dyn AnyStage] = &[&box_eos::BoxEos];
 
 /// The engine checks reported after the thesis chapters.
-pub static LAST: &[&dyn AnyStage] = &[&stiff::Stiff, &seeds::Seeds, &conv::Conv];
+pub static LAST: &[&dyn AnyStage] = &[
+    &stiff::Stiff,
+    &identities::Identities,
+    &seeds::Seeds,
+    &conv::Conv,
+];
