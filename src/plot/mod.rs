@@ -415,10 +415,13 @@ const TICK_FONT: u32 = 14;
 /// Axis label text size, pixels, and the smallest it shrinks to when too long for its axis.
 const DESC_FONT: u32 = 16;
 const DESC_FONT_MIN: u32 = 11;
-/// The colour bar's name: its font and its top inside the bar strip's top margin (the strip's
-/// chart starts 44 px down, and its top tick label reaches about 8 px above that).
+/// The colour bar's name: its font and its top inside the bar strip.
 const BAR_LABEL_FONT: u32 = 14;
 const BAR_LABEL_TOP: i32 = 12;
+/// The strip's chart starts at least this far down, and at least this far below the name
+/// (its top tick label reaches about 8 px above the chart).
+const BAR_TOP: i32 = 44;
+const BAR_TICK_ROOM: i32 = 14;
 /// Grid line colours at minor and labelled ticks.
 const LIGHT_GRID: RGBColor = RGBColor(235, 235, 235);
 const BOLD_GRID: RGBColor = RGBColor(200, 200, 200);
@@ -1148,30 +1151,47 @@ fn draw_panel<DB: DrawingBackend>(
 
     if let Some(s) = &scale {
         let strip = Rect::at((w - bar, 0), (bar, h));
-        let bar_area = area.clone().shrink(
-            (strip.x0, strip.y0),
-            (strip.width() as u32, strip.height() as u32),
-        );
-        draw_colour_bar(&bar_area, s)?;
-        // The scale's name, upright above the strip inside its top margin: drawn as the
-        // chart's rotated axis description it landed beside the next panel's y label.
+        // The scale's name, upright above the strip in its top margin, wrapped to the strip's
+        // width: drawn as the chart's rotated axis description it landed beside the next
+        // panel's y label.
         let room = strip.width() - 2 * TEXT_GAP;
-        let size = fitted(&s.label, room, BAR_LABEL_FONT, DESC_FONT_MIN, &measure)?;
-        let (tw, th) = measure(&s.label, size)?;
-        let at = (strip.x0 + TEXT_GAP, strip.y0 + BAR_LABEL_TOP);
+        let longest_word = s.label.split_whitespace().max_by_key(|w| w.len());
+        let size = fitted(
+            longest_word.unwrap_or(""),
+            room,
+            BAR_LABEL_FONT,
+            DESC_FONT_MIN,
+            &measure,
+        )?;
+        let lines = layout::wrap(&s.label, room.max(1) as u32, &|t| {
+            measure(t, size).map_or(u32::MAX, |m| m.0 as u32)
+        });
+        let line_h = measure("Ag", size)?.1 + 2;
         let style = (FONT, size)
             .into_font()
             .color(&BLACK)
             .pos(Pos::new(HPos::Left, VPos::Top));
-        area.draw_text(&s.label, &style, at).map_err(|e| err(&e))?;
-        rec.texts.push(TextBox {
-            role: "colour bar label",
-            text: s.label.clone(),
-            rect: abs(Rect::at(at, (tw, th))),
-        });
+        let mut y = strip.y0 + BAR_LABEL_TOP;
+        for line in &lines {
+            let (tw, th) = measure(line, size)?;
+            let at = (strip.x0 + TEXT_GAP, y);
+            area.draw_text(line, &style, at).map_err(|e| err(&e))?;
+            rec.texts.push(TextBox {
+                role: "colour bar label",
+                text: line.clone(),
+                rect: abs(Rect::at(at, (tw, th))),
+            });
+            y += line_h;
+        }
+        let top = (y - strip.y0 + BAR_TICK_ROOM).max(BAR_TOP);
+        let bar_area = area.clone().shrink(
+            (strip.x0, strip.y0),
+            (strip.width() as u32, strip.height() as u32),
+        );
+        draw_colour_bar(&bar_area, s, top as u32)?;
         let ticks = Rect::at(
-            (strip.x0, at.1 + th + 1),
-            (strip.width(), strip.height() - (at.1 + th + 1 - strip.y0)),
+            (strip.x0, y),
+            (strip.width(), strip.height() - (y - strip.y0)),
         );
         rec.colour_bar = Some(abs(strip));
         rec.texts.push(TextBox {
@@ -1463,14 +1483,17 @@ where
     Ok(drawn)
 }
 
+/// The colour strip and its tick labels in `area`, `top` pixels below its top (the room the
+/// scale's name takes).
 fn draw_colour_bar<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     c: &ColourScale,
+    top: u32,
 ) -> Result<()> {
     let err = |e: &dyn std::fmt::Display| anyhow!("plotting colour bar: {e}");
     let (lo, hi) = (c.lo, c.hi);
     let mut chart = ChartBuilder::on(area)
-        .margin_top(44)
+        .margin_top(top)
         .margin_bottom(60)
         .margin_left(4)
         .margin_right(12)
@@ -1659,7 +1682,8 @@ mod tests {
         assert!((aspect / 4.0 - 1.0).abs() < 0.15, "plot {plot:?}");
         assert!(b.colour_bar.is_some());
         assert!(b.texts.iter().any(|t| t.role == "legend"));
-        assert!(layout::defects(&boxes, fig.size()).is_empty());
+        let d = layout::defects(&boxes, fig.size());
+        assert!(d.is_empty(), "{d:#?}");
     }
 
     #[test]
