@@ -98,12 +98,21 @@ fn report_rerun_jobs_and_show() {
             "--quiet",
         ],
     );
-    // Run files are byte-identical (their timings live in the sidecars beside them).
+    // Run files and the final states kept beside them (ci keeps them) are byte-identical
+    // (their timings live in the sidecars beside them).
     let all_b = tree(&b.join("results/runs"));
-    let timing = |name: &std::path::Path| name.to_string_lossy().ends_with(".timing.ron");
-    let runs_b: Vec<_> = all_b.iter().filter(|(name, _)| !timing(name)).collect();
-    assert_eq!(runs_b.len(), 7);
-    assert_eq!(all_b.len(), 14, "one timing sidecar per run file");
+    let ends = |name: &std::path::Path, tail: &str| name.to_string_lossy().ends_with(tail);
+    let runs_b: Vec<_> = all_b
+        .iter()
+        .filter(|(name, _)| !ends(name, ".timing.ron"))
+        .collect();
+    let finals = runs_b
+        .iter()
+        .filter(|(name, _)| ends(name, ".final"))
+        .count();
+    assert_eq!(finals, 7, "one final state per run");
+    assert_eq!(runs_b.len(), 14);
+    assert_eq!(all_b.len(), 21, "one timing sidecar per run file");
     for (name, bytes) in runs_b {
         let in_a = std::fs::read(a.join("results/runs").join(name)).unwrap();
         assert!(*bytes == in_a, "{name:?} differs between --jobs 1 and 2");
