@@ -15,6 +15,7 @@ use anyhow::Result;
 use serde::de::DeserializeOwned;
 
 pub use crate::analysis::{fmt_sig, round_sig, ClaimSpec, Estimate, Needs, Outcome, Part, Verdict};
+use crate::analysis::steadiness::margin_only;
 use crate::analysis::{torque, Keyed, RunSet};
 use crate::pipeline::{AnyStage, Profile, Run};
 pub use crate::pipeline::{Scene, StageOutput};
@@ -64,7 +65,10 @@ impl<S: Stage> AnyStage for S {
     fn analyse_for(&self, profile: &Profile, runs: &Keyed<'_, Run>) -> Result<StageOutput> {
         let params = profile.params::<S::Params>(Stage::id(self))?;
         let out = self.analyse(&self.with_shared(params, profile)?, runs)?;
-        Ok(with_torques(Stage::id(self), out, runs))
+        Ok(with_margin_passes(
+            with_torques(Stage::id(self), out, runs),
+            runs,
+        ))
     }
 }
 
@@ -92,4 +96,27 @@ fn with_torques(id: &str, mut out: StageOutput, runs: &Keyed<'_, Run>) -> StageO
         other => serde_json::json!({"metrics": other, "torques": torques}),
     };
     out.assume(note)
+}
+
+/// A stage's output with the runs whose transient passed the E(t) plateau test only by its
+/// equivalence margin (a resolved trend in E within +-1 %, issue 29): a `margin_only` metric
+/// and one note naming them, so a reader sees which verdicts rest on a slowly relaxing run.
+fn with_margin_passes(mut out: StageOutput, runs: &Keyed<'_, Run>) -> StageOutput {
+    let passes = margin_only(runs.iter().map(|(key, run)| (key, &run.result.transient)));
+    if passes.is_empty() {
+        return out;
+    }
+    let lines: Vec<String> = passes.iter().map(|p| p.describe()).collect();
+    let listed = serde_json::to_value(&passes).unwrap_or(serde_json::Value::Null);
+    out.metrics = match out.metrics {
+        serde_json::Value::Object(mut m) => {
+            m.insert("margin_only".into(), listed);
+            serde_json::Value::Object(m)
+        }
+        other => serde_json::json!({"metrics": other, "margin_only": listed}),
+    };
+    out.assume(format!(
+        "Runs steady only by the plateau test's margin (E's trend across the transient's last half resolved, but within +-1 % of E at 2 sigma): {}.",
+        lines.join("; ")
+    ))
 }
