@@ -14,8 +14,8 @@ pub mod validation;
 use anyhow::Result;
 use serde::de::DeserializeOwned;
 
-pub use crate::analysis::{fmt_sig, round_sig, ClaimSpec, Estimate, Needs, Outcome, Part, Verdict};
 use crate::analysis::steadiness::margin_only;
+pub use crate::analysis::{fmt_sig, round_sig, ClaimSpec, Estimate, Needs, Outcome, Part, Verdict};
 use crate::analysis::{torque, Keyed, RunSet};
 use crate::pipeline::{AnyStage, Profile, Run};
 pub use crate::pipeline::{Scene, StageOutput};

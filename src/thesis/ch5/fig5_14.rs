@@ -136,6 +136,18 @@ fn comparisons(cases: &[Case<'_>], ends: Ends, gap: f64) -> Vec<(&'static str, u
 }
 
 /// The part's name of a comparison.
+/// A periodic-ends part at a profile that leaves the inelastic periodic runs to `paper`
+/// ([`Common::periodic_inelastic`]).
+fn not_run_periodic() -> Test {
+    Test::new(
+        Outcome::Inconclusive,
+        "Not run at this profile: the inelastic cases with periodic ends run at paper (shared.cylinder.periodic_inelastic). Here they would run on the quadrant, which no Q2 checks at periodic ends, so rule 13 would leave this part inconclusive anyway.",
+    )
+    .needs(Needs::Other(
+        "the paper profile's inelastic runs with periodic ends".into(),
+    ))
+}
+
 fn part_name(kind: &str, ends: Ends) -> String {
     let name = super::ends_name(ends);
     match kind {
@@ -224,6 +236,11 @@ impl Fig5_14 {
                 .iter()
                 .map(|s| case(runs, s))
                 .collect::<Result<Vec<_>>>()?;
+            if cases.len() == 1 {
+                for kind in ["count", "place", "weaker"] {
+                    claim = claim.part(part_name(kind, ends), not_run_periodic());
+                }
+            }
             for (kind, i, t) in comparisons(&cases, ends, c.gap()) {
                 let mut t = rule13(c, &[&cases[i].spec], t);
                 if let Some((_, true, shown)) = tw.iter().find(|x| x.0 == kind) {
@@ -309,7 +326,7 @@ impl Fig5_14 {
                     vp.range()
                 )
             }
-            _ => "no e_n = 0.99 runs at this profile".into(),
+            _ => "no e_n = 0.99 run with periodic ends at this profile".into(),
         };
         let tw_rows: Vec<String> = tw
             .iter()

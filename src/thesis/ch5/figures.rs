@@ -221,7 +221,13 @@ impl Stage for FigureStage {
     }
     fn analyse(&self, p: &Self::Params, runs: &Keyed<'_, Run>) -> Result<StageOutput> {
         let c = p.common();
-        let out = StageOutput::new(&())?.figure(self.panels(c, runs)?);
+        let out = if self.specs(c).is_empty() {
+            StageOutput::new(&())?.assume(
+                "Not run at this profile: its runs (the inelastic cases with periodic ends) run at paper (shared.cylinder.periodic_inelastic); here they would run on the quadrant, which no Q2 checks at periodic ends.",
+            )
+        } else {
+            StageOutput::new(&())?.figure(self.panels(c, runs)?)
+        };
         Ok(with_common(out, c, runs).assume("A figure only: the claims on these runs are judged in fig5_08 (C5.5), fig5_14 (C5.7), fig5_15 (C5.8), fig5_19 (C5.9) and fig5_25 (C5.10)."))
     }
 }

@@ -164,6 +164,11 @@ pub struct Common {
     /// L/d_w = 4, reflecting ends, with the inelastic run length. Every stage judges those
     /// cases on the full annulus (rule 13); Q2 (`fig5_14`) compares each with its quadrant twin.
     pub full_annulus: Vec<f64>,
+    /// Run the inelastic cases with periodic ends too (Fig. 5.13, C5.7's periodic parts).
+    /// Off at `quick`: there they would run on the quadrant, which no Q2 checks at periodic
+    /// ends, so rule 13 leaves every part resting on them inconclusive; `paper` runs them.
+    #[serde(default = "runs_periodic_inelastic")]
+    pub periodic_inelastic: bool,
     /// Elastic run length (the thesis: N x 8000 collisions).
     pub elastic: Length,
     /// Inelastic run length (N x 6000).
@@ -173,6 +178,10 @@ pub struct Common {
     /// The (omega_i, e_n) grid of Fig. 5.26: C5.11 (`fig5_26`) and C5.7's T_w check
     /// (`fig5_14`) both read it, so its runs are planned alike by both.
     pub grid: Grid,
+}
+
+fn runs_periodic_inelastic() -> bool {
+    true
 }
 
 /// The grid of Fig. 5.26 (the thesis only sketches it).
@@ -253,10 +262,12 @@ impl Common {
 
     /// The sec. 5.2 cases, elastic first: L/d_w = 4 for e_n = 1 and each inelastic e_n, each
     /// on the domain it is judged on: the full annulus where [`Common::full_annulus`] runs it
-    /// (reflecting ends), else as [`Common::spec`].
+    /// (reflecting ends), else as [`Common::spec`]. With periodic ends and
+    /// [`Common::periodic_inelastic`] off, the elastic case alone.
     pub fn inelastic_specs(&self, ends: Ends) -> Vec<Spec> {
+        let inelastic = ends == Ends::Reflecting || self.periodic_inelastic;
         std::iter::once(1.0)
-            .chain(self.e_n.iter().copied())
+            .chain(self.e_n.iter().copied().filter(|_| inelastic))
             .map(|e| {
                 let s = self.spec(INELASTIC_ASPECT, ends, e);
                 Spec {
