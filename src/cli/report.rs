@@ -75,6 +75,7 @@ pub fn main(args: ReportArgs) -> Result<()> {
         .map(|p| p.stage)
         .zip(outcome.reports.iter())
         .collect();
+    crate::report::write_error_cost_figures(&stages, &args.out)?;
     let (profile, seed) = (&outcome.plan.profile.name, outcome.plan.master_seed);
     let file = VerdictFile::new(profile, seed, &outcome.source, &stages);
     let changes = base

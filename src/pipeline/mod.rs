@@ -14,6 +14,7 @@ mod config;
 pub mod error;
 mod exec;
 pub mod key;
+pub mod prefix;
 pub mod profile;
 pub mod progress;
 pub mod provenance;
@@ -408,6 +409,8 @@ pub struct StageReport {
     pub cost: Cost,
     /// Commits, seeds, hashes.
     pub provenance: Provenance,
+    /// Every deciding number's standard error at prefixes of the runs' sampling windows.
+    pub error_cost: prefix::ErrorCost,
     /// Figure to render (not part of the JSON).
     #[serde(skip)]
     pub figure: Option<Figure>,
@@ -456,6 +459,7 @@ pub fn analyse(
     {
         anyhow::bail!("stage {id} judged claim {} it does not declare", v.claim);
     }
+    let error_cost = prefix::error_cost(stage, &plan.profile, &planned.keys, &runs, &verdicts);
     let mut unique: Vec<&Run> = runs.clone();
     unique.sort_by(|a, b| a.hash.cmp(&b.hash));
     unique.dedup_by(|a, b| a.hash == b.hash);
@@ -491,6 +495,7 @@ pub fn analyse(
         assumptions: out.assumptions,
         cost,
         provenance,
+        error_cost,
         figure: out.figure,
     })
 }

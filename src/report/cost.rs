@@ -11,6 +11,7 @@
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
 
+use super::error_cost::Stationarity;
 use super::{cell, StageResult};
 use crate::analysis::{fmt_sig, Needs, Outcome, Verdict};
 use crate::pipeline::profile::BUILTIN;
@@ -61,9 +62,14 @@ fn estimated(stages: &[StageResult<'_>], profile: &str) -> anyhow::Result<Total>
     })
 }
 
-/// What an inconclusive verdict needs, in words, and its cost multiplier if error-limited.
-fn needs_text(v: &Verdict) -> (String, Option<f64>) {
+/// What an inconclusive verdict needs, in words, and its cost multiplier if error-limited
+/// and its deciding numbers' errors fall as cost^-1/2 (`stationary`).
+fn needs_text(v: &Verdict, stationary: bool) -> (String, Option<f64>) {
     match &v.needs {
+        Some(Needs::Error { .. }) if !stationary => (
+            "unknown: errors not stationary (see its error against run time)".to_string(),
+            None,
+        ),
         Some(n @ Needs::Error { .. }) => (String::new(), n.cost_multiplier()),
         Some(Needs::Other(what)) => (format!("not error-limited: needs {what}"), None),
         None => (
@@ -78,7 +84,7 @@ fn needs_text(v: &Verdict) -> (String, Option<f64>) {
 
 /// The cost of deciding one stage's error-limited inconclusive claims, each at its stage's
 /// cost times its multiplier, summed.
-fn to_decide(r: &StageReport) -> (usize, Total) {
+fn to_decide(r: &StageReport, flags: &Stationarity) -> (usize, Total) {
     let mut n = 0;
     let mut t = Total::default();
     for v in r
@@ -86,7 +92,7 @@ fn to_decide(r: &StageReport) -> (usize, Total) {
         .iter()
         .filter(|v| v.verdict == Outcome::Inconclusive)
     {
-        if let (_, Some(m)) = needs_text(v) {
+        if let (_, Some(m)) = needs_text(v, !flags.claim(r.id, &v.claim)) {
             n += 1;
             t.collisions += r.cost.collisions as f64 * m;
             t.cpu_seconds += r.cost.cpu_seconds * m;
@@ -106,7 +112,12 @@ fn row(md: &mut String, label: &str, t: Total, source: &str) {
 }
 
 /// The "Cost" section after the summary table.
-pub(super) fn pipeline_section(md: &mut String, profile: &str, stages: &[StageResult<'_>]) {
+pub(super) fn pipeline_section(
+    md: &mut String,
+    profile: &str,
+    stages: &[StageResult<'_>],
+    flags: &Stationarity,
+) {
     let _ = writeln!(md, "\n## Cost\n");
     let _ = writeln!(md, "| profile | runs | collisions | CPU s | source |");
     let _ = writeln!(md, "|---|---|---|---|---|");
@@ -140,7 +151,7 @@ pub(super) fn pipeline_section(md: &mut String, profile: &str, stages: &[StageRe
     let (mut other, mut unknown) = (0, 0);
     for (_, result) in stages {
         let Ok(r) = result else { continue };
-        let (k, t) = to_decide(r);
+        let (k, t) = to_decide(r, flags);
         n += k;
         total.collisions += t.collisions;
         total.cpu_seconds += t.cpu_seconds;
@@ -205,7 +216,7 @@ fn scaling_tested(stages: &[StageResult<'_>]) -> String {
 }
 
 /// Per stage: the cost each inconclusive claim would need (nothing when none is).
-pub(super) fn stage_section(md: &mut String, r: &StageReport) {
+pub(super) fn stage_section(md: &mut String, r: &StageReport, flags: &Stationarity) {
     let open: Vec<&Verdict> = r
         .verdicts
         .iter()
@@ -224,7 +235,7 @@ pub(super) fn stage_section(md: &mut String, r: &StageReport) {
     );
     let _ = writeln!(md, "|---|---|---|---|---|---|");
     for v in open {
-        match (&v.needs, needs_text(v)) {
+        match (&v.needs, needs_text(v, !flags.claim(r.id, &v.claim))) {
             (
                 Some(Needs::Error {
                     error,

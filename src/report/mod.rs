@@ -18,6 +18,9 @@ use crate::pipeline::AnyStage;
 use crate::pipeline::{SourceState, StageReport};
 
 mod cost;
+mod error_cost;
+
+pub use error_cost::write_figures as write_error_cost_figures;
 
 /// Render a stage's figure to `<out>/figures/<id>.svg` and `.png`; returns whether there was
 /// a figure.
@@ -216,7 +219,9 @@ pub fn markdown_with(
             let _ = writeln!(md);
         }
     }
-    cost::pipeline_section(&mut md, profile, stages);
+    let flags = error_cost::Stationarity::of(stages);
+    cost::pipeline_section(&mut md, profile, stages, &flags);
+    error_cost::pipeline_section(&mut md, stages, &flags);
 
     for (stage, result) in stages {
         let _ = writeln!(
@@ -227,7 +232,7 @@ pub fn markdown_with(
             stage.title()
         );
         match result {
-            Ok(r) => stage_section(&mut md, r),
+            Ok(r) => stage_section(&mut md, r, &flags),
             Err(e) => {
                 let _ = writeln!(md, "Stage failed: `{}`", cell(&format!("{e:#}")));
             }
@@ -293,7 +298,7 @@ fn wrap_prose(md: &str) -> String {
     out
 }
 
-fn stage_section(md: &mut String, r: &StageReport) {
+fn stage_section(md: &mut String, r: &StageReport, flags: &error_cost::Stationarity) {
     let _ = writeln!(md, "Scene `{}`.\n", r.scene);
     if r.figure.is_some() {
         let _ = writeln!(md, "![{id}](figures/{id}.svg)\n", id = r.id);
@@ -333,9 +338,10 @@ fn stage_section(md: &mut String, r: &StageReport) {
         .collect();
     detail_table(md, &unparted);
     for v in r.verdicts.iter().filter(|v| !v.parts.is_empty()) {
-        parts_section(md, v);
+        parts_section(md, v, &r.error_cost);
     }
-    cost::stage_section(md, r);
+    cost::stage_section(md, r, flags);
+    error_cost::stage_section(md, r, flags);
     if !r.assumptions.is_empty() {
         let _ = writeln!(md, "\n**Assumptions** (where the thesis is silent)\n");
         for a in &r.assumptions {
@@ -414,7 +420,7 @@ fn detail_table(md: &mut String, verdicts: &[&Verdict]) {
 
 /// A verdict's parts: for each, its outcome and criterion as one sentence, then one table row
 /// per point, step or pair it tested.
-fn parts_section(md: &mut String, v: &Verdict) {
+fn parts_section(md: &mut String, v: &Verdict, ec: &crate::pipeline::prefix::ErrorCost) {
     let passed = v
         .parts
         .iter()
@@ -432,8 +438,9 @@ fn parts_section(md: &mut String, v: &Verdict) {
         v.parts.len(),
         v.thesis
     );
-    for p in &v.parts {
+    for (i, p) in v.parts.iter().enumerate() {
         let t = &p.test;
+        let index = v.parts[..i].iter().filter(|q| q.name == p.name).count();
         let number = match (t.value, &t.threshold) {
             (Some(e), Some(th)) if e.value.is_finite() => {
                 format!(" {}: {e} (holds if {th}).", t.quantity)
@@ -442,6 +449,11 @@ fn parts_section(md: &mut String, v: &Verdict) {
             _ => String::new(),
         };
         let lean = t.lean_text().map_or(String::new(), |l| format!(" It {l}."));
+        let cost = error_cost::part_text(ec, &v.claim, &p.name, index);
+        let number = match number.strip_suffix('.') {
+            Some(n) if !cost.is_empty() => format!("{n}{cost}."),
+            _ => number,
+        };
         let _ = writeln!(
             md,
             "- *{}*: **{}**.{number} {}{lean}",

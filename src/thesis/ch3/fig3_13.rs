@@ -9,7 +9,9 @@ use crate::analysis::cylinder::Vortices;
 use crate::analysis::{fmt_sig, Claim, ClaimSpec, Estimate, Keyed, Needs, Outcome, RunSet, Test};
 use crate::pipeline::{Run, StageOutput};
 use crate::plot::{Figure, Panel};
-use crate::thesis::ch5::{axial_series, case, cylinder_stage, ends_name, Common, NoOwn, K_SIGMA};
+use crate::thesis::ch5::{
+    axial_series, case, cylinder_stage, ends_name, Common, NoOwn, HR_NOT_RUN, K_SIGMA,
+};
 
 /// The `fig3_13` stage.
 pub struct Fig3_13;
@@ -74,10 +76,26 @@ fn periodic(v: &Vortices, dz: f64) -> Test {
 
 impl Fig3_13 {
     fn plan(&self, c: &Common, _: &NoOwn) -> Result<RunSet> {
+        if !c.run_hr {
+            return Ok(RunSet::new());
+        }
         Ok(RunSet::new().with(c.hr_spec().key(), c.hr_config()))
     }
 
     fn judge(&self, c: &Common, _: &NoOwn, runs: &Keyed<'_, Run>) -> Result<StageOutput> {
+        if !c.run_hr {
+            let not_run = || {
+                Test::new(Outcome::Inconclusive, HR_NOT_RUN).needs(Needs::Other(
+                    "the paper profile's Hirshfeld & Rapaport run".into(),
+                ))
+            };
+            let claim = Claim::new(&CLAIMS[0])
+                .part("V_r(z) periodic in z", not_run())
+                .part("an even number of vortices", not_run());
+            return Ok(StageOutput::new(&())?
+                .verdict(claim.verdict())
+                .assume(HR_NOT_RUN));
+        }
         let s = c.hr_spec();
         let x = case(runs, &s)?;
         let v = x.field.vortices(s.ends, K_SIGMA);

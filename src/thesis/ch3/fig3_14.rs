@@ -6,7 +6,7 @@ use anyhow::Result;
 use crate::analysis::{ClaimSpec, Keyed, RunSet};
 use crate::pipeline::{Run, StageOutput};
 use crate::plot::Figure;
-use crate::thesis::ch5::{case, cylinder_stage, vortex_panel, Common, NoOwn, K_SIGMA};
+use crate::thesis::ch5::{case, cylinder_stage, vortex_panel, Common, NoOwn, HR_NOT_RUN, K_SIGMA};
 
 /// The `fig3_14` stage.
 pub struct Fig3_14;
@@ -23,10 +23,16 @@ cylinder_stage!(
 
 impl Fig3_14 {
     fn plan(&self, c: &Common, _: &NoOwn) -> Result<RunSet> {
+        if !c.run_hr {
+            return Ok(RunSet::new());
+        }
         Ok(RunSet::new().with(c.hr_spec().key(), c.hr_config()))
     }
 
     fn judge(&self, c: &Common, _: &NoOwn, runs: &Keyed<'_, Run>) -> Result<StageOutput> {
+        if !c.run_hr {
+            return Ok(StageOutput::new(&())?.assume(HR_NOT_RUN));
+        }
         let s = c.hr_spec();
         let x = case(runs, &s)?;
         let v = x.field.vortices(s.ends, K_SIGMA);

@@ -175,11 +175,22 @@ pub struct Common {
     pub inelastic: Length,
     /// The sec. 3.5 validation case.
     pub hr: Hr,
+    /// Run the sec. 3.5 case (C3.6, `fig3_13` and `fig3_14`). Off at `quick`: at its elastic
+    /// run length the case is still heating when its transient ends (E(t) rising 1.6 % across
+    /// the last half at 1300 collisions per particle), so C3.6 would be inconclusive (not
+    /// steady) whatever it shows; `paper` runs it.
+    #[serde(default = "runs_periodic_inelastic")]
+    pub run_hr: bool,
     /// The (omega_i, e_n) grid of Fig. 5.26: C5.11 (`fig5_26`) and C5.7's T_w check
     /// (`fig5_14`) both read it, so its runs are planned alike by both.
     pub grid: Grid,
 }
 
+/// What `fig3_13` and `fig3_14` say at a profile that does not run the sec. 3.5 case
+/// ([`Common::run_hr`]).
+pub const HR_NOT_RUN: &str = "Not run at this profile (shared.cylinder.run_hr): at quick's elastic run length the Hirshfeld & Rapaport case is still heating when its transient ends (E(t) rose 1.6 % across the last half of a 1300-collision-per-particle transient), so C3.6 would be inconclusive, not steady, whatever it showed; the paper profile runs it.";
+
+/// Serde default of the cases a profile may leave out: run them.
 fn runs_periodic_inelastic() -> bool {
     true
 }

@@ -1,0 +1,335 @@
+//! Error against run time (issue 30): each stage is judged again on the first 1/2, 1/4 (and
+//! 1/8 where that keeps at least [`MIN_EIGHTH_BATCHES`] batches) of its runs' sampling
+//! windows, so every deciding number gets its standard error at three or four costs without
+//! a run more. A prefix keeps the first batches of every batched observable, rebuilds the
+//! whole-window sums from them, and cuts the time series, frames and centre-of-mass track at
+//! the prefix's end; the transient is untouched.
+//!
+//! For a stationary series with batches longer than its correlation time, batch-means errors
+//! fall as cost^-1/2; a fitted exponent away from -1/2 points to drift inside the window or
+//! to batches too short, and the report flags it (Holm over every number of the report).
+
+use serde::Serialize;
+
+use super::{AnyStage, Profile, Run};
+use crate::analysis::{Estimate, Key, Keyed, Verdict};
+use crate::observe::result::RunResult;
+use crate::observe::stats::batch_means;
+
+/// Divisors of the sampling window judged besides the whole: 1/8, 1/4 and 1/2.
+pub const DIVISORS: [usize; 3] = [8, 4, 2];
+
+/// The 1/8 prefix is judged only where every run keeps at least this many batches there
+/// (errors from fewer are too rough to place on a slope).
+pub const MIN_EIGHTH_BATCHES: usize = 8;
+
+/// Part name of a verdict decided without parts.
+pub const WHOLE_CLAIM: &str = "(claim)";
+
+/// The cost of one prefix of a stage's sampling windows.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct PrefixCost {
+    /// Fraction of each run's sampling window.
+    pub fraction: f64,
+    /// Fewest batches any batched run of the stage keeps at this prefix.
+    pub batches: usize,
+    /// Pair collisions of the stage's sampling windows up to the prefix's end, N x cpp as
+    /// planned (deterministic).
+    pub collisions: f64,
+    /// Measured CPU seconds of the stage's runs up to the prefix's end, transient included
+    /// (each run's CPU time pro rata of its collisions per particle).
+    pub cpu_seconds: f64,
+}
+
+/// One deciding number's standard error at each prefix.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct NumberAtCost {
+    /// Claim id.
+    pub claim: String,
+    /// The part's name, or [`WHOLE_CLAIM`].
+    pub part: String,
+    /// What the number is.
+    pub quantity: String,
+    /// The number over the whole window.
+    pub value: f64,
+    /// Its standard error at each of [`ErrorCost::prefixes`] (None: the stage's analysis
+    /// gave no finite error there).
+    pub stderr: Vec<Option<f64>>,
+    /// The exponent of its error against collisions, fitted over the prefixes ([`exponent`]).
+    pub exponent: Option<Estimate>,
+}
+
+/// A stage's deciding numbers against the cost of its sampling windows.
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+pub struct ErrorCost {
+    /// The prefixes judged, shortest first, the whole window last; empty when the stage's
+    /// runs hold no batches.
+    pub prefixes: Vec<PrefixCost>,
+    /// Every deciding number with a finite, positive error over the whole window.
+    pub numbers: Vec<NumberAtCost>,
+}
+
+/// Batches a run holds: the most of any batched observable (each holds the configured
+/// count, times 1 + extensions).
+pub fn batches(r: &RunResult) -> usize {
+    [
+        r.channel.as_ref().map_or(0, |c| c.batches.len()),
+        r.radial.as_ref().map_or(0, |c| c.batches.len()),
+        r.spectrum.as_ref().map_or(0, |c| c.batches.len()),
+        r.intervals.as_ref().map_or(0, |c| c.batches.len()),
+        r.wall_exchange.as_ref().map_or(0, |c| c.batches.len()),
+        r.pressure_z.as_ref().map_or(0, |c| c.batches.len()),
+    ]
+    .into_iter()
+    .max()
+    .unwrap_or(0)
+}
+
+/// End of a run's sampling window at `fraction` of it, in collisions per particle.
+fn window_end(run: &Run, fraction: f64) -> f64 {
+    let window = run.config.length.sample_cpp * (1 + run.extensions) as f64;
+    run.result.transient.cpp + fraction * window
+}
+
+/// Keep the first `keep(len)` of a batch list.
+fn cut_batches<T>(v: &mut Vec<T>, fraction: f64) {
+    let keep = ((v.len() as f64 * fraction).floor() as usize).clamp(1, v.len().max(1));
+    v.truncate(keep);
+}
+
+/// How many leading points of a cpp series lie within `end`.
+fn within(cpp: &[f64], end: f64) -> usize {
+    cpp.iter()
+        .take_while(|&&c| c <= end * (1.0 + 1e-12))
+        .count()
+}
+
+/// `run` as if its sampling window had stopped at `fraction` of its length.
+pub fn truncate(run: &Run, fraction: f64) -> Run {
+    let end = window_end(run, fraction);
+    let mut out = run.clone();
+    let r = &mut out.result;
+    if let Some(c) = r.channel.as_mut() {
+        cut_batches(&mut c.batches, fraction);
+    }
+    if let Some(c) = r.radial.as_mut() {
+        cut_batches(&mut c.batches, fraction);
+    }
+    if let Some(s) = r.spectrum.as_mut().filter(|s| !s.batches.is_empty()) {
+        cut_batches(&mut s.batches, fraction);
+        s.snapshots = s.batches.iter().map(|b| b.snapshots).sum();
+        s.power = (0..s.power.len())
+            .map(|i| s.batches.iter().map(|b| b.power[i]).sum())
+            .collect();
+    }
+    if let Some(h) = r.intervals.as_mut().filter(|h| !h.batches.is_empty()) {
+        cut_batches(&mut h.batches, fraction);
+        h.counts = (0..h.counts.len())
+            .map(|i| h.batches.iter().map(|b| b.counts[i]).sum())
+            .collect();
+        h.sum = h.batches.iter().map(|b| b.sum).sum();
+        h.sum_sq = h.batches.iter().map(|b| b.sum_sq).sum();
+        h.n = h.batches.iter().map(|b| b.n).sum();
+        let blocks = (h.block_min.len() as f64 * fraction).floor() as usize;
+        h.block_min.truncate(blocks);
+    }
+    if let Some(w) = r.wall_exchange.as_mut() {
+        cut_batches(&mut w.batches, fraction);
+    }
+    if let Some(p) = r.pressure_z.as_mut().filter(|p| !p.batches.is_empty()) {
+        cut_batches(&mut p.batches, fraction);
+        let m = batch_means(&p.batches);
+        (p.mean, p.stderr) = (m.mean, m.stderr);
+    }
+    if let Some(s) = r.series.as_mut() {
+        let k = within(&s.cpp, end);
+        s.t.truncate(k);
+        s.cpp.truncate(k);
+        s.energy.truncate(k);
+        s.temperature.truncate(k);
+    }
+    if let Some(f) = r.frames.as_mut() {
+        let k = within(&f.cpp, end).max(1).min(f.cpp.len());
+        f.t.truncate(k);
+        f.cpp.truncate(k);
+        f.positions.truncate(k);
+    }
+    if let Some(c) = r.centre_of_mass.as_mut() {
+        let k = within(&c.cpp, end);
+        c.t.truncate(k);
+        c.cpp.truncate(k);
+        c.x.truncate(k);
+        c.y.truncate(k);
+    }
+    out
+}
+
+/// The cost of a stage's runs (each counted once) at `fraction` of their windows.
+fn cost_at(unique: &[&Run], fraction: f64, batches_kept: usize) -> PrefixCost {
+    let mut collisions = 0.0;
+    let mut cpu = 0.0;
+    for r in unique {
+        let n = r.result.counters.n as f64;
+        let window = r.config.length.sample_cpp * (1 + r.extensions) as f64;
+        collisions += n * fraction * window;
+        let total = r.result.transient.cpp + window;
+        if total > 0.0 {
+            cpu += r.timing.cpu_seconds * window_end(r, fraction) / total;
+        }
+    }
+    PrefixCost {
+        fraction,
+        batches: batches_kept,
+        collisions,
+        cpu_seconds: cpu,
+    }
+}
+
+/// The deciding numbers of a stage's verdicts: (claim, part, quantity, estimate) for each
+/// part with a number, or the headline of a verdict decided without parts. Timings
+/// (collisions per CPU second) are left out: no two machines share them.
+fn deciding(verdicts: &[Verdict]) -> Vec<(String, String, String, Estimate)> {
+    let mut out = Vec::new();
+    for v in verdicts {
+        if v.parts.is_empty() {
+            if !v.quantity.contains("CPU second") {
+                out.push((
+                    v.claim.clone(),
+                    WHOLE_CLAIM.to_string(),
+                    v.quantity.clone(),
+                    Estimate::new(v.measured, v.error),
+                ));
+            }
+            continue;
+        }
+        for p in &v.parts {
+            if let Some(e) = p.test.value {
+                out.push((v.claim.clone(), p.name.clone(), p.test.quantity.clone(), e));
+            }
+        }
+    }
+    out
+}
+
+/// The standard error of the number named (claim, part, at position `index` among the
+/// claim's parts of that name) in another judgement of the same stage.
+fn find(verdicts: &[Verdict], claim: &str, part: &str, index: usize) -> Option<f64> {
+    let found = deciding(verdicts)
+        .into_iter()
+        .filter(|(c, p, ..)| c == claim && p == part)
+        .nth(index)?;
+    let se = found.3.stderr;
+    (se.is_finite() && se > 0.0 && found.3.value.is_finite()).then_some(se)
+}
+
+/// Weighted least-squares slope of ln(stderr) against ln(collisions), with its standard
+/// error: each ln(stderr) from b batches has variance 1/(2(b - 1)) (the relative error of a
+/// standard deviation from b samples). Nested prefixes are correlated, which the fit ignores,
+/// so its error is approximate. None with fewer than three usable points.
+pub fn exponent(points: &[(f64, f64, usize)]) -> Option<Estimate> {
+    let pts: Vec<(f64, f64, f64)> = points
+        .iter()
+        .filter(|&&(c, s, b)| c > 0.0 && s > 0.0 && s.is_finite() && b >= 2)
+        .map(|&(c, s, b)| (c.ln(), s.ln(), 2.0 * (b as f64 - 1.0)))
+        .collect();
+    if pts.len() < 3 {
+        return None;
+    }
+    let w: f64 = pts.iter().map(|p| p.2).sum();
+    let mx = pts.iter().map(|p| p.2 * p.0).sum::<f64>() / w;
+    let my = pts.iter().map(|p| p.2 * p.1).sum::<f64>() / w;
+    let sxx: f64 = pts.iter().map(|p| p.2 * (p.0 - mx).powi(2)).sum();
+    let sxy: f64 = pts.iter().map(|p| p.2 * (p.0 - mx) * (p.1 - my)).sum();
+    (sxx > 0.0).then(|| Estimate::new(sxy / sxx, (1.0 / sxx).sqrt()))
+}
+
+/// Judge `stage` again on prefixes of its runs and collect every deciding number's error at
+/// each. `keys` and `runs` are the stage's, in plan order; `full` its verdicts on the whole
+/// windows. A prefix whose analysis fails leaves that prefix's errors empty.
+pub fn error_cost(
+    stage: &dyn AnyStage,
+    profile: &Profile,
+    keys: &[Key],
+    runs: &[&Run],
+    full: &[Verdict],
+) -> ErrorCost {
+    let mut unique: Vec<&Run> = runs.to_vec();
+    unique.sort_by(|a, b| a.hash.cmp(&b.hash));
+    unique.dedup_by(|a, b| a.hash == b.hash);
+    let held: Vec<usize> = unique
+        .iter()
+        .map(|r| batches(&r.result))
+        .filter(|&b| b > 0)
+        .collect();
+    let Some(&fewest) = held.iter().min() else {
+        return ErrorCost::default();
+    };
+    let divisors: Vec<usize> = DIVISORS
+        .into_iter()
+        .filter(|&d| fewest / d >= 2 && (d != 8 || fewest / 8 >= MIN_EIGHTH_BATCHES))
+        .collect();
+    let mut prefixes = Vec::new();
+    let mut judged: Vec<Option<Vec<Verdict>>> = Vec::new();
+    for d in divisors {
+        let fraction = 1.0 / d as f64;
+        let cut: Vec<Run> = runs.iter().map(|r| truncate(r, fraction)).collect();
+        let keyed = Keyed::from_pairs(keys.iter().zip(cut.iter()).collect());
+        judged.push(stage.analyse_for(profile, &keyed).ok().map(|o| o.verdicts));
+        prefixes.push(cost_at(&unique, fraction, fewest / d));
+    }
+    prefixes.push(cost_at(&unique, 1.0, fewest));
+    let mut seen: Vec<(String, String)> = Vec::new();
+    let mut numbers = Vec::new();
+    for (claim, part, quantity, e) in deciding(full) {
+        let index = seen.iter().filter(|x| x.0 == claim && x.1 == part).count();
+        seen.push((claim.clone(), part.clone()));
+        if !(e.value.is_finite() && e.stderr.is_finite() && e.stderr > 0.0) {
+            continue;
+        }
+        let mut stderr: Vec<Option<f64>> = judged
+            .iter()
+            .map(|v| v.as_deref().and_then(|v| find(v, &claim, &part, index)))
+            .collect();
+        stderr.push(Some(e.stderr));
+        let points: Vec<(f64, f64, usize)> = prefixes
+            .iter()
+            .zip(&stderr)
+            .filter_map(|(p, s)| s.map(|s| (p.collisions, s, p.batches)))
+            .collect();
+        numbers.push(NumberAtCost {
+            claim,
+            part,
+            quantity,
+            value: e.value,
+            exponent: exponent(&points),
+            stderr,
+        });
+    }
+    ErrorCost { prefixes, numbers }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Errors falling exactly as collisions^-1/2 fit an exponent of -1/2; errors that do not
+    /// fall at all fit 0, about two of its standard errors away at 5, 10 and 20 batches (the
+    /// fit can tell a flat error from a stationary one only roughly, which the Holm step of
+    /// the report then accounts for).
+    #[test]
+    fn exponent_of_stationary_and_of_flat_errors() {
+        let c = [1e6, 2e6, 4e6];
+        let b = [5, 10, 20];
+        let falling: Vec<(f64, f64, usize)> = (0..3)
+            .map(|i| (c[i], 0.3 * (c[i] / 1e6).powf(-0.5), b[i]))
+            .collect();
+        let e = exponent(&falling).unwrap();
+        assert!((e.value + 0.5).abs() < 1e-12, "{e}");
+        let flat: Vec<(f64, f64, usize)> = (0..3).map(|i| (c[i], 0.3, b[i])).collect();
+        let f = exponent(&flat).unwrap();
+        assert!(f.value.abs() < 1e-12);
+        let z = 0.5 / f.stderr;
+        assert!(z > 1.5 && z < 2.5, "flat error {z} sigma from -1/2");
+        assert!(exponent(&flat[..2]).is_none(), "two points fit no slope");
+    }
+}

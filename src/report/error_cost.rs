@@ -1,0 +1,383 @@
+//! Error against run time in `REPORT.md` (issue 30): per stage, a table of every deciding
+//! number's standard error at prefixes of its runs' sampling windows
+//! ([`crate::pipeline::prefix`]) with the fitted exponent; per chapter, a figure of those
+//! errors against cost on log axes beside the stationary -1/2 line; and, in the Cost section,
+//! the pooled exponent per geometry and the numbers whose errors do not fall as cost^-1/2.
+//!
+//! A number's errors are "not stationary" when its exponent's departure from -1/2 survives
+//! Holm's procedure at the 5 % level over every number of the report: one departure among
+//! many is expected by chance. The projected cost to decide such a claim is then unknown.
+
+use std::collections::{BTreeMap, BTreeSet};
+use std::fmt::Write as _;
+use std::path::Path;
+
+use anyhow::Result;
+
+use super::{cell, clip, StageResult};
+use crate::analysis::multiplicity::{holm, p_of};
+use crate::analysis::{fmt_sig, Estimate};
+use crate::fsutil::write_atomic;
+use crate::pipeline::prefix::{ErrorCost, NumberAtCost, WHOLE_CLAIM};
+use crate::pipeline::StageReport;
+use crate::plot::{Figure, Panel, Series, Style};
+
+/// Family-wise level of the "errors not stationary" flag.
+const ALPHA: f64 = 0.05;
+
+/// Longest part name in a stage's error table.
+const PART_CELL: usize = 70;
+
+/// The numbers of a report whose errors are not stationary: (stage id, claim, part).
+#[derive(Clone, Debug, Default)]
+pub struct Stationarity {
+    flagged: BTreeSet<(String, String, String)>,
+    /// Numbers with a fitted exponent.
+    tested: usize,
+}
+
+impl Stationarity {
+    /// Holm over every number with an exponent in the analysed stages.
+    pub fn of(stages: &[StageResult<'_>]) -> Stationarity {
+        let mut all = Vec::new();
+        for (_, r) in stages {
+            let Ok(r) = r else { continue };
+            for n in &r.error_cost.numbers {
+                if let Some(e) = n.exponent {
+                    all.push((r.id, n, departure(e)));
+                }
+            }
+        }
+        let candidates: Vec<(usize, f64, f64)> = all
+            .iter()
+            .enumerate()
+            .map(|(i, x)| (i, p_of(x.2.abs()), ALPHA))
+            .collect();
+        let flagged = holm(all.len(), &candidates)
+            .into_iter()
+            .map(|i| {
+                let (id, n, _) = all[i];
+                (id.to_string(), n.claim.clone(), n.part.clone())
+            })
+            .collect();
+        Stationarity {
+            flagged,
+            tested: all.len(),
+        }
+    }
+
+    /// Whether this number's errors are flagged.
+    pub fn number(&self, stage: &str, n: &NumberAtCost) -> bool {
+        self.flagged
+            .contains(&(stage.to_string(), n.claim.clone(), n.part.clone()))
+    }
+
+    /// Whether any deciding number of a claim is flagged.
+    pub fn claim(&self, stage: &str, claim: &str) -> bool {
+        self.flagged
+            .iter()
+            .any(|(s, c, _)| s == stage && c == claim)
+    }
+}
+
+/// (exponent + 1/2) in its own standard errors.
+fn departure(e: Estimate) -> f64 {
+    (e.value + 0.5) / e.stderr
+}
+
+/// `0.11 at 1/4`-style fraction names.
+fn fraction_name(f: f64) -> String {
+    if f >= 1.0 {
+        "all".into()
+    } else {
+        format!("1/{}", (1.0 / f).round())
+    }
+}
+
+/// A part's error against cost in its own row: ` (s.e. 0.11 at 3.5e7 collisions, 94 CPU
+/// s; 0.16 at 1/2, 0.23 at 1/4)`, or nothing without prefixes.
+pub fn part_text(ec: &ErrorCost, claim: &str, part: &str, index: usize) -> String {
+    let Some(n) = ec
+        .numbers
+        .iter()
+        .filter(|n| n.claim == claim && n.part == part)
+        .nth(index)
+    else {
+        return String::new();
+    };
+    let (Some(all), Some(Some(se))) = (ec.prefixes.last(), n.stderr.last()) else {
+        return String::new();
+    };
+    if ec.prefixes.len() < 2 {
+        return String::new();
+    }
+    let shorter: Vec<String> = ec
+        .prefixes
+        .iter()
+        .zip(&n.stderr)
+        .rev()
+        .skip(1)
+        .filter_map(|(p, s)| {
+            s.map(|s| format!("{} at {}", fmt_sig(s, 2), fraction_name(p.fraction)))
+        })
+        .collect();
+    format!(
+        " (s.e. {} at {} collisions, {} CPU s; {})",
+        fmt_sig(*se, 2),
+        fmt_sig(all.collisions, 2),
+        fmt_sig(all.cpu_seconds, 2),
+        if shorter.is_empty() {
+            "not judged on shorter windows".to_string()
+        } else {
+            shorter.join(", ")
+        }
+    )
+}
+
+/// Per stage: each deciding number's standard error at every prefix, with its exponent.
+pub fn stage_section(md: &mut String, r: &StageReport, flags: &Stationarity) {
+    let ec = &r.error_cost;
+    if ec.numbers.is_empty() || ec.prefixes.len() < 2 {
+        return;
+    }
+    let _ = writeln!(
+        md,
+        "\n**Error against run time** (each deciding number judged again on the first part of every run's sampling window; collisions N x cpp of the sampling windows, CPU s measured up to the prefix's end, transients included; exponent of s.e. against collisions, -0.5 when errors are stationary)\n"
+    );
+    let heads: Vec<String> = ec
+        .prefixes
+        .iter()
+        .map(|p| {
+            format!(
+                "s.e. at {} ({} batches, {} coll., {} CPU s)",
+                fraction_name(p.fraction),
+                p.batches,
+                fmt_sig(p.collisions, 2),
+                fmt_sig(p.cpu_seconds, 2)
+            )
+        })
+        .collect();
+    let _ = writeln!(md, "| claim | part | {} | exponent |", heads.join(" | "));
+    let _ = writeln!(md, "|---|---|{}---|", "---|".repeat(heads.len()));
+    for n in &ec.numbers {
+        let errors: Vec<String> = n
+            .stderr
+            .iter()
+            .map(|s| s.map_or("-".to_string(), |s| fmt_sig(s, 2)))
+            .collect();
+        let exponent = match n.exponent {
+            Some(e) if flags.number(r.id, n) => format!(
+                "{} ± {} (errors not stationary)",
+                fmt_sig(e.value, 2),
+                fmt_sig(e.stderr, 1)
+            ),
+            Some(e) => format!("{} ± {}", fmt_sig(e.value, 2), fmt_sig(e.stderr, 1)),
+            None => "-".into(),
+        };
+        let part = if n.part == WHOLE_CLAIM {
+            n.quantity.clone()
+        } else {
+            n.part.clone()
+        };
+        let _ = writeln!(
+            md,
+            "| {} | {} | {} | {exponent} |",
+            n.claim,
+            cell(&clip(&part, PART_CELL)),
+            errors.join(" | ")
+        );
+    }
+}
+
+/// The chapter a stage belongs to: `ch2` for `fig2_07` or `tab2_1`, `checks` for the
+/// project's own stages.
+fn chapter(id: &str) -> String {
+    let digits = id
+        .strip_prefix("fig")
+        .or_else(|| id.strip_prefix("tab"))
+        .and_then(|rest| rest.split('_').next())
+        .filter(|d| !d.is_empty() && d.chars().all(|c| c.is_ascii_digit()));
+    match digits {
+        Some(d) => format!("ch{d}"),
+        None => "checks".into(),
+    }
+}
+
+/// One chapter's numbers as a figure: s.e. relative to the whole window's against the
+/// fraction of the window, log axes, with the -1/2 line; flagged numbers in the legend.
+fn chapter_figure(name: &str, stages: &[&StageReport], flags: &Stationarity) -> Option<Figure> {
+    let mut panel = Panel::new(
+        format!("{name}: every deciding number's standard error against cost"),
+        "sampling collisions / those of the whole window",
+        "s.e. / s.e. over the whole window",
+    )
+    .log_x()
+    .log_y();
+    let mut shortest: f64 = 1.0;
+    let mut any = false;
+    for r in stages {
+        let fractions: Vec<f64> = r.error_cost.prefixes.iter().map(|p| p.fraction).collect();
+        for n in &r.error_cost.numbers {
+            let Some(Some(last)) = n.stderr.last().copied() else {
+                continue;
+            };
+            let pts: Vec<(f64, f64, Option<f64>)> = fractions
+                .iter()
+                .zip(&n.stderr)
+                .filter_map(|(&f, s)| s.map(|s| (f, s / last, None)))
+                .collect();
+            if pts.len() < 2 {
+                continue;
+            }
+            shortest = pts.iter().map(|p| p.0).fold(shortest, f64::min);
+            let label = if flags.number(r.id, n) {
+                format!("{} {} (not stationary)", r.id, n.claim)
+            } else {
+                String::new()
+            };
+            panel = panel.with(Series::new(label, Style::LinePoints, pts));
+            any = true;
+        }
+    }
+    if !any {
+        return None;
+    }
+    panel = panel.with(Series::line(
+        "stationary: cost^-1/2",
+        [(shortest, shortest.powf(-0.5)), (1.0, 1.0)],
+    ));
+    Some(Figure::new(vec![panel]))
+}
+
+/// The stages grouped by chapter, in report order.
+fn by_chapter<'a>(stages: &'a [StageResult<'_>]) -> BTreeMap<String, Vec<&'a StageReport>> {
+    let mut out: BTreeMap<String, Vec<&StageReport>> = BTreeMap::new();
+    for (_, r) in stages {
+        if let Ok(r) = r {
+            out.entry(chapter(r.id)).or_default().push(r);
+        }
+    }
+    out
+}
+
+/// Write `figures/error_cost_<chapter>.svg` and `.png` for every chapter with numbers;
+/// returns the chapters written.
+pub fn write_figures(stages: &[StageResult<'_>], out: &Path) -> Result<Vec<String>> {
+    let flags = Stationarity::of(stages);
+    let dir = out.join("figures");
+    let mut written = Vec::new();
+    for (name, reports) in by_chapter(stages) {
+        let Some(fig) = chapter_figure(&name, &reports, &flags) else {
+            continue;
+        };
+        std::fs::create_dir_all(&dir)?;
+        let svg = crate::plot::render_svg(&fig)?;
+        write_atomic(&dir.join(format!("error_cost_{name}.svg")), svg.as_bytes())?;
+        crate::plot::write_png(&fig, &dir.join(format!("error_cost_{name}.png")))?;
+        written.push(name);
+    }
+    Ok(written)
+}
+
+/// Pooled exponent per geometry (inverse-variance mean of its numbers' exponents; the
+/// numbers of one run are correlated, so its error is a lower bound) and the numbers flagged.
+pub fn pipeline_section(md: &mut String, stages: &[StageResult<'_>], flags: &Stationarity) {
+    let mut per: BTreeMap<String, (f64, f64, usize, usize)> = BTreeMap::new();
+    for (_, r) in stages {
+        let Ok(r) = r else { continue };
+        for n in &r.error_cost.numbers {
+            let Some(e) = n.exponent else { continue };
+            let w = 1.0 / (e.stderr * e.stderr);
+            let g = per.entry(r.scene.to_string()).or_default();
+            g.0 += w * e.value;
+            g.1 += w;
+            g.2 += 1;
+            g.3 += usize::from(flags.number(r.id, n));
+        }
+    }
+    let _ = writeln!(md, "\n### Error against run time\n");
+    if per.is_empty() {
+        let _ = writeln!(
+            md,
+            "No stage holds batches enough to judge prefixes of its windows at this profile."
+        );
+        return;
+    }
+    let _ = writeln!(
+        md,
+        "Every deciding number is judged again on the first half and quarter (and eighth, where that keeps at least 8 batches) of its runs' sampling windows; the stage sections give each number's errors, the figures plot them per chapter. Errors of a stationary series fall as cost^-1/2. A number's errors are flagged \"not stationary\" when its exponent's departure from -1/2 survives Holm's procedure at {} % over the {} numbers with an exponent; the cost to decide a claim with a flagged number is unknown, not extrapolated.\n",
+        ALPHA * 100.0,
+        flags.tested
+    );
+    let _ = writeln!(
+        md,
+        "| geometry | numbers | pooled exponent (lower-bound error) | not stationary |"
+    );
+    let _ = writeln!(md, "|---|---|---|---|");
+    for (scene, (wv, w, n, f)) in &per {
+        let _ = writeln!(
+            md,
+            "| {scene} | {n} | {} | {f} |",
+            Estimate::new(wv / w, w.sqrt().recip())
+        );
+    }
+    let flagged: Vec<String> = stages
+        .iter()
+        .filter_map(|(_, r)| r.as_ref().ok())
+        .flat_map(|r| {
+            r.error_cost
+                .numbers
+                .iter()
+                .filter(|n| flags.number(r.id, n))
+                .map(move |n| {
+                    format!(
+                        "{} {} ({}): exponent {}",
+                        r.id,
+                        n.claim,
+                        clip(&n.part, 60),
+                        n.exponent.map_or("-".into(), |e| e.to_string())
+                    )
+                })
+        })
+        .collect();
+    let _ = writeln!(md);
+    if flagged.is_empty() {
+        let _ = writeln!(md, "No number's errors are flagged not stationary.\n");
+    } else {
+        let _ = writeln!(md, "Not stationary:\n");
+        for f in flagged {
+            let _ = writeln!(md, "- {f}");
+        }
+        let _ = writeln!(md);
+    }
+    for (name, reports) in by_chapter(stages) {
+        if chapter_figure(&name, &reports, flags).is_some() {
+            let _ = writeln!(
+                md,
+                "![error against cost, {name}](figures/error_cost_{name}.svg)\n"
+            );
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Stage ids map to their chapter; the project's own stages to `checks`.
+    #[test]
+    fn chapters_of_stage_ids() {
+        assert_eq!(chapter("fig2_07"), "ch2");
+        assert_eq!(chapter("tab4_3"), "ch4");
+        assert_eq!(chapter("fig5_26"), "ch5");
+        assert_eq!(chapter("box_eos"), "checks");
+        assert_eq!(chapter("conv"), "checks");
+    }
+
+    /// An exponent of -0.5 departs by nothing; 0 ± 0.25 by two of its errors.
+    #[test]
+    fn departure_in_standard_errors() {
+        assert_eq!(departure(Estimate::new(-0.5, 0.1)), 0.0);
+        assert!((departure(Estimate::new(0.0, 0.25)) - 2.0).abs() < 1e-12);
+    }
+}
