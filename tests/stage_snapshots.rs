@@ -195,3 +195,58 @@ stages!(
     fig5_11, fig5_12, fig5_13, fig5_14, fig5_15, fig5_16, fig5_17, fig5_18, fig5_19, fig5_20,
     fig5_21, fig5_22, fig5_23, fig5_24, fig5_25, fig5_26,
 );
+
+/// Error against run time (issue 30, `pipeline::prefix`): half of a box run's window keeps
+/// the first half of its Z batches and their mean, and the E(t) series up to the window's
+/// half; judged on prefixes, box_eos's numbers get one error per prefix, at collisions in
+/// proportion to the prefix, and those errors grow as the window shrinks: for a stationary
+/// series by sqrt(2) from the whole to the half. The median over its numbers must exceed 1
+/// (at 5 and 10 batches one ratio scatters by about 30 %, the median of seven by less).
+#[test]
+fn prefixes_cut_windows_and_errors_grow_as_they_shrink() {
+    let (plan, done) = shared();
+    let planned = plan
+        .stages
+        .iter()
+        .find(|s| s.stage.id() == "box_eos")
+        .unwrap();
+    let run = done.runs.get(&planned.hashes[0]).unwrap();
+    let z = run.result.pressure_z.as_ref().unwrap();
+    let half = pipeline::prefix::truncate(run, 0.5);
+    let hz = half.result.pressure_z.as_ref().unwrap();
+    assert_eq!(hz.batches.len(), z.batches.len() / 2);
+    assert_eq!(hz.batches[..], z.batches[..z.batches.len() / 2]);
+    let mean = hz.batches.iter().sum::<f64>() / hz.batches.len() as f64;
+    assert!((hz.mean - mean).abs() < 1e-12 * mean.abs());
+    let end = run.result.transient.cpp + 0.5 * run.config.length.sample_cpp;
+    let series = half.result.series.as_ref().unwrap();
+    assert!(series.cpp.last().unwrap() <= &(end * (1.0 + 1e-12)));
+    assert!(series.cpp.len() < run.result.series.as_ref().unwrap().cpp.len());
+
+    let r = pipeline::analyse(plan, done, planned, &SourceState::current()).unwrap();
+    let ec = &r.error_cost;
+    let fractions: Vec<f64> = ec.prefixes.iter().map(|p| p.fraction).collect();
+    assert_eq!(fractions.last(), Some(&1.0), "{fractions:?}");
+    assert!(fractions.len() >= 3, "{fractions:?}");
+    let all = ec.prefixes.last().unwrap().collisions;
+    for p in &ec.prefixes {
+        assert!(
+            (p.collisions - p.fraction * all).abs() < 1e-9 * all,
+            "{p:?}"
+        );
+    }
+    assert!(!ec.numbers.is_empty());
+    let i = fractions.iter().position(|&f| f == 0.5).unwrap();
+    let mut ratios: Vec<f64> = ec
+        .numbers
+        .iter()
+        .filter_map(|n| Some(n.stderr[i]? / n.stderr.last().copied().flatten()?))
+        .collect();
+    assert!(ratios.len() >= 5, "{ratios:?}");
+    ratios.sort_by(f64::total_cmp);
+    let median = ratios[ratios.len() / 2];
+    assert!(
+        median > 1.0,
+        "median s.e.(1/2) / s.e.(all) {median}: {ratios:?}"
+    );
+}

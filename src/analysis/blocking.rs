@@ -8,7 +8,7 @@
 use serde::Serialize;
 
 use super::{fmt_sig, Estimate};
-use crate::observe::result::{ChannelSums, RadialSums};
+use crate::observe::result::{ChannelBatch, PressureZ, RadialBatch};
 
 /// Blocks asked of a blocking level before its standard error is compared.
 const MIN_BLOCKS: usize = 4;
@@ -121,9 +121,9 @@ fn median(v: &mut [f64]) -> f64 {
 
 /// The channel's check: per bin, the particle count per snapshot and the mean c_x and c_y
 /// of each batch (the density and velocity profiles (2.9)-(2.10)).
-pub fn of_channel(s: &ChannelSums) -> BatchBlocking {
+pub fn of_channel(batches: &[ChannelBatch]) -> BatchBlocking {
     BatchBlocking::of(
-        &s.batches
+        &batches
             .iter()
             .map(|b| {
                 let snaps = b.snapshots.max(1) as f64;
@@ -143,9 +143,9 @@ pub fn of_channel(s: &ChannelSums) -> BatchBlocking {
 
 /// The annulus's and cylinder's check: per bin, the count per snapshot and the mean V_r,
 /// V_theta and V_z of each batch.
-pub fn of_radial(s: &RadialSums) -> BatchBlocking {
+pub fn of_radial(batches: &[RadialBatch]) -> BatchBlocking {
     BatchBlocking::of(
-        &s.batches
+        &batches
             .iter()
             .map(|b| {
                 let snaps = b.snapshots.max(1) as f64;
@@ -167,6 +167,12 @@ pub fn of_radial(s: &RadialSums) -> BatchBlocking {
 /// The box's check: the compressibility factor of each batch.
 pub fn of_values(values: &[f64]) -> BatchBlocking {
     BatchBlocking::of(&values.iter().map(|&v| vec![v]).collect::<Vec<_>>())
+}
+
+/// A box's compressibility factor Z with its batch-means error times the blocking factor of
+/// its batches (rule 6).
+pub fn z_estimate(z: &PressureZ) -> Estimate {
+    Estimate::new(z.mean, z.stderr * of_values(&z.batches).scale())
 }
 
 #[cfg(test)]

@@ -13,6 +13,7 @@ use anyhow::{bail, Context, Result};
 use serde::{Deserialize, Serialize};
 
 use super::axis::ThesisAxis;
+use super::blocking::{of_channel, BatchBlocking};
 use super::curve::{Curve, CurvePt};
 use super::mean_free_path;
 use super::trend::Pt;
@@ -184,6 +185,9 @@ pub struct ChannelStats {
     pub plateau_reached: bool,
     /// Collisions per particle of the sampling window.
     pub sample_cpp: f64,
+    /// Rule 6's blocking check of the batches: every batch-means error above (and the
+    /// jackknife errors of [`super::temperature::shape`]) carries its factor.
+    pub blocking: BatchBlocking,
     /// The temperature profile T(y)/(gW) of each batch (NaN in a bin empty in that batch), for
     /// estimators that take batch means of a quantity derived from a whole profile.
     #[serde(skip)]
@@ -370,9 +374,19 @@ fn centre(v: &[f64]) -> f64 {
 }
 
 /// Batch means of a scalar computed per batch (non-finite batch values dropped).
-fn scalar(batches: &[BatchProfile], f: impl Fn(&BatchProfile) -> f64) -> MeanErr {
+/// Batch means of `f` over the batches, the standard error times the run's blocking factor
+/// `k` (rule 6, [`BatchBlocking::scale`]).
+fn scalar(batches: &[BatchProfile], k: f64, f: impl Fn(&BatchProfile) -> f64) -> MeanErr {
     let vals: Vec<f64> = batches.iter().map(f).filter(|x| x.is_finite()).collect();
-    batch_means(&vals)
+    inflated(batch_means(&vals), k)
+}
+
+/// `m` with its standard error times `k`.
+fn inflated(m: MeanErr, k: f64) -> MeanErr {
+    MeanErr {
+        stderr: m.stderr * k,
+        ..m
+    }
 }
 
 /// The geometry of a channel run and its bin sums; an error for any other run or one
@@ -421,13 +435,15 @@ pub fn analyse(config: &RunConfig, result: &RunResult) -> Result<ChannelStats> {
         .iter()
         .map(|b| batch_profile(b, &geo))
         .collect();
+    let blocking = of_channel(&sums.batches);
+    let k = blocking.scale();
     let bins = sums.bins;
     let y: Vec<f64> = (0..bins)
         .map(|i| (i as f64 + 0.5) / bins as f64 - 0.5)
         .collect();
     let dy = 1.0 / bins as f64;
     // (2.16) by the midpoint rule in y/W; an empty bin has nu = 0 and contributes nothing.
-    let q = scalar(&batches, |b| {
+    let q = scalar(&batches, k, |b| {
         b.nu.iter()
             .zip(&b.u)
             .filter(|(nu, _)| **nu > 0.0)
@@ -437,20 +453,20 @@ pub fn analyse(config: &RunConfig, result: &RunResult) -> Result<ChannelStats> {
     });
     let profiles = Profiles {
         y,
-        nu: batches_map(&batches, |b, i| b.nu[i]),
-        nu_accessible: batches_map(&batches, |b, i| b.nu_accessible[i]),
-        u: batches_map(&batches, |b, i| b.u[i]),
-        t: batches_map(&batches, |b, i| b.t[i]),
-        pxx: batches_map(&batches, |b, i| b.pxx[i]),
-        pyy: batches_map(&batches, |b, i| b.pyy[i]),
-        pxy: batches_map(&batches, |b, i| b.pxy[i]),
-        p: batches_map(&batches, |b, i| 0.5 * (b.pxx[i] + b.pyy[i])),
-        n1: batches_map(&batches, |b, i| {
+        nu: batches_map(&batches, k, |b, i| b.nu[i]),
+        nu_accessible: batches_map(&batches, k, |b, i| b.nu_accessible[i]),
+        u: batches_map(&batches, k, |b, i| b.u[i]),
+        t: batches_map(&batches, k, |b, i| b.t[i]),
+        pxx: batches_map(&batches, k, |b, i| b.pxx[i]),
+        pyy: batches_map(&batches, k, |b, i| b.pyy[i]),
+        pxy: batches_map(&batches, k, |b, i| b.pxy[i]),
+        p: batches_map(&batches, k, |b, i| 0.5 * (b.pxx[i] + b.pyy[i])),
+        n1: batches_map(&batches, k, |b, i| {
             2.0 * (b.pxx[i] - b.pyy[i]) / (b.pxx[i] + b.pyy[i])
         }),
-        kn_flight: batches_map(&batches, |b, i| b.kn_flight[i]),
-        kn_pec: batches_map(&batches, |b, i| b.kn_pec[i]),
-        kn_enskog: batches_map(&batches, |b, i| b.kn_enskog[i]),
+        kn_flight: batches_map(&batches, k, |b, i| b.kn_flight[i]),
+        kn_pec: batches_map(&batches, k, |b, i| b.kn_pec[i]),
+        kn_enskog: batches_map(&batches, k, |b, i| b.kn_enskog[i]),
     };
     let number_density = n as f64 / (length * width);
     Ok(ChannelStats {
@@ -461,24 +477,24 @@ pub fn analyse(config: &RunConfig, result: &RunResult) -> Result<ChannelStats> {
         e_n: config.model.e_n,
         nu_av,
         q,
-        u_slip: scalar(&batches, |b| 0.5 * (b.u[0] + b.u[bins - 1])),
-        u0: scalar(&batches, |b| centre(&b.u)),
-        t0: scalar(&batches, |b| centre(&b.t)),
-        delta_nu: scalar(&batches, |b| centre(&b.nu) / nu_av - 1.0),
-        n1_mean: scalar(&batches, |b| {
+        u_slip: scalar(&batches, k, |b| 0.5 * (b.u[0] + b.u[bins - 1])),
+        u0: scalar(&batches, k, |b| centre(&b.u)),
+        t0: scalar(&batches, k, |b| centre(&b.t)),
+        delta_nu: scalar(&batches, k, |b| centre(&b.nu) / nu_av - 1.0),
+        n1_mean: scalar(&batches, k, |b| {
             let n1: Vec<f64> = (0..bins)
                 .map(|i| 2.0 * (b.pxx[i] - b.pyy[i]) / (b.pxx[i] + b.pyy[i]))
                 .collect();
             finite_mean(&n1)
         }),
-        kn_contrast: scalar(&batches, |b| {
+        kn_contrast: scalar(&batches, k, |b| {
             let kn = b.kn_axis();
             (centre(kn) - 0.5 * (kn[0] + kn[bins - 1])) / finite_mean(kn)
         }),
-        kn_flight: scalar(&batches, |b| finite_mean(&b.kn_flight)),
-        kn_pec: scalar(&batches, |b| finite_mean(&b.kn_pec)),
-        kn_lab: scalar(&batches, |b| finite_mean(&b.kn_lab)),
-        kn_enskog: scalar(&batches, |b| mean_free_path::enskog_kn(&b.nu, width)),
+        kn_flight: scalar(&batches, k, |b| finite_mean(&b.kn_flight)),
+        kn_pec: scalar(&batches, k, |b| finite_mean(&b.kn_pec)),
+        kn_lab: scalar(&batches, k, |b| finite_mean(&b.kn_lab)),
+        kn_enskog: scalar(&batches, k, |b| mean_free_path::enskog_kn(&b.nu, width)),
         kn_dilute: 1.0 / (2.0 * 2f64.sqrt() * number_density) / width,
         t_batches: batches.iter().map(|b| b.t.clone()).collect(),
         kn_batches: batches.iter().map(|b| b.kn_axis().to_vec()).collect(),
@@ -486,6 +502,7 @@ pub fn analyse(config: &RunConfig, result: &RunResult) -> Result<ChannelStats> {
         transient_cpp: result.transient.cpp,
         plateau_reached: result.transient.plateau_reached,
         sample_cpp: config.length.sample_cpp,
+        blocking,
     })
 }
 
@@ -517,7 +534,12 @@ pub fn edge_bins_note<'a>(stats: impl IntoIterator<Item = &'a ChannelStats>) -> 
 }
 
 /// Batch means per bin of a quantity combining several per-bin fields of a batch.
-fn batches_map(batches: &[BatchProfile], f: impl Fn(&BatchProfile, usize) -> f64) -> Vec<MeanErr> {
+/// Per bin, [`scalar`] of `f`.
+fn batches_map(
+    batches: &[BatchProfile],
+    k: f64,
+    f: impl Fn(&BatchProfile, usize) -> f64,
+) -> Vec<MeanErr> {
     let bins = batches.first().map_or(0, |b| b.nu.len());
     (0..bins)
         .map(|i| {
@@ -526,7 +548,7 @@ fn batches_map(batches: &[BatchProfile], f: impl Fn(&BatchProfile, usize) -> f64
                 .map(|b| f(b, i))
                 .filter(|x| x.is_finite())
                 .collect();
-            batch_means(&vals)
+            inflated(batch_means(&vals), k)
         })
         .collect()
 }
@@ -668,11 +690,12 @@ pub fn bulk_n1(config: &RunConfig, result: &RunResult, half: f64) -> Result<Mean
 /// [`bulk_n1`] of the batches' bin sums.
 fn bulk_n1_of(sums: &[ChannelBatch], geo: &Geometry, half: f64) -> MeanErr {
     let batches: Vec<BatchProfile> = sums.iter().map(|b| batch_profile(b, geo)).collect();
+    let k = of_channel(sums).scale();
     let bins = sums.first().map_or(0, |b| b.count.len());
     let bulk: Vec<usize> = (0..bins)
         .filter(|&i| ((i as f64 + 0.5) / bins as f64 - 0.5).abs() <= half)
         .collect();
-    scalar(&batches, |b| {
+    scalar(&batches, k, |b| {
         let n1: Vec<f64> = bulk
             .iter()
             .map(|&i| 2.0 * (b.pxx[i] - b.pyy[i]) / (b.pxx[i] + b.pyy[i]))

@@ -235,7 +235,7 @@ impl Test {
         };
         Some(match self.lean() {
             Some(l) => format!("{l}; {decide}"),
-            None => format!("no lean (its test records no significance); {decide}"),
+            None => format!("has no lean (its test records no significance); {decide}"),
         })
     }
 

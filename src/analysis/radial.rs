@@ -11,6 +11,7 @@ use std::f64::consts::PI;
 use anyhow::{bail, Context, Result};
 use serde::Serialize;
 
+use super::blocking::{of_radial, BatchBlocking};
 use super::curve::{Curve, CurvePt};
 use super::Estimate;
 use crate::observe::result::{RadialBatch, RadialSums, RunResult};
@@ -121,6 +122,9 @@ pub struct RadialStats {
     /// Bin edges, R_i first.
     #[serde(skip)]
     edges: Vec<f64>,
+    /// Rule 6's blocking check of the batches: every batch-means error of these statistics
+    /// carries its factor.
+    pub blocking: BatchBlocking,
 }
 
 /// Half a particle diameter (the engine's unit d = 1): the layer beside a wall that no
@@ -267,7 +271,9 @@ fn batch_profile(
     out
 }
 
-fn per_bin(batches: &[BatchProfile], f: impl Fn(&BatchProfile) -> &[f64]) -> Vec<MeanErr> {
+/// Per bin, batch means of `f`, the standard error times the run's blocking factor `k`
+/// (rule 6, [`BatchBlocking::scale`]).
+fn per_bin(batches: &[BatchProfile], k: f64, f: impl Fn(&BatchProfile) -> &[f64]) -> Vec<MeanErr> {
     let bins = batches.first().map_or(0, |b| f(b).len());
     (0..bins)
         .map(|i| {
@@ -276,7 +282,7 @@ fn per_bin(batches: &[BatchProfile], f: impl Fn(&BatchProfile) -> &[f64]) -> Vec
                 .map(|b| f(b)[i])
                 .filter(|x| x.is_finite())
                 .collect();
-            batch_means(&vals)
+            inflated(batch_means(&vals), k)
         })
         .collect()
 }
@@ -305,6 +311,8 @@ pub fn analyse(config: &RunConfig, result: &RunResult) -> Result<RadialStats> {
         .as_ref()
         .context("annulus run has no radial bin sums (observe.radial_bins unset)")?;
     let scales = Scales::new(r_out - r_in, omega_in, t_wall);
+    let blocking = of_radial(&sums.batches);
+    let k = blocking.scale();
     let e = edges(sums.r_in, sums.r_out, sums.bins);
     let areas: Vec<f64> = e
         .windows(2)
@@ -319,12 +327,12 @@ pub fn analyse(config: &RunConfig, result: &RunResult) -> Result<RadialStats> {
         r: e.windows(2)
             .map(|w| 0.5 * (w[0] + w[1]) / scales.length)
             .collect(),
-        nu: per_bin(&batches, |b| &b.nu),
-        v_r: per_bin(&batches, |b| &b.v_r),
-        v_theta: per_bin(&batches, |b| &b.v_theta),
-        t: per_bin(&batches, |b| &b.t),
-        omega: per_bin(&batches, |b| &b.omega),
-        l: per_bin(&batches, |b| &b.l),
+        nu: per_bin(&batches, k, |b| &b.nu),
+        v_r: per_bin(&batches, k, |b| &b.v_r),
+        v_theta: per_bin(&batches, k, |b| &b.v_theta),
+        t: per_bin(&batches, k, |b| &b.t),
+        omega: per_bin(&batches, k, |b| &b.omega),
+        l: per_bin(&batches, k, |b| &b.l),
     };
     Ok(RadialStats {
         r_in,
@@ -340,10 +348,24 @@ pub fn analyse(config: &RunConfig, result: &RunResult) -> Result<RadialStats> {
         nu_batches: batches.into_iter().map(|b| b.nu).collect(),
         areas,
         edges: e,
+        blocking,
     })
 }
 
+/// `m` with its standard error times `k`.
+fn inflated(m: MeanErr, k: f64) -> MeanErr {
+    MeanErr {
+        stderr: m.stderr * k,
+        ..m
+    }
+}
+
 impl RadialStats {
+    /// Batch means of per-batch values, the error times the run's blocking factor.
+    fn batch_means(&self, v: &[f64]) -> MeanErr {
+        inflated(batch_means(v), self.blocking.scale())
+    }
+
     /// Area fraction of the ring between the fractions `lo` and `hi` of the gap (0: inner wall,
     /// 1: outer wall), over the bins whose centres lie in it, in each batch: the particle area
     /// in those bins over their area.
@@ -369,7 +391,7 @@ impl RadialStats {
             .into_iter()
             .filter(|x| x.is_finite())
             .collect();
-        batch_means(&v)
+        self.batch_means(&v)
     }
 
     /// The difference of two band area fractions, `a` minus `b` (each a (lo, hi) fraction of
@@ -384,7 +406,7 @@ impl RadialStats {
             .map(|(x, y)| x - y)
             .filter(|x| x.is_finite())
             .collect();
-        batch_means(&v)
+        self.batch_means(&v)
     }
 
     /// Mean radial position of the particles as a fraction of the gap (0: inner wall, 1: outer
@@ -406,7 +428,7 @@ impl RadialStats {
             })
             .filter(|x| x.is_finite())
             .collect();
-        batch_means(&v)
+        self.batch_means(&v)
     }
 
     /// nu by (3.27) as printed (thesis line 832): each bin's count over the mean bin area, so a
@@ -443,7 +465,7 @@ impl RadialStats {
                     .map(|b| b[i] * f(i))
                     .filter(|x| x.is_finite())
                     .collect();
-                batch_means(&v)
+                self.batch_means(&v)
             })
             .collect()
     }
@@ -475,7 +497,7 @@ impl RadialStats {
         locate(batches, lo, hi, max).map(|l| Located {
             at: MeanErr {
                 mean: (l.at.mean + 0.5) / n,
-                stderr: l.at.stderr / n,
+                stderr: l.at.stderr / n * self.blocking.scale(),
                 ..l.at
             },
             batches: l.batches.iter().map(|x| (x + 0.5) / n).collect(),

@@ -411,6 +411,10 @@ pub struct StageReport {
     pub provenance: Provenance,
     /// Every deciding number's standard error at prefixes of the runs' sampling windows.
     pub error_cost: prefix::ErrorCost,
+    /// E's correlation time in collisions per particle of each unique run whose transient
+    /// had a plateau check: half the check's block length (blocks of twice the statistical
+    /// inefficiency g of E, `observe::stats::blocked_trend`) times the snapshot spacing.
+    pub correlation_cpp: Vec<f64>,
     /// Figure to render (not part of the JSON).
     #[serde(skip)]
     pub figure: Option<Figure>,
@@ -463,6 +467,15 @@ pub fn analyse(
     let mut unique: Vec<&Run> = runs.clone();
     unique.sort_by(|a, b| a.hash.cmp(&b.hash));
     unique.dedup_by(|a, b| a.hash == b.hash);
+    let correlation_cpp = unique
+        .iter()
+        .filter_map(|r| {
+            r.result
+                .transient
+                .plateau
+                .map(|p| 0.5 * p.block as f64 * r.config.length.snapshot_every_cpp)
+        })
+        .collect();
     let cost = Cost {
         profile: plan.profile.name.clone(),
         runs: unique.len(),
@@ -496,6 +509,7 @@ pub fn analyse(
         cost,
         provenance,
         error_cost,
+        correlation_cpp,
         figure: out.figure,
     })
 }

@@ -12,7 +12,7 @@
 use serde::Serialize;
 
 use super::{AnyStage, Profile, Run};
-use crate::analysis::{Estimate, Key, Keyed, Verdict};
+use crate::analysis::{Estimate, Key, Keyed, Needs, Outcome, Verdict};
 use crate::observe::result::RunResult;
 use crate::observe::stats::batch_means;
 
@@ -57,6 +57,31 @@ pub struct NumberAtCost {
     pub stderr: Vec<Option<f64>>,
     /// The exponent of its error against collisions, fitted over the prefixes ([`exponent`]).
     pub exponent: Option<Estimate>,
+    /// For a part inconclusive over the whole window and error-limited there: its error over
+    /// the error that would decide it ([`Needs::Error`]) at each prefix where it is so (1 or
+    /// below: decided).
+    pub to_decide: Vec<Option<f64>>,
+}
+
+/// One judged number as found in a stage's verdicts.
+struct Found {
+    claim: String,
+    part: String,
+    quantity: String,
+    value: Estimate,
+    /// error / decisive error when inconclusive and error-limited.
+    to_decide: Option<f64>,
+}
+
+/// error / decisive error of an error-limited open part.
+fn ratio(needs: &Option<Needs>) -> Option<f64> {
+    match needs {
+        Some(Needs::Error {
+            error,
+            decisive_error,
+        }) if *decisive_error > 0.0 => Some(error / decisive_error),
+        _ => None,
+    }
 }
 
 /// A stage's deciding numbers against the cost of its sampling windows.
@@ -119,13 +144,13 @@ pub fn truncate(run: &Run, fraction: f64) -> Run {
         cut_batches(&mut s.batches, fraction);
         s.snapshots = s.batches.iter().map(|b| b.snapshots).sum();
         s.power = (0..s.power.len())
-            .map(|i| s.batches.iter().map(|b| b.power[i]).sum())
+            .map(|i| s.batches.iter().map(|b| b.power[i]).sum::<f64>())
             .collect();
     }
     if let Some(h) = r.intervals.as_mut().filter(|h| !h.batches.is_empty()) {
         cut_batches(&mut h.batches, fraction);
         h.counts = (0..h.counts.len())
-            .map(|i| h.batches.iter().map(|b| b.counts[i]).sum())
+            .map(|i| h.batches.iter().map(|b| b.counts[i]).sum::<u64>())
             .collect();
         h.sum = h.batches.iter().map(|b| b.sum).sum();
         h.sum_sq = h.batches.iter().map(|b| b.sum_sq).sum();
@@ -185,41 +210,57 @@ fn cost_at(unique: &[&Run], fraction: f64, batches_kept: usize) -> PrefixCost {
     }
 }
 
-/// The deciding numbers of a stage's verdicts: (claim, part, quantity, estimate) for each
-/// part with a number, or the headline of a verdict decided without parts. Timings
-/// (collisions per CPU second) are left out: no two machines share them.
-fn deciding(verdicts: &[Verdict]) -> Vec<(String, String, String, Estimate)> {
+/// The deciding numbers of a stage's verdicts: each part with a number, or the headline of
+/// a verdict decided without parts. Timings (collisions per CPU second) are left out: no two
+/// machines share them.
+fn deciding(verdicts: &[Verdict]) -> Vec<Found> {
     let mut out = Vec::new();
     for v in verdicts {
         if v.parts.is_empty() {
             if !v.quantity.contains("CPU second") {
-                out.push((
-                    v.claim.clone(),
-                    WHOLE_CLAIM.to_string(),
-                    v.quantity.clone(),
-                    Estimate::new(v.measured, v.error),
-                ));
+                out.push(Found {
+                    claim: v.claim.clone(),
+                    part: WHOLE_CLAIM.to_string(),
+                    quantity: v.quantity.clone(),
+                    value: Estimate::new(v.measured, v.error),
+                    to_decide: (v.verdict == Outcome::Inconclusive)
+                        .then(|| ratio(&v.needs))
+                        .flatten(),
+                });
             }
             continue;
         }
         for p in &v.parts {
             if let Some(e) = p.test.value {
-                out.push((v.claim.clone(), p.name.clone(), p.test.quantity.clone(), e));
+                out.push(Found {
+                    claim: v.claim.clone(),
+                    part: p.name.clone(),
+                    quantity: p.test.quantity.clone(),
+                    value: e,
+                    to_decide: (p.test.outcome == Outcome::Inconclusive)
+                        .then(|| ratio(&p.test.needs))
+                        .flatten(),
+                });
             }
         }
     }
     out
 }
 
-/// The standard error of the number named (claim, part, at position `index` among the
-/// claim's parts of that name) in another judgement of the same stage.
-fn find(verdicts: &[Verdict], claim: &str, part: &str, index: usize) -> Option<f64> {
-    let found = deciding(verdicts)
+/// The number named (claim, part, at position `index` among the claim's parts of that
+/// name) in another judgement of the same stage: its standard error when finite and
+/// positive, and its error / decisive error when open.
+fn find(verdicts: &[Verdict], claim: &str, part: &str, index: usize) -> (Option<f64>, Option<f64>) {
+    let Some(found) = deciding(verdicts)
         .into_iter()
-        .filter(|(c, p, ..)| c == claim && p == part)
-        .nth(index)?;
-    let se = found.3.stderr;
-    (se.is_finite() && se > 0.0 && found.3.value.is_finite()).then_some(se)
+        .filter(|f| f.claim == claim && f.part == part)
+        .nth(index)
+    else {
+        return (None, None);
+    };
+    let se = found.value.stderr;
+    let finite = se.is_finite() && se > 0.0 && found.value.value.is_finite();
+    (finite.then_some(se), found.to_decide)
 }
 
 /// Weighted least-squares slope of ln(stderr) against ln(collisions), with its standard
@@ -280,29 +321,43 @@ pub fn error_cost(
     prefixes.push(cost_at(&unique, 1.0, fewest));
     let mut seen: Vec<(String, String)> = Vec::new();
     let mut numbers = Vec::new();
-    for (claim, part, quantity, e) in deciding(full) {
-        let index = seen.iter().filter(|x| x.0 == claim && x.1 == part).count();
-        seen.push((claim.clone(), part.clone()));
+    for f in deciding(full) {
+        let index = seen
+            .iter()
+            .filter(|x| x.0 == f.claim && x.1 == f.part)
+            .count();
+        seen.push((f.claim.clone(), f.part.clone()));
+        let e = f.value;
         if !(e.value.is_finite() && e.stderr.is_finite() && e.stderr > 0.0) {
             continue;
         }
-        let mut stderr: Vec<Option<f64>> = judged
+        let at: Vec<(Option<f64>, Option<f64>)> = judged
             .iter()
-            .map(|v| v.as_deref().and_then(|v| find(v, &claim, &part, index)))
+            .map(|v| {
+                v.as_deref()
+                    .map_or((None, None), |v| find(v, &f.claim, &f.part, index))
+            })
             .collect();
+        let mut stderr: Vec<Option<f64>> = at.iter().map(|x| x.0).collect();
         stderr.push(Some(e.stderr));
+        let to_decide: Vec<Option<f64>> = if f.to_decide.is_some() {
+            at.iter().map(|x| x.1).chain([f.to_decide]).collect()
+        } else {
+            Vec::new()
+        };
         let points: Vec<(f64, f64, usize)> = prefixes
             .iter()
             .zip(&stderr)
             .filter_map(|(p, s)| s.map(|s| (p.collisions, s, p.batches)))
             .collect();
         numbers.push(NumberAtCost {
-            claim,
-            part,
-            quantity,
+            claim: f.claim,
+            part: f.part,
+            quantity: f.quantity,
             value: e.value,
             exponent: exponent(&points),
             stderr,
+            to_decide,
         });
     }
     ErrorCost { prefixes, numbers }
@@ -318,7 +373,7 @@ mod tests {
     /// the report then accounts for).
     #[test]
     fn exponent_of_stationary_and_of_flat_errors() {
-        let c = [1e6, 2e6, 4e6];
+        let c: [f64; 3] = [1e6, 2e6, 4e6];
         let b = [5, 10, 20];
         let falling: Vec<(f64, f64, usize)> = (0..3)
             .map(|i| (c[i], 0.3 * (c[i] / 1e6).powf(-0.5), b[i]))

@@ -148,7 +148,7 @@ pub(super) fn pipeline_section(
         }
     }
     let (mut n, mut total) = (0, Total::default());
-    let (mut other, mut unknown) = (0, 0);
+    let (mut other, mut unknown, mut drifting) = (0, 0, 0);
     for (_, result) in stages {
         let Ok(r) = result else { continue };
         let (k, t) = to_decide(r, flags);
@@ -163,6 +163,7 @@ pub(super) fn pipeline_section(
             match v.needs {
                 Some(Needs::Other(_)) => other += 1,
                 None => unknown += 1,
+                Some(Needs::Error { .. }) if flags.claim(r.id, &v.claim) => drifting += 1,
                 Some(Needs::Error { .. }) => {}
             }
         }
@@ -178,7 +179,9 @@ pub(super) fn pipeline_section(
         md,
         "\nAn error-limited claim needs its stage's cost times (error / decisive error)^2 if \
          standard errors fall as cost^(-1/2). {} Of the other inconclusive claims, {other} are \
-         not error-limited and for {unknown} the deciding estimate is unknown (per stage below).",
+         not error-limited, for {unknown} the deciding estimate is unknown, and {drifting} are \
+         error-limited with a number whose errors are flagged not stationary (below), so their \
+         cost is unknown (per stage below).",
         scaling_tested(stages)
     );
 }

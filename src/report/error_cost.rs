@@ -80,6 +80,25 @@ impl Stationarity {
     }
 }
 
+/// `1.2 (0.8-3.4)`: the median and range of the positive values.
+fn median_range(v: &[f64]) -> String {
+    let mut x: Vec<f64> = v
+        .iter()
+        .copied()
+        .filter(|x| x.is_finite() && *x > 0.0)
+        .collect();
+    if x.is_empty() {
+        return "-".into();
+    }
+    x.sort_by(f64::total_cmp);
+    format!(
+        "{} ({}-{})",
+        fmt_sig(x[x.len() / 2], 2),
+        fmt_sig(x[0], 2),
+        fmt_sig(x[x.len() - 1], 2)
+    )
+}
+
 /// (exponent + 1/2) in its own standard errors.
 fn departure(e: Estimate) -> f64 {
     (e.value + 0.5) / e.stderr
@@ -260,16 +279,76 @@ fn by_chapter<'a>(stages: &'a [StageResult<'_>]) -> BTreeMap<String, Vec<&'a Sta
     out
 }
 
-/// Write `figures/error_cost_<chapter>.svg` and `.png` for every chapter with numbers;
-/// returns the chapters written.
+/// Every part open over the whole window and error-limited: (stage, number).
+fn open_numbers<'a>(stages: &'a [StageResult<'_>]) -> Vec<(&'a StageReport, &'a NumberAtCost)> {
+    stages
+        .iter()
+        .filter_map(|(_, r)| r.as_ref().ok())
+        .flat_map(|r| {
+            r.error_cost
+                .numbers
+                .iter()
+                .filter(|n| n.to_decide.last().copied().flatten().is_some())
+                .map(move |n| (r, n))
+        })
+        .collect()
+}
+
+/// The reviewer's figure: for every open error-limited part, its error over the error that
+/// would decide it against its stage's CPU seconds at each prefix; a part is decided where
+/// its line falls to 1, and a line that does not fall is not decided by more of the same runs.
+fn open_figure(stages: &[StageResult<'_>]) -> Option<Figure> {
+    let open = open_numbers(stages);
+    if open.is_empty() {
+        return None;
+    }
+    let mut panel = Panel::new(
+        "open parts: error / decisive error against run time (decided at 1)",
+        "CPU seconds of the part's stage (transients included)",
+        "standard error / standard error that decides",
+    )
+    .log_x()
+    .log_y();
+    let (mut lo, mut hi) = (f64::INFINITY, 0.0f64);
+    for (r, n) in &open {
+        let pts: Vec<(f64, f64, Option<f64>)> = r
+            .error_cost
+            .prefixes
+            .iter()
+            .zip(&n.to_decide)
+            .filter_map(|(p, x)| x.map(|x| (p.cpu_seconds.max(1e-3), x, None)))
+            .collect();
+        for p in &pts {
+            lo = lo.min(p.0);
+            hi = hi.max(p.0);
+        }
+        panel = panel.with(Series::new(
+            format!("{} {}", r.id, n.claim),
+            Style::LinePoints,
+            pts,
+        ));
+    }
+    panel = panel.with(Series::line(
+        "decided",
+        [(lo, 1.0), (hi.max(lo * 2.0), 1.0)],
+    ));
+    Some(Figure::new(vec![panel]))
+}
+
+/// Write `figures/error_cost_<chapter>.svg` and `.png` for every chapter with numbers, and
+/// `figures/error_cost_open.*` for the open parts; returns the names written.
 pub fn write_figures(stages: &[StageResult<'_>], out: &Path) -> Result<Vec<String>> {
     let flags = Stationarity::of(stages);
     let dir = out.join("figures");
+    let mut figures: Vec<(String, Figure)> = by_chapter(stages)
+        .into_iter()
+        .filter_map(|(name, reports)| chapter_figure(&name, &reports, &flags).map(|f| (name, f)))
+        .collect();
+    if let Some(f) = open_figure(stages) {
+        figures.push(("open".into(), f));
+    }
     let mut written = Vec::new();
-    for (name, reports) in by_chapter(stages) {
-        let Some(fig) = chapter_figure(&name, &reports, &flags) else {
-            continue;
-        };
+    for (name, fig) in figures {
         std::fs::create_dir_all(&dir)?;
         let svg = crate::plot::render_svg(&fig)?;
         write_atomic(&dir.join(format!("error_cost_{name}.svg")), svg.as_bytes())?;
@@ -279,12 +358,75 @@ pub fn write_figures(stages: &[StageResult<'_>], out: &Path) -> Result<Vec<Strin
     Ok(written)
 }
 
+/// The open error-limited parts as a table: error / decisive error at each prefix, and the
+/// CPU seconds that would decide each if its errors fall as cost^-1/2 (unknown where they
+/// are flagged not stationary, or do not fall).
+fn open_table(md: &mut String, stages: &[StageResult<'_>], flags: &Stationarity) {
+    let open = open_numbers(stages);
+    if open.is_empty() {
+        return;
+    }
+    let _ = writeln!(
+        md,
+        "Open error-limited parts (error / the error that decides, at each prefix of the stage's windows; decided at 1): a little more run time decides a part whose ratio is near 1 and falling, none decides one whose ratio does not fall.\n"
+    );
+    let _ = writeln!(
+        md,
+        "| stage | claim | part | error / decisive (shortest prefix to all) | CPU s now | CPU s to decide at cost^-1/2 |"
+    );
+    let _ = writeln!(md, "|---|---|---|---|---|---|");
+    for (r, n) in open {
+        let ratios: Vec<String> = n
+            .to_decide
+            .iter()
+            .map(|x| x.map_or("-".into(), |x| fmt_sig(x, 2)))
+            .collect();
+        let now = r
+            .error_cost
+            .prefixes
+            .last()
+            .map_or(f64::NAN, |p| p.cpu_seconds);
+        let last = n.to_decide.last().copied().flatten().unwrap_or(f64::NAN);
+        let falling = n.exponent.is_some_and(|e| e.value < 0.0);
+        let decide = if flags.number(r.id, n) {
+            "unknown: errors not stationary".to_string()
+        } else if !falling {
+            "unknown: error does not fall over the prefixes".to_string()
+        } else {
+            fmt_sig(now * last * last, 2)
+        };
+        let part = if n.part == WHOLE_CLAIM {
+            &n.quantity
+        } else {
+            &n.part
+        };
+        let _ = writeln!(
+            md,
+            "| {} | {} | {} | {} | {} | {decide} |",
+            r.id,
+            n.claim,
+            cell(&clip(part, PART_CELL)),
+            ratios.join(", "),
+            fmt_sig(now, 2)
+        );
+    }
+    let _ = writeln!(
+        md,
+        "\n![open parts against run time](figures/error_cost_open.svg)\n"
+    );
+}
+
 /// Pooled exponent per geometry (inverse-variance mean of its numbers' exponents; the
 /// numbers of one run are correlated, so its error is a lower bound) and the numbers flagged.
 pub fn pipeline_section(md: &mut String, stages: &[StageResult<'_>], flags: &Stationarity) {
     let mut per: BTreeMap<String, (f64, f64, usize, usize)> = BTreeMap::new();
+    let mut correlation: BTreeMap<String, Vec<f64>> = BTreeMap::new();
     for (_, r) in stages {
         let Ok(r) = r else { continue };
+        correlation
+            .entry(r.scene.to_string())
+            .or_default()
+            .extend(&r.correlation_cpp);
         for n in &r.error_cost.numbers {
             let Some(e) = n.exponent else { continue };
             let w = 1.0 / (e.stderr * e.stderr);
@@ -311,16 +453,23 @@ pub fn pipeline_section(md: &mut String, stages: &[StageResult<'_>], flags: &Sta
     );
     let _ = writeln!(
         md,
-        "| geometry | numbers | pooled exponent (lower-bound error) | not stationary |"
+        "| geometry | numbers | pooled exponent (lower-bound error) | not stationary | E's correlation time, cpp (median, range over the runs' plateau checks) |"
     );
-    let _ = writeln!(md, "|---|---|---|---|");
+    let _ = writeln!(md, "|---|---|---|---|---|");
     for (scene, (wv, w, n, f)) in &per {
+        let tau = correlation
+            .get(scene)
+            .map_or("-".to_string(), |v| median_range(v));
         let _ = writeln!(
             md,
-            "| {scene} | {n} | {} | {f} |",
+            "| {scene} | {n} | {} | {f} | {tau} |",
             Estimate::new(wv / w, w.sqrt().recip())
         );
     }
+    let _ = writeln!(
+        md,
+        "\nE's correlation time is that of E(t) across the last half of each run's transient (the plateau test's blocks are twice it); compare it with a run's batch length, its window over its batch count (a run shared by several stages counts once per stage here). The seeds stage gives each replicated system's seed-to-batch variance ratio."
+    );
     let flagged: Vec<String> = stages
         .iter()
         .filter_map(|(_, r)| r.as_ref().ok())
@@ -350,6 +499,7 @@ pub fn pipeline_section(md: &mut String, stages: &[StageResult<'_>], flags: &Sta
         }
         let _ = writeln!(md);
     }
+    open_table(md, stages, flags);
     for (name, reports) in by_chapter(stages) {
         if chapter_figure(&name, &reports, flags).is_some() {
             let _ = writeln!(

@@ -14,6 +14,7 @@ pub mod validation;
 use anyhow::Result;
 use serde::de::DeserializeOwned;
 
+use crate::analysis::blocking::{self, BatchBlocking};
 use crate::analysis::steadiness::margin_only;
 pub use crate::analysis::{fmt_sig, round_sig, ClaimSpec, Estimate, Needs, Outcome, Part, Verdict};
 use crate::analysis::{torque, Keyed, RunSet};
@@ -65,8 +66,8 @@ impl<S: Stage> AnyStage for S {
     fn analyse_for(&self, profile: &Profile, runs: &Keyed<'_, Run>) -> Result<StageOutput> {
         let params = profile.params::<S::Params>(Stage::id(self))?;
         let out = self.analyse(&self.with_shared(params, profile)?, runs)?;
-        Ok(with_margin_passes(
-            with_torques(Stage::id(self), out, runs),
+        Ok(with_blocking(
+            with_margin_passes(with_torques(Stage::id(self), out, runs), runs),
             runs,
         ))
     }
@@ -119,4 +120,49 @@ fn with_margin_passes(mut out: StageOutput, runs: &Keyed<'_, Run>) -> StageOutpu
         "Runs steady only by the plateau test's margin (E's trend across the transient's last half resolved, but within +-1 % of E at 2 sigma): {}.",
         lines.join("; ")
     ))
+}
+
+/// A stage's output with rule 6's blocking check of its runs' batches (channel, annulus and
+/// box runs; chapter 5's cylinder analysis notes its own): how many runs raise their standard
+/// error when batches are merged in pairs or fours, and by how much. Each run's batch-means
+/// errors carry its factor ([`crate::analysis::blocking`]).
+fn with_blocking(out: StageOutput, runs: &Keyed<'_, Run>) -> StageOutput {
+    let mut checked: Vec<(String, BatchBlocking)> = Vec::new();
+    for (key, run) in runs.iter() {
+        let r = &run.result;
+        let b = if let Some(c) = r.channel.as_ref() {
+            blocking::of_channel(&c.batches)
+        } else if let (Some(s), false) = (r.radial.as_ref(), run.config.scene.dim() == 3) {
+            blocking::of_radial(&s.batches)
+        } else if let Some(z) = r.pressure_z.as_ref() {
+            blocking::of_values(&z.batches)
+        } else {
+            continue;
+        };
+        if !checked.iter().any(|(k, _)| *k == key.to_string()) {
+            checked.push((key.to_string(), b));
+        }
+    }
+    if checked.is_empty() {
+        return out;
+    }
+    let raised: Vec<&(String, BatchBlocking)> =
+        checked.iter().filter(|(_, b)| b.scale() > 1.0).collect();
+    let largest = raised
+        .iter()
+        .max_by(|a, b| a.1.scale().total_cmp(&b.1.scale()));
+    let text = match largest {
+        None => format!(
+            "Blocking check of the batch means (rule 6) over the stage's {} runs with batches: merging batches in pairs or fours raises no run's standard error, so the errors are those of the batches.",
+            checked.len()
+        ),
+        Some((key, b)) => format!(
+            "Blocking check of the batch means (rule 6) over the stage's {} runs with batches: merging batches raises the standard error in {} of them, and those runs' errors carry the factor; the largest is {}: {}.",
+            checked.len(),
+            raised.len(),
+            key,
+            b.describe()
+        ),
+    };
+    out.assume(text)
 }

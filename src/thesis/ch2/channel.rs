@@ -147,6 +147,11 @@ mod tests {
             kn_enskog: vec![],
         };
         ChannelStats {
+            blocking: crate::analysis::blocking::BatchBlocking {
+                batches: 10,
+                pairs: 1.0,
+                fours: 1.0,
+            },
             width: 400.0,
             length: 294.5,
             n: 1500,

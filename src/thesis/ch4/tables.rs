@@ -29,6 +29,7 @@ use serde::Serialize;
 use super::runs::{Case, TcCommon, ELASTIC, MILD, NARROW, WIDE};
 use super::{Couette, Ident};
 use crate::analysis::radial;
+use crate::analysis::torque::{torques, Torques};
 use crate::analysis::{
     fmt_sig, mean_free_path, Claim, ClaimSpec, Estimate, Keyed, Needs, Outcome, RunSet, Test,
 };
@@ -169,6 +170,9 @@ struct OurKn {
     enskog: f64,
     enskog_local: f64,
     steady: bool,
+    /// Torques on the two cylinders (issue 29; the `torques` metric lists them per run).
+    #[serde(skip)]
+    torque: Option<Torques>,
 }
 
 /// The run standing for a thesis row: the same omega_i, or the grid's lowest for a thesis
@@ -224,6 +228,7 @@ fn kn(c: &TcCommon, run: &Run, case: &Case, thesis: f64, thesis_omega: f64) -> R
             d_w,
         ),
         steady: res.transient.plateau_reached,
+        torque: res.wall_exchange.as_ref().and_then(torques),
     })
 }
 
@@ -247,7 +252,7 @@ fn text(rows: &[OurKn]) -> String {
     rows.iter()
         .map(|k| {
             format!(
-                "e_n = {}, omega_i = {} (thesis {}), d_w = {}: thesis {} | Enskog (local) {} | measured {} | lab {} | dilute {} | Enskog (uniform) {}{}",
+                "e_n = {}, omega_i = {} (thesis {}), d_w = {}: thesis {} | Enskog (local) {} | measured {} | lab {} | dilute {} | Enskog (uniform) {} | torque inner {}{}",
                 k.e_n,
                 k.omega,
                 k.thesis_omega,
@@ -258,6 +263,10 @@ fn text(rows: &[OurKn]) -> String {
                 fmt_sig(k.lab, 3),
                 fmt_sig(k.dilute, 3),
                 fmt_sig(k.enskog, 3),
+                k.torque.map_or("not recorded".to_string(), |t| format!(
+                    "{}, outer {}",
+                    t.inner, t.outer
+                )),
                 if k.steady { "" } else { " (not steady)" }
             )
         })

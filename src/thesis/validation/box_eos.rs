@@ -7,6 +7,7 @@
 use anyhow::{Context, Result};
 
 use super::boxes::Params;
+use crate::analysis::blocking::z_estimate;
 use crate::analysis::curve::matches;
 use crate::analysis::{fmt_sig, key, Claim, ClaimSpec, Estimate, Keyed, Row, RunSet};
 use crate::pipeline::Run;
@@ -91,7 +92,7 @@ impl Stage for BoxEos {
                 .pressure_z
                 .as_ref()
                 .with_context(|| format!("box run at dim {dim}, nu {nu} has no pressure_z"))?;
-            measured.push((dim, nu, Estimate::new(z.mean, z.stderr), reference(dim, nu)));
+            measured.push((dim, nu, z_estimate(z), reference(dim, nu)));
         }
         let mut out = StageOutput::new(&())?;
         for (spec, dim, name, exact) in [

@@ -1,465 +1,233 @@
-//! Stage `conv` (not in the thesis): statistical error against run time for one headline
-//! metric per chapter, the systematic change of each metric between the profiles' run
-//! settings, and the pipeline's cost per profile.
+//! Stage `conv` (not in the thesis): statistical error against run time on the stages' own
+//! systems and estimators (issue 30).
 //!
-//! Metrics (d = m = 1):
-//! * chapter 2, flow rate Q (2.16) at beta_w = -0.95, W/d = 1413.71 (Kn ~ 0.012, the Knudsen
-//!   minimum of Fig. 2.7), e_n = 0.9999;
-//! * chapter 2, excess temperature Delta T = (T_max - T_0)/T_0 (2.21) at beta_w = 0,
-//!   e_n = 0.99, W/d = 235.61 (Kn ~ 0.11, Fig. 2.14);
-//! * chapter 5 stand-in, radial density contrast (nu_max - nu_min)/nu_av of a small sheared
-//!   cylinder3d run (the chapter's Delta nu/nu_av at a fraction of the cost).
+//! * K1: Q (2.16) at the C2.5 width (fig2_07's channel, beta_w = -0.95, W/d = 1413.71),
+//!   batch means as fig2_07 takes them;
+//! * K2: Delta T (2.21) through `analysis::temperature` on fig2_14's channel (W/d = 235.61,
+//!   e_n = 0.99), the jackknife over batches fig2_14 and fig2_15 use;
+//! * K3: the debiased vortex strength (rule 6) of chapter 5's L/d_w = 2 elastic quadrant
+//!   (fig5_04's run).
 //!
-//! Each metric is run as `replicas` independent runs with many short ("fine") batches. The
-//! first k fine batches of a run are a run of k/K of the sampling window, so one run gives the
-//! error at several costs: the batch-means standard error (8 coarse batches) against the
-//! spread of the replicas' means, both versus collisions per particle and CPU seconds; the
-//! fine-batch series gives the integrated autocorrelation time by blocking.
-
-use std::f64::consts::PI;
+//! Each is run as seed replicas built by the owning stage's constructor (replica 0 is that
+//! stage's own run; `seeds` runs the same replicas, so they are computed once), and judged on
+//! three counts: (a) every replica judged again on the first quarter and half of its window
+//! ([`crate::pipeline::prefix::truncate`]), the exponent of its error against collisions
+//! fitted ([`crate::pipeline::prefix::exponent`]), the replicas' mean exponent within
+//! [`SLOPE_TOL`] of -1/2; (b) the seed scatter against the error the stage carries
+//! ([`crate::analysis::seed_ratio`], an F test); (c) the other replicas' mean against the
+//! stage's own run. K4: each system run once more with a window `longer.factor` times as long
+//! (as many times the batches, so a batch is as long), against the replicas' mean at the
+//! stage's window: the systematic change of the number with run length. Finite size is not
+//! mixed in: every comparison is on one system.
 
 use anyhow::{bail, Context, Result};
 use serde::{Deserialize, Serialize};
 
-use crate::analysis::{key, Key, Keyed, RunSet};
-use crate::observe::result::RadialBatch;
-use crate::observe::stats::{batch_means, mean_std, tau_int};
-use crate::pipeline::{Profile, Run};
+use super::replicas::{describe, Metric, Shared, System};
+use crate::analysis::seed_ratio::{replica_runs, seed_ratio, ReplicaValue};
+use crate::analysis::{fmt_sig, key, round_sig, Claim, ClaimSpec, Estimate, Key, Keyed, RunSet};
+use crate::analysis::{Needs, Test};
+use crate::pipeline::prefix::{exponent, truncate};
+use crate::pipeline::{Profile, Run, Scene, StageOutput};
 use crate::plot::{Figure, Panel, Series, Style};
-use crate::scenes::{
-    CollisionModel, Ends, Init, ObserveConfig, RunConfig, RunLength, SceneConfig, WallKind,
-};
-use crate::thesis::ch2::channel::{self, channel_run, channel_run_exact, ChannelCommon};
-use crate::thesis::{
-    fmt_sig, round_sig, ClaimSpec, Estimate, Needs, Outcome, Scene, Stage, StageOutput, Verdict,
-};
+use crate::scenes::RunConfig;
+use crate::thesis::{Outcome, Stage, Verdict};
 
-/// Coarse batches for the batch-means error at every cost (the profiles' usual count).
-const COARSE: usize = 8;
-/// Prefixes of the sampling window analysed: 1/8, 1/4, 1/2 and all of it.
-const PREFIXES: [usize; 4] = [8, 4, 2, 1];
-/// Allowed deviation of the fitted error exponent from -1/2: over a factor 8 in cost the
-/// slope of 8-batch errors (each ~25 % uncertain) is itself uncertain by ~0.1 per run.
+/// Fractions of each replica's sampling window judged (the whole last).
+const FRACTIONS: [f64; 3] = [0.25, 0.5, 1.0];
+/// Allowed deviation of the mean exponent from -1/2: from 5, 10 and 20 batches one replica's
+/// slope is uncertain by about 0.25; over 6 replicas their mean by about 0.1, so a band of
+/// 0.2 at 2 sigma can be met by stationary errors and is missed by errors that stay flat.
 const SLOPE_TOL: f64 = 0.2;
-/// Allowed deviation of external/internal error ratio from 1 (a factor ~1.5 either way).
-const RATIO_TOL: f64 = 0.5;
-/// Standard errors demanded for the interval tests.
+/// Standard errors for the interval tests (the level of every verdict, rule 5).
 const K_SIGMA: f64 = 2.0;
-
-/// Width of the Q run (Table 2.1 row with Kn ~ 0.012 at beta_w = -0.95).
-const Q_WIDTH: f64 = 1413.71;
-/// Its particle count at L/d = 500.
-const Q_N500: usize = 9000;
-/// Width of the Delta T run (Fig. 2.14's W/d = 235.61, N = 1500, Kn ~ 0.11).
-const DT_WIDTH: f64 = 235.61;
-/// Its particle count at L/d = 500.
-const DT_N500: usize = 1500;
+/// Combined standard errors within which two estimates of one number agree (c and K4).
+const AGREE: f64 = 3.0;
 
 /// The `conv` stage.
 pub struct Conv;
 
-/// The chapter-5 stand-in: a short sheared cylinder3d.
-#[derive(Clone, Debug, PartialEq, Deserialize)]
+/// One checked system of the profile block.
+#[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct Ch5 {
-    /// Inner radius R_i.
-    pub r_in: f64,
-    /// Outer radius R_o.
-    pub r_out: f64,
-    /// Axial length L (periodic).
-    pub length: f64,
-    /// Mean packing fraction (3.2).
-    pub nu_av: f64,
-    /// Normal restitution.
-    pub e_n: f64,
-    /// Inner-cylinder angular velocity.
-    pub omega_in: f64,
-    /// Radial bins.
-    pub bins: usize,
+pub struct Check {
+    /// Its claim id (K1-K3).
+    pub claim: String,
+    /// The stage whose own run is replica 0.
+    pub shares: String,
+    /// How its configuration is built.
+    pub system: System,
+    /// The number checked, by the estimator its stage uses.
+    pub metric: Metric,
+    /// Replicas of this system, if not the block's (1: prefixes of the stage's run only).
+    #[serde(default)]
+    pub replicas: Option<usize>,
+}
+
+/// K4's longer runs.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Longer {
+    /// Window (and batch count) multiple.
+    pub factor: usize,
+    /// The checks whose systems get a longer run.
+    pub claims: Vec<String>,
 }
 
 /// Profile block of `conv`.
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Params {
-    /// Independent runs per metric.
+    /// Replicas per system, replica 0 included.
     pub replicas: usize,
-    /// Fine batches per run (every replica the same; the replicas differ by their replica
-    /// index, [`RunConfig::replica`], which gives each its own seed).
-    pub batches: usize,
-    /// Minimum transient, collisions per particle (plateau detection extends it).
-    pub transient_cpp: f64,
-    /// Longest transient.
-    pub max_transient_cpp: f64,
-    /// Sampling window.
-    pub sample_cpp: f64,
-    /// Snapshot spacing.
-    pub snapshot_every_cpp: f64,
-    /// Chapter-5 stand-in.
-    pub ch5: Ch5,
-    /// Profiles whose own run settings are also run for the systematic comparison.
-    pub systematic: Vec<String>,
-    /// This profile's channel settings (from `shared.channel`).
+    /// The systems checked at this profile.
+    pub checks: Vec<Check>,
+    /// K4's longer runs.
+    pub longer: Longer,
+    /// Claims only a more expensive profile checks, with the reason.
+    #[serde(default)]
+    pub elsewhere: Vec<(String, String)>,
     #[serde(skip)]
-    common: Option<ChannelCommon>,
-    /// Settings of each profile in `systematic`: its channel block and its `conv` block.
-    #[serde(skip)]
-    others: Vec<(String, ChannelCommon, Ch5, RunLength)>,
+    shared: Option<Shared>,
 }
 
-/// Which metric.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "snake_case")]
-enum Metric {
-    Q,
-    DeltaT,
-    Contrast,
-}
-
-const METRICS: [Metric; 3] = [Metric::Q, Metric::DeltaT, Metric::Contrast];
-
-impl Metric {
-    fn claim(self) -> &'static str {
-        match self {
-            Metric::Q => "K1",
-            Metric::DeltaT => "K2",
-            Metric::Contrast => "K3",
-        }
-    }
-    /// The metric's key value.
-    fn key(self) -> Key {
-        key!(
-            metric = match self {
-                Metric::Q => "Q",
-                Metric::DeltaT => "Delta T",
-                Metric::Contrast => "contrast",
-            }
-        )
-    }
-    fn name(self) -> &'static str {
-        match self {
-            Metric::Q => "Q (beta_w = -0.95, W/d = 1413.71)",
-            Metric::DeltaT => "Delta T (e_n = 0.99, W/d = 235.61)",
-            Metric::Contrast => "cylinder radial density contrast",
-        }
-    }
-}
-
-const CLAIMS: &[ClaimSpec] = &[
+static CLAIMS: [ClaimSpec; 4] = [
     ClaimSpec {
         id: "K1",
-        statement: "Q near the Knudsen minimum: batch-means error falls as cost^-1/2 and agrees with the spread of independent seeds",
+        statement: "Q at the C2.5 width (fig2_07's channel, beta_w = -0.95, W/d = 1413.71), batch means: error falls as cost^-1/2, matches the seed scatter, and the stage's run matches its seed replicas",
     },
     ClaimSpec {
         id: "K2",
-        statement: "Delta T at e_n = 0.99, Kn ~ 0.1: batch-means error falls as cost^-1/2 and agrees with the spread of independent seeds",
+        statement: "Delta T on fig2_14's channel (W/d = 235.61, e_n = 0.99) by analysis::temperature: error falls as cost^-1/2, matches the seed scatter, and the stage's run matches its seed replicas",
     },
     ClaimSpec {
         id: "K3",
-        statement: "chapter-5 stand-in (radial density contrast): batch-means error falls as cost^-1/2 and agrees with the spread of independent seeds",
+        statement: "the debiased vortex strength of chapter 5's L/d_w = 2 elastic quadrant (fig5_04): error falls as cost^-1/2, matches the seed scatter, and the stage's run matches its seed replicas",
     },
     ClaimSpec {
         id: "K4",
-        statement: "each metric at the cheaper profiles' run settings agrees with the most expensive one run here within 3 combined standard errors",
+        statement: "each checked number over a window several times longer agrees with its value over the stage's window within 3 combined standard errors (no systematic change with run length)",
     },
 ];
 
 impl Params {
-    fn common(&self) -> &ChannelCommon {
-        self.common
+    fn shared(&self) -> &Shared {
+        self.shared
             .as_ref()
-            .expect("conv: with_shared fills the channel settings")
+            .expect("conv: with_shared fills the shared blocks")
     }
 
-    fn length(&self) -> RunLength {
-        RunLength {
-            transient_cpp: self.transient_cpp,
-            detect_plateau: true,
-            max_transient_cpp: self.max_transient_cpp,
-            sample_cpp: self.sample_cpp,
-            snapshot_every_cpp: self.snapshot_every_cpp,
-            batches: self.batches,
-        }
+    fn replicas_of(&self, c: &Check) -> usize {
+        c.replicas.unwrap_or(self.replicas)
     }
 
-    /// The replica runs of one metric.
-    fn replica_runs(&self, m: Metric) -> Vec<RunConfig> {
-        (0..self.replicas)
-            .map(|r| {
-                let len = self.length();
-                let cfg = match m {
-                    Metric::Q | Metric::DeltaT => {
-                        let mut c = self.common().clone();
-                        c.transient_cpp = len.transient_cpp;
-                        c.detect_plateau = len.detect_plateau;
-                        c.max_transient_cpp = len.max_transient_cpp;
-                        c.sample_cpp = len.sample_cpp;
-                        c.snapshot_every_cpp = len.snapshot_every_cpp;
-                        c.batches = len.batches;
-                        metric_channel_run(&c, m, true)
-                    }
-                    Metric::Contrast => cylinder_run(&self.ch5, self.common().tc, len),
-                };
-                RunConfig { replica: r, ..cfg }
-            })
-            .collect()
-    }
-
-    /// The run of one metric at each systematic profile's own settings.
-    fn systematic_runs(&self, m: Metric) -> Vec<RunConfig> {
-        self.others
-            .iter()
-            .map(|(_, common, ch5, len)| match m {
-                Metric::Q | Metric::DeltaT => metric_channel_run(common, m, false),
-                Metric::Contrast => cylinder_run(ch5, common.tc, len.clone()),
-            })
-            .collect()
+    /// K4's run of a check's system: the base run with a window and batch count
+    /// `longer.factor` times its own.
+    fn longer_run(&self, c: &Check) -> Result<RunConfig> {
+        let mut cfg = self.shared().base(&c.system)?;
+        let f = self.longer.factor;
+        cfg.length.sample_cpp *= f as f64;
+        cfg.length.batches *= f;
+        Ok(cfg)
     }
 }
 
-/// The chapter-2 run of a metric. `exact` keeps the particle count of the profile's length
-/// but is built with [`channel_run_exact`]; otherwise [`channel_run`] (shared with the
-/// chapter-2 stages' cache entries).
-fn metric_channel_run(c: &ChannelCommon, m: Metric, exact: bool) -> RunConfig {
-    let (w, n500, beta, e) = if m == Metric::Q {
-        (Q_WIDTH, Q_N500, -0.95, 0.9999)
-    } else {
-        (DT_WIDTH, DT_N500, 0.0, 0.99)
-    };
-    if exact {
-        channel_run_exact(c, c.length, w, c.scaled_n(n500, c.length), beta, e)
-    } else {
-        channel_run(c, w, n500, beta, e)
+fn check_key(claim: &str) -> Key {
+    key!(system = claim.to_string())
+}
+
+fn longer_key(claim: &str) -> Key {
+    key!(longer = claim.to_string())
+}
+
+/// One replica's number at each of [`FRACTIONS`] of its window, with the sampling collisions
+/// (N x cpp) there, and the exponent fitted to its errors.
+struct Prefixed {
+    at: Vec<(f64, ReplicaValue)>,
+    exponent: Option<Estimate>,
+}
+
+fn prefixed(m: Metric, run: &Run) -> Result<Prefixed> {
+    let n = run.result.counters.n as f64;
+    let window = run.config.length.sample_cpp * (1 + run.extensions) as f64;
+    let mut at = Vec::new();
+    for &f in &FRACTIONS {
+        let r = if f < 1.0 {
+            truncate(run, f)
+        } else {
+            run.clone()
+        };
+        at.push((n * f * window, m.of(&r)?));
     }
+    let points: Vec<(f64, f64, usize)> =
+        at.iter().map(|(c, v)| (*c, v.stderr, v.batches)).collect();
+    Ok(Prefixed {
+        exponent: exponent(&points),
+        at,
+    })
 }
 
-/// The chapter-5 stand-in run.
-fn cylinder_run(c: &Ch5, tc: f64, length: RunLength) -> RunConfig {
-    let n = (c.nu_av * 6.0 * (c.r_out * c.r_out - c.r_in * c.r_in) * c.length).round() as usize;
-    RunConfig {
-        scene: SceneConfig::Cylinder3d {
-            n,
-            r_in: c.r_in,
-            r_out: c.r_out,
-            length: c.length,
-            omega_in: c.omega_in,
-            t_wall: 1.0,
-            ends: Ends::Periodic,
-            quadrant: false,
-            omega_out: 0.0,
-            inner: WallKind::Thermal,
-            outer: WallKind::Thermal,
-        },
-        model: CollisionModel {
-            e_n: c.e_n,
-            tc,
-            dr_tol: None,
-            init: Init::Random,
-        },
-        length,
-        observe: ObserveConfig {
-            series: true,
-            radial_bins: Some(c.bins),
-            ..Default::default()
-        },
-        replica: 0,
-    }
-}
-
-/// Excess temperature (2.21) from a temperature profile: (T_max - T_0)/T_0, T_0 at the
-/// centreline (middle bin or mean of the two middle bins).
-fn excess_temperature(t: &[f64]) -> f64 {
-    let m = t.len();
-    let t0 = if m % 2 == 1 {
-        t[m / 2]
-    } else {
-        0.5 * (t[m / 2 - 1] + t[m / 2])
-    };
-    let tmax = t
-        .iter()
-        .copied()
-        .filter(|x| x.is_finite())
-        .fold(f64::MIN, f64::max);
-    (tmax - t0) / t0
-}
-
-/// (nu_max - nu_min)/nu_av over the radial bins of one batch.
-fn contrast(b: &RadialBatch, r_in: f64, r_out: f64, length: f64, nu_av: f64) -> f64 {
-    let bins = b.count.len();
-    let snaps = b.snapshots.max(1) as f64;
-    let dr = (r_out - r_in) / bins as f64;
-    let nu: Vec<f64> = (0..bins)
-        .map(|i| {
-            let (r1, r2) = (r_in + i as f64 * dr, r_in + (i + 1) as f64 * dr);
-            PI / 6.0 * b.count[i] / snaps / (PI * (r2 * r2 - r1 * r1) * length)
-        })
-        .collect();
-    // The first and last bins are part-empty (centres stay d/2 from the walls): excluded.
-    let inner = &nu[1..bins - 1];
-    let max = inner.iter().copied().fold(f64::MIN, f64::max);
-    let min = inner.iter().copied().fold(f64::MAX, f64::min);
-    (max - min) / nu_av
-}
-
-/// Element-wise `a += b` of per-bin sums.
-fn add(a: &mut [f64], b: &[f64]) {
-    for (x, y) in a.iter_mut().zip(b) {
-        *x += y;
-    }
-}
-
-/// Number of fine batches of a run.
-fn fine_batches(m: Metric, run: &Run) -> usize {
-    match m {
-        Metric::Q | Metric::DeltaT => run.result.channel.as_ref().map_or(0, |c| c.batches.len()),
-        Metric::Contrast => run.result.radial.as_ref().map_or(0, |r| r.batches.len()),
-    }
-}
-
-/// The metric of each group of consecutive fine batches: the sums of a group are merged
-/// first, so a nonlinear metric (a maximum, a ratio) is computed from a group's full
-/// statistics, as batch means require.
-fn group_values(m: Metric, run: &Run, groups: &[std::ops::Range<usize>]) -> Result<Vec<f64>> {
-    match m {
-        Metric::Q | Metric::DeltaT => {
-            let sums = run
-                .result
-                .channel
-                .as_ref()
-                .context("channel run without bin sums")?;
-            let mut one = run.clone();
-            groups
-                .iter()
-                .map(|g| {
-                    let mut merged = sums.batches[g.start].clone();
-                    for b in &sums.batches[g.start + 1..g.end] {
-                        merged.snapshots += b.snapshots;
-                        merged.wall_hits += b.wall_hits;
-                        for (x, y) in [
-                            (&mut merged.count, &b.count),
-                            (&mut merged.cx, &b.cx),
-                            (&mut merged.cy, &b.cy),
-                            (&mut merged.cxx, &b.cxx),
-                            (&mut merged.cyy, &b.cyy),
-                            (&mut merged.cxy, &b.cxy),
-                            (&mut merged.flights, &b.flights),
-                            (&mut merged.flight_len, &b.flight_len),
-                            (&mut merged.flight_time, &b.flight_time),
-                        ] {
-                            add(x, y);
-                        }
-                    }
-                    if let Some(c) = one.result.channel.as_mut() {
-                        c.batches = vec![merged];
-                    }
-                    let s = channel::analyse(&one)?;
-                    Ok(if m == Metric::Q {
-                        s.q.mean
-                    } else {
-                        let t: Vec<f64> = s.profiles.t.iter().map(|x| x.mean).collect();
-                        excess_temperature(&t)
-                    })
-                })
-                .collect()
-        }
-        Metric::Contrast => {
-            let SceneConfig::Cylinder3d { length, .. } = run.config.scene else {
-                bail!("not a cylinder3d run");
-            };
-            let sums = run
-                .result
-                .radial
-                .as_ref()
-                .context("cylinder run without radial sums")?;
-            let nu_av = run.config.scene.nu_av();
-            Ok(groups
-                .iter()
-                .map(|g| {
-                    let mut merged = sums.batches[g.start].clone();
-                    for b in &sums.batches[g.start + 1..g.end] {
-                        merged.snapshots += b.snapshots;
-                        add(&mut merged.count, &b.count);
-                    }
-                    contrast(&merged, sums.r_in, sums.r_out, length, nu_av)
-                })
-                .collect())
-        }
-    }
-}
-
-/// Mean and 8-batch standard error of the first `k` fine batches (8 groups of k/8, the rest
-/// of k dropped).
-fn prefix_estimate(m: Metric, run: &Run, k: usize) -> Result<Estimate> {
-    let size = (k / COARSE).max(1);
-    let groups: Vec<_> = (0..COARSE.min(k))
-        .map(|i| i * size..(i + 1) * size)
-        .collect();
-    let b = batch_means(&group_values(m, run, &groups)?);
-    Ok(Estimate::new(b.mean, b.stderr))
-}
-
-/// The metric of every fine batch on its own.
-fn batch_values(m: Metric, run: &Run) -> Result<Vec<f64>> {
-    let groups: Vec<_> = (0..fine_batches(m, run)).map(|i| i..i + 1).collect();
-    group_values(m, run, &groups)
-}
-
-/// Least-squares slope of log y against log x.
-fn log_slope(x: &[f64], y: &[f64]) -> f64 {
-    let lx: Vec<f64> = x.iter().map(|v| v.ln()).collect();
-    let ly: Vec<f64> = y.iter().map(|v| v.ln()).collect();
-    let n = lx.len() as f64;
-    let (mx, my) = (lx.iter().sum::<f64>() / n, ly.iter().sum::<f64>() / n);
-    let sxy: f64 = lx.iter().zip(&ly).map(|(a, b)| (a - mx) * (b - my)).sum();
-    let sxx: f64 = lx.iter().map(|a| (a - mx).powi(2)).sum();
-    sxy / sxx
-}
-
-/// One point of the error-versus-cost curve of a metric.
+/// One check's result.
 #[derive(Serialize)]
-struct CostPoint {
-    /// Sampling collisions per particle.
-    cpp: f64,
-    /// Replica-mean batch-means standard error, relative to |mean|.
-    rel_err_batch: f64,
-    /// Spread of the replicas' means (standard deviation), relative to |mean|.
-    rel_err_seeds: f64,
-}
-
-/// The metric at one profile's settings.
-#[derive(Serialize)]
-struct SystematicPoint {
-    profile: String,
-    n: usize,
-    sample_cpp: f64,
-    value: Estimate,
-    plateau_reached: bool,
-}
-
-#[derive(Serialize)]
-struct MetricResult {
+struct CheckResult {
+    claim: String,
     metric: Metric,
     n: usize,
-    mean: Estimate,
-    curve: Vec<CostPoint>,
-    /// Fitted exponent of error against cost, mean over replicas with its standard error.
-    exponent: Estimate,
-    /// Seed spread over mean batch-means error at full length.
-    seed_ratio: f64,
-    /// Integrated autocorrelation time (collisions per particle) from blocking the fine
-    /// batch means, replica mean; `None` if no replica's blocking curve had a plateau.
-    tau_int_cpp: Option<f64>,
-    /// Sampling cpp that would give a relative error of 1 % by error ~ cost^-1/2.
-    cpp_for_1pct: f64,
-    systematic: Vec<SystematicPoint>,
-    /// Replicas whose E(t) plateau test passed before sampling.
-    replicas_at_plateau: usize,
-    verdict: Outcome,
+    replicas: usize,
+    /// The stage's own run (replica 0).
+    own: Estimate,
+    /// Mean exponent of the replicas' errors against collisions.
+    exponent: Option<Estimate>,
+    /// Seed variance over the mean squared error carried, with its interval.
+    ratio: Option<(f64, (f64, f64))>,
+    /// Mean relative error at each fraction of the window.
+    relative_error: Vec<(f64, f64)>,
 }
 
-#[derive(Serialize)]
-struct Metrics {
-    metrics: Vec<MetricResult>,
+/// (a): the replicas' mean exponent against -1/2.
+fn exponent_test(exps: &[Estimate]) -> (Test, Option<Estimate>) {
+    let crit = format!(
+        "The exponent of the error against collisions, fitted per replica over 1/4, 1/2 and all of its window and averaged over the replicas, lies within {SLOPE_TOL} of -1/2 with its {K_SIGMA}-sigma interval (wholly outside: not reproduced)."
+    );
+    let mean = match exps {
+        [] => None,
+        [one] => Some(*one),
+        many => Some(Estimate::from_samples(
+            &many.iter().map(|e| e.value).collect::<Vec<_>>(),
+        )),
+    };
+    let Some(e) = mean else {
+        return (
+            Test::new(Outcome::Inconclusive, crit)
+                .needs(Needs::Other("prefixes with errors to fit".into())),
+            None,
+        );
+    };
+    let test = Test::new(e.match_test(-0.5, SLOPE_TOL, K_SIGMA), crit)
+        .deciding("mean exponent of the error against collisions", e)
+        .threshold(format!(
+            "-0.5 +- {SLOPE_TOL} with its {K_SIGMA}-sigma interval"
+        ));
+    (test, Some(e))
+}
+
+/// (c) and K4: two estimates of one number agree within [`AGREE`] combined standard errors.
+fn agreement(what: &str, a: Estimate, b: Estimate) -> Test {
+    let d = a.minus(b);
+    let z = d.value.abs() / d.stderr;
+    let outcome = if !z.is_finite() {
+        Outcome::Inconclusive
+    } else if z <= AGREE {
+        Outcome::Reproduced
+    } else {
+        Outcome::NotReproduced
+    };
+    Test::new(
+        outcome,
+        format!("{what} agree within {AGREE} combined standard errors (beyond: not reproduced)."),
+    )
+    .deciding(format!("{what}: difference"), d)
+    .threshold(format!("within {AGREE} combined standard errors of 0"))
 }
 
 impl Stage for Conv {
@@ -470,7 +238,7 @@ impl Stage for Conv {
     }
 
     fn title(&self) -> &'static str {
-        "Statistical error against run time, systematic error between profiles, and cost"
+        "Statistical error against run time on the stages' own systems and estimators"
     }
 
     fn scene(&self) -> Scene {
@@ -478,346 +246,220 @@ impl Stage for Conv {
     }
 
     fn claims(&self) -> &'static [ClaimSpec] {
-        CLAIMS
+        &CLAIMS
     }
 
     fn with_shared(&self, mut p: Params, profile: &Profile) -> Result<Params> {
-        p.common = Some(profile.shared("channel")?);
-        p.others = Vec::new();
-        for name in &p.systematic {
-            let other = if *name == profile.name {
-                profile.clone()
-            } else {
-                Profile::resolve(name)?
-            };
-            let own: Params = other.params("conv")?;
-            let common: ChannelCommon = other.shared("channel")?;
-            // The profile's own chapter-2 run length, applied to the stand-in too.
-            let len = common.run_length();
-            p.others.push((name.clone(), common, own.ch5, len));
-        }
+        p.shared = Some(Shared::of(profile)?);
         Ok(p)
     }
 
     fn runs(&self, p: &Params) -> Result<RunSet> {
-        if p.replicas < 2 || p.batches < 8 * COARSE {
-            bail!("conv: replicas >= 2 and batches >= {} needed", 8 * COARSE);
+        if p.longer.factor < 2 {
+            bail!("conv: longer.factor >= 2 needed (a window longer than the stage's)");
         }
         let mut set = RunSet::new();
-        for m in METRICS {
-            for (r, cfg) in p.replica_runs(m).into_iter().enumerate() {
-                set.push(m.key().with("replica", r as f64), cfg);
+        for c in &p.checks {
+            if !CLAIMS[..3].iter().any(|s| s.id == c.claim) {
+                bail!("conv: unknown check {} (allowed: K1, K2, K3)", c.claim);
             }
-            for ((name, ..), cfg) in p.others.iter().zip(p.systematic_runs(m)) {
-                set.push(m.key().with("profile", name.as_str()), cfg);
+            if p.replicas_of(c) == 0 {
+                bail!("conv: check {} needs at least 1 replica", c.claim);
             }
+            let base = p.shared().base(&c.system)?;
+            set.extend(replica_runs(&check_key(&c.claim), &base, p.replicas_of(c)));
+        }
+        for claim in &p.longer.claims {
+            let c = p
+                .checks
+                .iter()
+                .find(|c| &c.claim == claim)
+                .with_context(|| format!("conv: longer run of {claim}, which is not checked"))?;
+            set.push(longer_key(claim), p.longer_run(c)?);
         }
         Ok(set)
     }
 
     fn analyse(&self, p: &Params, runs: &Keyed<'_, Run>) -> Result<StageOutput> {
         let mut results = Vec::new();
-        let mut cpu_curves = Vec::new();
-        for m in METRICS {
-            let reps: Vec<&Run> = (0..p.replicas)
-                .map(|r| runs.one(&m.key().with("replica", r as f64)))
-                .collect::<Result<_>>()?;
-            let sys: Vec<&Run> = p
-                .others
-                .iter()
-                .map(|(name, ..)| runs.one(&m.key().with("profile", name.as_str())))
-                .collect::<Result<_>>()?;
-            let values: Vec<Vec<f64>> = reps
-                .iter()
-                .map(|r| batch_values(m, r))
-                .collect::<Result<_>>()?;
-            let full: Vec<Estimate> = reps
-                .iter()
-                .map(|r| prefix_estimate(m, r, fine_batches(m, r)))
-                .collect::<Result<_>>()?;
-            let mean = Estimate::from_samples(&full.iter().map(|e| e.value).collect::<Vec<_>>());
-            let scale = mean.value.abs();
-            let mut curve = Vec::new();
-            let mut cpu = Vec::new();
-            let mut slopes = Vec::new();
-            let mut per_rep_err: Vec<Vec<f64>> = vec![Vec::new(); values.len()];
-            let mut cpps = Vec::new();
-            for div in PREFIXES {
-                let ests: Vec<Estimate> = reps
+        let mut out_verdicts = Vec::new();
+        let mut panel = Panel::new(
+            "(a) relative error against the sampling window",
+            "sampling collisions (N x cpp)",
+            "standard error / |value|",
+        )
+        .log_x()
+        .log_y();
+        let mut k4 = Claim::new(&CLAIMS[3]);
+        let mut k4_details = Vec::new();
+        for spec in &CLAIMS[..3] {
+            let Some(c) = p.checks.iter().find(|c| c.claim == spec.id) else {
+                let why = p
+                    .elsewhere
                     .iter()
-                    .map(|r| prefix_estimate(m, r, (fine_batches(m, r) / div).max(COARSE)))
-                    .collect::<Result<_>>()?;
-                for (e, store) in ests.iter().zip(per_rep_err.iter_mut()) {
-                    store.push(e.stderr);
-                }
-                let batch_err = ests.iter().map(|e| e.stderr).sum::<f64>() / ests.len() as f64;
-                let (_, spread) = mean_std(&ests.iter().map(|e| e.value).collect::<Vec<_>>());
-                let cpp = p.sample_cpp / div as f64;
-                cpps.push(cpp);
-                // CPU seconds of the sampled part: collisions over the measured sampling rate.
-                let secs = reps
-                    .iter()
-                    .map(|r| {
-                        let c = &r.result.counters;
-                        c.n as f64 * cpp / c.collisions_per_second.max(1.0)
-                    })
-                    .sum::<f64>()
-                    / reps.len() as f64;
-                cpu.push((secs, batch_err / scale));
-                curve.push(CostPoint {
-                    cpp,
-                    rel_err_batch: round_sig(batch_err / scale, 2),
-                    rel_err_seeds: round_sig(spread / scale, 2),
-                });
-            }
-            for errs in &per_rep_err {
-                slopes.push(log_slope(&cpps, errs));
-            }
-            let exponent = Estimate::from_samples(&slopes);
-            let last = curve.last().expect("four prefixes");
-            let seed_ratio = last.rel_err_seeds / last.rel_err_batch;
-            // Relative error of a standard deviation from R samples, 1/sqrt(2 (R - 1)).
-            let ratio_err = seed_ratio / (2.0 * (p.replicas as f64 - 1.0)).sqrt();
-            let dt = p.sample_cpp / p.batches as f64;
-            let taus: Vec<f64> = values.iter().filter_map(|v| tau_int(v, dt)).collect();
-            let tau = (!taus.is_empty()).then(|| taus.iter().sum::<f64>() / taus.len() as f64);
-            let slope_v = exponent.match_test(-0.5, SLOPE_TOL, K_SIGMA);
-            let ratio_v = Estimate::new(seed_ratio, ratio_err).match_test(1.0, RATIO_TOL, 1.0);
-            let verdict = Outcome::all_of([slope_v, ratio_v]);
-            let rel_full = last.rel_err_batch;
-            let systematic = p
-                .others
-                .iter()
-                .zip(sys)
-                .map(|((name, ..), r)| {
-                    let b = batch_means(&batch_values(m, r)?);
-                    Ok(SystematicPoint {
-                        profile: name.clone(),
-                        n: r.config.scene.n(),
-                        sample_cpp: r.config.length.sample_cpp,
-                        value: Estimate::new(round_sig(b.mean, 3), round_sig(b.stderr, 2)),
-                        plateau_reached: r.result.transient.plateau_reached,
-                    })
-                })
-                .collect::<Result<Vec<_>>>()?;
-            cpu_curves.push(cpu);
-            results.push(MetricResult {
-                metric: m,
-                n: reps[0].config.scene.n(),
-                mean: Estimate::new(round_sig(mean.value, 3), round_sig(mean.stderr, 2)),
-                exponent: Estimate::new(
-                    round_sig(exponent.value, 2),
-                    round_sig(exponent.stderr, 1),
-                ),
-                seed_ratio: round_sig(seed_ratio, 2),
-                tau_int_cpp: tau.map(|t| round_sig(t, 2)),
-                cpp_for_1pct: round_sig(p.sample_cpp * (rel_full / 0.01).powi(2), 2),
-                curve,
-                systematic,
-                replicas_at_plateau: reps
-                    .iter()
-                    .filter(|r| r.result.transient.plateau_reached)
-                    .count(),
-                verdict,
-            });
-        }
-
-        let mut out = StageOutput::new(&Metrics {
-            metrics: Vec::new(),
-        })?;
-        for r in &results {
-            let last = r.curve.last().expect("four prefixes");
-            // The steady-state gate (rule 3): an error-versus-cost exponent measured on runs
-            // that never reached the E(t) plateau measures the transient, not the estimator.
-            let steady = r.replicas_at_plateau == p.replicas;
-            let mut verdict = Verdict::new(
-                r.metric.claim(),
-                if steady {
-                    r.verdict
-                } else {
-                    Outcome::Inconclusive
-                },
-                "fitted exponent of batch-means error against cost",
-                r.exponent,
-            );
-            if !steady {
-                verdict.needs = Some(Needs::Other(format!(
-                    "longer transients (not steady: {} of {} replicas never reached the E(t) plateau)",
-                    p.replicas - r.replicas_at_plateau,
-                    p.replicas
-                )));
-            }
-            out = out.verdict(
-                verdict
-                .thesis("not a thesis claim: error ~ cost^-1/2 for a converged, correctly batched run")
-                .criterion(format!(
-                    "every replica at the E(t) plateau (else inconclusive: not steady); exponent within {SLOPE_TOL} of -0.5 with its {K_SIGMA}-sigma interval, and seed spread / batch-means error within {RATIO_TOL} of 1 (1 sigma of a {}-sample spread)",
-                    p.replicas
-                ))
-                .detail(format!(
-                    "{} = {} (N = {}, {} of {} replicas at the E(t) plateau); relative error {} at {} cpp (seeds: {}); seed/batch ratio {}; tau_int = {} cpp; {} cpp for 1 % error",
-                    r.metric.name(),
-                    r.mean,
-                    r.n,
-                    r.replicas_at_plateau,
-                    p.replicas,
-                    fmt_sig(last.rel_err_batch, 2),
-                    last.cpp,
-                    fmt_sig(last.rel_err_seeds, 2),
-                    r.seed_ratio,
-                    r.tau_int_cpp.map_or("n/a (no blocking plateau)".to_string(), |t| fmt_sig(t, 2)),
-                    fmt_sig(r.cpp_for_1pct, 2),
-                )),
-            );
-        }
-
-        // K4: every cheaper profile against the most expensive one run here.
-        let mut parts = Vec::new();
-        let mut details = Vec::new();
-        let mut worst = Estimate::new(0.0, 0.0);
-        for r in &results {
-            let Some(reference) = r.systematic.last() else {
+                    .find(|(id, _)| id == spec.id)
+                    .map_or("not run at this profile".to_string(), |(_, w)| w.clone());
+                let mut v = Verdict::new(
+                    spec.id,
+                    Outcome::Inconclusive,
+                    "mean exponent of the error against collisions",
+                    Estimate::new(f64::NAN, f64::NAN),
+                )
+                .thesis("not a thesis claim: errors that hold")
+                .criterion("not run at this profile")
+                .detail(why.clone());
+                v.needs = Some(Needs::Other(why));
+                out_verdicts.push(v);
                 continue;
             };
-            for s in &r.systematic[..r.systematic.len() - 1] {
-                let d = s.value.minus(reference.value);
-                let sig = d.value.abs() / d.stderr;
-                parts.push(if !sig.is_finite() {
-                    Outcome::Inconclusive
-                } else if sig <= 3.0 {
-                    Outcome::Reproduced
-                } else {
-                    Outcome::NotReproduced
-                });
-                if sig > worst.value || !worst.value.is_finite() {
-                    worst = Estimate::new(sig, 0.0);
-                }
-            }
-            details.push(format!(
-                "{}: {}",
-                r.metric.name(),
-                r.systematic
-                    .iter()
-                    .map(|s| format!(
-                        "{} (N = {}, {} cpp{}) {}",
-                        s.profile,
-                        s.n,
-                        s.sample_cpp,
-                        if s.plateau_reached {
-                            ""
-                        } else {
-                            ", no plateau"
-                        },
-                        s.value
-                    ))
-                    .collect::<Vec<_>>()
-                    .join(" | ")
-            ));
-        }
-        let not_run: Vec<&str> = ["ci", "quick", "paper"]
-            .into_iter()
-            .filter(|n| !p.systematic.iter().any(|s| s == n))
-            .collect();
-        out = out.verdict(
-            Verdict::new(
-                "K4",
-                Outcome::all_of(parts),
-                "largest |difference| between profiles, combined standard errors",
-                worst,
-            )
-            .thesis("not a thesis claim: what each profile's settings buy")
-            .criterion("each cheaper profile's value within 3 combined standard errors of the most expensive run here (inconclusive with one profile)")
-            .detail(format!(
-                "{}; not run at this profile: {}",
-                details.join("; "),
-                if not_run.is_empty() { "none".to_string() } else { not_run.join(", ") }
-            )),
-        );
-
-        let colours = |m: Metric| m.name().to_string();
-        let mut err_cpp = Panel::new(
-            "(a) relative error vs sampling length",
-            "collisions per particle",
-            "relative standard error",
-        )
-        .log_x()
-        .log_y();
-        let mut err_cpu = Panel::new(
-            "(b) relative error vs CPU time (one run)",
-            "CPU seconds",
-            "relative standard error",
-        )
-        .log_x()
-        .log_y();
-        for (r, cpu) in results.iter().zip(&cpu_curves) {
-            err_cpp = err_cpp
-                .with(Series::new(
-                    format!("{} batch means", colours(r.metric)),
-                    Style::LinePoints,
-                    r.curve.iter().map(|c| (c.cpp, c.rel_err_batch, None)),
-                ))
-                .with(Series::points(
-                    format!("{} seed spread", colours(r.metric)),
-                    r.curve.iter().map(|c| (c.cpp, c.rel_err_seeds, None)),
+            let count = p.replicas_of(c);
+            let reps: Vec<&Run> = (0..count)
+                .map(|r| runs.one(&check_key(&c.claim).with("replica", r as f64)))
+                .collect::<Result<_>>()?;
+            let per: Vec<Prefixed> = reps
+                .iter()
+                .map(|r| prefixed(c.metric, r))
+                .collect::<Result<_>>()
+                .with_context(|| format!("conv {}: {}", c.claim, c.metric.name()))?;
+            let exps: Vec<Estimate> = per.iter().filter_map(|x| x.exponent).collect();
+            let (slope, mean_exp) = exponent_test(&exps);
+            let whole: Vec<ReplicaValue> = per
+                .iter()
+                .map(|x| x.at.last().expect("three fractions").1)
+                .collect();
+            let own = Estimate::new(whole[0].value, whole[0].stderr);
+            let (scatter, ratio) = if count >= 2 {
+                let r = seed_ratio(&whole, K_SIGMA)
+                    .with_context(|| format!("conv {}: seed ratio", c.claim))?;
+                (r.test(c.metric.name()), Some((r.ratio, r.interval)))
+            } else {
+                (
+                    Test::new(
+                        Outcome::Inconclusive,
+                        "Seed scatter against the error carried: one replica at this profile.",
+                    )
+                    .needs(Needs::Other(
+                        "seed replicas (the paper profile runs them)".into(),
+                    )),
+                    None,
+                )
+            };
+            let others =
+                Estimate::from_samples(&whole[1..].iter().map(|v| v.value).collect::<Vec<_>>());
+            let matches_own = if count >= 3 {
+                agreement(
+                    &format!(
+                        "{} of the stage's run and the mean of replicas 1-{}",
+                        c.metric.name(),
+                        count - 1
+                    ),
+                    own,
+                    others,
+                )
+            } else {
+                Test::new(
+                    Outcome::Inconclusive,
+                    "The stage's run against its seed replicas: fewer than 3 replicas at this profile.",
+                )
+                .needs(Needs::Other("seed replicas (the paper profile runs them)".into()))
+            };
+            let name = c.metric.name();
+            let v = Claim::new(spec)
+                .part(format!("{name}: error falls as cost^-1/2"), slope)
+                .part(format!("{name}: batch errors match the seed scatter"), scatter)
+                .part(format!("{name}: the stage's run matches its replicas"), matches_own)
+                .verdict()
+                .thesis("not a thesis claim: errors that hold")
+                .detail(format!(
+                    "{}, {count} replicas (replica 0 is {}'s own run): {name} = {own} there; replicas' exponents {}",
+                    describe(&reps[0].config),
+                    c.shares,
+                    exps.iter().map(|e| fmt_sig(e.value, 2)).collect::<Vec<_>>().join(", ")
                 ));
-            err_cpu = err_cpu.with(Series::new(
-                colours(r.metric),
+            out_verdicts.push(v);
+            let scale = own.value.abs();
+            let relative: Vec<(f64, f64)> = (0..FRACTIONS.len())
+                .map(|i| {
+                    let x = per.iter().map(|r| r.at[i].0).sum::<f64>() / per.len() as f64;
+                    let e = per.iter().map(|r| r.at[i].1.stderr).sum::<f64>() / per.len() as f64;
+                    (x, e / scale)
+                })
+                .collect();
+            panel = panel.with(Series::new(
+                format!("{} {name}", c.claim),
                 Style::LinePoints,
-                cpu.iter().map(|&(s, e)| (s, e, None)),
+                relative.iter().map(|&(x, y)| (x, y, None)),
             ));
-        }
-        // Reference t^-1/2 through the first Q point.
-        if let Some(first) = results.first().and_then(|r| r.curve.first()) {
-            let (x0, y0) = (first.cpp, first.rel_err_batch);
-            err_cpp = err_cpp.with(Series::line(
-                "t^-1/2",
-                [(x0, y0), (p.sample_cpp, y0 * (x0 / p.sample_cpp).sqrt())],
-            ));
-        }
-        if let Some(&(x0, y0)) = cpu_curves.first().and_then(|c| c.first()) {
-            let x1 = cpu_curves[0].last().map_or(x0, |c| c.0);
-            err_cpu = err_cpu.with(Series::line(
-                "t^-1/2",
-                [(x0, y0), (x1, y0 * (x0 / x1).sqrt())],
-            ));
-        }
-        let mut sys = Panel::new(
-            "(c) metric at each profile's settings / most expensive run here",
-            "N x sample cpp",
-            "value / reference",
-        )
-        .log_x();
-        for r in &results {
-            if let Some(reference) = r.systematic.last() {
-                sys = sys.with(Series::new(
-                    r.metric.name(),
-                    Style::LinePoints,
-                    r.systematic.iter().map(|s| {
-                        let v = s.value.ratio(Estimate::new(reference.value.value, 0.0));
-                        (s.n as f64 * s.sample_cpp, v.value, Some(v.stderr))
-                    }),
+            if let Some(&(x1, y1)) = relative.last() {
+                let (x0, _) = relative[0];
+                panel = panel.with(Series::line("", [(x0, y1 * (x1 / x0).sqrt()), (x1, y1)]));
+            }
+            if p.longer.claims.contains(&c.claim) {
+                let long = runs.one(&longer_key(&c.claim))?;
+                let lv = c.metric.of(long)?;
+                let at_stage =
+                    Estimate::from_samples(&whole.iter().map(|v| v.value).collect::<Vec<_>>());
+                let at_stage = if count >= 2 { at_stage } else { own };
+                let long_e = Estimate::new(lv.value, lv.stderr);
+                k4 = k4.part(
+                    format!(
+                        "{} {name}: {}x window against the stage's",
+                        c.claim, p.longer.factor
+                    ),
+                    agreement(
+                        &format!(
+                            "{name} over {}x the window and the replicas' mean",
+                            p.longer.factor
+                        ),
+                        long_e,
+                        at_stage,
+                    ),
+                );
+                k4_details.push(format!(
+                    "{} {name}: {long_e} over {} cpp against {at_stage} over {} cpp",
+                    c.claim, long.config.length.sample_cpp, reps[0].config.length.sample_cpp
                 ));
             }
+            results.push(CheckResult {
+                claim: c.claim.clone(),
+                metric: c.metric,
+                n: reps[0].config.scene.n(),
+                replicas: count,
+                own: Estimate::new(round_sig(own.value, 3), round_sig(own.stderr, 2)),
+                exponent: mean_exp
+                    .map(|e| Estimate::new(round_sig(e.value, 2), round_sig(e.stderr, 1))),
+                ratio: ratio
+                    .map(|(r, (a, b))| (round_sig(r, 2), (round_sig(a, 2), round_sig(b, 2)))),
+                relative_error: relative
+                    .iter()
+                    .map(|&(x, y)| (round_sig(x, 3), round_sig(y, 2)))
+                    .collect(),
+            });
         }
-        out.metrics = serde_json::to_value(Metrics { metrics: results })?;
+        let k4v = k4
+            .verdict()
+            .thesis("not a thesis claim: what a longer run changes")
+            .detail(if k4_details.is_empty() {
+                "no longer run at this profile".to_string()
+            } else {
+                k4_details.join("; ")
+            });
+        let mut out = StageOutput::new(&results)?;
+        for v in out_verdicts {
+            out = out.verdict(v);
+        }
         Ok(out
-            .figure(Figure::new(vec![err_cpp, err_cpu, sys]))
+            .verdict(k4v)
+            .figure(Figure::new(vec![panel]))
             .assume(format!(
-                "Error versus cost comes from prefixes (1/8, 1/4, 1/2, all) of each run's sampling window, each split into {COARSE} batches; \
-                 the replicas differ only in their replica index (0..{}), which gives them distinct content hashes and so independent seeds; each runs {} fine batches.",
-                p.replicas - 1,
-                p.batches
+                "Each replica is judged again on the first {} of its sampling window (every batched observable cut to its first batches, pipeline::prefix::truncate); the exponent is the weighted least-squares slope of ln(error) against ln(collisions), each ln(error) from b batches of variance 1/(2(b - 1)); the unlabelled lines are cost^-1/2 through each check's whole-window error.",
+                FRACTIONS[..FRACTIONS.len() - 1].iter().map(|f| format!("1/{}", (1.0 / f).round())).collect::<Vec<_>>().join(" and ")
             ))
-            .assume("tau_int is from Flyvbjerg-Petersen blocking of the fine batch means (stats::tau_int), in collisions per particle; it is biased low when a fine batch is not much shorter than tau_int.")
+            .assume("Replicas differ only in their replica index, so in their seed; replica 0 is the owning stage's own run and replicas 1.. are the `seeds` stage's own (the same constructor and replica index, so one cache entry each).")
             .assume(format!(
-                "Chapter-5 stand-in: cylinder3d R_i = {}, R_o = {}, L = {} (periodic), nu_av = {}, e_n = {}, omega_i = {}, T_w = 1, {} radial bins; \
-                 contrast (nu_max - nu_min)/nu_av per batch.",
-                p.ch5.r_in, p.ch5.r_out, p.ch5.length, p.ch5.nu_av, p.ch5.e_n, p.ch5.omega_in, p.ch5.bins
-            ))
-            .assume("Systematic runs use each profile's shared channel run settings (the same cache entries as the chapter-2 stages); the stand-in uses that profile's conv.ch5 geometry with the same run length.")
-            .assume("Cost to bring other stages' inconclusive claims to a verdict: not computed; a stage sees only its own runs, so the other stages' verdicts and errors are not available here. \
-                     By error ~ cost^-1/2, a claim decided at margin m (distance of the estimate to its decision threshold) with error s needs its runs lengthened by (k s / m)^2.")
-            .assume("CPU-second figures are measured (machine-dependent) and kept out of the metrics; collision counts are planned N x cpp."))
+                "K4 runs each listed system once more with a window and batch count {} times the stage's (the same batch length), from its own transient and seed.",
+                p.longer.factor
+            )))
     }
 }
 
@@ -825,18 +467,33 @@ impl Stage for Conv {
 mod tests {
     use super::*;
 
-    /// Delta T (2.21) of a bimodal profile is (T_max - T_0)/T_0, zero for a unimodal one.
+    /// (a) passes on errors that fall as cost^-1/2 and fails on errors that stay flat: the
+    /// test can fail.
     #[test]
-    fn excess_temperature_of_profiles() {
-        assert!((excess_temperature(&[1.0, 1.2, 1.0, 1.2, 1.0]) - 0.2).abs() < 1e-12);
-        assert_eq!(excess_temperature(&[0.5, 1.0, 1.0, 0.5]), 0.0);
+    fn exponent_test_tells_stationary_from_flat_errors() {
+        let stationary: Vec<Estimate> = [-0.52, -0.45, -0.55, -0.5, -0.48, -0.51]
+            .iter()
+            .map(|&v| Estimate::new(v, 0.25))
+            .collect();
+        assert_eq!(exponent_test(&stationary).0.outcome, Outcome::Reproduced);
+        let flat: Vec<Estimate> = [0.02, -0.05, 0.04, 0.0, -0.03, 0.01]
+            .iter()
+            .map(|&v| Estimate::new(v, 0.25))
+            .collect();
+        assert_eq!(exponent_test(&flat).0.outcome, Outcome::NotReproduced);
     }
 
-    /// The slope of an exact power law is its exponent (to round-off).
+    /// Two estimates 2 combined errors apart agree; 4 apart do not.
     #[test]
-    fn log_slope_of_power_law() {
-        let x = [1.0, 2.0, 4.0, 8.0];
-        let y: Vec<f64> = x.iter().map(|v: &f64| 3.0 * v.powf(-0.5)).collect();
-        assert!((log_slope(&x, &y) + 0.5).abs() < 1e-12);
+    fn agreement_within_three_combined_errors() {
+        let a = Estimate::new(1.0, 0.1);
+        assert_eq!(
+            agreement("x", a, Estimate::new(1.0 + 2.0 * 0.1 * 2f64.sqrt(), 0.1)).outcome,
+            Outcome::Reproduced
+        );
+        assert_eq!(
+            agreement("x", a, Estimate::new(1.0 + 4.0 * 0.1 * 2f64.sqrt(), 0.1)).outcome,
+            Outcome::NotReproduced
+        );
     }
 }

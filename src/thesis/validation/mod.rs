@@ -2,11 +2,13 @@
 //! (`box_eos`), numerical stability on stiff and extreme cases (`stiff`), the exact energy and
 //! angular-momentum books of the walls with the torque balance (`identities`), independent
 //! seeds against batch-means errors (`seeds`), and statistical error against run time
-//! (`conv`). The box runs are built in [`boxes`], shared by `box_eos` and `seeds`.
+//! (`conv`). The box runs are built in [`boxes`], shared by `box_eos` and `seeds`; the seed replicas'
+//! systems and metrics in [`replicas`], shared by `seeds` and `conv`.
 
 use crate::pipeline::AnyStage;
 
 pub mod boxes;
+pub mod replicas;
 
 mod box_eos;
 mod conv;

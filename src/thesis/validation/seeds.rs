@@ -14,16 +14,12 @@
 use anyhow::{bail, Context, Result};
 use serde::{Deserialize, Serialize};
 
-use super::boxes;
-use crate::analysis::relaxation::{window_mean, BLOCKS};
+use super::replicas::{describe, Metric, Shared, System};
+use crate::analysis::relaxation::BLOCKS;
 use crate::analysis::seed_ratio::{replica_runs, seed_ratio, ReplicaValue, SeedRatio};
-use crate::analysis::temperature::shape;
 use crate::analysis::{fmt_sig, key, Claim, ClaimSpec, Estimate, Key, Keyed, Needs, RunSet};
 use crate::pipeline::{estimated_cpu_seconds, Profile, Run, Scene, StageOutput};
-use crate::scenes::{Ends, RunConfig, SceneConfig};
-use crate::thesis::ch2::channel::{channel_run, ChannelCommon, Sweep};
-use crate::thesis::ch4::runs::{TcCommon, WIDE};
-use crate::thesis::ch5::Common as CylinderCommon;
+use crate::scenes::RunConfig;
 use crate::thesis::{Outcome, Stage, Verdict};
 
 /// The level of every F interval: that of a two-sided 2-sigma test (4.55 %), the nominal level
@@ -32,207 +28,6 @@ const K_SIGMA: f64 = 2.0;
 
 /// The `seeds` stage.
 pub struct Seeds;
-
-/// How one system's configuration is built: by the constructor its owning stage uses. Told
-/// apart by their fields (profile values carry no enum names).
-#[derive(Clone, Debug, PartialEq, Deserialize)]
-#[serde(untagged)]
-pub enum System {
-    /// The e_n-sweep channel of Figs. 2.17-2.19 ([`ChannelCommon::en_sweep`]) at one e_n.
-    Sweep(SweepSystem),
-    /// A chapter-2 channel of the Kn sweeps and profile runs ([`channel_run`]).
-    Channel(ChannelSystem),
-    /// A chapter-4 grid run ([`TcCommon::run`]).
-    Annulus(AnnulusSystem),
-    /// A `box_eos` run ([`boxes::Params::run`]).
-    Box(BoxSystem),
-    /// A chapter-5 case ([`CylinderCommon::config`]) on its own run length.
-    Cylinder(CylinderSystem),
-}
-
-/// See [`System::Channel`]: W/d, N at L/d = 500, beta_w, e_n.
-#[derive(Clone, Debug, PartialEq, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct ChannelSystem {
-    pub width: f64,
-    pub n: usize,
-    pub beta_w: f64,
-    pub e_n: f64,
-}
-
-/// See [`System::Sweep`]: the channel (L/d, W/d, N exact), beta_w, e_n, spectrum grid.
-#[derive(Clone, Debug, PartialEq, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct SweepSystem {
-    pub length: f64,
-    pub width: f64,
-    pub n: usize,
-    pub beta_w: f64,
-    pub e_n: f64,
-    pub spectrum: (usize, usize),
-}
-
-/// See [`System::Annulus`]: density index into `shared.tc.densities`, the wide gap, e_n, the
-/// snapshot omega_i.
-#[derive(Clone, Debug, PartialEq, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct AnnulusSystem {
-    pub density: usize,
-    pub e_n: f64,
-}
-
-/// See [`System::Box`]: dimension and packing fraction (N from `box_eos`'s block).
-#[derive(Clone, Debug, PartialEq, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct BoxSystem {
-    pub dim: usize,
-    pub nu: f64,
-}
-
-/// See [`System::Cylinder`]: L/d_w, periodic (else reflecting) ends, e_n, at the profile's
-/// omega_i.
-#[derive(Clone, Debug, PartialEq, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct CylinderSystem {
-    pub aspect: f64,
-    pub periodic: bool,
-    pub e_n: f64,
-}
-
-/// A metric a stage decides on, with the estimator that stage uses; named in a profile by
-/// its [`Metric::name`] (profile values carry no enum names).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, Serialize)]
-#[serde(try_from = "String")]
-pub enum Metric {
-    /// Flow rate Q (2.16), batch means.
-    Q,
-    /// Slip velocity U_slip (2.18), batch means.
-    USlip,
-    /// Excess temperature Delta T (2.21), jackknife over batches ([`shape`]).
-    DeltaT,
-    /// T''(0) (2.22), jackknife over batches.
-    T2,
-    /// Centreline temperature T_0, jackknife over batches.
-    T0,
-    /// Centreline Knudsen number Kn_0, jackknife over batches.
-    Kn0,
-    /// Delta T / Fr_0^2 (2.26), jackknife over batches.
-    DeltaTFr0,
-    /// Mean kinetic energy per particle over the sampling window, [`BLOCKS`] block means
-    /// ([`window_mean`]).
-    E,
-    /// Mean radial position of the particles as a fraction of the gap, batch means.
-    MeanRadius,
-    /// Compressibility factor Z = P/(n T), batch means.
-    Z,
-}
-
-const METRICS: [Metric; 10] = [
-    Metric::Q,
-    Metric::USlip,
-    Metric::DeltaT,
-    Metric::T2,
-    Metric::T0,
-    Metric::Kn0,
-    Metric::DeltaTFr0,
-    Metric::E,
-    Metric::MeanRadius,
-    Metric::Z,
-];
-
-impl TryFrom<String> for Metric {
-    type Error = String;
-
-    fn try_from(name: String) -> Result<Metric, String> {
-        METRICS
-            .into_iter()
-            .find(|m| m.name() == name)
-            .ok_or_else(|| {
-                let names: Vec<&str> = METRICS.iter().map(|m| m.name()).collect();
-                format!("unknown metric {name:?}; allowed: {}", names.join(", "))
-            })
-    }
-}
-
-impl Metric {
-    fn name(self) -> &'static str {
-        match self {
-            Metric::Q => "Q",
-            Metric::USlip => "U_slip",
-            Metric::DeltaT => "Delta T",
-            Metric::T2 => "T''(0)",
-            Metric::T0 => "T_0",
-            Metric::Kn0 => "Kn_0",
-            Metric::DeltaTFr0 => "Delta T/Fr_0^2",
-            Metric::E => "E",
-            Metric::MeanRadius => "mean radius",
-            Metric::Z => "Z",
-        }
-    }
-
-    /// The metric of one replica with the standard error and batch count its stage uses.
-    fn of(self, run: &Run) -> Result<ReplicaValue> {
-        let from = |e: Estimate, batches: usize| ReplicaValue {
-            value: e.value,
-            stderr: e.stderr,
-            batches,
-        };
-        let mean_err = |m: crate::observe::stats::MeanErr| ReplicaValue {
-            value: m.mean,
-            stderr: m.stderr,
-            batches: m.n,
-        };
-        Ok(match self {
-            Metric::Q | Metric::USlip => {
-                let s = crate::analysis::channel::analyse(&run.config, &run.result)?;
-                mean_err(if self == Metric::Q { s.q } else { s.u_slip })
-            }
-            Metric::DeltaT | Metric::T2 | Metric::T0 | Metric::Kn0 | Metric::DeltaTFr0 => {
-                let s = crate::analysis::channel::analyse(&run.config, &run.result)?;
-                let sh = shape(&s)?;
-                let e = match self {
-                    Metric::DeltaT => sh.delta_t,
-                    Metric::T2 => sh.t2,
-                    Metric::T0 => sh.t0,
-                    Metric::Kn0 => sh.kn0,
-                    _ => sh.delta_t_fr0,
-                };
-                from(e, s.t_batches.len())
-            }
-            Metric::E => {
-                let s = run
-                    .result
-                    .series
-                    .as_ref()
-                    .context("run without E(t) series")?;
-                let t0 = run.result.transient.cpp;
-                let window: Vec<f64> = s
-                    .cpp
-                    .iter()
-                    .zip(&s.energy)
-                    .filter(|(&x, _)| x >= t0)
-                    .map(|(_, &e)| e)
-                    .collect();
-                from(window_mean(&window), BLOCKS)
-            }
-            Metric::MeanRadius => {
-                mean_err(crate::analysis::radial::analyse(&run.config, &run.result)?.mean_radius())
-            }
-            Metric::Z => {
-                let z = run
-                    .result
-                    .pressure_z
-                    .as_ref()
-                    .context("box run without Z")?;
-                ReplicaValue {
-                    value: z.mean,
-                    stderr: z.stderr,
-                    batches: z.batches.len(),
-                }
-            }
-        })
-    }
-}
 
 /// One system of the profile block.
 #[derive(Clone, Debug, Deserialize)]
@@ -262,15 +57,6 @@ pub struct Params {
     pub elsewhere: Vec<(String, String)>,
     #[serde(skip)]
     shared: Option<Shared>,
-}
-
-/// The shared blocks the systems are built from.
-#[derive(Clone, Debug)]
-struct Shared {
-    channel: ChannelCommon,
-    tc: TcCommon,
-    boxes: boxes::Params,
-    cylinder: CylinderCommon,
 }
 
 static CLAIMS: [ClaimSpec; 8] = [
@@ -317,55 +103,11 @@ impl Params {
 
     /// The configuration of replica 0 of `system`: the owning stage's own run.
     pub fn base(&self, system: &System) -> Result<RunConfig> {
-        let s = self.shared();
-        Ok(match system {
-            System::Channel(c) => channel_run(&s.channel, c.width, c.n, c.beta_w, c.e_n),
-            System::Sweep(w) => {
-                let sweep = Sweep {
-                    length: w.length,
-                    width: w.width,
-                    n: w.n,
-                    e_n: vec![w.e_n],
-                };
-                let set = s.channel.en_sweep(&sweep, w.beta_w, w.spectrum);
-                set.runs
-                    .into_iter()
-                    .next()
-                    .map(|(_, cfg)| cfg)
-                    .context("an e_n sweep of one e_n has one run")?
-            }
-            System::Annulus(a) => {
-                if a.density >= s.tc.densities.len() {
-                    bail!(
-                        "seeds: annulus density index {} beyond shared.tc.densities",
-                        a.density
-                    );
-                }
-                s.tc.run(&s.tc.case(a.density, WIDE, a.e_n, s.tc.snapshot_omega))
-                    .1
-            }
-            System::Box(b) => {
-                let n = if b.dim == 2 {
-                    s.boxes.disks.n
-                } else {
-                    s.boxes.spheres.n
-                };
-                s.boxes.run(b.dim, n, b.nu)
-            }
-            System::Cylinder(c) => {
-                let ends = if c.periodic {
-                    Ends::Periodic
-                } else {
-                    Ends::Reflecting
-                };
-                let spec = s.cylinder.spec(c.aspect, ends, c.e_n);
-                s.cylinder.config(&spec, s.cylinder.length_of(&spec))?
-            }
-        })
+        self.shared().base(system)
     }
 
-    /// Every replica of every system, keyed `system = claim, replica = r`: the runs `conv`
-    /// can share (the same [`replica_runs`] of the same base configurations).
+    /// Every replica of every system, keyed `system = claim, replica = r` (`conv` builds the
+    /// same [`replica_runs`] of the same base configurations, so they are computed once).
     pub fn replica_set(&self) -> Result<RunSet> {
         let mut set = RunSet::new();
         for e in &self.systems {
@@ -376,48 +118,6 @@ impl Params {
             ));
         }
         Ok(set)
-    }
-}
-
-/// The system a configuration runs, in words (at `ci` a stand-in for the claim's system).
-fn describe(cfg: &RunConfig) -> String {
-    let e_n = cfg.model.e_n;
-    match cfg.scene {
-        SceneConfig::Channel2d {
-            n,
-            width,
-            length,
-            beta_w,
-            ..
-        } => format!(
-            "channel W/d = {width}, L/d = {length}, N = {n}, beta_w = {beta_w}, e_n = {e_n}"
-        ),
-        SceneConfig::Annulus2d {
-            n,
-            r_in,
-            r_out,
-            omega_in,
-            ..
-        } => format!(
-            "annulus R_i = {r_in}, R_o = {r_out}, N = {n}, omega_i = {omega_in}, e_n = {e_n}"
-        ),
-        SceneConfig::Cylinder3d {
-            n,
-            r_in,
-            r_out,
-            length,
-            quadrant,
-            ..
-        } => format!(
-            "cylinder R_i = {r_in}, R_o = {r_out}, L = {length}, N = {n}{}, e_n = {e_n}",
-            if quadrant { " (quadrant)" } else { "" }
-        ),
-        ref scene => format!(
-            "{}D box, N = {}, nu = {}",
-            scene.dim(),
-            scene.n(),
-            scene.nu_av()
-        ),
     }
 }
 
@@ -491,14 +191,7 @@ impl Stage for Seeds {
     }
 
     fn with_shared(&self, mut p: Params, profile: &Profile) -> Result<Params> {
-        let channel: ChannelCommon = profile.shared("channel")?;
-        channel.validate()?;
-        p.shared = Some(Shared {
-            channel,
-            tc: profile.shared("tc")?,
-            boxes: profile.params("box_eos")?,
-            cylinder: profile.shared("cylinder")?,
-        });
+        p.shared = Some(Shared::of(profile)?);
         Ok(p)
     }
 
