@@ -1033,7 +1033,9 @@ mod tests {
 
     /// Rule 13 at quick's set-up: the reflecting e_n = 0.9 case is judged on its full annulus
     /// and passes; e_n = 0.99 and periodic ends stay on the quadrant, unchecked, and turn
-    /// inconclusive whatever the quadrant says; elastic cases are never touched.
+    /// inconclusive whatever the quadrant says; elastic cases are never touched. Quick runs
+    /// no inelastic periodic case (`periodic_inelastic: false`), so its periodic list is the
+    /// elastic case alone, and the periodic e_n = 0.9 quadrant is built directly.
     #[test]
     fn rule13_marks_only_unchecked_inelastic_quadrants() {
         let profile = Profile::resolve("quick").unwrap();
@@ -1048,6 +1050,11 @@ mod tests {
         assert_eq!(pass(&e1), Outcome::Reproduced);
         assert_eq!(pass(&e9), Outcome::Reproduced);
         assert_eq!(pass(&e99), Outcome::Inconclusive);
-        assert_eq!(pass(&by(&per, 0.9)), Outcome::Inconclusive);
+        assert_eq!(per.len(), 1, "{per:?}");
+        assert_eq!(per[0].e_n, 1.0);
+        assert_eq!(
+            pass(&c.spec(4.0, Ends::Periodic, 0.9)),
+            Outcome::Inconclusive
+        );
     }
 }
