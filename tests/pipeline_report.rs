@@ -136,7 +136,10 @@ fn report_costs_the_pipeline_and_each_inconclusive_claim() {
     );
     // Prose is wrapped at 100 characters: read it with line breaks as spaces.
     let prose = md.split_whitespace().collect::<Vec<_>>().join(" ");
-    assert!(prose.contains("1 are not error-limited and for 0 the deciding estimate is unknown"));
+    assert!(
+        prose.contains("1 are not error-limited, for 0 the deciding estimate is unknown, and 0 are error-limited with a number whose errors are flagged not stationary"),
+        "{prose}"
+    );
     // Without the conv stage, the cost^(-1/2) scaling behind these costs is untested.
     assert!(
         prose.contains("That scaling is not tested in this report"),
