@@ -3,7 +3,7 @@
 
 use anyhow::Result;
 
-use super::{case, cylinder_stage, energy, rule13, steady, with_common, Common, NoOwn};
+use super::{case, cylinder_stage, energy, not_run, rule13, steady, with_common, Common, NoOwn};
 use crate::analysis::{Claim, ClaimSpec, Keyed, RunSet};
 use crate::pipeline::{Run, StageOutput};
 use crate::plot::{Figure, Panel, Series};
@@ -56,6 +56,9 @@ impl Fig5_12 {
                 )
                 .with(Series::line("E(t)", energy(&x)?)),
             );
+        }
+        for s in c.not_run_specs(Ends::Reflecting) {
+            claim = claim.part(format!("E steady at {}", s.label()), not_run(c, &s));
         }
         let out = StageOutput::new(&())?
             .verdict(claim.verdict())

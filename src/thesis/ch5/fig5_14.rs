@@ -9,7 +9,8 @@
 use anyhow::Result;
 
 use super::{
-    annulus, case, cylinder_stage, rule13, vortex_panel, with_common, Case, Common, NoOwn, K_SIGMA,
+    annulus, case, cylinder_stage, not_run, rule13, vortex_panel, with_common, Case, Common, NoOwn,
+    K_SIGMA,
 };
 use crate::analysis::curve::sign;
 use crate::analysis::cylinder::{Quantity, Vortices};
@@ -135,19 +136,16 @@ fn comparisons(cases: &[Case<'_>], ends: Ends, gap: f64) -> Vec<(&'static str, u
     out
 }
 
-/// The part's name of a comparison.
-/// A periodic-ends part at a profile that leaves the inelastic periodic runs to `paper`
-/// ([`Common::periodic_inelastic`]).
-fn not_run_periodic() -> Test {
-    Test::new(
-        Outcome::Inconclusive,
-        "Not run at this profile: the inelastic cases with periodic ends run at paper (shared.cylinder.periodic_inelastic). Here they would run on the quadrant, which no Q2 checks at periodic ends, so rule 13 would leave this part inconclusive anyway.",
-    )
-    .needs(Needs::Other(
-        "the paper profile's inelastic runs with periodic ends".into(),
-    ))
+/// The e_n a comparison's inelastic case has: "count" and "place" compare e_n = 0.99 with
+/// elastic, "weaker" e_n = 0.9.
+fn e_n_of(kind: &str) -> f64 {
+    match kind {
+        "count" | "place" => 0.99,
+        _ => 0.9,
+    }
 }
 
+/// The part's name of a comparison.
 fn part_name(kind: &str, ends: Ends) -> String {
     let name = super::ends_name(ends);
     match kind {
@@ -236,9 +234,11 @@ impl Fig5_14 {
                 .iter()
                 .map(|s| case(runs, s))
                 .collect::<Result<Vec<_>>>()?;
-            if cases.len() == 1 {
+            for s in c.not_run_specs(ends) {
                 for kind in ["count", "place", "weaker"] {
-                    claim = claim.part(part_name(kind, ends), not_run_periodic());
+                    if e_n_of(kind) == s.e_n {
+                        claim = claim.part(part_name(kind, ends), not_run(c, &s));
+                    }
                 }
             }
             for (kind, i, t) in comparisons(&cases, ends, c.gap()) {

@@ -3,7 +3,9 @@
 
 use anyhow::Result;
 
-use super::{case, curve, cylinder_stage, map_panel, rule13, with_common, Common, NoOwn, K_SIGMA};
+use super::{
+    case, curve, cylinder_stage, map_panel, not_run, rule13, with_common, Common, NoOwn, K_SIGMA,
+};
 use crate::analysis::curve::{k_family, sign};
 use crate::analysis::cylinder::Quantity;
 use crate::analysis::trend::{self, Turn};
@@ -107,6 +109,12 @@ impl Fig5_15 {
                     &[&x.spec],
                     sign(&what, bulk[0].minus(bulk[i]), true, K_SIGMA).gated(&u),
                 ),
+            );
+        }
+        for s in c.not_run_specs(Ends::Reflecting) {
+            claim = claim.part(
+                format!("bulk colder at e_n = {} than elastic", s.e_n),
+                not_run(c, &s),
             );
         }
         if let Some(x) = cases.iter().find(|x| x.spec.e_n == 0.9) {

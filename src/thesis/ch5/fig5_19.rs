@@ -5,7 +5,8 @@
 use anyhow::Result;
 
 use super::{
-    band_curve, band_panels, case, cylinder_stage, rule13, with_common, Common, NoOwn, K_SIGMA,
+    band_curve, band_panels, case, cylinder_stage, not_run, rule13, with_common, Common, NoOwn,
+    K_SIGMA,
 };
 use crate::analysis::cylinder::Quantity;
 use crate::analysis::trend::Dir;
@@ -48,7 +49,7 @@ impl Fig5_19 {
         let specs: Vec<&super::Spec> = cases.iter().map(|x| &x.spec).collect();
         let dnu = band_curve("Delta nu/nu_av", &cases, Quantity::Nu, c.nu_av);
         let dt = band_curve("Delta T/T_av", &cases, Quantity::T, c.nu_av);
-        let claim = Claim::new(&CLAIMS[0])
+        let mut claim = Claim::new(&CLAIMS[0])
             .part(
                 "Delta nu/nu_av grows as e_n falls",
                 rule13(c, &specs, dnu.monotonic(Dir::Decreasing, K_SIGMA)),
@@ -57,6 +58,9 @@ impl Fig5_19 {
                 "Delta T/T_av grows as e_n falls",
                 rule13(c, &specs, dt.monotonic(Dir::Decreasing, K_SIGMA)),
             );
+        for s in c.not_run_specs(Ends::Reflecting) {
+            claim = claim.part(format!("both trends at e_n = {}", s.e_n), not_run(c, &s));
+        }
         let mut fig = Figure::new(band_panels(&cases, Quantity::Nu, "Delta nu/nu_av", c.nu_av));
         fig.columns = 2;
         let out = StageOutput::new(&())?.verdict(claim.verdict()).figure(fig);

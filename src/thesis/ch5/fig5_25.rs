@@ -4,7 +4,8 @@
 use anyhow::Result;
 
 use super::{
-    axial_series, case, cylinder_stage, profile, rule13, with_common, Common, NoOwn, K_SIGMA,
+    axial_series, case, cylinder_stage, not_run, profile, rule13, with_common, Common, NoOwn,
+    K_SIGMA,
 };
 use crate::analysis::curve::sign;
 use crate::analysis::cylinder::Quantity;
@@ -68,6 +69,18 @@ impl Fig5_25 {
                         &[&cases[top].spec, &x.spec],
                         sign(&what, dv[top].minus(dv[i]), true, K_SIGMA).gated(&u),
                     ),
+                );
+            }
+        }
+        if let Some(top) = c
+            .not_run_specs(Ends::Reflecting)
+            .into_iter()
+            .find(|s| s.e_n == 0.99)
+        {
+            for x in &cases {
+                claim = claim.part(
+                    format!("vortex strength at 0.99 above e_n = {}", x.spec.e_n),
+                    not_run(c, &top),
                 );
             }
         }

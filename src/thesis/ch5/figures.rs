@@ -115,6 +115,17 @@ impl FigureStage {
         }
     }
 
+    /// The cases this figure would draw that this profile does not run.
+    fn not_run(&self, c: &Common) -> Vec<Spec> {
+        match self.draw {
+            Draw::Profiles(_) | Draw::Maps | Draw::Momentum => Vec::new(),
+            Draw::Vortices(ends) => c.not_run_specs(ends),
+            Draw::RadialByEn(_) | Draw::RadialAtZ(_) | Draw::Band(..) => {
+                c.not_run_specs(Ends::Reflecting)
+            }
+        }
+    }
+
     fn panels(&self, c: &Common, runs: &Keyed<'_, Run>) -> Result<Figure> {
         let cases = self
             .specs(c)
@@ -221,13 +232,18 @@ impl Stage for FigureStage {
     }
     fn analyse(&self, p: &Self::Params, runs: &Keyed<'_, Run>) -> Result<StageOutput> {
         let c = p.common();
-        let out = if self.specs(c).is_empty() {
-            StageOutput::new(&())?.assume(
-                "Not run at this profile: its runs (the inelastic cases with periodic ends) run at paper (shared.cylinder.periodic_inelastic); here they would run on the quadrant, which no Q2 checks at periodic ends.",
-            )
+        let mut out = if self.specs(c).is_empty() {
+            StageOutput::new(&())?
         } else {
             StageOutput::new(&())?.figure(self.panels(c, runs)?)
         };
+        let missing: Vec<String> = self.not_run(c).iter().map(|s| s.label()).collect();
+        if !missing.is_empty() {
+            out = out.assume(format!(
+                "Not drawn: {}. Not run at this profile: inelastic quadrant cases that no Q2 checks (shared.cylinder.periodic_inelastic, shared.cylinder.unchecked_quadrants) run at paper, on the full annulus; here rule 13 would leave every part resting on them inconclusive.",
+                missing.join("; ")
+            ));
+        }
         Ok(with_common(out, c, runs).assume("A figure only: the claims on these runs are judged in fig5_08 (C5.5), fig5_14 (C5.7), fig5_15 (C5.8), fig5_19 (C5.9) and fig5_25 (C5.10)."))
     }
 }

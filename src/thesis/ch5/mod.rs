@@ -169,6 +169,12 @@ pub struct Common {
     /// ends, so rule 13 leaves every part resting on them inconclusive; `paper` runs them.
     #[serde(default = "runs_periodic_inelastic")]
     pub periodic_inelastic: bool,
+    /// Run the inelastic quadrant cases that no Q2 checks (with reflecting ends: an e_n not in
+    /// [`Common::full_annulus`]). Off at `quick`: rule 13 leaves every part resting on them
+    /// inconclusive whatever they show, so their time goes to the full annulus; `paper` runs
+    /// every inelastic case on the full annulus.
+    #[serde(default = "runs_periodic_inelastic")]
+    pub unchecked_quadrants: bool,
     /// Elastic run length (the thesis: N x 8000 collisions).
     pub elastic: Length,
     /// Inelastic run length (N x 6000).
@@ -273,12 +279,27 @@ impl Common {
 
     /// The sec. 5.2 cases, elastic first: L/d_w = 4 for e_n = 1 and each inelastic e_n, each
     /// on the domain it is judged on: the full annulus where [`Common::full_annulus`] runs it
-    /// (reflecting ends), else as [`Common::spec`]. With periodic ends and
-    /// [`Common::periodic_inelastic`] off, the elastic case alone.
+    /// (reflecting ends), else as [`Common::spec`]. Only the cases this profile runs
+    /// ([`Common::runs_case`]); [`Common::not_run_specs`] lists the others.
     pub fn inelastic_specs(&self, ends: Ends) -> Vec<Spec> {
-        let inelastic = ends == Ends::Reflecting || self.periodic_inelastic;
+        self.all_inelastic_specs(ends)
+            .into_iter()
+            .filter(|s| self.runs_case(s))
+            .collect()
+    }
+
+    /// The sec. 5.2 cases at these ends that this profile does not run.
+    pub fn not_run_specs(&self, ends: Ends) -> Vec<Spec> {
+        self.all_inelastic_specs(ends)
+            .into_iter()
+            .filter(|s| !self.runs_case(s))
+            .collect()
+    }
+
+    /// Every sec. 5.2 case at these ends, run at this profile or not.
+    fn all_inelastic_specs(&self, ends: Ends) -> Vec<Spec> {
         std::iter::once(1.0)
-            .chain(self.e_n.iter().copied().filter(|_| inelastic))
+            .chain(self.e_n.iter().copied())
             .map(|e| {
                 let s = self.spec(INELASTIC_ASPECT, ends, e);
                 Spec {
@@ -287,6 +308,15 @@ impl Common {
                 }
             })
             .collect()
+    }
+
+    /// Whether this profile runs a sec. 5.2 case: elastic cases always; inelastic ones with
+    /// periodic ends only under [`Common::periodic_inelastic`], and unchecked quadrant cases
+    /// only under [`Common::unchecked_quadrants`].
+    pub fn runs_case(&self, s: &Spec) -> bool {
+        s.e_n == 1.0
+            || ((s.ends == Ends::Reflecting || self.periodic_inelastic)
+                && (self.unchecked_quadrants || !self.quadrant_unchecked(s)))
     }
 
     /// Whether an inelastic case on the quadrant also has its full-annulus twin at this
@@ -616,6 +646,24 @@ pub fn rule13(c: &Common, specs: &[&Spec], test: Test) -> Test {
         "the full annulus at this set-up (paper)".into(),
     ));
     t
+}
+
+/// A part that rests on a case this profile does not run ([`Common::runs_case`]):
+/// inconclusive, saying which profile field leaves it out and that `paper` runs it.
+pub fn not_run(c: &Common, s: &Spec) -> Test {
+    let why = if s.ends == Ends::Periodic && !c.periodic_inelastic {
+        "the inelastic cases with periodic ends run at paper (shared.cylinder.periodic_inelastic)"
+    } else {
+        "the inelastic quadrant cases that no Q2 checks run at paper, on the full annulus (shared.cylinder.unchecked_quadrants)"
+    };
+    Test::new(
+        Outcome::Inconclusive,
+        format!(
+            "Not run at this profile ({}): {why}. Here the case would run on the quadrant, which no Q2 checks at this set-up, so rule 13 would leave this part inconclusive anyway.",
+            s.label()
+        ),
+    )
+    .needs(Needs::Other(format!("the paper profile's run of {}", s.label())))
 }
 
 /// An outcome in words, for criteria that show a replaced or second reading's verdict.
@@ -1032,10 +1080,10 @@ mod tests {
     }
 
     /// Rule 13 at quick's set-up: the reflecting e_n = 0.9 case is judged on its full annulus
-    /// and passes; e_n = 0.99 and periodic ends stay on the quadrant, unchecked, and turn
+    /// and passes; e_n = 0.99 and periodic ends would stay on the quadrant, unchecked, and turn
     /// inconclusive whatever the quadrant says; elastic cases are never touched. Quick runs
-    /// no inelastic periodic case (`periodic_inelastic: false`), so its periodic list is the
-    /// elastic case alone, and the periodic e_n = 0.9 quadrant is built directly.
+    /// neither (`periodic_inelastic` and `unchecked_quadrants` off): its run lists hold the
+    /// checked cases alone, the rest are listed as not run, and their parts are inconclusive.
     #[test]
     fn rule13_marks_only_unchecked_inelastic_quadrants() {
         let profile = Profile::resolve("quick").unwrap();
@@ -1043,15 +1091,20 @@ mod tests {
         let refl = c.inelastic_specs(Ends::Reflecting);
         let per = c.inelastic_specs(Ends::Periodic);
         let by = |v: &[Spec], e: f64| *v.iter().find(|s| s.e_n == e).unwrap();
-        let (e1, e9, e99) = (by(&refl, 1.0), by(&refl, 0.9), by(&refl, 0.99));
-        assert!(!e9.quadrant && e1.quadrant && e99.quadrant);
+        let (e1, e9) = (by(&refl, 1.0), by(&refl, 0.9));
+        assert!(!e9.quadrant && e1.quadrant);
+        assert_eq!(refl.len(), 2, "{refl:?}");
+        let e99 = by(&c.not_run_specs(Ends::Reflecting), 0.99);
+        assert!(e99.quadrant && c.quadrant_unchecked(&e99));
         assert_eq!(c.quadrant_twins().len(), 1);
         let pass = |s: &Spec| rule13(&c, &[s], test(Outcome::Reproduced)).outcome;
         assert_eq!(pass(&e1), Outcome::Reproduced);
         assert_eq!(pass(&e9), Outcome::Reproduced);
         assert_eq!(pass(&e99), Outcome::Inconclusive);
+        assert_eq!(not_run(&c, &e99).outcome, Outcome::Inconclusive);
         assert_eq!(per.len(), 1, "{per:?}");
         assert_eq!(per[0].e_n, 1.0);
+        assert_eq!(c.not_run_specs(Ends::Periodic).len(), 2);
         assert_eq!(
             pass(&c.spec(4.0, Ends::Periodic, 0.9)),
             Outcome::Inconclusive
