@@ -408,6 +408,55 @@ fn grainflow_run_extend_gives_the_same_files_however_computed() {
     assert_eq!(extended_files(&killed, 2), reference, "killed and rerun");
 }
 
+/// `grainflow report --extend K` and `grainflow show --extend K` judge the continued runs:
+/// the report computes them (so `run --extend` afterwards computes nothing more), says so in
+/// its header, and `show` reads the same continued runs from the cache, whose box_eos costs
+/// count the continuation's collisions, more than the base runs' alone.
+#[test]
+fn report_and_show_read_the_continued_runs() {
+    let dir = scratch("ext-cli-report");
+    let bin = env!("CARGO_BIN_EXE_grainflow");
+    let run = |args: &[&str]| {
+        let out = Command::new(bin)
+            .args(args)
+            .current_dir(&dir)
+            .output()
+            .expect("the binary runs");
+        assert!(
+            out.status.success(),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        String::from_utf8_lossy(&out.stdout).into_owned()
+    };
+    let common = ["--profile", "ci", "--results", "res", "--quiet"];
+    run(&[&["run", "box_eos"][..], &common[..]].concat());
+    let report = [
+        &["report", "box_eos", "--out", "out", "--extend", "1"][..],
+        &common[..],
+    ]
+    .concat();
+    run(&report);
+    let md = std::fs::read_to_string(dir.join("out/REPORT.md")).expect("REPORT.md");
+    assert!(md.contains("`--extend 1`"), "{}", &md[..md.len().min(600)]);
+    assert!(!extended_files(&dir, 1).is_empty(), "continued runs stored");
+    let cost = |out: &str| -> u64 {
+        let line = out
+            .lines()
+            .find(|l| l.starts_with("cost:"))
+            .expect("cost line");
+        line.split_whitespace().nth(3).unwrap().parse().unwrap()
+    };
+    let show = |k: &str| run(&[&["show", "box_eos", "--extend", k][..], &common[..4]].concat());
+    let (base, extended) = (show("0"), show("1"));
+    assert!(
+        cost(&extended) > cost(&base),
+        "continued {} against base {}",
+        cost(&extended),
+        cost(&base)
+    );
+}
+
 /// `--extend` with an unknown stage is a usage error (exit 2) naming it; a damaged final
 /// state fails its run (exit 1) naming the file, and no continued run file is written.
 #[test]

@@ -197,3 +197,61 @@ fn changes_section_precedes_the_summary() {
         .iter()
         .all(|c| c.verdict == Judgement::NotJudged));
 }
+
+/// Issue 30: the "errors not stationary" flag is a test of the batch-means law (errors fall
+/// as cost^-1/2), so only numbers whose errors are batch means enter its Holm family. A number
+/// whose exponent is +1.5 ± 0.1 departs from -1/2 by 20 standard errors and is flagged when it
+/// is a batch-means number; the same number from a stage whose errors come from seeds
+/// (variance ratios, for which no such law holds) is left out of the family and flags nothing.
+#[test]
+fn only_batch_means_numbers_can_be_flagged_not_stationary() {
+    let stage = stages::find("box_eos").unwrap();
+    let plan = pipeline::plan(
+        &[stage],
+        &stages::ids(),
+        &Profile::resolve("ci").unwrap(),
+        1,
+    )
+    .unwrap();
+    let opts = Options {
+        results_dir: scratch("report-stationarity"),
+        jobs: 1,
+        progress: false,
+        log_lines: false,
+        checkpoint_every_cpp: None,
+        keep_final_states: false,
+    };
+    let done = pipeline::execute(&plan, &fake_run, &opts).unwrap();
+    let source = SourceState::current();
+    let mut r = pipeline::analyse(&plan, &done, &plan.stages[0], &source).unwrap();
+    r.error_cost.numbers = vec![grainflow::pipeline::prefix::NumberAtCost {
+        claim: "V1".into(),
+        part: "the drifting number".into(),
+        quantity: "Z".into(),
+        value: 1.0,
+        stderr: vec![Some(0.1), Some(0.3), Some(1.0)],
+        exponent: Some(grainflow::analysis::Estimate::new(1.5, 0.1)),
+        to_decide: Vec::new(),
+    }];
+    let prose = |md: String| md.split_whitespace().collect::<Vec<_>>().join(" ");
+    let md = prose(grainflow::report::markdown(
+        "ci",
+        1,
+        &source,
+        &[(stage, &Ok(r.clone()))],
+    ));
+    assert!(
+        md.contains("box_eos V1 (the drifting number): exponent 1.50 ± 0.10"),
+        "{md}"
+    );
+    assert!(md.contains("over the 1 batch-means numbers"), "{md}");
+    r.error_cost.source = grainflow::pipeline::ErrorSource::Seeds;
+    let md = prose(grainflow::report::markdown(
+        "ci",
+        1,
+        &source,
+        &[(stage, &Ok(r))],
+    ));
+    assert!(!md.contains("Not stationary: - box_eos V1"), "{md}");
+    assert!(!md.contains("(errors not stationary)"), "{md}");
+}

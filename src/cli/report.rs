@@ -34,6 +34,11 @@ pub struct ReportArgs {
     /// any of the stages' runs are missing, as the gather job after sharded runs does.
     #[arg(long)]
     no_compute: bool,
+    /// Continue every run by K windows' worth of batches of its own length, merged with its
+    /// own, and report on the merged runs (as `grainflow run --extend`; each continuation is
+    /// cached, keyed by the run and K). REPORT.md's header names K.
+    #[arg(long, value_name = "K", default_value_t = 0)]
+    extend: usize,
 }
 
 /// Run every stage (or the ones named), write `figures/`, `REPORT.md` and
@@ -59,7 +64,7 @@ pub fn main(args: ReportArgs) -> Result<()> {
         &args.exec,
         &outputs,
         args.no_compute,
-        0,
+        args.extend,
     )?;
     for report in &mut outcome.reports {
         if let Ok(r) = report {
@@ -81,8 +86,18 @@ pub fn main(args: ReportArgs) -> Result<()> {
     let changes = base
         .as_ref()
         .map(|(name, b)| crate::report::diff::compare(b, &file, name, args.k));
-    let md =
+    let mut md =
         crate::report::markdown_with(profile, seed, &outcome.source, &stages, changes.as_ref());
+    if args.extend > 0 {
+        let note = format!(
+            "\n\nEvery run is continued by {k} windows of its own length and batch count (`--extend {k}`): every number below is the merged run's, {} times the profile's window.\n",
+            args.extend + 1,
+            k = args.extend
+        );
+        if let Some(i) = md.find('\n') {
+            md.insert_str(i, &note);
+        }
+    }
     let path = args.out.join("REPORT.md");
     write_atomic(&path, md.as_bytes())?;
     let verdict_path = verdicts::write(&file, &args.out)?;

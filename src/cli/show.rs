@@ -18,13 +18,18 @@ pub struct ShowArgs {
     /// Print JSON: id, profile, verdicts, metrics, cost, provenance.
     #[arg(long)]
     json: bool,
+    /// Show the runs continued by K windows (computed by `grainflow run --extend K` or
+    /// `grainflow report --extend K`).
+    #[arg(long, value_name = "K", default_value_t = 0)]
+    extend: usize,
 }
 
 /// Analyse the stage from the cache and print it.
 pub fn main(args: ShowArgs) -> Result<()> {
     let stages = select_stages(std::slice::from_ref(&args.stage))?;
     let profile = Profile::resolve(&args.profile.profile)?;
-    let plan = pipeline::plan(&stages[..1], &registry::ids(), &profile, args.profile.seed)?;
+    let plan = pipeline::plan(&stages[..1], &registry::ids(), &profile, args.profile.seed)?
+        .extended(args.extend);
     let done = pipeline::load_cached(&plan, &args.profile.results);
     let r = pipeline::analyse(&plan, &done, &plan.stages[0], &SourceState::current())?;
     if args.json {

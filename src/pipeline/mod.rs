@@ -37,7 +37,7 @@ pub use key::{engine_version, ConfigHash, RunHash, SOURCE_HASH};
 pub use profile::Profile;
 pub use provenance::SourceState;
 pub use shard::{partition, shard_costs, Shard};
-pub use stage::{AnyStage, Scene, StageOutput};
+pub use stage::{AnyStage, ErrorSource, Scene, StageOutput};
 
 use crate::analysis::{ClaimSpec, Key, Keyed, Verdict};
 use crate::observe::result::RunResult;

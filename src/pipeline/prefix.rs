@@ -11,7 +11,7 @@
 
 use serde::Serialize;
 
-use super::{AnyStage, Profile, Run};
+use super::{AnyStage, ErrorSource, Profile, Run};
 use crate::analysis::{Estimate, Key, Keyed, Needs, Outcome, Verdict};
 use crate::observe::result::RunResult;
 use crate::observe::stats::batch_means;
@@ -92,6 +92,9 @@ pub struct ErrorCost {
     pub prefixes: Vec<PrefixCost>,
     /// Every deciding number with a finite, positive error over the whole window.
     pub numbers: Vec<NumberAtCost>,
+    /// Where the numbers' errors come from ([`AnyStage::errors_from`]): only batch-means
+    /// numbers enter the report's stationarity family.
+    pub source: ErrorSource,
 }
 
 /// Batches a run holds: the most of any batched observable (each holds the configured
@@ -360,7 +363,11 @@ pub fn error_cost(
             to_decide,
         });
     }
-    ErrorCost { prefixes, numbers }
+    ErrorCost {
+        prefixes,
+        numbers,
+        source: stage.errors_from(),
+    }
 }
 
 #[cfg(test)]

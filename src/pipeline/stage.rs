@@ -80,6 +80,19 @@ impl StageOutput {
     }
 }
 
+/// Where a stage's standard errors come from, which says whether their fall with run time is
+/// a test of stationarity (error against run time, [`super::prefix`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ErrorSource {
+    /// Batch means of the runs' windows: a stationary series' errors fall as cost^-1/2.
+    #[default]
+    Batches,
+    /// Independent seeds, or ratios of seed scatter to batch errors: the batch-means law
+    /// does not apply, so their exponents stay out of the stationarity family.
+    Seeds,
+}
+
 /// A stage as the pipeline sees it (object-safe).
 pub trait AnyStage: Sync {
     /// Figure or table id, e.g. `fig2_07`.
@@ -94,4 +107,6 @@ pub trait AnyStage: Sync {
     fn runs_for(&self, profile: &Profile) -> Result<RunSet>;
     /// The stage's analysis under a profile, from its runs found by key.
     fn analyse_for(&self, profile: &Profile, runs: &Keyed<'_, Run>) -> Result<StageOutput>;
+    /// Where its deciding numbers' errors come from.
+    fn errors_from(&self) -> ErrorSource;
 }

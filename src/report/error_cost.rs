@@ -19,7 +19,7 @@ use crate::analysis::multiplicity::{holm, p_of};
 use crate::analysis::{fmt_sig, Estimate};
 use crate::fsutil::write_atomic;
 use crate::pipeline::prefix::{ErrorCost, NumberAtCost, WHOLE_CLAIM};
-use crate::pipeline::StageReport;
+use crate::pipeline::{ErrorSource, StageReport};
 use crate::plot::{Figure, Panel, Series, Style};
 
 /// Family-wise level of the "errors not stationary" flag.
@@ -37,11 +37,15 @@ pub struct Stationarity {
 }
 
 impl Stationarity {
-    /// Holm over every number with an exponent in the analysed stages.
+    /// Holm over every batch-means number with an exponent in the analysed stages (numbers
+    /// whose errors come from seeds are left out: the -1/2 law is that of batch means).
     pub fn of(stages: &[StageResult<'_>]) -> Stationarity {
         let mut all = Vec::new();
         for (_, r) in stages {
             let Ok(r) = r else { continue };
+            if r.error_cost.source != ErrorSource::Batches {
+                continue;
+            }
             for n in &r.error_cost.numbers {
                 if let Some(e) = n.exponent {
                     all.push((r.id, n, departure(e)));
@@ -416,6 +420,36 @@ fn open_table(md: &mut String, stages: &[StageResult<'_>], flags: &Stationarity)
     );
 }
 
+/// The seeds stage's seed-to-batch variance ratios by the geometry of the stage each system
+/// is shared with: (ratio, lower end of its interval) per metric.
+fn seed_ratios(stages: &[StageResult<'_>]) -> BTreeMap<String, Vec<(f64, f64)>> {
+    let scene_of: BTreeMap<&str, String> = stages
+        .iter()
+        .filter_map(|(_, r)| r.as_ref().ok())
+        .map(|r| (r.id, r.scene.to_string()))
+        .collect();
+    let mut out: BTreeMap<String, Vec<(f64, f64)>> = BTreeMap::new();
+    let Some(seeds) = stages
+        .iter()
+        .filter_map(|(_, r)| r.as_ref().ok())
+        .find(|r| r.id == "seeds")
+    else {
+        return out;
+    };
+    let systems = seeds.metrics.as_array().cloned().unwrap_or_default();
+    for s in &systems {
+        let Some(scene) = s["shares"].as_str().and_then(|id| scene_of.get(id)) else {
+            continue;
+        };
+        for m in s["metrics"].as_array().into_iter().flatten() {
+            if let (Some(r), Some(lo)) = (m["ratio"].as_f64(), m["interval"][0].as_f64()) {
+                out.entry(scene.clone()).or_default().push((r, lo));
+            }
+        }
+    }
+    out
+}
+
 /// Pooled exponent per geometry (inverse-variance mean of its numbers' exponents; the
 /// numbers of one run are correlated, so its error is a lower bound) and the numbers flagged.
 pub fn pipeline_section(md: &mut String, stages: &[StageResult<'_>], flags: &Stationarity) {
@@ -427,6 +461,9 @@ pub fn pipeline_section(md: &mut String, stages: &[StageResult<'_>], flags: &Sta
             .entry(r.scene.to_string())
             .or_default()
             .extend(&r.correlation_cpp);
+        if r.error_cost.source != ErrorSource::Batches {
+            continue;
+        }
         for n in &r.error_cost.numbers {
             let Some(e) = n.exponent else { continue };
             let w = 1.0 / (e.stderr * e.stderr);
@@ -447,22 +484,34 @@ pub fn pipeline_section(md: &mut String, stages: &[StageResult<'_>], flags: &Sta
     }
     let _ = writeln!(
         md,
-        "Every deciding number is judged again on the first half and quarter (and eighth, where that keeps at least 8 batches) of its runs' sampling windows; the stage sections give each number's errors, the figures plot them per chapter. Errors of a stationary series fall as cost^-1/2. A number's errors are flagged \"not stationary\" when its exponent's departure from -1/2 survives Holm's procedure at {} % over the {} numbers with an exponent; the cost to decide a claim with a flagged number is unknown, not extrapolated.\n",
+        "Every deciding number is judged again on the first half and quarter (and eighth, where that keeps at least 8 batches) of its runs' sampling windows; the stage sections give each number's errors, the figures plot them per chapter. Errors of a stationary series fall as cost^-1/2. A number's errors are flagged \"not stationary\" when its exponent's departure from -1/2 survives Holm's procedure at {} % over the {} batch-means numbers with an exponent (the seeds and conv stages' numbers, ratios of seed scatter to batch errors, are left out of the family and of the pooled exponents); the cost to decide a claim with a flagged number is unknown, not extrapolated.\n",
         ALPHA * 100.0,
         flags.tested
     );
     let _ = writeln!(
         md,
-        "| geometry | numbers | pooled exponent (lower-bound error) | not stationary | E's correlation time, cpp (median, range over the runs' plateau checks) |"
+        "| geometry | numbers | pooled exponent (lower-bound error) | not stationary | E's correlation time, cpp (median, range over the runs' plateau checks) | seed-to-batch variance ratio (median, range over the seeds stage's metrics; resolved above 1) |"
     );
-    let _ = writeln!(md, "|---|---|---|---|---|");
+    let _ = writeln!(md, "|---|---|---|---|---|---|");
+    let ratios = seed_ratios(stages);
     for (scene, (wv, w, n, f)) in &per {
         let tau = correlation
             .get(scene)
             .map_or("-".to_string(), |v| median_range(v));
+        let seeds = ratios
+            .get(scene)
+            .map_or("no replicated system".to_string(), |v| {
+                let above = v.iter().filter(|r| r.1 > 1.0).count();
+                let values: Vec<f64> = v.iter().map(|r| r.0).collect();
+                format!(
+                    "{} over {}; {above} above 1",
+                    median_range(&values),
+                    v.len()
+                )
+            });
         let _ = writeln!(
             md,
-            "| {scene} | {n} | {} | {f} | {tau} |",
+            "| {scene} | {n} | {} | {f} | {tau} | {seeds} |",
             Estimate::new(wv / w, w.sqrt().recip())
         );
     }

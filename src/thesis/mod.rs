@@ -18,7 +18,7 @@ use crate::analysis::blocking::{self, BatchBlocking};
 use crate::analysis::steadiness::margin_only;
 pub use crate::analysis::{fmt_sig, round_sig, ClaimSpec, Estimate, Needs, Outcome, Part, Verdict};
 use crate::analysis::{torque, Keyed, RunSet};
-use crate::pipeline::{AnyStage, Profile, Run};
+use crate::pipeline::{AnyStage, ErrorSource, Profile, Run};
 pub use crate::pipeline::{Scene, StageOutput};
 
 /// A stage, written against its own typed parameters: runs planned by key, results found
@@ -44,6 +44,11 @@ pub trait Stage: Sync {
     fn runs(&self, params: &Self::Params) -> Result<RunSet>;
     /// Metrics, verdicts and figure from the finished runs, found by key.
     fn analyse(&self, params: &Self::Params, runs: &Keyed<'_, Run>) -> Result<StageOutput>;
+    /// Where its deciding numbers' errors come from: batch means unless the stage says
+    /// otherwise.
+    fn errors_from(&self) -> ErrorSource {
+        ErrorSource::Batches
+    }
 }
 
 impl<S: Stage> AnyStage for S {
@@ -62,6 +67,9 @@ impl<S: Stage> AnyStage for S {
     fn runs_for(&self, profile: &Profile) -> Result<RunSet> {
         let params = profile.params::<S::Params>(Stage::id(self))?;
         self.runs(&self.with_shared(params, profile)?)
+    }
+    fn errors_from(&self) -> ErrorSource {
+        Stage::errors_from(self)
     }
     fn analyse_for(&self, profile: &Profile, runs: &Keyed<'_, Run>) -> Result<StageOutput> {
         let params = profile.params::<S::Params>(Stage::id(self))?;

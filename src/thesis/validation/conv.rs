@@ -28,7 +28,7 @@ use crate::analysis::seed_ratio::{replica_runs, seed_ratio, ReplicaValue};
 use crate::analysis::{fmt_sig, key, round_sig, Claim, ClaimSpec, Estimate, Key, Keyed, RunSet};
 use crate::analysis::{Needs, Test};
 use crate::pipeline::prefix::{exponent, truncate};
-use crate::pipeline::{Profile, Run, Scene, StageOutput};
+use crate::pipeline::{ErrorSource, Profile, Run, Scene, StageOutput};
 use crate::plot::{Figure, Panel, Series, Style};
 use crate::scenes::RunConfig;
 use crate::thesis::{Outcome, Stage, Verdict};
@@ -235,6 +235,11 @@ impl Stage for Conv {
 
     fn id(&self) -> &'static str {
         "conv"
+    }
+
+    /// Its numbers are seed-to-batch ratios and replica means, not batch means of one window.
+    fn errors_from(&self) -> ErrorSource {
+        ErrorSource::Seeds
     }
 
     fn title(&self) -> &'static str {

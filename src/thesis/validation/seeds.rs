@@ -18,7 +18,7 @@ use super::replicas::{describe, Metric, Shared, System};
 use crate::analysis::relaxation::BLOCKS;
 use crate::analysis::seed_ratio::{replica_runs, seed_ratio, ReplicaValue, SeedRatio};
 use crate::analysis::{fmt_sig, key, Claim, ClaimSpec, Estimate, Key, Keyed, Needs, RunSet};
-use crate::pipeline::{estimated_cpu_seconds, Profile, Run, Scene, StageOutput};
+use crate::pipeline::{estimated_cpu_seconds, ErrorSource, Profile, Run, Scene, StageOutput};
 use crate::scenes::RunConfig;
 use crate::thesis::{Outcome, Stage, Verdict};
 
@@ -176,6 +176,11 @@ impl Stage for Seeds {
 
     fn id(&self) -> &'static str {
         "seeds"
+    }
+
+    /// Its numbers are ratios of seed variance to batch variance, not batch means of one window.
+    fn errors_from(&self) -> ErrorSource {
+        ErrorSource::Seeds
     }
 
     fn title(&self) -> &'static str {
