@@ -9,6 +9,7 @@ use serde::Serialize;
 
 use super::{fmt_sig, Estimate};
 use crate::observe::result::{ChannelBatch, PressureZ, RadialBatch};
+use crate::observe::stats::MeanErr;
 
 /// Blocks asked of a blocking level before its standard error is compared.
 const MIN_BLOCKS: usize = 4;
@@ -87,6 +88,23 @@ impl BatchBlocking {
     /// [`super::multiplicity::k_t`]): 19 for 20 independent batches, 9 where pairs carry.
     pub fn dof(&self) -> f64 {
         self.blocks_carried().saturating_sub(1) as f64
+    }
+
+    /// A batch-means result of this run as its errors are carried: the standard error times
+    /// [`BatchBlocking::scale`], and n the blocks of the level carried (so that its estimate
+    /// has [`BatchBlocking::dof`] degrees of freedom when the result spans every batch; fewer
+    /// when batches were dropped, in proportion).
+    pub fn carry(&self, m: MeanErr) -> MeanErr {
+        let n = if self.batches > 0 {
+            (m.n * self.blocks_carried()) / self.batches
+        } else {
+            m.n
+        };
+        MeanErr {
+            stderr: m.stderr * self.scale(),
+            n,
+            ..m
+        }
     }
 
     /// The check in words, for a stage's Assumptions.
@@ -172,7 +190,8 @@ pub fn of_values(values: &[f64]) -> BatchBlocking {
 /// A box's compressibility factor Z with its batch-means error times the blocking factor of
 /// its batches (rule 6).
 pub fn z_estimate(z: &PressureZ) -> Estimate {
-    Estimate::new(z.mean, z.stderr * of_values(&z.batches).scale())
+    let b = of_values(&z.batches);
+    Estimate::new(z.mean, z.stderr * b.scale()).with_dof(b.dof())
 }
 
 #[cfg(test)]

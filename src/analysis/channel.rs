@@ -374,19 +374,15 @@ fn centre(v: &[f64]) -> f64 {
 }
 
 /// Batch means of a scalar computed per batch (non-finite batch values dropped).
-/// Batch means of `f` over the batches, the standard error times the run's blocking factor
-/// `k` (rule 6, [`BatchBlocking::scale`]).
-fn scalar(batches: &[BatchProfile], k: f64, f: impl Fn(&BatchProfile) -> f64) -> MeanErr {
+/// Batch means of `f` over the batches, carried at the run's blocking level `k` (rule 6,
+/// [`BatchBlocking::carry`]).
+fn scalar(
+    batches: &[BatchProfile],
+    k: &BatchBlocking,
+    f: impl Fn(&BatchProfile) -> f64,
+) -> MeanErr {
     let vals: Vec<f64> = batches.iter().map(f).filter(|x| x.is_finite()).collect();
-    inflated(batch_means(&vals), k)
-}
-
-/// `m` with its standard error times `k`.
-fn inflated(m: MeanErr, k: f64) -> MeanErr {
-    MeanErr {
-        stderr: m.stderr * k,
-        ..m
-    }
+    k.carry(batch_means(&vals))
 }
 
 /// The geometry of a channel run and its bin sums; an error for any other run or one
@@ -436,7 +432,7 @@ pub fn analyse(config: &RunConfig, result: &RunResult) -> Result<ChannelStats> {
         .map(|b| batch_profile(b, &geo))
         .collect();
     let blocking = of_channel(&sums.batches);
-    let k = blocking.scale();
+    let k = &blocking;
     let bins = sums.bins;
     let y: Vec<f64> = (0..bins)
         .map(|i| (i as f64 + 0.5) / bins as f64 - 0.5)
@@ -537,7 +533,7 @@ pub fn edge_bins_note<'a>(stats: impl IntoIterator<Item = &'a ChannelStats>) -> 
 /// Per bin, [`scalar`] of `f`.
 fn batches_map(
     batches: &[BatchProfile],
-    k: f64,
+    k: &BatchBlocking,
     f: impl Fn(&BatchProfile, usize) -> f64,
 ) -> Vec<MeanErr> {
     let bins = batches.first().map_or(0, |b| b.nu.len());
@@ -548,7 +544,7 @@ fn batches_map(
                 .map(|b| f(b, i))
                 .filter(|x| x.is_finite())
                 .collect();
-            inflated(batch_means(&vals), k)
+            k.carry(batch_means(&vals))
         })
         .collect()
 }
@@ -690,7 +686,8 @@ pub fn bulk_n1(config: &RunConfig, result: &RunResult, half: f64) -> Result<Mean
 /// [`bulk_n1`] of the batches' bin sums.
 fn bulk_n1_of(sums: &[ChannelBatch], geo: &Geometry, half: f64) -> MeanErr {
     let batches: Vec<BatchProfile> = sums.iter().map(|b| batch_profile(b, geo)).collect();
-    let k = of_channel(sums).scale();
+    let blocking = of_channel(sums);
+    let k = &blocking;
     let bins = sums.first().map_or(0, |b| b.count.len());
     let bulk: Vec<usize> = (0..bins)
         .filter(|&i| ((i as f64 + 0.5) / bins as f64 - 0.5).abs() <= half)

@@ -53,6 +53,10 @@ pub struct Test {
     /// refuted one then enters its family as an exact refutation, p = 0).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub significance: Option<Significance>,
+    /// The lean of a test decided by bounds rather than by an estimate's error (a count
+    /// between a lower and an upper bound, [`Lean::count_bound`]), where it has one.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub bound_lean: Option<Lean>,
 }
 
 impl Test {
@@ -67,7 +71,14 @@ impl Test {
             needs: None,
             rows: Vec::new(),
             significance: None,
+            bound_lean: None,
         }
+    }
+
+    /// Record the lean of a test decided by bounds (rule 7, [`Lean::count_bound`]).
+    pub fn leaning(mut self, lean: Lean) -> Test {
+        self.bound_lean = Some(lean);
+        self
     }
 
     /// "every point holds": one row per (where, thesis value, test on that point), each decided
@@ -212,7 +223,8 @@ impl Test {
         if self.outcome != Outcome::Inconclusive {
             return None;
         }
-        self.significance.as_ref().map(Lean::of)
+        self.bound_lean
+            .or_else(|| self.significance.as_ref().map(Lean::of))
     }
 
     /// Rule 7 in words: the lean, or why the part has none, and what would decide it.
@@ -296,7 +308,7 @@ impl Test {
         self.criterion = criterion.into();
         self.significance = self
             .significance
-            .map(|s| Significance::new(-s.z, s.k, s.family));
+            .map(|s| Significance::new(-s.z, s.k, s.family).with_dof(s.dof));
         self
     }
 

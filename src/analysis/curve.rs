@@ -19,7 +19,7 @@
 //!   Holm correction ([`super::multiplicity`]).
 
 use super::claim::{Row, Test};
-use super::multiplicity::Significance;
+use super::multiplicity::{k_t, Significance};
 use super::trend::{self, Dir, Pt, Turn};
 use super::{fmt_sig, Estimate, Needs, Outcome};
 
@@ -127,7 +127,28 @@ fn fmt_k(k: f64) -> String {
     fmt_sig(k, 3)
 }
 
+/// A threshold in words: `2.61`, or, where the estimates state degrees of freedom,
+/// `2.61 (t: 2.74 at 19 dof)`, the t quantile at that level they are judged against (rule 6,
+/// [`Estimate::sign_test`]).
+fn fmt_kt(k: f64, dof: Option<f64>) -> String {
+    match dof {
+        Some(d) if d.is_finite() && d > 0.0 => format!(
+            "{} (t: {} at {} dof)",
+            fmt_k(k),
+            fmt_k(k_t(k, dof)),
+            fmt_sig(d, 2)
+        ),
+        _ => fmt_k(k),
+    }
+}
+
 impl Curve {
+    /// Degrees of freedom of the curve's errors: the fewest any point states (rule 6); None
+    /// when no point states them (normal quantiles).
+    pub fn dof(&self) -> Option<f64> {
+        self.pts.iter().filter_map(|p| p.y.dof).reduce(f64::min)
+    }
+
     /// An empty curve of `y_name` against `x_name`.
     pub fn new(y_name: impl Into<String>, x_name: impl Into<String>) -> Curve {
         Curve {
@@ -180,7 +201,7 @@ impl Curve {
                 "{} follows {}: at every step where both changes are resolved beyond {} sigma they have the same sign (at least one such step).",
                 other.y_name,
                 self.y_name,
-                fmt_k(k)
+                fmt_kt(k, self.dof())
             ),
         )
         .rows(rows)
@@ -365,17 +386,17 @@ impl Curve {
             outcome,
             format!(
                 "{y} {word} with {x}: no pair of points reverses beyond {} sigma and some pair changes that way beyond it (k = {} corrected for {m} pairs).",
-                fmt_k(km),
-                fmt_k(k),
+                fmt_kt(km, self.dof()),
+                fmt_kt(k, self.dof()),
                 y = self.y_name,
                 x = self.x_name
             ),
         )
         .deciding(quantity, value)
-        .threshold(format!("{word} beyond {} sigma, no pair reversing beyond it", fmt_k(km)))
+        .threshold(format!("{word} beyond {} sigma, no pair reversing beyond it", fmt_kt(km, self.dof())))
         .rows(self.directed_step_rows(&p, dir, km));
         if let Some((_, _, against)) = reversal {
-            test = test.significance(Significance::new(against, k, m));
+            test = test.significance(Significance::new(against, k, m).with_dof(self.dof()));
         }
         test.gated(&Self::unsteady(&p))
     }
@@ -434,9 +455,9 @@ impl Curve {
                 "{} non-monotonic in {}: an interior extremum resolved on both sides beyond {} sigma (k = {} corrected for {m} interior points); refuted when every step is resolved beyond {} sigma in one direction.",
                 self.y_name,
                 self.x_name,
-                fmt_k(km),
-                fmt_k(k),
-                fmt_k(k)
+                fmt_kt(km, self.dof()),
+                fmt_kt(k, self.dof()),
+                fmt_kt(k, self.dof())
             ),
         )
         .rows(self.step_rows(&p, k));
@@ -452,7 +473,7 @@ impl Curve {
                 )
                 .threshold(format!(
                     "an interior extremum beyond {} sigma on both sides",
-                    fmt_k(km)
+                    fmt_kt(km, self.dof())
                 ));
         }
         test.gated(&Self::unsteady(&p))
@@ -490,9 +511,9 @@ impl Curve {
         let plain = self.plain();
         let crit = format!(
             "{base}the most significant interior {what} resolved beyond {} sigma on both sides (k = {} corrected for {m} interior points); with none resolved, refuted when every step across the window is resolved beyond {} sigma in one direction (a missing feature).",
-            fmt_k(km),
-            fmt_k(k),
-            fmt_k(k)
+            fmt_kt(km, self.dof()),
+            fmt_kt(k, self.dof()),
+            fmt_kt(k, self.dof())
         );
         let unsteady = Self::unsteady(&p);
         if let Some(e) = trend::extremum(&plain, kind, km) {
@@ -554,10 +575,10 @@ impl Curve {
                 "{} changes sign along {}: a point above zero and one below, each beyond {} sigma (k = {} corrected for {} points); refuted when every point is beyond {} sigma on one side.",
                 self.y_name,
                 self.x_name,
-                fmt_k(km),
-                fmt_k(k),
+                fmt_kt(km, self.dof()),
+                fmt_kt(k, self.dof()),
                 p.len(),
-                fmt_k(k)
+                fmt_kt(k, self.dof())
             ),
         )
         .rows(
@@ -578,7 +599,7 @@ impl Curve {
                 )
                 .threshold(format!(
                     "a point beyond {} sigma on each side of zero",
-                    fmt_k(km)
+                    fmt_kt(km, self.dof())
                 ));
         }
         test.gated(&Self::unsteady(&p))
@@ -618,8 +639,8 @@ impl Curve {
                 self.y_name,
                 other.y_name,
                 self.x_name,
-                fmt_k(k),
-                fmt_k(km),
+                fmt_kt(k, self.dof()),
+                fmt_kt(km, self.dof()),
                 diffs.len()
             ),
         )
@@ -639,9 +660,9 @@ impl Curve {
                 .deciding("smallest difference (in sigma)", w)
                 .threshold(format!(
                     "every difference above zero beyond {} sigma",
-                    fmt_k(k)
+                    fmt_kt(k, self.dof())
                 ))
-                .significance(Significance::new(-z(w), k, diffs.len()));
+                .significance(Significance::new(-z(w), k, diffs.len()).with_dof(self.dof()));
         }
         test.gated(&unsteady)
     }
@@ -707,9 +728,9 @@ impl Curve {
             outcome,
             format!(
                 "{base}each beyond {} sigma; refuted when any is beyond {} sigma on the other side (k = {} corrected for {} points).",
-                fmt_k(k),
-                fmt_k(km),
-                fmt_k(k),
+                fmt_kt(k, self.dof()),
+                fmt_kt(km, self.dof()),
+                fmt_kt(k, self.dof()),
                 p.len()
             ),
         )
@@ -717,8 +738,8 @@ impl Curve {
             format!("{} at the point least {side} zero, {}", self.y_name, self.where_(weakest)),
             weakest.y,
         )
-        .threshold(format!("{side} zero beyond {} sigma", fmt_k(k)))
-        .significance(Significance::new(-toward(weakest), k, p.len()))
+        .threshold(format!("{side} zero beyond {} sigma", fmt_kt(k, self.dof())))
+        .significance(Significance::new(-toward(weakest), k, p.len()).with_dof(self.dof()))
         .rows(
             p.iter()
                 .map(|q| Row {
@@ -801,13 +822,13 @@ impl Curve {
             outcome,
             format!(
                 "{base}every difference's {}-sigma interval inside the band; refuted when any lies outside it by more than {} sigma (k corrected for {} differences).",
-                fmt_k(k),
-                fmt_k(km),
+                fmt_kt(k, self.dof()),
+                fmt_kt(km, self.dof()),
                 diffs.len()
             ),
         )
         .deciding(format!("difference farthest from the band, {}", other.where_(q)), *d)
-        .threshold(format!("|difference| within {} beyond {} sigma", fmt_sig(tolerance, 3), fmt_k(k)))
+        .threshold(format!("|difference| within {} beyond {} sigma", fmt_sig(tolerance, 3), fmt_kt(k, self.dof())))
         .significance(Significance::new(
             diffs
                 .iter()
@@ -815,7 +836,7 @@ impl Curve {
                 .fold(f64::NEG_INFINITY, f64::max),
             k,
             diffs.len(),
-        ))
+        ).with_dof(self.dof()))
         .rows(
             diffs
                 .iter()
@@ -866,9 +887,9 @@ impl Curve {
             outcome,
             format!(
                 "{y} rises somewhere along {x}: some pair of points rises beyond {} sigma (k = {} corrected for {m} pairs); refuted when every step falls beyond {} sigma.",
-                fmt_k(km),
-                fmt_k(k),
-                fmt_k(k)
+                fmt_kt(km, self.dof()),
+                fmt_kt(k, self.dof()),
+                fmt_kt(k, self.dof())
             ),
         )
         .rows(self.step_rows(&p, k));
@@ -878,7 +899,10 @@ impl Curve {
                     format!("largest rise of {y}, max over {x}_i < {x}_j of {y}_j - {y}_i"),
                     l,
                 )
-                .threshold(format!("above zero beyond {} sigma", fmt_k(km)));
+                .threshold(format!(
+                    "above zero beyond {} sigma",
+                    fmt_kt(km, self.dof())
+                ));
         }
         test.gated(&Self::unsteady(&p))
     }
@@ -924,10 +948,10 @@ impl Curve {
                 "{base}over the points in {}-{} and the nearest outside it on each side, one above zero and one below, each beyond {} sigma (k = {} corrected for {} points), with the crossing (log-interpolated) in the window; refuted when the crossing lies outside it, or when every one of those points is beyond {} sigma on one side (a missing feature).",
                 fmt_sig(target / factor, 3),
                 fmt_sig(target * factor, 3),
-                fmt_k(km),
-                fmt_k(k),
+                fmt_kt(km, self.dof()),
+                fmt_kt(k, self.dof()),
                 w.len(),
-                fmt_k(k)
+                fmt_kt(k, self.dof())
             ),
         )
         .rows(self.point_rows(w, Outcome::Inconclusive));
@@ -963,7 +987,7 @@ impl Curve {
                 )
                 .threshold(format!(
                     "a point beyond {} sigma on each side of zero",
-                    fmt_k(km)
+                    fmt_kt(km, self.dof())
                 ))
             }
         };
@@ -1041,9 +1065,9 @@ impl Curve {
         let km = k_family(k, m);
         let crit = format!(
             "reproduced when each side has a step steeper than every window step beyond {} sigma; refuted when on one side every step is less steep than some window step beyond {} sigma (k = {} corrected for {m} comparisons).",
-            fmt_k(k),
-            fmt_k(km),
-            fmt_k(k)
+            fmt_kt(k, self.dof()),
+            fmt_kt(km, self.dof()),
+            fmt_kt(k, self.dof())
         );
         let deciding = scores
             .iter()
@@ -1133,7 +1157,7 @@ impl Curve {
                     format!("weaker side's margin of |d{y} / d ln {x}| over the window steps"),
                     d,
                 )
-                .threshold(format!("above zero beyond {} sigma", fmt_k(k)));
+                .threshold(format!("above zero beyond {} sigma", fmt_kt(k, self.dof())));
         }
         test.gated(&Self::unsteady(&p))
     }
@@ -1176,9 +1200,9 @@ impl Curve {
             format!(
                 "{} {side} zero at every point: each beyond {} sigma; refuted when any point is beyond {} sigma on the other side (k = {} corrected for {} points).",
                 self.y_name,
-                fmt_k(k),
-                fmt_k(km),
-                fmt_k(k),
+                fmt_kt(k, self.dof()),
+                fmt_kt(km, self.dof()),
+                fmt_kt(k, self.dof()),
                 p.len()
             ),
         )
@@ -1201,9 +1225,9 @@ impl Curve {
                 .threshold(format!(
                     "{} zero beyond {} sigma",
                     if positive { "above" } else { "below" },
-                    fmt_k(k)
+                    fmt_kt(k, self.dof())
                 ))
-                .significance(Significance::new(-z(w), k, p.len()));
+                .significance(Significance::new(-z(w), k, p.len()).with_dof(self.dof()));
         }
         test.gated(&Self::unsteady(&p))
     }
@@ -1303,10 +1327,10 @@ impl Curve {
             });
         let crit = format!(
             "{base}consecutive resolved points of opposite sign, each beyond {} sigma (k = {} corrected for {} points), crossing (log-interpolated) within the factor; with none resolved, refuted when every point across the window is beyond {} sigma and none changes sign that way (a missing feature).",
-            fmt_k(km),
-            fmt_k(k),
+            fmt_kt(km, self.dof()),
+            fmt_kt(k, self.dof()),
             p.len(),
-            fmt_k(k)
+            fmt_kt(k, self.dof())
         );
         let unsteady = Self::unsteady(&p);
         if let Some(x) = crossing {
@@ -1371,8 +1395,8 @@ impl Curve {
             self.y_name,
             other.y_name,
             fmt_sig(fraction, 2),
-            fmt_k(k),
-            fmt_k(k),
+            fmt_kt(k, self.dof()),
+            fmt_kt(k, self.dof()),
             x = self.x_name
         );
         let (Some((lo_pt, low)), Some((hi_pt, high))) = (pairs.first(), pairs.last()) else {
@@ -1452,9 +1476,9 @@ impl Curve {
                 "{} saturates along {}: from some point on, every later point agrees with it within {} sigma and some earlier one differs beyond {} sigma (k = {} corrected for {} comparisons); never refuted without a location to test.",
                 self.y_name,
                 self.x_name,
-                fmt_k(k),
-                fmt_k(km),
-                fmt_k(k),
+                fmt_kt(k, self.dof()),
+                fmt_kt(km, self.dof()),
+                fmt_kt(k, self.dof()),
                 p.len().saturating_sub(1)
             ),
         )
@@ -1465,7 +1489,10 @@ impl Curve {
                     format!("{} where {} saturates", self.x_name, self.y_name),
                     Estimate::new(p[i].x, 0.0),
                 )
-                .threshold(format!("no later point differs beyond {} sigma", fmt_k(k)));
+                .threshold(format!(
+                    "no later point differs beyond {} sigma",
+                    fmt_kt(k, self.dof())
+                ));
         }
         test.gated(&Self::unsteady(&p))
     }
@@ -1531,8 +1558,8 @@ impl Curve {
                 self.y_name,
                 p.len(),
                 fmt_sig(band, 2),
-                fmt_k(km),
-                fmt_k(k),
+                fmt_kt(km, self.dof()),
+                fmt_kt(k, self.dof()),
                 p.len()
             ),
         )
@@ -1587,9 +1614,9 @@ pub fn among_top(what: &str, a: Estimate, others: &[(String, Estimate)], r: usiz
             "{what} among the {r} largest of {} values: at most {} others not resolved below it beyond {} sigma; refuted when {r} or more are above it beyond {} sigma (k = {} corrected for {} comparisons). Here {not_below} others are not resolved below it and {above} are above it; rows: {what} minus each of the {} largest others.",
             others.len() + 1,
             r - 1,
-            fmt_k(k),
-            fmt_k(km),
-            fmt_k(k),
+            fmt_kt(k, a.dof),
+            fmt_kt(km, a.dof),
+            fmt_kt(k, a.dof),
             others.len(),
             (r + 2).min(others.len())
         ),
@@ -1598,7 +1625,7 @@ pub fn among_top(what: &str, a: Estimate, others: &[(String, Estimate)], r: usiz
     if let Some((at, o)) = sorted.get(r - 1) {
         test = test
             .deciding(format!("{what} minus {at}"), diff(o))
-            .threshold(format!("above zero beyond {} sigma", fmt_k(km)));
+            .threshold(format!("above zero beyond {} sigma", fmt_kt(km, a.dof)));
     }
     test
 }
@@ -1628,21 +1655,24 @@ pub fn sign(what: &str, e: Estimate, positive: bool, k: f64) -> Test {
         format!(
             "{what} {} zero beyond {} sigma (refuted beyond {} sigma the other way).",
             if positive { "above" } else { "below" },
-            fmt_k(k),
-            fmt_k(k)
+            fmt_kt(k, e.dof),
+            fmt_kt(k, e.dof)
         ),
     )
     .deciding(what, e)
     .threshold(format!(
         "{} zero beyond {} sigma",
         if positive { "above" } else { "below" },
-        fmt_k(k)
+        fmt_kt(k, e.dof)
     ))
-    .significance(Significance::new(
-        against(if positive { -e.value } else { e.value }, e.stderr),
-        k,
-        1,
-    ));
+    .significance(
+        Significance::new(
+            against(if positive { -e.value } else { e.value }, e.stderr),
+            k,
+            1,
+        )
+        .with_dof(e.dof),
+    );
     t.needs = part.needs;
     t
 }
@@ -1673,15 +1703,15 @@ pub fn beyond(what: &str, e: Estimate, threshold: f64, above: bool, k: f64) -> T
     t.criterion = format!(
         "{what} {side} {} beyond {} sigma (refuted beyond {} sigma the other way).",
         fmt_sig(threshold, 3),
-        fmt_k(k),
-        fmt_k(k)
+        fmt_kt(k, e.dof),
+        fmt_kt(k, e.dof)
     );
     t.quantity = what.to_string();
     t.value = Some(e);
     t.threshold = Some(format!(
         "{side} {} beyond {} sigma",
         fmt_sig(threshold, 3),
-        fmt_k(k)
+        fmt_kt(k, e.dof)
     ));
     t
 }
@@ -1696,16 +1726,16 @@ pub fn matches(what: &str, e: Estimate, reference: f64, tolerance: f64, k: f64) 
             "{what} equals {} within {}: its {}-sigma interval inside the band (refuted when wholly outside).",
             fmt_sig(reference, 4),
             fmt_sig(tolerance, 3),
-            fmt_k(k)
+            fmt_kt(k, e.dof)
         ),
     )
     .deciding(what, e)
-    .threshold(format!("{} +- {} with its {}-sigma interval", fmt_sig(reference, 4), fmt_sig(tolerance, 3), fmt_k(k)))
+    .threshold(format!("{} +- {} with its {}-sigma interval", fmt_sig(reference, 4), fmt_sig(tolerance, 3), fmt_kt(k, e.dof)))
     .significance(Significance::new(
         against((e.value - reference).abs() - tolerance, e.stderr),
         k,
         1,
-    ));
+    ).with_dof(e.dof));
     t.needs = part.needs;
     t
 }

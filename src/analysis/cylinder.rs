@@ -15,8 +15,11 @@ use std::ops::Range;
 use anyhow::{bail, Context, Result};
 use serde::Serialize;
 
+use super::blocking::BatchBlocking;
 use super::claim::{Row, Test};
 use super::curve::k_family;
+use super::lean::Lean;
+use super::multiplicity::k_t;
 use super::{fmt_sig, Estimate, Needs, Outcome};
 use crate::observe::result::{RadialBatch, RadialSums};
 use crate::scenes::Ends;
@@ -549,12 +552,17 @@ impl Field {
             .map(|e| e.value * e.value - e.stderr * e.stderr)
             .sum();
         let noise2: f64 = a.iter().map(|e| e.stderr * e.stderr).sum();
+        let dof = a.iter().filter_map(|e| e.dof).reduce(f64::min);
         let amplitude = if power > 0.0 {
             let s = power.sqrt();
             let var: f64 = a.iter().map(|e| (e.value * e.stderr).powi(2)).sum::<f64>() / power;
             Estimate::new(s, var.sqrt())
         } else {
             Estimate::new(0.0, noise2.sqrt())
+        };
+        let amplitude = match dof {
+            Some(d) => amplitude.with_dof(d),
+            None => amplitude,
         };
         Strength {
             mode: m,
@@ -589,7 +597,18 @@ impl Field {
             return Estimate::new(f64::NAN, f64::NAN);
         }
         let e = Estimate::from_samples(&v);
-        Estimate::new(e.value, e.stderr * self.blocking.scale)
+        Estimate::new(e.value, e.stderr * self.blocking.scale).with_dof(self.dof(v.len()))
+    }
+
+    /// Degrees of freedom of an error over `n` of the field's batches at the blocking level
+    /// its errors carry (rule 6, [`BatchBlocking::dof`]): blocks - 1.
+    fn dof(&self, n: usize) -> f64 {
+        let b = BatchBlocking {
+            batches: n,
+            pairs: self.blocking.pairs,
+            fours: self.blocking.fours,
+        };
+        b.dof()
     }
 
     /// Gap width d_w = R_o - R_i.
@@ -769,11 +788,12 @@ impl Field {
         let sign: Vec<i8> = vr
             .iter()
             .map(|e| {
+                let kt = k_t(km, e.dof);
                 if !(e.value.is_finite() && e.stderr.is_finite()) {
                     0
-                } else if e.value > km * e.stderr {
+                } else if e.value > kt * e.stderr {
                     1
-                } else if e.value < -km * e.stderr {
+                } else if e.value < -kt * e.stderr {
                     -1
                 } else {
                     0
@@ -1018,12 +1038,22 @@ impl Vortices {
     /// `expected` and the cells' circulations alternate, resolved; not reproduced when the
     /// lower bound exceeds it, the upper bound falls short of it, or resolved adjacent cells
     /// turn the same way; otherwise inconclusive.
+    /// An open count leans as its bounds do ([`Lean::count_bound`]): towards reproduced when
+    /// one bound equals `expected`.
     pub fn count_test(&self, expected: usize) -> Test {
-        self.judge(
+        let t = self.judge(
             &format!("{expected} vortices"),
             |n| n == expected,
             |lo, hi| lo > expected || hi < expected,
-        )
+        );
+        if t.outcome != Outcome::Inconclusive {
+            return t;
+        }
+        let (lean, why) =
+            Lean::count_bound(self.count as u64, self.max_count as u64, expected as u64);
+        let mut t = t.leaning(lean);
+        t.criterion = format!("{} Open: {why}.", t.criterion);
+        t
     }
 
     /// "an even number of vortices (at least two)".

@@ -6,9 +6,9 @@
 //! alone to give the whole window's outcome would flag noise: a part decided at 3 sigma would
 //! fail it most of the time with no drift at all, since each half has sqrt(2) times the error.
 
-use super::claim::Test;
-use super::multiplicity::k_t;
-use super::{fmt_sig, Estimate, Needs, Outcome};
+use super::claim::{Claim, Test};
+use super::multiplicity::{k_t, Significance};
+use super::{fmt_sig, ClaimSpec, Estimate, Needs, Outcome, Verdict};
 
 /// Whether the drift rule applies to a part.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -90,6 +90,103 @@ pub fn drift_gate(
     t
 }
 
+/// Claims about steadiness or drift itself, exempt from rule 3b.
+pub const EXEMPT: [&str; 5] = ["C2.2", "C4.2", "C4.9", "C5.1", "C5.6"];
+
+/// The outcome a test with significance `s` would have at a refutation `z` standard errors
+/// beyond its line: refuted at its corrected threshold, reproduced at the same distance on
+/// the claimed side (the t quantile of its degrees of freedom), as [`super::lean::Lean`]
+/// reads it.
+fn outcome_at(s: &Significance, z: f64) -> Outcome {
+    if z >= s.k_refute() {
+        Outcome::NotReproduced
+    } else if z <= -k_t(s.k, s.dof) {
+        Outcome::Reproduced
+    } else {
+        Outcome::Inconclusive
+    }
+}
+
+/// Rule 3b on one part, from the same part judged on its runs' first and second halves: the
+/// test's own significance says how far its estimate lies from each threshold, so moving the
+/// estimate by Delta moves z by Delta / s.e. Applied only where that reading gives the test's
+/// present outcome (the test is decided by its estimate, not by a gate or a count).
+fn gate_part(test: Test, first: &Test, second: &Test) -> Test {
+    let (Some(whole), Some(s), Some(a), Some(b)) =
+        (test.value, test.significance, first.value, second.value)
+    else {
+        return test;
+    };
+    let usable = |e: Estimate| e.value.is_finite() && e.stderr.is_finite() && e.stderr > 0.0;
+    if !(usable(whole) && usable(a) && usable(b)) || outcome_at(&s, s.z) != test.outcome {
+        return test;
+    }
+    let h = Halves {
+        whole,
+        first: a,
+        second: b,
+        dof: b.minus(a).dof,
+    };
+    drift_gate(test, &h, s.k, Drift::Applies, |moved| {
+        outcome_at(&s, s.z + (moved.value - whole.value) / whole.stderr)
+    })
+}
+
+/// Rule 3b over a stage's verdicts: every part of every claim not in [`EXEMPT`] is gated on
+/// the same part judged on the first and the second half of its runs' windows (`first` and
+/// `second`, the stage's verdicts there, matched by claim, part name and position), and a
+/// claim with a gated part is judged again from its parts (rule 5). Verdicts without parts,
+/// and parts missing from either half, are left as they are.
+pub fn with_drift(
+    verdicts: Vec<Verdict>,
+    first: &[Verdict],
+    second: &[Verdict],
+    claims: &'static [ClaimSpec],
+) -> Vec<Verdict> {
+    let part_of = |vs: &[Verdict], claim: &str, name: &str, index: usize| -> Option<Test> {
+        vs.iter()
+            .find(|v| v.claim == claim)?
+            .parts
+            .iter()
+            .filter(|p| p.name == name)
+            .nth(index)
+            .map(|p| p.test.clone())
+    };
+    verdicts
+        .into_iter()
+        .map(|v| {
+            let Some(spec) = claims.iter().find(|c| c.id == v.claim) else {
+                return v;
+            };
+            if v.parts.is_empty() || EXEMPT.contains(&spec.id) {
+                return v;
+            }
+            let mut changed = false;
+            let mut claim = Claim::new(spec);
+            for (i, p) in v.parts.iter().enumerate() {
+                let index = v.parts[..i].iter().filter(|q| q.name == p.name).count();
+                let gated = match (
+                    part_of(first, spec.id, &p.name, index),
+                    part_of(second, spec.id, &p.name, index),
+                ) {
+                    (Some(a), Some(b)) => gate_part(p.test.clone(), &a, &b),
+                    _ => p.test.clone(),
+                };
+                changed |= gated.outcome != p.test.outcome;
+                claim = claim.part(p.name.clone(), gated);
+            }
+            if changed {
+                Verdict {
+                    detail: v.detail,
+                    ..claim.verdict()
+                }
+            } else {
+                v
+            }
+        })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -128,5 +225,56 @@ mod tests {
         assert_eq!(g.outcome, Outcome::Reproduced);
         let g = drift_gate(t, &h, 2.0, Drift::Exempt, |e| judge(e).outcome);
         assert_eq!(g.outcome, Outcome::Reproduced);
+    }
+
+    static SPECS: [ClaimSpec; 2] = [
+        ClaimSpec {
+            id: "X1",
+            statement: "E stays above 0.7",
+        },
+        ClaimSpec {
+            id: "C4.2",
+            statement: "steadiness itself",
+        },
+    ];
+
+    /// [`with_drift`] on whole claims: fig4_01's drifting E (as above) behind a part that the
+    /// whole window reproduces makes the part, and so the claim, inconclusive, from the test's
+    /// own significance (no re-judging function); the same part under a claim about
+    /// steadiness (C4.2) is exempt; halves that agree leave the verdict as it was.
+    #[test]
+    fn a_claim_with_a_drifting_part_is_judged_again() {
+        let part = |e: f64, se: f64| sign("E - 0.7", Estimate::new(e - 0.7, se), true, 2.0);
+        let verdict = |spec: &'static ClaimSpec| {
+            Claim::new(spec)
+                .part("E above 0.7", part(0.797, 0.042))
+                .verdict()
+        };
+        let halves = |second: f64| {
+            let v = |e: f64| {
+                SPECS
+                    .iter()
+                    .map(|s| Claim::new(s).part("E above 0.7", part(e, 0.03)).verdict())
+                    .collect::<Vec<_>>()
+            };
+            (v(0.88), v(second))
+        };
+        let whole = vec![verdict(&SPECS[0]), verdict(&SPECS[1])];
+        assert!(whole.iter().all(|v| v.verdict == Outcome::Reproduced));
+        let (first, second) = halves(0.71);
+        let gated = with_drift(whole.clone(), &first, &second, &SPECS);
+        assert_eq!(gated[0].verdict, Outcome::Inconclusive);
+        assert!(
+            gated[0].parts[0]
+                .test
+                .criterion
+                .contains("drifts inside the window"),
+            "{}",
+            gated[0].parts[0].test.criterion
+        );
+        assert_eq!(gated[1].verdict, Outcome::Reproduced, "exempt");
+        let (first, second) = halves(0.87);
+        let flat = with_drift(whole.clone(), &first, &second, &SPECS);
+        assert_eq!(flat, whole);
     }
 }

@@ -13,7 +13,7 @@
 //! significance but is refuted enters the same way ([`Significance::exact`]).
 
 use serde::{Deserialize, Serialize};
-use statrs::distribution::{ContinuousCDF, Normal, StudentsT};
+use statrs::distribution::{Continuous, ContinuousCDF, Normal, StudentsT};
 
 /// The nominal two-sided level of a k-sigma test: alpha = 2 (1 - Phi(k)).
 pub fn alpha_of(k: f64) -> f64 {
@@ -27,6 +27,18 @@ pub fn p_of(z: f64) -> f64 {
         return 1.0;
     }
     (2.0 * (1.0 - Normal::standard().cdf(z))).min(1.0)
+}
+
+/// Two-sided p-value of a refutation `z` standard errors beyond its line when the error has
+/// `dof` degrees of freedom: 2 (1 - T_dof(z)); [`p_of`] without them.
+pub fn p_of_t(z: f64, dof: Option<f64>) -> f64 {
+    match dof {
+        Some(d) if d.is_finite() && d > 0.0 && !z.is_nan() => {
+            let t = StudentsT::new(0.0, 1.0, d).expect("positive degrees of freedom");
+            (2.0 * t.sf(z)).min(1.0)
+        }
+        _ => p_of(z),
+    }
 }
 
 /// Bonferroni-corrected threshold for m simultaneous tests at the family-wise level of one
@@ -52,11 +64,36 @@ pub fn k_t(k: f64, dof: Option<f64>) -> f64 {
 pub fn k_family_t(k: f64, m: usize, dof: Option<f64>) -> f64 {
     match dof {
         Some(d) if d.is_finite() && d > 0.0 => {
-            let t = StudentsT::new(0.0, 1.0, d).expect("positive degrees of freedom");
-            t.inverse_cdf(1.0 - alpha_of(k) / (2.0 * m.max(1) as f64))
+            t_upper_quantile(alpha_of(k) / (2.0 * m.max(1) as f64), d)
         }
         _ => k_family(k, m),
     }
+}
+
+/// The Student-t quantile x with upper tail P(T > x) = `tail` at `dof` degrees of freedom
+/// (0 < tail < 1/2). Newton's method on the t distribution's survival function from the
+/// Cornish-Fisher expansion about the normal quantile (Abramowitz & Stegun 26.7.5), to a
+/// relative 1e-12; statrs's own inverse is slow and, at non-integer dof, can fail to converge.
+fn t_upper_quantile(tail: f64, dof: f64) -> f64 {
+    let z = Normal::standard().inverse_cdf(1.0 - tail);
+    if dof > 1e7 {
+        return z;
+    }
+    let t = StudentsT::new(0.0, 1.0, dof).expect("positive degrees of freedom");
+    let (z3, z5) = (z.powi(3), z.powi(5));
+    let mut x = z + (z3 + z) / (4.0 * dof) + (5.0 * z5 + 16.0 * z3 + 3.0 * z) / (96.0 * dof * dof);
+    for _ in 0..50 {
+        let f = t.pdf(x);
+        if !(f > 0.0 && x.is_finite()) {
+            break;
+        }
+        let step = (t.sf(x) - tail) / f;
+        x += step;
+        if step.abs() <= 1e-12 * x.abs() {
+            break;
+        }
+    }
+    x
 }
 
 /// Welch-Satterthwaite degrees of freedom of the difference of two estimates with standard
@@ -80,6 +117,9 @@ pub struct Significance {
     pub k: f64,
     /// Number of tests the refutation is corrected for (1: a single test).
     pub family: usize,
+    /// Degrees of freedom of the error behind `z` (rule 6); None: a normal quantile.
+    #[serde(default)]
+    pub dof: Option<f64>,
 }
 
 impl Significance {
@@ -91,6 +131,16 @@ impl Significance {
             p: p_of(z),
             k,
             family: family.max(1),
+            dof: None,
+        }
+    }
+
+    /// The same refutation with its error's degrees of freedom: a t p-value and threshold.
+    pub fn with_dof(self, dof: Option<f64>) -> Significance {
+        Significance {
+            p: p_of_t(self.z, dof),
+            dof,
+            ..self
         }
     }
 
@@ -101,6 +151,7 @@ impl Significance {
             p: 0.0,
             k,
             family: 1,
+            dof: None,
         }
     }
 
@@ -116,7 +167,7 @@ impl Significance {
 
     /// The refutation threshold in standard errors after the test's own correction.
     pub fn k_refute(&self) -> f64 {
-        k_family(self.k, self.family)
+        k_family_t(self.k, self.family, self.dof)
     }
 }
 
@@ -177,6 +228,27 @@ mod tests {
         assert_eq!(k_t(2.0, None), 2.0);
         assert!(k_family_t(2.0, 80, Some(19.0)) > k_family(2.0, 80) + 0.3);
         assert!((welch_dof(1.0, 9.0, 1.0, 9.0) - 18.0).abs() < 1e-12);
+    }
+
+    /// The t quantile inverts the t survival function to 1e-9 in the tail, at the fractional
+    /// degrees of freedom Welch's formula gives and at the tails of families of up to 80 bins
+    /// (statrs's own inverse is slow there); the 80-bin family threshold at k = 2 is 4.13 at
+    /// 19 dof and 5.19 at 9 (issue 29's figures, to 0.01).
+    #[test]
+    fn t_quantiles_invert_the_tail_at_fractional_dof() {
+        for dof in [1.5, 4.0, 7.3, 24.4, 76.0, 1e5] {
+            let t = StudentsT::new(0.0, 1.0, dof).unwrap();
+            for tail in [0.2, 0.0228, 1e-3, 1.4e-4, 1e-6] {
+                let x = t_upper_quantile(tail, dof);
+                assert!(
+                    ((t.sf(x) - tail) / tail).abs() < 1e-9,
+                    "dof {dof}, tail {tail}: x {x}, sf {}",
+                    t.sf(x)
+                );
+            }
+        }
+        assert!((k_family_t(2.0, 80, Some(19.0)) - 4.13).abs() < 0.01);
+        assert!((k_family_t(2.0, 80, Some(9.0)) - 5.19).abs() < 0.01);
     }
 
     /// Holm: with m = 3 at alpha = 0.05, p = 0.01 survives (<= 0.0167), then 0.03 is compared

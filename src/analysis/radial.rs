@@ -273,7 +273,11 @@ fn batch_profile(
 
 /// Per bin, batch means of `f`, the standard error times the run's blocking factor `k`
 /// (rule 6, [`BatchBlocking::scale`]).
-fn per_bin(batches: &[BatchProfile], k: f64, f: impl Fn(&BatchProfile) -> &[f64]) -> Vec<MeanErr> {
+fn per_bin(
+    batches: &[BatchProfile],
+    k: &BatchBlocking,
+    f: impl Fn(&BatchProfile) -> &[f64],
+) -> Vec<MeanErr> {
     let bins = batches.first().map_or(0, |b| f(b).len());
     (0..bins)
         .map(|i| {
@@ -282,7 +286,7 @@ fn per_bin(batches: &[BatchProfile], k: f64, f: impl Fn(&BatchProfile) -> &[f64]
                 .map(|b| f(b)[i])
                 .filter(|x| x.is_finite())
                 .collect();
-            inflated(batch_means(&vals), k)
+            k.carry(batch_means(&vals))
         })
         .collect()
 }
@@ -312,7 +316,7 @@ pub fn analyse(config: &RunConfig, result: &RunResult) -> Result<RadialStats> {
         .context("annulus run has no radial bin sums (observe.radial_bins unset)")?;
     let scales = Scales::new(r_out - r_in, omega_in, t_wall);
     let blocking = of_radial(&sums.batches);
-    let k = blocking.scale();
+    let k = &blocking;
     let e = edges(sums.r_in, sums.r_out, sums.bins);
     let areas: Vec<f64> = e
         .windows(2)
@@ -352,18 +356,10 @@ pub fn analyse(config: &RunConfig, result: &RunResult) -> Result<RadialStats> {
     })
 }
 
-/// `m` with its standard error times `k`.
-fn inflated(m: MeanErr, k: f64) -> MeanErr {
-    MeanErr {
-        stderr: m.stderr * k,
-        ..m
-    }
-}
-
 impl RadialStats {
     /// Batch means of per-batch values, the error times the run's blocking factor.
     fn batch_means(&self, v: &[f64]) -> MeanErr {
-        inflated(batch_means(v), self.blocking.scale())
+        self.blocking.carry(batch_means(v))
     }
 
     /// Area fraction of the ring between the fractions `lo` and `hi` of the gap (0: inner wall,
@@ -495,11 +491,11 @@ impl RadialStats {
         };
         let n = self.areas.len() as f64;
         locate(batches, lo, hi, max).map(|l| Located {
-            at: MeanErr {
+            at: self.blocking.carry(MeanErr {
                 mean: (l.at.mean + 0.5) / n,
-                stderr: l.at.stderr / n * self.blocking.scale(),
+                stderr: l.at.stderr / n,
                 ..l.at
-            },
+            }),
             batches: l.batches.iter().map(|x| (x + 0.5) / n).collect(),
             edge: l.edge,
         })

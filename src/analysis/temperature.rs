@@ -165,7 +165,7 @@ pub fn shape(s: &ChannelStats) -> Result<Shape> {
         &s.t_batches,
         &s.kn_batches,
         s.kn(),
-        s.blocking.scale(),
+        (s.blocking.scale(), s.blocking.dof()),
     )
     .with_context(|| format!("temperature shape of {label}"))
 }
@@ -176,14 +176,16 @@ pub fn shape(s: &ChannelStats) -> Result<Shape> {
 /// batches (the quantity recomputed with each batch left out), which for the quantities linear
 /// in the profile (T_0, T''(0), Kn_0) is the batch-means error of the quantity itself, and for
 /// the ratios (Delta T, Fr_0) avoids the bias a ratio of single noisy batches would carry.
-/// Every error carries the run's blocking factor `blocking` (rule 6).
+/// Every error carries the run's blocking factor and the degrees of freedom of its level,
+/// `blocking` = (scale, dof) (rule 6, [`super::blocking::BatchBlocking`]), the dof at most
+/// the jackknife's batches - 1.
 fn shape_of(
     y: &[f64],
     t: &[MeanErr],
     t_batches: &[Vec<f64>],
     kn_batches: &[Vec<f64>],
     kn: Estimate,
-    blocking: f64,
+    blocking: (f64, f64),
 ) -> Result<Shape> {
     let window: Vec<usize> = (0..y.len())
         .filter(|&i| y[i].abs() <= FIT_HALF_WINDOW && t[i].mean.is_finite() && t[i].stderr > 0.0)
@@ -252,7 +254,7 @@ fn shape_of(
         let mean = v.iter().sum::<f64>() / m;
         let var = (m - 1.0) / m * v.iter().map(|x| (x - mean).powi(2)).sum::<f64>();
         let err = if v.len() >= 2 { var.sqrt() } else { f64::NAN };
-        Estimate::new(all[k], err * inflate * blocking)
+        Estimate::new(all[k], err * inflate * blocking.0).with_dof(blocking.1.min(m - 1.0))
     };
     Ok(Shape {
         kn,
@@ -332,7 +334,7 @@ mod tests {
             &t_batches,
             &kn_batches,
             Estimate::new(0.1, 0.0),
-            1.0,
+            (1.0, 19.0),
         )
         .unwrap();
         assert!((s.t0.value - 1.0).abs() < 1e-9 && (s.t2.value - 2.0).abs() < 1e-9);
@@ -367,7 +369,7 @@ mod tests {
             &t_batches,
             &kn_batches,
             Estimate::new(0.1, 0.0),
-            1.0,
+            (1.0, 19.0),
         )
         .unwrap();
         let expect = 4.0 * (0.4625f64.powi(2) + 0.4875f64.powi(2)) / 2.0;

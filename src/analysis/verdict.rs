@@ -13,6 +13,8 @@ use std::fmt;
 
 use serde::{Deserialize, Serialize};
 
+use super::multiplicity::k_t;
+
 /// The three possible verdicts on a claim.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -156,7 +158,11 @@ impl Estimate {
     /// Verdict on "this quantity is positive" (`expect_positive = true`) or negative: the
     /// sign must be resolved beyond `k` standard errors either way (k = 2 is the usual
     /// choice for sign claims).
+    ///
+    /// The threshold is the t quantile of the estimate's degrees of freedom at k's level
+    /// ([`k_t`], rule 6); k itself for an estimate without them.
     pub fn sign_test(self, expect_positive: bool, k: f64) -> Outcome {
+        let k = k_t(k, self.dof);
         let signed = if expect_positive {
             self.value
         } else {
@@ -176,7 +182,9 @@ impl Estimate {
     /// Verdict on "this quantity equals `reference` to within `tolerance`" (an equivalence
     /// test): reproduced when the whole `k`-sigma interval lies within the tolerance band,
     /// not reproduced when it lies wholly outside, inconclusive otherwise.
+    /// The interval is k_t(k, dof) standard errors wide on each side ([`k_t`], rule 6).
     pub fn match_test(self, reference: f64, tolerance: f64, k: f64) -> Outcome {
+        let k = k_t(k, self.dof);
         let dev = (self.value - reference).abs();
         let half = k * self.stderr;
         if !(dev.is_finite() && half.is_finite()) {
@@ -194,7 +202,7 @@ impl Estimate {
     /// the current value: the sign is resolved once |value| > k stderr, i.e. below
     /// |value| / k (either way: the value's own sign says which verdict).
     pub fn sign_decisive_error(self, k: f64) -> f64 {
-        self.value.abs() / k
+        self.value.abs() / k_t(k, self.dof)
     }
 
     /// The standard error at which [`Estimate::match_test`] with the same `reference`,
@@ -203,7 +211,7 @@ impl Estimate {
     /// |dev - tolerance|, i.e. below |dev - tolerance| / k (reproduced when dev < tolerance,
     /// not reproduced when dev > tolerance).
     pub fn match_decisive_error(self, reference: f64, tolerance: f64, k: f64) -> f64 {
-        ((self.value - reference).abs() - tolerance).abs() / k
+        ((self.value - reference).abs() - tolerance).abs() / k_t(k, self.dof)
     }
 
     /// [`Estimate::sign_test`] as a claim part, with what would decide it.
@@ -346,9 +354,16 @@ impl Part {
 }
 
 impl From<crate::observe::stats::MeanErr> for Estimate {
-    /// A batch-means result from `observe::stats` as an estimate.
+    /// A batch-means result from `observe::stats` as an estimate, with n - 1 degrees of
+    /// freedom for its n blocks (rule 6: the analysis layer sets n to the blocks of the
+    /// blocking level whose error it carries); none below 2 blocks.
     fn from(m: crate::observe::stats::MeanErr) -> Self {
-        Estimate::new(m.mean, m.stderr)
+        let e = Estimate::new(m.mean, m.stderr);
+        if m.n >= 2 {
+            e.with_dof((m.n - 1) as f64)
+        } else {
+            e
+        }
     }
 }
 
@@ -490,6 +505,35 @@ impl Verdict {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Rule 6: an estimate 2.5 standard errors above zero is a resolved sign under a normal
+    /// quantile (2.00) and at 19 degrees of freedom (t: 2.14), but not at 4 (t: 2.87, the
+    /// batch level of 5 blocks); the decisive error follows the same quantile. A batch-means
+    /// result converts with its blocks - 1. Tolerances: the quantiles are exact to 0.01.
+    #[test]
+    fn a_sign_is_judged_at_the_t_quantile_of_its_dof() {
+        let e = Estimate::new(2.5, 1.0);
+        assert_eq!(e.sign_test(true, 2.0), Outcome::Reproduced);
+        assert_eq!(e.with_dof(19.0).sign_test(true, 2.0), Outcome::Reproduced);
+        assert_eq!(e.with_dof(4.0).sign_test(true, 2.0), Outcome::Inconclusive);
+        assert!((e.with_dof(4.0).sign_decisive_error(2.0) - 2.5 / 2.87).abs() < 0.01);
+        assert_eq!(
+            Estimate::new(0.0, 1.0)
+                .with_dof(4.0)
+                .match_test(0.0, 2.5, 2.0),
+            Outcome::Inconclusive
+        );
+        let m = crate::observe::stats::MeanErr {
+            mean: 1.0,
+            stderr: 0.1,
+            n: 10,
+        };
+        assert_eq!(Estimate::from(m).dof, Some(9.0));
+        assert_eq!(
+            Estimate::from(crate::observe::stats::MeanErr { n: 1, ..m }).dof,
+            None
+        );
+    }
 
     #[test]
     fn degrees_of_freedom_follow_the_batches_and_welch() {

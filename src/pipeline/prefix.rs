@@ -113,81 +113,125 @@ pub fn batches(r: &RunResult) -> usize {
     .unwrap_or(0)
 }
 
-/// End of a run's sampling window at `fraction` of it, in collisions per particle.
+/// Point of a run's sampling window at `fraction` of it, in collisions per particle.
 fn window_end(run: &Run, fraction: f64) -> f64 {
     let window = run.config.length.sample_cpp * (1 + run.extensions) as f64;
     run.result.transient.cpp + fraction * window
 }
 
-/// Keep the first `keep(len)` of a batch list.
-fn cut_batches<T>(v: &mut Vec<T>, fraction: f64) {
-    let keep = ((v.len() as f64 * fraction).floor() as usize).clamp(1, v.len().max(1));
-    v.truncate(keep);
+/// The batches of a list that lie in the fractions `from..to` of it (at least one).
+fn keep_batches<T>(v: &mut Vec<T>, from: f64, to: f64) {
+    let n = v.len();
+    let end = ((n as f64 * to).floor() as usize).clamp(1, n.max(1));
+    let start = ((n as f64 * from).floor() as usize).min(end.saturating_sub(1));
+    v.truncate(end);
+    v.drain(..start);
 }
 
-/// How many leading points of a cpp series lie within `end`.
-fn within(cpp: &[f64], end: f64) -> usize {
+/// The points of a cpp series to keep for the window `start..=end`: those of the transient
+/// (up to `transient`) and those inside the window.
+fn kept(cpp: &[f64], transient: f64, start: f64, end: f64) -> Vec<bool> {
+    let tol = 1e-12;
     cpp.iter()
-        .take_while(|&&c| c <= end * (1.0 + 1e-12))
-        .count()
+        .map(|&c| {
+            c <= transient * (1.0 + tol) || (c >= start * (1.0 - tol) && c <= end * (1.0 + tol))
+        })
+        .collect()
+}
+
+/// Keep the flagged entries of each of `vs` (parallel series).
+fn keep_flagged<T>(v: &mut Vec<T>, flags: &[bool]) {
+    let mut i = 0;
+    v.retain(|_| {
+        let k = flags.get(i).copied().unwrap_or(false);
+        i += 1;
+        k
+    });
 }
 
 /// `run` as if its sampling window had stopped at `fraction` of its length.
 pub fn truncate(run: &Run, fraction: f64) -> Run {
-    let end = window_end(run, fraction);
+    window(run, 0.0, fraction)
+}
+
+/// `run` as if it had sampled only the fractions `from..to` of its window: the batches in
+/// that part, every whole-window sum rebuilt from them, and the series, frames and
+/// centre-of-mass track cut to the transient and that part. A window that starts later
+/// moves the transient's end there, so that window means read the part alone.
+pub fn window(run: &Run, from: f64, to: f64) -> Run {
+    let (start, end) = (window_end(run, from), window_end(run, to));
+    let transient = run.result.transient.cpp;
     let mut out = run.clone();
     let r = &mut out.result;
     if let Some(c) = r.channel.as_mut() {
-        cut_batches(&mut c.batches, fraction);
+        keep_batches(&mut c.batches, from, to);
     }
     if let Some(c) = r.radial.as_mut() {
-        cut_batches(&mut c.batches, fraction);
+        keep_batches(&mut c.batches, from, to);
     }
     if let Some(s) = r.spectrum.as_mut().filter(|s| !s.batches.is_empty()) {
-        cut_batches(&mut s.batches, fraction);
+        keep_batches(&mut s.batches, from, to);
         s.snapshots = s.batches.iter().map(|b| b.snapshots).sum();
         s.power = (0..s.power.len())
             .map(|i| s.batches.iter().map(|b| b.power[i]).sum::<f64>())
             .collect();
     }
     if let Some(h) = r.intervals.as_mut().filter(|h| !h.batches.is_empty()) {
-        cut_batches(&mut h.batches, fraction);
+        keep_batches(&mut h.batches, from, to);
         h.counts = (0..h.counts.len())
             .map(|i| h.batches.iter().map(|b| b.counts[i]).sum::<u64>())
             .collect();
         h.sum = h.batches.iter().map(|b| b.sum).sum();
         h.sum_sq = h.batches.iter().map(|b| b.sum_sq).sum();
         h.n = h.batches.iter().map(|b| b.n).sum();
-        let blocks = (h.block_min.len() as f64 * fraction).floor() as usize;
-        h.block_min.truncate(blocks);
+        let blocks = h.block_min.len() as f64;
+        let (a, b) = (
+            (blocks * from).floor() as usize,
+            (blocks * to).floor() as usize,
+        );
+        h.block_min.truncate(b);
+        h.block_min.drain(..a.min(b));
     }
     if let Some(w) = r.wall_exchange.as_mut() {
-        cut_batches(&mut w.batches, fraction);
+        keep_batches(&mut w.batches, from, to);
     }
     if let Some(p) = r.pressure_z.as_mut().filter(|p| !p.batches.is_empty()) {
-        cut_batches(&mut p.batches, fraction);
+        keep_batches(&mut p.batches, from, to);
         let m = batch_means(&p.batches);
         (p.mean, p.stderr) = (m.mean, m.stderr);
     }
     if let Some(s) = r.series.as_mut() {
-        let k = within(&s.cpp, end);
-        s.t.truncate(k);
-        s.cpp.truncate(k);
-        s.energy.truncate(k);
-        s.temperature.truncate(k);
+        let k = kept(&s.cpp, transient, start, end);
+        if from > 0.0 {
+            if let Some(i) = s.cpp.iter().position(|&c| c >= start * (1.0 - 1e-12)) {
+                r.transient.time = s.t[i];
+            }
+        }
+        keep_flagged(&mut s.t, &k);
+        keep_flagged(&mut s.cpp, &k);
+        keep_flagged(&mut s.energy, &k);
+        keep_flagged(&mut s.temperature, &k);
     }
     if let Some(f) = r.frames.as_mut() {
-        let k = within(&f.cpp, end).max(1).min(f.cpp.len());
-        f.t.truncate(k);
-        f.cpp.truncate(k);
-        f.positions.truncate(k);
+        let mut k = kept(&f.cpp, transient, start, end);
+        if !k.iter().any(|&x| x) {
+            if let Some(first) = k.first_mut() {
+                *first = true;
+            }
+        }
+        keep_flagged(&mut f.t, &k);
+        keep_flagged(&mut f.cpp, &k);
+        keep_flagged(&mut f.positions, &k);
     }
     if let Some(c) = r.centre_of_mass.as_mut() {
-        let k = within(&c.cpp, end);
-        c.t.truncate(k);
-        c.cpp.truncate(k);
-        c.x.truncate(k);
-        c.y.truncate(k);
+        let k = kept(&c.cpp, transient, start, end);
+        keep_flagged(&mut c.t, &k);
+        keep_flagged(&mut c.cpp, &k);
+        keep_flagged(&mut c.x, &k);
+        keep_flagged(&mut c.y, &k);
+    }
+    if from > 0.0 {
+        r.transient.cpp = start;
     }
     out
 }
@@ -318,7 +362,12 @@ pub fn error_cost(
         let fraction = 1.0 / d as f64;
         let cut: Vec<Run> = runs.iter().map(|r| truncate(r, fraction)).collect();
         let keyed = Keyed::from_pairs(keys.iter().zip(cut.iter()).collect());
-        judged.push(stage.analyse_for(profile, &keyed).ok().map(|o| o.verdicts));
+        judged.push(
+            stage
+                .analyse_prefix_for(profile, &keyed)
+                .ok()
+                .map(|o| o.verdicts),
+        );
         prefixes.push(cost_at(&unique, fraction, fewest / d));
     }
     prefixes.push(cost_at(&unique, 1.0, fewest));

@@ -107,6 +107,10 @@ pub trait AnyStage: Sync {
     fn runs_for(&self, profile: &Profile) -> Result<RunSet>;
     /// The stage's analysis under a profile, from its runs found by key.
     fn analyse_for(&self, profile: &Profile, runs: &Keyed<'_, Run>) -> Result<StageOutput>;
+    /// The same analysis on runs cut to a prefix of their windows, for their errors alone
+    /// (error against run time): without the judgements of the window's halves that the
+    /// full analysis adds to its verdicts.
+    fn analyse_prefix_for(&self, profile: &Profile, runs: &Keyed<'_, Run>) -> Result<StageOutput>;
     /// Where its deciding numbers' errors come from.
     fn errors_from(&self) -> ErrorSource;
 }

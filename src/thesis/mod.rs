@@ -16,8 +16,9 @@ use serde::de::DeserializeOwned;
 
 use crate::analysis::blocking::{self, BatchBlocking};
 use crate::analysis::steadiness::margin_only;
+use crate::analysis::{drift, torque, Keyed, RunSet};
 pub use crate::analysis::{fmt_sig, round_sig, ClaimSpec, Estimate, Needs, Outcome, Part, Verdict};
-use crate::analysis::{torque, Keyed, RunSet};
+use crate::pipeline::prefix;
 use crate::pipeline::{AnyStage, ErrorSource, Profile, Run};
 pub use crate::pipeline::{Scene, StageOutput};
 
@@ -72,13 +73,56 @@ impl<S: Stage> AnyStage for S {
         Stage::errors_from(self)
     }
     fn analyse_for(&self, profile: &Profile, runs: &Keyed<'_, Run>) -> Result<StageOutput> {
-        let params = profile.params::<S::Params>(Stage::id(self))?;
-        let out = self.analyse(&self.with_shared(params, profile)?, runs)?;
-        Ok(with_blocking(
-            with_margin_passes(with_torques(Stage::id(self), out, runs), runs),
-            runs,
-        ))
+        analysed(self, profile, runs, true)
     }
+    fn analyse_prefix_for(&self, profile: &Profile, runs: &Keyed<'_, Run>) -> Result<StageOutput> {
+        analysed(self, profile, runs, false)
+    }
+}
+
+/// A stage's output from its runs: its own analysis, rule 3b's drift gate from its window's
+/// halves where `halves`, and the notes every stage carries (torques, margin passes,
+/// blocking).
+fn analysed<S: Stage>(
+    stage: &S,
+    profile: &Profile,
+    runs: &Keyed<'_, Run>,
+    halves: bool,
+) -> Result<StageOutput> {
+    let params = stage.with_shared(profile.params::<S::Params>(Stage::id(stage))?, profile)?;
+    let mut out = stage.analyse(&params, runs)?;
+    if halves {
+        if let (Some(first), Some(second)) = (
+            half(stage, &params, runs, (0.0, 0.5)),
+            half(stage, &params, runs, (0.5, 1.0)),
+        ) {
+            out.verdicts = drift::with_drift(out.verdicts, &first, &second, Stage::claims(stage));
+        }
+    }
+    Ok(with_blocking(
+        with_margin_passes(with_torques(Stage::id(stage), out, runs), runs),
+        runs,
+    ))
+}
+
+/// The stage's verdicts on the part `from..to` of every run's sampling window (rule 3b's
+/// halves, [`crate::pipeline::prefix::window`]); None where its runs hold no batches or
+/// its analysis fails there.
+fn half<S: Stage>(
+    stage: &S,
+    params: &S::Params,
+    runs: &Keyed<'_, Run>,
+    (from, to): (f64, f64),
+) -> Option<Vec<crate::analysis::Verdict>> {
+    if runs.iter().all(|(_, r)| prefix::batches(&r.result) < 2) {
+        return None;
+    }
+    let (keys, cut): (Vec<&crate::analysis::Key>, Vec<Run>) = runs
+        .iter()
+        .map(|(k, r)| (k, prefix::window(r, from, to)))
+        .unzip();
+    let keyed = Keyed::from_pairs(keys.into_iter().zip(cut.iter()).collect());
+    stage.analyse(params, &keyed).ok().map(|o| o.verdicts)
 }
 
 /// A chapter 3-5 stage's output with the measured torques on its cylinders: a `torques`
