@@ -41,6 +41,20 @@ pub fn p_of_t(z: f64, dof: Option<f64>) -> f64 {
     }
 }
 
+/// The normal deviate with the same tail probability as a t statistic `z` of `dof` degrees
+/// of freedom: Phi^-1(T_dof(z)), so that comparing it with a normal threshold k is the t test
+/// at k's level (rule 6); `z` itself without a dof.
+pub fn normal_equivalent(z: f64, dof: Option<f64>) -> f64 {
+    match dof {
+        Some(d) if d.is_finite() && d > 0.0 && z.is_finite() && z != 0.0 => {
+            let t = StudentsT::new(0.0, 1.0, d).expect("positive degrees of freedom");
+            let tail = t.sf(z.abs());
+            z.signum() * (-Normal::standard().inverse_cdf(tail)).max(0.0)
+        }
+        _ => z,
+    }
+}
+
 /// Bonferroni-corrected threshold for m simultaneous tests at the family-wise level of one
 /// two-sided k-sigma test: alpha = 2 (1 - Phi(k)), k_m = Phi^-1(1 - alpha / (2 m)). For
 /// k = 2: 2.00 at m = 1, 2.61 at m = 5, 2.89 at m = 12.
@@ -247,6 +261,12 @@ mod tests {
                 );
             }
         }
+        // The normal deviate of a t statistic's tail: the 2-sigma t quantile at 19 dof maps
+        // back to 2 (to 1e-9), either sign, and without a dof z is unchanged.
+        let t19 = k_t(2.0, Some(19.0));
+        assert!((normal_equivalent(t19, Some(19.0)) - 2.0).abs() < 1e-9);
+        assert!((normal_equivalent(-t19, Some(19.0)) + 2.0).abs() < 1e-9);
+        assert_eq!(normal_equivalent(2.5, None), 2.5);
         assert!((k_family_t(2.0, 80, Some(19.0)) - 4.13).abs() < 0.01);
         assert!((k_family_t(2.0, 80, Some(9.0)) - 5.19).abs() < 0.01);
     }

@@ -8,7 +8,10 @@
 //! 4 and 5, r_cm in chapter 4): the mean with the standard error of its [`BLOCKS`] block
 //! means.
 
+use anyhow::{Context, Result};
+
 use super::Estimate;
+use crate::observe::result::RunResult;
 
 /// Blocks a window is cut into for the error of its mean. The record is correlated from
 /// snapshot to snapshot, its blocks much less; a drift inside the window widens the spread of
@@ -26,6 +29,22 @@ pub fn window_mean(v: &[f64]) -> Estimate {
         .map(|c| c.iter().sum::<f64>() / b as f64)
         .collect();
     Estimate::from_samples(&means)
+}
+
+/// The E(t) (2.15) snapshots of a run's sampling window: the series' points from the end of
+/// its transient on; an error naming `what` for a run without a series.
+pub fn window_energy(r: &RunResult, what: &str) -> Result<Vec<f64>> {
+    let s = r
+        .series
+        .as_ref()
+        .with_context(|| format!("{what} has no E(t) series"))?;
+    let t0 = r.transient.cpp;
+    Ok(s.cpp
+        .iter()
+        .zip(&s.energy)
+        .filter(|(&x, _)| x >= t0)
+        .map(|(_, &e)| e)
+        .collect())
 }
 
 /// Share of the record, at its end, whose mean is taken as the plateau y_inf.

@@ -4,6 +4,7 @@
 
 use serde::Serialize;
 
+use super::multiplicity::normal_equivalent;
 use super::{fmt_sig, Estimate, Outcome};
 
 /// A point of a curve: abscissa and measured ordinate.
@@ -23,10 +24,12 @@ impl Pt {
 }
 
 /// Significance (in combined standard errors) of y_j - y_i.
+/// Where the difference states degrees of freedom, the normal deviate of the same tail
+/// (rule 6, [`normal_equivalent`]), so that comparisons with k are t tests.
 fn signif(a: Estimate, b: Estimate) -> f64 {
     let d = b.minus(a);
     if d.stderr > 0.0 {
-        d.value / d.stderr
+        normal_equivalent(d.value / d.stderr, d.dof)
     } else if d.value == 0.0 {
         0.0
     } else {
@@ -181,9 +184,10 @@ pub fn non_monotonic(pts: &[Pt], k: f64) -> Outcome {
 pub fn sign_change(pts: &[Pt], k: f64) -> (Outcome, Option<f64>) {
     let p = sorted(pts);
     let sign = |q: &Pt| {
-        if q.y.value > k * q.y.stderr {
+        let z = signif(Estimate::new(0.0, 0.0), q.y);
+        if z > k {
             1
-        } else if q.y.value < -k * q.y.stderr {
+        } else if z < -k {
             -1
         } else {
             0

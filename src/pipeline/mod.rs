@@ -168,16 +168,17 @@ pub fn estimated_collisions(cfg: &RunConfig) -> f64 {
 
 /// Pair collisions per CPU second assumed for each scene's CPU-time estimates: the whole-run
 /// rate (set-up, transient, snapshots and observables included), total collisions over total
-/// CPU seconds of each scene's runs in the quick report of 2026-12-18 (result format 4, two jobs
-/// on two cores; 131 channel2d, 93 annulus2d, 12 cylinder3d, 11 + 3 box runs when measured).
-/// channel2d is slowest: small dilute systems, many cell crossings and snapshots per collision;
-/// fig2_19 at paper ran at 3.7e5-4.8e5 (README).
+/// CPU seconds of each scene's runs in the quick report of 2026-12-24 computed from an empty
+/// cache (result format 4, two jobs on two cores; 190 channel2d, 122 annulus2d, 20 cylinder3d,
+/// 16 + 4 box runs). channel2d is slowest: small dilute systems, many cell crossings and
+/// snapshots per collision; fig2_19 at paper ran at 3.7e5-4.8e5 (README). cylinder3d runs
+/// 3.7e5-4.3e5 on the quadrant (N = 93750) and 2.7e5 on the full annulus (N = 375000).
 const RATES: [(&str, f64); 5] = [
-    ("box 2D", 1.7e6),
-    ("box 3D", 7.8e5),
-    ("channel2d", 2.9e5),
-    ("annulus2d", 1.25e6),
-    ("cylinder3d", 5.0e5),
+    ("box 2D", 1.3e6),
+    ("box 3D", 6.3e5),
+    ("channel2d", 2.4e5),
+    ("annulus2d", 1.1e6),
+    ("cylinder3d", 3.5e5),
 ];
 
 /// The assumed rate for a scene, from the table `RATES`.

@@ -9,7 +9,7 @@ use super::runs::{add_new, TcCommon, DISSIPATIVE, ELASTIC, WIDE};
 use super::wall_temperature::{judged_at_both, low, sweep_runs, Sweep};
 use super::{Couette, Ident, K_SIGMA};
 use crate::analysis::curve::{matches, out_of_range};
-use crate::analysis::relaxation::{window_mean, BLOCKS};
+use crate::analysis::relaxation::{window_energy, window_mean, BLOCKS};
 use crate::analysis::{fmt_sig, Claim, ClaimSpec, Estimate, Keyed, Needs, Outcome, RunSet, Test};
 use crate::pipeline::{Run, StageOutput};
 use crate::plot::{Figure, Panel, Series, Style};
@@ -92,19 +92,13 @@ impl Couette for Fig4_01 {
             for &tw in tws {
                 let case = c.at_t_wall(&c.case(2, WIDE, e, c.snapshot_omega), tw);
                 let run = c.get(r, &case)?;
+                let window = window_energy(&run.result, "grid run")?;
                 let s = run
                     .result
                     .series
                     .as_ref()
                     .context("grid run has no E(t) series")?;
                 let t0 = run.result.transient.cpp;
-                let window: Vec<f64> = s
-                    .cpp
-                    .iter()
-                    .zip(&s.energy)
-                    .filter(|(&x, _)| x >= t0)
-                    .map(|(_, &e)| e)
-                    .collect();
                 let half = window.len() / 2;
                 let ratio = window_mean(&window[half..]).ratio(window_mean(&window[..half]));
                 let p = plateau(run, c.max_transient_cpp);

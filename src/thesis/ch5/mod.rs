@@ -10,6 +10,7 @@ use anyhow::{bail, Result};
 use serde::Deserialize;
 
 use crate::analysis::cylinder::{field_of, Field, Quantity};
+use crate::analysis::multiplicity::{k_family, k_family_t};
 use crate::analysis::relaxation::window_mean;
 use crate::analysis::{
     fmt_sig, key, Claim, ClaimSpec, Curve, CurvePt, Estimate, Key, Keyed, Needs, Outcome, RunSet,
@@ -656,10 +657,24 @@ pub fn not_run(c: &Common, s: &Spec) -> Test {
     } else {
         "the inelastic quadrant cases that no Q2 checks run at paper, on the full annulus (shared.cylinder.unchecked_quadrants)"
     };
+    let whole = Spec {
+        quadrant: false,
+        ..*s
+    };
+    let cost = c
+        .config(&whole, c.length_of(s))
+        .map(|cfg| crate::pipeline::estimated_cpu_seconds(&cfg))
+        .map_or(String::new(), |cpu| {
+            format!(
+                " On the full annulus at this profile's run length it would take about {} CPU s (estimated, at most {} collisions per particle).",
+                fmt_sig(cpu, 2),
+                c.length_of(s).total_cpp()
+            )
+        });
     Test::new(
         Outcome::Inconclusive,
         format!(
-            "Not run at this profile ({}): {why}. Here the case would run on the quadrant, which no Q2 checks at this set-up, so rule 13 would leave this part inconclusive anyway.",
+            "Not run at this profile ({}): {why}. Here the case would run on the quadrant, which no Q2 checks at this set-up, so rule 13 would leave this part inconclusive anyway.{cost}",
             s.label()
         ),
     )
@@ -893,9 +908,30 @@ pub fn with_common(
     if checks.is_empty() {
         return out;
     }
+    let families: Vec<String> = c
+        .aspects
+        .iter()
+        .map(|&(a, nz)| {
+            let dof = c.length_of(&c.spec(a, Ends::Reflecting, 1.0)).batches as f64 - 1.0;
+            format!(
+                "{nz} bins (L/d_w = {a}): {} normal, {} at {dof} dof, {} at {} dof",
+                fmt_sig(k_family(K_SIGMA, nz), 3),
+                fmt_sig(k_family_t(K_SIGMA, nz, Some(dof)), 3),
+                fmt_sig(
+                    k_family_t(K_SIGMA, nz, Some(((dof + 1.0) / 2.0 - 1.0).max(1.0))),
+                    3
+                ),
+                ((dof + 1.0) / 2.0 - 1.0).max(1.0)
+            )
+        })
+        .collect();
     out.assume(format!(
         "Blocking check of the batch means (rule 6), per run: {}.",
         checks.join("; ")
+    ))
+    .assume(format!(
+        "Thresholds are t quantiles at the degrees of freedom of the blocking level each error carries (rule 6; revised 2026-12-24 after review, issue 27): a V_r(z) bin counts towards the vortices when resolved beyond the 2-sigma level corrected for the bins, {} (the second figure where merging batches in pairs raises the error). So fewer bins are resolved than under normal quantiles, and some counts lose their exact bound at this profile; the longer runs of paper restore them.",
+        families.join("; ")
     ))
 }
 

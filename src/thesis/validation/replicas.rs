@@ -8,7 +8,7 @@ use serde::{Deserialize, Serialize};
 
 use super::boxes;
 use crate::analysis::cylinder::field_of;
-use crate::analysis::relaxation::{window_mean, BLOCKS};
+use crate::analysis::relaxation::{window_energy, window_mean, BLOCKS};
 use crate::analysis::seed_ratio::ReplicaValue;
 use crate::analysis::temperature::shape;
 use crate::analysis::Estimate;
@@ -191,19 +191,7 @@ impl Metric {
                 from(e, s.t_batches.len())
             }
             Metric::E => {
-                let s = run
-                    .result
-                    .series
-                    .as_ref()
-                    .context("run without E(t) series")?;
-                let t0 = run.result.transient.cpp;
-                let window: Vec<f64> = s
-                    .cpp
-                    .iter()
-                    .zip(&s.energy)
-                    .filter(|(&x, _)| x >= t0)
-                    .map(|(_, &e)| e)
-                    .collect();
+                let window = window_energy(&run.result, "run")?;
                 from(window_mean(&window), BLOCKS)
             }
             Metric::MeanRadius => {
