@@ -95,11 +95,9 @@ impl BatchBlocking {
     /// has [`BatchBlocking::dof`] degrees of freedom when the result spans every batch; fewer
     /// when batches were dropped, in proportion).
     pub fn carry(&self, m: MeanErr) -> MeanErr {
-        let n = if self.batches > 0 {
-            (m.n * self.blocks_carried()) / self.batches
-        } else {
-            m.n
-        };
+        let n = (m.n * self.blocks_carried())
+            .checked_div(self.batches)
+            .unwrap_or(m.n);
         MeanErr {
             stderr: m.stderr * self.scale(),
             n,

@@ -129,9 +129,9 @@ pub struct Strength {
 }
 
 impl Strength {
-    /// Upper `k`-sigma bound of the debiased amplitude.
+    /// Upper `k`-sigma bound of the debiased amplitude (k as the t quantile of its dof).
     pub fn upper(&self, k: f64) -> f64 {
-        self.amplitude.value + k * self.amplitude.stderr
+        self.amplitude.value + k_t(k, self.amplitude.dof) * self.amplitude.stderr
     }
 }
 

@@ -56,9 +56,15 @@ impl Curve {
         let km = k_family(k, diffs.len());
         let outcome = if diffs.is_empty() {
             Outcome::Inconclusive
-        } else if diffs.iter().any(|(_, d)| d.value < -km * d.stderr) {
+        } else if diffs
+            .iter()
+            .any(|(_, d)| d.value < -k_t(km, d.dof) * d.stderr)
+        {
             Outcome::NotReproduced
-        } else if diffs.iter().all(|(_, d)| d.value > k * d.stderr) {
+        } else if diffs
+            .iter()
+            .all(|(_, d)| d.value > k_t(k, d.dof) * d.stderr)
+        {
             Outcome::Reproduced
         } else {
             Outcome::Inconclusive
@@ -149,12 +155,12 @@ impl Curve {
             )));
         }
         let km = k_family(k, diffs.len());
-        let outside = |d: &Estimate| d.value.abs() - km * d.stderr > tolerance;
+        let outside = |d: &Estimate| d.value.abs() - k_t(km, d.dof) * d.stderr > tolerance;
         let outcome = if diffs.iter().any(|(_, d)| outside(d)) {
             Outcome::NotReproduced
         } else if diffs
             .iter()
-            .all(|(_, d)| d.value.abs() + k * d.stderr <= tolerance)
+            .all(|(_, d)| d.value.abs() + k_t(k, d.dof) * d.stderr <= tolerance)
         {
             Outcome::Reproduced
         } else {
@@ -165,7 +171,8 @@ impl Curve {
             .find(|(_, d)| outside(d))
             .or_else(|| {
                 diffs.iter().max_by(|(_, x), (_, y)| {
-                    (x.value.abs() + k * x.stderr).total_cmp(&(y.value.abs() + k * y.stderr))
+                    (x.value.abs() + k_t(k, x.dof) * x.stderr)
+                        .total_cmp(&(y.value.abs() + k_t(k, y.dof) * y.stderr))
                 })
             })
             .expect("at least one difference");

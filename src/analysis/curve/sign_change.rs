@@ -16,8 +16,8 @@ impl Curve {
         let plain = self.plain();
         let (changed, x) = trend::sign_change(&plain, km);
         let all_one_side = !p.is_empty()
-            && (p.iter().all(|q| q.y.value > k * q.y.stderr)
-                || p.iter().all(|q| q.y.value < -k * q.y.stderr));
+            && (p.iter().all(|q| q.y.value > k_t(k, q.y.dof) * q.y.stderr)
+                || p.iter().all(|q| q.y.value < -k_t(k, q.y.dof) * q.y.stderr));
         let outcome = match changed {
             Outcome::Reproduced => Outcome::Reproduced,
             _ if all_one_side => Outcome::NotReproduced,
@@ -218,9 +218,9 @@ impl Curve {
             Dir::Decreasing => -1.0,
         };
         let sign = |q: &CurvePt, k: f64| {
-            if q.y.value > k * q.y.stderr {
+            if q.y.value > k_t(k, q.y.dof) * q.y.stderr {
                 1.0
-            } else if q.y.value < -k * q.y.stderr {
+            } else if q.y.value < -k_t(k, q.y.dof) * q.y.stderr {
                 -1.0
             } else {
                 0.0

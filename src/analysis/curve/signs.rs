@@ -80,7 +80,7 @@ impl Curve {
         let p = self.sorted();
         let km = k_family(k, p.len());
         let s = if positive { 1.0 } else { -1.0 };
-        let z = |q: &CurvePt| s * q.y.value / q.y.stderr;
+        let z = |q: &CurvePt| s * z(q.y);
         let outcome = if p.is_empty() {
             Outcome::Inconclusive
         } else if p.iter().any(|q| z(q) < -km) {
