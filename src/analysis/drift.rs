@@ -109,9 +109,15 @@ fn outcome_at(s: &Significance, z: f64) -> Outcome {
 
 /// Rule 3b on one part, from the same part judged on its runs' first and second halves: the
 /// test's own significance says how far its estimate lies from each threshold, so moving the
-/// estimate by Delta moves z by Delta / s.e. Applied only where that reading gives the test's
-/// present outcome (the test is decided by its estimate, not by a gate or a count).
+/// estimate by Delta moves z by Delta / s.e. Applied only to single-estimate tests (a sign, a
+/// threshold, a band: no rows), whose significance is linear in their estimate, and only
+/// where that reading gives the test's present outcome. A curve test's deciding number is
+/// its worst point, which can be another point in each half, and its z is the normal deviate
+/// of a t tail: moving it needs the test replayed on the moved curve (rule 11's specs).
 fn gate_part(test: Test, first: &Test, second: &Test) -> Test {
+    if !test.rows.is_empty() {
+        return test;
+    }
     let (Some(whole), Some(s), Some(a), Some(b)) =
         (test.value, test.significance, first.value, second.value)
     else {
