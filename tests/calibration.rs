@@ -7,8 +7,9 @@
 //! way, which the first test shows beyond that bound: the check can fail.
 //!
 //! Kinds covered here: the single-estimate sign and equivalence tests (`curve::sign`,
-//! `curve::matches`) and the family tests `Curve::monotonic` and `Curve::of_sign` on flat
-//! curves of 5 points. The location tests (extremum, sign change, plateau) are not yet
+//! `curve::matches`) and the family tests `Curve::monotonic`, `Curve::of_sign`,
+//! `Curve::non_monotonic` and `Curve::sign_change` on flat curves of 5 points. The location
+//! tests (extremum and sign change near a location, plateau, meets, saturates) are not yet
 //! calibrated (docs/VERDICTS.md, "Not yet in the code").
 
 use grainflow::analysis::curve::{matches, sign};
@@ -133,6 +134,47 @@ fn the_sign_at_every_point_keeps_its_level() {
                 ));
             }
             c.of_sign(true, K).outcome
+        }),
+    );
+}
+
+/// "non-monotonic" on a flat curve of 5 points (no interior extremum, no trend): a spurious
+/// interior extremum resolved on both sides, corrected for the interior points, stays within
+/// the level, and so does a spurious "every step resolved one way".
+#[test]
+fn the_non_monotonic_test_keeps_its_level_on_a_flat_curve() {
+    assert_calibrated(
+        "non_monotonic",
+        rates(5, |rng| {
+            let mut c = Curve::new("y", "x");
+            for i in 0..5 {
+                c.push(CurvePt::new(
+                    i as f64 + 1.0,
+                    estimate(rng, 0.0),
+                    format!("x = {i}"),
+                ));
+            }
+            c.non_monotonic(K).outcome
+        }),
+    );
+}
+
+/// "changes sign" on a curve that is 0 everywhere: a spurious resolved change of sign stays
+/// within the level.
+#[test]
+fn the_sign_change_test_keeps_its_level_on_a_zero_curve() {
+    assert_calibrated(
+        "sign_change",
+        rates(6, |rng| {
+            let mut c = Curve::new("y", "x");
+            for i in 0..5 {
+                c.push(CurvePt::new(
+                    i as f64 + 1.0,
+                    estimate(rng, 0.0),
+                    format!("x = {i}"),
+                ));
+            }
+            c.sign_change(K).outcome
         }),
     );
 }
