@@ -36,6 +36,19 @@ fn estimate(rng: &mut ChaCha8Rng, mean: f64) -> Estimate {
     Estimate::from_batches(&b)
 }
 
+/// A curve of 5 points at x = 1..5 whose true values are all 0.
+fn flat_curve(rng: &mut ChaCha8Rng) -> Curve {
+    let mut c = Curve::new("y", "x");
+    for i in 0..5 {
+        c.push(CurvePt::new(
+            i as f64 + 1.0,
+            estimate(rng, 0.0),
+            format!("x = {i}"),
+        ));
+    }
+    c
+}
+
 /// The rates of (reproduced, not reproduced) over `TRIALS` seeded trials of `trial`.
 fn rates(seed: u64, mut trial: impl FnMut(&mut ChaCha8Rng) -> Outcome) -> (f64, f64) {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
@@ -105,14 +118,7 @@ fn the_monotonic_test_keeps_its_level_on_a_flat_curve() {
     assert_calibrated(
         "monotonic",
         rates(3, |rng| {
-            let mut c = Curve::new("y", "x");
-            for i in 0..5 {
-                c.push(CurvePt::new(
-                    i as f64 + 1.0,
-                    estimate(rng, 0.0),
-                    format!("x = {i}"),
-                ));
-            }
+            let c = flat_curve(rng);
             c.monotonic(Dir::Increasing, K).outcome
         }),
     );
@@ -125,14 +131,7 @@ fn the_sign_at_every_point_keeps_its_level() {
     assert_calibrated(
         "of_sign",
         rates(4, |rng| {
-            let mut c = Curve::new("y", "x");
-            for i in 0..5 {
-                c.push(CurvePt::new(
-                    i as f64 + 1.0,
-                    estimate(rng, 0.0),
-                    format!("x = {i}"),
-                ));
-            }
+            let c = flat_curve(rng);
             c.of_sign(true, K).outcome
         }),
     );
@@ -146,14 +145,7 @@ fn the_non_monotonic_test_keeps_its_level_on_a_flat_curve() {
     assert_calibrated(
         "non_monotonic",
         rates(5, |rng| {
-            let mut c = Curve::new("y", "x");
-            for i in 0..5 {
-                c.push(CurvePt::new(
-                    i as f64 + 1.0,
-                    estimate(rng, 0.0),
-                    format!("x = {i}"),
-                ));
-            }
+            let c = flat_curve(rng);
             c.non_monotonic(K).outcome
         }),
     );
@@ -166,14 +158,7 @@ fn the_sign_change_test_keeps_its_level_on_a_zero_curve() {
     assert_calibrated(
         "sign_change",
         rates(6, |rng| {
-            let mut c = Curve::new("y", "x");
-            for i in 0..5 {
-                c.push(CurvePt::new(
-                    i as f64 + 1.0,
-                    estimate(rng, 0.0),
-                    format!("x = {i}"),
-                ));
-            }
+            let c = flat_curve(rng);
             c.sign_change(K).outcome
         }),
     );

@@ -23,10 +23,11 @@ impl Pt {
     }
 }
 
-/// Significance (in combined standard errors) of y_j - y_i.
+/// Significance (in combined standard errors) of y_j - y_i (b - a).
 /// Where the difference states degrees of freedom, the normal deviate of the same tail
-/// (rule 6, [`normal_equivalent`]), so that comparisons with k are t tests.
-fn signif(a: Estimate, b: Estimate) -> f64 {
+/// (rule 6, [`normal_equivalent`]), so that comparisons with k are t tests. The one such
+/// function: the curve tests use it too.
+pub(crate) fn signif(a: Estimate, b: Estimate) -> f64 {
     let d = b.minus(a);
     if d.stderr > 0.0 {
         normal_equivalent(d.value / d.stderr, d.dof)

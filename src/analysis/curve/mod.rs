@@ -27,7 +27,8 @@
 //! [`super::influence`].
 
 use super::claim::{Row, Test};
-use super::multiplicity::{k_t, normal_equivalent, Significance};
+use super::multiplicity::{k_t, Significance};
+use super::trend::signif;
 use super::trend::{self, Dir, Pt, Turn};
 use super::{fmt_sig, Estimate, Needs, Outcome};
 
@@ -117,20 +118,6 @@ fn slope(a: &CurvePt, b: &CurvePt) -> Estimate {
         b.x - a.x
     };
     b.y.minus(a.y).scale(1.0 / dx)
-}
-
-/// Significance (in combined standard errors) of b - a, as the normal deviate of the same
-/// tail where the difference states degrees of freedom (Welch's; rule 6,
-/// [`normal_equivalent`]).
-fn signif(a: Estimate, b: Estimate) -> f64 {
-    let d = b.minus(a);
-    if d.stderr > 0.0 {
-        normal_equivalent(d.value / d.stderr, d.dof)
-    } else if d.value == 0.0 {
-        0.0
-    } else {
-        d.value.signum() * f64::INFINITY
-    }
 }
 
 fn fmt_k(k: f64) -> String {
