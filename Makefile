@@ -23,13 +23,14 @@ bless: bless-verdicts
 	rm -f expected/*.snap expected/*.values.ron expected/engine/*.snap
 	INSTA_UPDATE=always INSTA_FORCE_PASS=1 cargo test --test stage_snapshots --test engine_trajectories
 
-## Rewrite the committed ci verdicts (verdicts/ci.ron, what `grainflow diff` compares with) from a
-## ci report written under target/, leaving figures/ and REPORT.md alone.
+## Rewrite the committed ci verdicts (verdicts/ci.ron, what `grainflow diff` compares with, and
+## verdicts/ci.specs.ron, the trend tests' replayable specs) from a ci report written under
+## target/, leaving figures/ and REPORT.md alone.
 bless-verdicts:
 	cargo build --release
 	$(BIN) report --profile ci --quiet --out target/bless-ci
 	mkdir -p verdicts
-	cp target/bless-ci/verdicts/ci.ron verdicts/ci.ron
+	cp target/bless-ci/verdicts/ci.ron target/bless-ci/verdicts/ci.specs.ron verdicts/
 
 ## Engine throughput benchmark: the published comparison systems and the thesis's own.
 bench:

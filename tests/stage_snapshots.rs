@@ -250,3 +250,36 @@ fn prefixes_cut_windows_and_errors_grow_as_they_shrink() {
         "median s.e.(1/2) / s.e.(all) {median}: {ratios:?}"
     );
 }
+
+/// Rule 11's reachability harness, live at ci: every stage's trend tests record replayable
+/// specs, and each replays, on the numbers it recorded, to the outcome it recorded wherever no
+/// steady-state gate applied (the spec holds everything the outcome depends on; a replay that
+/// differs is a recording defect). Every spec's replays on constructed ordinates are run too
+/// (far inside, far outside, on the threshold): the count of those reaching both verdicts is
+/// printed, and tests/reachability.rs judges the parts across ci, quick and paper's errors.
+#[test]
+fn every_recorded_spec_replays_to_its_recorded_outcome() {
+    use grainflow::analysis::reach::PartReach;
+    let (plan, done) = shared();
+    let (mut specs, mut deciding, mut parts, mut mismatched) = (0, 0, 0, Vec::new());
+    for planned in &plan.stages {
+        let r = pipeline::analyse(plan, done, planned, &SourceState::current()).unwrap();
+        for v in &r.verdicts {
+            for p in v.parts.iter().filter(|p| !p.test.specs.is_empty()) {
+                let reach = PartReach::of(&p.test.specs, 1.0);
+                parts += 1;
+                specs += reach.specs;
+                deciding += usize::from(reach.decides());
+                if reach.mismatched > 0 {
+                    mismatched.push(format!("{} {} / {}", r.id, v.claim, p.name));
+                }
+            }
+        }
+    }
+    eprintln!("ci: {parts} parts hold {specs} specs; {deciding} parts can reach both verdicts");
+    assert!(specs > 200, "only {specs} specs recorded at ci");
+    assert!(
+        mismatched.is_empty(),
+        "replays differ from the recorded outcome: {mismatched:#?}"
+    );
+}

@@ -10,6 +10,7 @@ use serde::{Deserialize, Serialize};
 
 use super::lean::Lean;
 use super::multiplicity::{holm, Significance};
+use super::spec::Spec;
 use super::{ClaimSpec, Estimate, Needs, Outcome, Part, Verdict};
 
 /// The label of a part or row refuted on its own whose refutation does not survive the
@@ -57,6 +58,12 @@ pub struct Test {
     /// between a lower and an upper bound, [`Lean::count_bound`]), where it has one.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub bound_lean: Option<Lean>,
+    /// The replayable specs of the trend tests behind it ([`super::spec`]): one for a test of
+    /// [`super::curve`], one per point or reading for [`Test::every`] and
+    /// [`super::readings::judged_under`], none for a test built by hand (a count, a not-run
+    /// part).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub specs: Vec<Spec>,
 }
 
 impl Test {
@@ -72,6 +79,7 @@ impl Test {
             rows: Vec::new(),
             significance: None,
             bound_lean: None,
+            specs: Vec::new(),
         }
     }
 
@@ -178,6 +186,10 @@ impl Test {
             ),
         )
         .rows(rows);
+        test.specs = points
+            .iter()
+            .flat_map(|(_, _, t)| t.specs.iter().cloned())
+            .collect();
         test.needs = if outcome == Outcome::Inconclusive {
             combined.needs
         } else {
@@ -309,6 +321,14 @@ impl Test {
         self.significance = self
             .significance
             .map(|s| Significance::new(-s.z, s.k, s.family).with_dof(s.dof));
+        for s in &mut self.specs {
+            s.negated = !s.negated;
+            s.outcome = s.outcome.map(|o| match o {
+                Outcome::Reproduced => Outcome::NotReproduced,
+                Outcome::NotReproduced => Outcome::Reproduced,
+                Outcome::Inconclusive => Outcome::Inconclusive,
+            });
+        }
         self
     }
 

@@ -41,6 +41,10 @@ pub fn judged_under(readings: Vec<(String, Test)>) -> Test {
         test = test.deciding(format!("[{first_name}] {}", first.quantity), v);
     }
     test.threshold = first.threshold.clone();
+    test.specs = readings
+        .iter()
+        .flat_map(|(_, t)| t.specs.iter().cloned())
+        .collect();
     test.needs = if agree {
         first.needs.clone()
     } else {

@@ -2,7 +2,7 @@
 //! combined standard errors ([`monotonic`], [`non_monotonic`], [`extremum`], [`sign_change`],
 //! [`above_at_same_x`], [`location_claim`]).
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use super::multiplicity::normal_equivalent;
 use super::{fmt_sig, Estimate, Outcome};
@@ -50,7 +50,7 @@ pub(crate) fn sorted(pts: &[Pt]) -> Vec<Pt> {
 }
 
 /// Direction of a trend along x.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub enum Dir {
     /// y rises with x.
     Increasing,
@@ -91,7 +91,7 @@ pub fn monotonic(pts: &[Pt], dir: Dir, k: f64) -> Outcome {
 }
 
 /// Kind of interior extremum.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub enum Turn {
     /// Local minimum.
     Min,

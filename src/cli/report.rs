@@ -101,6 +101,7 @@ pub fn main(args: ReportArgs) -> Result<()> {
     let path = args.out.join("REPORT.md");
     write_atomic(&path, md.as_bytes())?;
     let verdict_path = verdicts::write(&file, &args.out)?;
+    crate::report::reach::SpecFile::new(profile, &outcome.source, &stages).write(&args.out)?;
     outcome.print_summary();
     outcome.print_cost(args.exec.quiet);
     if !args.exec.quiet {

@@ -5,6 +5,7 @@
 
 pub mod captions;
 pub mod diff;
+pub mod reach;
 pub mod verdicts;
 
 use std::fmt::Write as _;
@@ -222,6 +223,7 @@ pub fn markdown_with(
     let flags = error_cost::Stationarity::of(stages);
     cost::pipeline_section(&mut md, profile, stages, &flags);
     error_cost::pipeline_section(&mut md, stages, &flags);
+    reach::section(&mut md, &reach::SpecFile::new(profile, source, stages));
 
     for (stage, result) in stages {
         let _ = writeln!(

@@ -8,6 +8,7 @@ impl Curve {
     /// every step where both changes are resolved beyond k": reproduced when at least one step
     /// is resolved in both and all such steps agree; not reproduced when one disagrees.
     pub fn co_moves(&self, other: &Curve, k: f64) -> Test {
+        self.recording(Spec::of(Kind::CoMoves, k, &[self, other]), &[other], || {
         let (a, b) = (self.sorted(), other.sorted());
         let mut rows = Vec::new();
         for i in 1..a.len().min(b.len()) {
@@ -40,6 +41,7 @@ impl Curve {
         )
         .rows(rows)
         .gated(&unsteady)
+        })
     }
 
     /// "this curve lies above `other` at the same x": `self` is interpolated in log x at each
@@ -47,6 +49,7 @@ impl Curve {
     /// k (all must hold: no correction), not reproduced when any is negative beyond k_m
     /// (m = differences, rule 5), otherwise inconclusive.
     pub fn above(&self, other: &Curve, k: f64) -> Test {
+        self.recording(Spec::of(Kind::Above, k, &[self, other]), &[other], || {
         let a = self.plain();
         let b = other.sorted();
         let diffs: Vec<(CurvePt, Estimate)> = b
@@ -108,6 +111,7 @@ impl Curve {
                 .significance(Significance::new(-z(w), k, diffs.len()));
         }
         test.gated(&unsteady)
+        })
     }
 
     /// "this curve equals `other` within `tolerance` at the same x": this curve is interpolated
@@ -118,6 +122,7 @@ impl Curve {
     /// out of range at this profile (rule 2). Gated on the points it uses: `other`'s and the
     /// points of this curve that each interpolation reads.
     pub fn coincides(&self, other: &Curve, tolerance: f64, k: f64) -> Test {
+        self.recording(Spec::of(Kind::Coincides { tolerance }, k, &[self, other]), &[other], || {
         let a = self.sorted();
         let plain = self.plain();
         let mut unsteady = Vec::new();
@@ -207,6 +212,7 @@ impl Curve {
                 .collect(),
         )
         .gated(&unsteady)
+        })
     }
 
     /// "this curve and `other` meet at large x": with points paired by place (the same runs'
@@ -216,6 +222,7 @@ impl Curve {
     /// k-sigma interval inside the band reproduces, wholly outside refutes. Out of range
     /// (rule 2) when the largest paired x is below `at_least`.
     pub fn meets(&self, other: &Curve, at_least: f64, fraction: f64, k: f64) -> Test {
+        self.recording(Spec::of(Kind::Meets { at_least, fraction }, k, &[self, other]), &[other], || {
         let b = other.sorted();
         let pairs: Vec<(CurvePt, Estimate)> = self
             .sorted()
@@ -283,6 +290,7 @@ impl Curve {
             )
             .rows(vec![row(lo_pt, *low, gap), row(hi_pt, *high, outcome)])
             .gated(&unsteady)
+        })
     }
 
     /// "y departs from the reference curve `reference(x)`": each point is outside the band
@@ -308,6 +316,7 @@ impl Curve {
         band: f64,
         k: f64,
     ) -> Test {
+        self.recording(Spec::of(Kind::DepartsFrom { band, reference: self.sorted().iter().map(|p| reference(p.x)).collect() }, k, &[self]), &[], || {
         if self.has_unsteady() {
             return self.judged(|c| c.departs_from_reference(name, reference, band, k));
         }
@@ -358,5 +367,6 @@ impl Curve {
 .threshold(format!("more than half of {} points", p.len()))
         .rows(rows)
         .gated(&Self::unsteady(&p))
+        })
     }
 }

@@ -14,6 +14,7 @@ impl Curve {
     ///   points in [target / factor, target x factor] (and the points just outside it) is
     ///   resolved beyond k in one direction; otherwise inconclusive.
     pub fn extremum_near(&self, kind: Turn, target: f64, factor: f64, k: f64) -> Test {
+        self.recording(Spec::of(Kind::ExtremumNear { turn: kind, target, factor }, k, &[self]), &[], || {
         if self.has_unsteady() {
             return self.judged(|c| c.extremum_near(kind, target, factor, k));
         }
@@ -74,6 +75,7 @@ impl Curve {
         Test::new(outcome, crit)
             .rows(self.step_rows(window, k))
             .gated(&unsteady)
+        })
     }
 
     /// "y has a plateau near x = `target`" (within a factor `factor`): on a log-x axis, a
@@ -90,6 +92,7 @@ impl Curve {
     /// * otherwise inconclusive: out of range at this profile (rule 2) when no step lies in the
     ///   window or none on one side of it.
     pub fn plateau_near(&self, target: f64, factor: f64, k: f64) -> Test {
+        self.recording(Spec::of(Kind::PlateauNear { target, factor }, k, &[self]), &[], || {
         if self.has_unsteady() {
             return self.judged(|c| c.plateau_near(target, factor, k));
         }
@@ -242,5 +245,6 @@ impl Curve {
                 .threshold(format!("above zero beyond {} sigma", fmt_kt(k, self.dof())));
         }
         test.gated(&Self::unsteady(&p))
+        })
     }
 }

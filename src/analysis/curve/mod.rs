@@ -28,6 +28,7 @@
 
 use super::claim::{Row, Test};
 use super::multiplicity::{k_t, Significance};
+use super::spec::{Kind, Spec};
 use super::trend::signif;
 use super::trend::{self, Dir, Pt, Turn};
 use super::{fmt_sig, Estimate, Needs, Outcome};

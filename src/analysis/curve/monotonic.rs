@@ -9,6 +9,7 @@ impl Curve {
     /// some pair changes along `dir` beyond k_m; otherwise inconclusive. The deciding number is
     /// the change from the first point to the last.
     pub fn monotonic(&self, dir: Dir, k: f64) -> Test {
+        self.recording(Spec::of(Kind::Monotonic { dir }, k, &[self]), &[], || {
         if self.has_unsteady() {
             return self.judged(|c| c.monotonic(dir, k));
         }
@@ -70,6 +71,7 @@ impl Curve {
             test = test.significance(Significance::new(against, k, m));
         }
         test.gated(&Self::unsteady(&p))
+        })
     }
 
     /// Rows of consecutive steps judged against a direction: along it beyond k reproduced,
@@ -103,6 +105,7 @@ impl Curve {
     /// sides (m = interior points, rule 5), not reproduced when every consecutive step is
     /// resolved beyond k in one direction, otherwise inconclusive.
     pub fn non_monotonic(&self, k: f64) -> Test {
+        self.recording(Spec::of(Kind::NonMonotonic, k, &[self]), &[], || {
         if self.has_unsteady() {
             return self.judged(|c| c.non_monotonic(k));
         }
@@ -148,6 +151,7 @@ impl Curve {
                 ));
         }
         test.gated(&Self::unsteady(&p))
+        })
     }
 
     /// "y rises somewhere along x": the deciding number is the largest rise, the maximum over
@@ -156,6 +160,7 @@ impl Curve {
     /// (m = pairs, rule 5); not reproduced when every step falls beyond k (the sampled curve is
     /// resolved as falling, so no pair rises: rule 4); otherwise inconclusive.
     pub fn rise(&self, k: f64) -> Test {
+        self.recording(Spec::of(Kind::Rise, k, &[self]), &[], || {
         if self.has_unsteady() {
             return self.judged(|c| c.rise(k));
         }
@@ -204,6 +209,7 @@ impl Curve {
                 ));
         }
         test.gated(&Self::unsteady(&p))
+        })
     }
 
     /// "y saturates along x": the plateau starts at the first point from which every later
@@ -213,6 +219,7 @@ impl Curve {
     /// a claimed plateau without a location may lie beyond the sampled range (rule 4 needs the
     /// thesis's location to refute).
     pub fn saturates(&self, k: f64) -> Test {
+        self.recording(Spec::of(Kind::Saturates, k, &[self]), &[], || {
         if self.has_unsteady() {
             return self.judged(|c| c.saturates(k));
         }
@@ -252,5 +259,6 @@ impl Curve {
                 ));
         }
         test.gated(&Self::unsteady(&p))
+        })
     }
 }

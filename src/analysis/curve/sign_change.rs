@@ -8,6 +8,7 @@ impl Curve {
     /// beyond k_m (m = points, rule 5); not reproduced when every point is beyond k on the same
     /// side; otherwise inconclusive. The deciding number is the crossing, interpolated in log x.
     pub fn sign_change(&self, k: f64) -> Test {
+        self.recording(Spec::of(Kind::SignChange, k, &[self]), &[], || {
         if self.has_unsteady() {
             return self.judged(|c| c.sign_change(k));
         }
@@ -57,6 +58,7 @@ impl Curve {
                 ));
         }
         test.gated(&Self::unsteady(&p))
+        })
     }
 
     /// "y changes sign near x = `target`, within a factor `factor`":
@@ -68,6 +70,7 @@ impl Curve {
     ///   not reproduced when the crossing lies outside it, or (a missing feature, rule 4) when
     ///   every one of those points is beyond k on one side; otherwise inconclusive.
     pub fn sign_change_near(&self, target: f64, factor: f64, k: f64) -> Test {
+        self.recording(Spec::of(Kind::SignChangeNear { target, factor }, k, &[self]), &[], || {
         if self.has_unsteady() {
             return self.judged(|c| c.sign_change_near(target, factor, k));
         }
@@ -144,6 +147,7 @@ impl Curve {
             }
         };
         test.gated(&Self::unsteady(w))
+        })
     }
 
     /// "y changes sign near x = `target` (within a factor `factor`), from negative to positive
@@ -157,6 +161,7 @@ impl Curve {
     ///   [target / factor, target x factor] (and the points just outside it) is beyond k and no
     ///   two consecutive ones change sign that way; otherwise inconclusive.
     pub fn directed_sign_change_near(&self, dir: Dir, target: f64, factor: f64, k: f64) -> Test {
+        self.recording(Spec::of(Kind::DirectedSignChangeNear { dir, target, factor }, k, &[self]), &[], || {
         if self.has_unsteady() {
             return self.judged(|c| c.directed_sign_change_near(dir, target, factor, k));
         }
@@ -285,5 +290,6 @@ impl Curve {
         )
         .rows(rows(window, k))
         .gated(&unsteady)
+        })
     }
 }

@@ -11,6 +11,7 @@ impl Curve {
     /// sampled, out of range at this profile (rule 2). The deciding number is the point least
     /// on the claimed side, in sigma.
     pub fn signed(&self, positive: bool, k: f64) -> Test {
+        self.recording(Spec::of(Kind::Signed { positive }, k, &[self]), &[], || {
         if self.has_unsteady() {
             return self.judged(|c| c.signed(positive, k));
         }
@@ -67,6 +68,7 @@ impl Curve {
                 .collect(),
         )
         .gated(&Self::unsteady(&p))
+        })
     }
 
     /// "y has the sign `positive` at every point": reproduced when every point is beyond k on
@@ -74,6 +76,7 @@ impl Curve {
     /// k_m on the other side (m = points, rule 5); otherwise inconclusive. The deciding number is
     /// the least significant point.
     pub fn of_sign(&self, positive: bool, k: f64) -> Test {
+        self.recording(Spec::of(Kind::OfSign { positive }, k, &[self]), &[], || {
         if self.has_unsteady() {
             return self.judged(|c| c.of_sign(positive, k));
         }
@@ -126,6 +129,7 @@ impl Curve {
                 .significance(Significance::new(-z(w), k, p.len()));
         }
         test.gated(&Self::unsteady(&p))
+        })
     }
 }
 
@@ -183,7 +187,18 @@ pub fn among_top(what: &str, a: Estimate, others: &[(String, Estimate)], r: usiz
             .deciding(format!("{what} minus {at}"), diff(o))
             .threshold(format!("above zero beyond {} sigma", fmt_kt(km, a.dof)));
     }
-    test
+    let mut spec = Spec::single(Kind::AmongTop { r }, k, a);
+    spec.curves.push(
+        others
+            .iter()
+            .map(|(at, e)| super::super::spec::Point {
+                x: 0.0,
+                y: *e,
+                at: at.clone(),
+            })
+            .collect(),
+    );
+    test.recorded(spec, true)
 }
 
 /// A part whose thesis value or feature lies outside what this profile runs (rule 2):
@@ -230,7 +245,7 @@ pub fn sign(what: &str, e: Estimate, positive: bool, k: f64) -> Test {
         .with_dof(e.dof),
     );
     t.needs = part.needs;
-    t
+    t.recorded(Spec::single(Kind::Sign { positive }, k, e), true)
 }
 
 /// A distance `d` beyond the line between holding and not, in standard errors `s` (infinite
@@ -269,7 +284,8 @@ pub fn beyond(what: &str, e: Estimate, threshold: f64, above: bool, k: f64) -> T
         fmt_sig(threshold, 3),
         fmt_kt(k, e.dof)
     ));
-    t
+    t.specs.clear();
+    t.recorded(Spec::single(Kind::Beyond { threshold, above }, k, e), true)
 }
 
 /// "the estimate equals `reference` within `tolerance`": an equivalence test whose whole
@@ -293,5 +309,15 @@ pub fn matches(what: &str, e: Estimate, reference: f64, tolerance: f64, k: f64) 
         1,
     ).with_dof(e.dof));
     t.needs = part.needs;
-    t
+    t.recorded(
+        Spec::single(
+            Kind::Matches {
+                reference,
+                tolerance,
+            },
+            k,
+            e,
+        ),
+        true,
+    )
 }

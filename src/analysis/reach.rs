@@ -1,0 +1,552 @@
+//! Reachability (rule 11): can a recorded trend test reach both verdicts? Each [`Spec`] is
+//! replayed three times on constructed ordinates, its abscissae, errors and degrees of freedom
+//! kept: far inside what the test asks (expected reproduced), far outside it (expected not
+//! reproduced) and on its threshold (inconclusive where the test admits it). "Far" is
+//! [`FAR`] times the curve's largest standard error, beyond any family-corrected quantile, so
+//! the replays test the part's design (its grid, window, band and thresholds), not its data.
+//! A part whose tests cannot reach one of the two verdicts on any profile is a defect of the
+//! criterion, not a finding about the thesis.
+
+use serde::{Deserialize, Serialize};
+
+use super::spec::{Kind, Spec};
+use super::trend::{Dir, Turn};
+use super::Outcome;
+
+/// "Far" in standard errors: beyond any threshold a test applies (k_family stays below 10 for
+/// the largest families, thousands of points).
+pub const FAR: f64 = 1000.0;
+
+/// Where the constructed ordinates lie relative to what the test asks.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Placement {
+    /// Far inside: the feature, sign or band the test asks for, resolved.
+    Inside,
+    /// Far outside: its opposite, resolved.
+    Outside,
+    /// On the threshold: a flat curve, an estimate on the band's edge.
+    OnThreshold,
+}
+
+/// The outcomes of the three replays.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Reach {
+    /// Far inside.
+    pub inside: Outcome,
+    /// Far outside.
+    pub outside: Outcome,
+    /// On the threshold.
+    pub on: Outcome,
+}
+
+/// What a spec can reach.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Reachability {
+    /// Both reproduced and not reproduced.
+    Both,
+    /// Never reproduced.
+    NeverReproduced,
+    /// Never not reproduced.
+    NeverRefuted,
+    /// Inconclusive whatever the ordinates, because the profile's grid does not reach the
+    /// feature's location (rule 2): decided on another profile's grid, not a defect here.
+    OutOfRange,
+    /// Inconclusive whatever the ordinates, for a reason of the test's design.
+    Neither,
+}
+
+impl Reach {
+    fn all(&self) -> [Outcome; 3] {
+        [self.inside, self.outside, self.on]
+    }
+
+    /// Some replay is reproduced.
+    pub fn reproducible(&self) -> bool {
+        self.all().contains(&Outcome::Reproduced)
+    }
+
+    /// Some replay is not reproduced.
+    pub fn refutable(&self) -> bool {
+        self.all().contains(&Outcome::NotReproduced)
+    }
+
+    /// What the three replays reach; `out_of_range` when some replay was inconclusive because
+    /// the grid misses the feature's location.
+    pub fn reachability(&self, out_of_range: bool) -> Reachability {
+        match (self.reproducible(), self.refutable()) {
+            (true, true) => Reachability::Both,
+            _ if out_of_range => Reachability::OutOfRange,
+            (false, false) => Reachability::Neither,
+            (true, false) => Reachability::NeverRefuted,
+            (false, true) => Reachability::NeverReproduced,
+        }
+    }
+}
+
+impl std::fmt::Display for Reachability {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Reachability::Both => "reaches both verdicts",
+            Reachability::NeverReproduced => "can never be reproduced",
+            Reachability::NeverRefuted => "can never be refuted",
+            Reachability::OutOfRange => "out of range at this profile's grid",
+            Reachability::Neither => "can reach neither verdict",
+        })
+    }
+}
+
+/// The largest finite positive standard error of a curve's points (1 where none is: exact
+/// values, judged on any positive scale).
+fn unit(c: &[super::spec::Point]) -> f64 {
+    let u = c
+        .iter()
+        .map(|p| p.y.stderr)
+        .filter(|e| e.is_finite() && *e > 0.0)
+        .fold(0.0, f64::max);
+    if u > 0.0 {
+        u
+    } else {
+        1.0
+    }
+}
+
+/// A position along x relative to `target`: ln(x / target) where both are positive, x -
+/// target otherwise.
+fn from_target(x: f64, target: f64) -> f64 {
+    if x > 0.0 && target > 0.0 {
+        (x / target).ln()
+    } else {
+        x - target
+    }
+}
+
+/// A ramp through zero at `target`, linear in [`from_target`], scaled so its farthest point is
+/// `far`.
+fn ramp(xs: &[f64], target: f64, far: f64) -> Vec<f64> {
+    let d: Vec<f64> = xs.iter().map(|&x| from_target(x, target)).collect();
+    let span = d
+        .iter()
+        .map(|v| v.abs())
+        .fold(0.0, f64::max)
+        .max(f64::MIN_POSITIVE);
+    d.iter().map(|v| far * v / span).collect()
+}
+
+/// The ordinates of each curve of `spec` at `placement`; None where the test's shape has no
+/// construction (too few points for it).
+pub fn construct(spec: &Spec, placement: Placement) -> Option<Vec<Vec<f64>>> {
+    use Placement::*;
+    let a = spec.curves.first()?;
+    let n = a.len();
+    let far = FAR * unit(a);
+    let xs: Vec<f64> = a.iter().map(|p| p.x).collect();
+    let flat = |c: &[super::spec::Point], v: f64| vec![v; c.len()];
+    let steps = |s: f64| (0..n).map(|i| s * far * i as f64).collect::<Vec<f64>>();
+    let sgn = |positive: bool| if positive { 1.0 } else { -1.0 };
+    let dir = |d: Dir| match d {
+        Dir::Increasing => 1.0,
+        Dir::Decreasing => -1.0,
+    };
+    let one = |v: f64| Some(vec![vec![v]]);
+    Some(match (&spec.kind, placement) {
+        (Kind::Sign { positive }, p) => {
+            return one(match p {
+                Inside => sgn(*positive) * far,
+                Outside => -sgn(*positive) * far,
+                OnThreshold => 0.0,
+            })
+        }
+        (Kind::Beyond { threshold, above }, p) => {
+            return one(match p {
+                Inside => threshold + sgn(*above) * far,
+                Outside => threshold - sgn(*above) * far,
+                OnThreshold => *threshold,
+            })
+        }
+        (
+            Kind::Matches {
+                reference,
+                tolerance,
+            },
+            p,
+        ) => {
+            return one(match p {
+                Inside => *reference,
+                Outside => reference + tolerance + far,
+                OnThreshold => reference + tolerance,
+            })
+        }
+        (Kind::AmongTop { .. }, p) => {
+            let others = spec.curves.get(1)?;
+            let far = FAR * unit(a).max(unit(others));
+            let ranks: Vec<f64> = (0..others.len()).map(|i| far * i as f64).collect();
+            match p {
+                Inside => vec![vec![far * (others.len() + 1) as f64], ranks],
+                Outside => vec![vec![-far], ranks],
+                OnThreshold => vec![vec![0.0], flat(others, 0.0)],
+            }
+        }
+        (Kind::Monotonic { dir: d }, p) => vec![match p {
+            Inside => steps(dir(*d)),
+            Outside => steps(-dir(*d)),
+            OnThreshold => flat(a, 0.0),
+        }],
+        (Kind::Rise, p) => vec![match p {
+            Inside => steps(1.0),
+            Outside => steps(-1.0),
+            OnThreshold => flat(a, 0.0),
+        }],
+        (Kind::NonMonotonic, p) => {
+            if n < 3 {
+                return None;
+            }
+            let mid = (n / 2) as f64;
+            vec![match p {
+                Inside => (0..n).map(|i| -far * (i as f64 - mid).abs()).collect(),
+                Outside => steps(1.0),
+                OnThreshold => flat(a, 0.0),
+            }]
+        }
+        (Kind::Saturates, p) => {
+            if n < 3 {
+                return None;
+            }
+            let knee = ((n - 1) / 2).max(1);
+            vec![match p {
+                Inside => (0..n).map(|i| far * i.min(knee) as f64).collect(),
+                Outside => steps(1.0),
+                OnThreshold => flat(a, 0.0),
+            }]
+        }
+        (Kind::ExtremumNear { turn, target, .. }, p) => {
+            let interior = (1..n.saturating_sub(1)).min_by(|&i, &j| {
+                from_target(xs[i], *target)
+                    .abs()
+                    .total_cmp(&from_target(xs[j], *target).abs())
+            })?;
+            let s = match turn {
+                Turn::Max => -1.0,
+                Turn::Min => 1.0,
+            };
+            vec![match p {
+                Inside => (0..n)
+                    .map(|i| s * far * (i as f64 - interior as f64).abs())
+                    .collect(),
+                Outside => steps(1.0),
+                OnThreshold => flat(a, 0.0),
+            }]
+        }
+        (Kind::PlateauNear { target, factor }, p) => {
+            let (lo, hi) = (target / factor, target * factor);
+            let in_window = |i: usize| {
+                let (x0, x1) = (xs[i], xs[i + 1]);
+                let mid = if x0 > 0.0 && x1 > 0.0 {
+                    (x0 * x1).sqrt()
+                } else {
+                    0.5 * (x0 + x1)
+                };
+                (lo..=hi).contains(&mid)
+            };
+            let climb = |window_rises: bool| {
+                let mut y = vec![0.0; n];
+                for i in 1..n {
+                    let rises = in_window(i - 1) == window_rises;
+                    y[i] = y[i - 1] + if rises { far } else { 0.0 };
+                }
+                y
+            };
+            vec![match p {
+                Inside => climb(false),
+                Outside => climb(true),
+                OnThreshold => flat(a, 0.0),
+            }]
+        }
+        (Kind::SignChange, p) => vec![match p {
+            Inside => (0..n)
+                .map(|i| far * (i as f64 + 0.5 - n as f64 / 2.0))
+                .collect(),
+            Outside => flat(a, far),
+            OnThreshold => flat(a, 0.0),
+        }],
+        (Kind::SignChangeNear { target, .. }, p) => vec![match p {
+            Inside => ramp(&xs, *target, far),
+            Outside => flat(a, far),
+            OnThreshold => flat(a, 0.0),
+        }],
+        (Kind::DirectedSignChangeNear { dir: d, target, .. }, p) => vec![match p {
+            Inside => ramp(&xs, *target, dir(*d) * far),
+            Outside => flat(a, far),
+            OnThreshold => flat(a, 0.0),
+        }],
+        (Kind::Signed { positive }, p) | (Kind::OfSign { positive }, p) => vec![match p {
+            Inside => flat(a, sgn(*positive) * far),
+            Outside => flat(a, -sgn(*positive) * far),
+            OnThreshold => flat(a, 0.0),
+        }],
+        (Kind::CoMoves, p) => {
+            let b = spec.curves.get(1)?;
+            let far = FAR * unit(a).max(unit(b));
+            let up = |m: usize, s: f64| (0..m).map(|i| s * far * i as f64).collect::<Vec<_>>();
+            match p {
+                Inside => vec![up(n, 1.0), up(b.len(), 1.0)],
+                Outside => vec![up(n, 1.0), up(b.len(), -1.0)],
+                OnThreshold => vec![flat(a, 0.0), flat(b, 0.0)],
+            }
+        }
+        (Kind::Above, p) => {
+            let b = spec.curves.get(1)?;
+            let far = FAR * unit(a).max(unit(b));
+            match p {
+                Inside => vec![flat(a, far), flat(b, 0.0)],
+                Outside => vec![flat(a, -far), flat(b, 0.0)],
+                OnThreshold => vec![flat(a, 0.0), flat(b, 0.0)],
+            }
+        }
+        (Kind::Coincides { tolerance }, p) => {
+            let b = spec.curves.get(1)?;
+            let far = FAR * unit(a).max(unit(b));
+            match p {
+                Inside => vec![flat(a, 0.0), flat(b, 0.0)],
+                Outside => vec![flat(a, tolerance + far), flat(b, 0.0)],
+                OnThreshold => vec![flat(a, *tolerance), flat(b, 0.0)],
+            }
+        }
+        (Kind::Meets { fraction, .. }, p) => {
+            let b = spec.curves.get(1)?;
+            let far = FAR * unit(a).max(unit(b));
+            let closing = |end: f64| {
+                (0..n)
+                    .map(|i| {
+                        let t = if n > 1 {
+                            i as f64 / (n - 1) as f64
+                        } else {
+                            0.0
+                        };
+                        far * (1.0 - t) + end * t
+                    })
+                    .collect::<Vec<f64>>()
+            };
+            match p {
+                Inside => vec![closing(0.0), flat(b, 0.0)],
+                Outside => vec![flat(a, far), flat(b, 0.0)],
+                OnThreshold => vec![closing(fraction * far), flat(b, 0.0)],
+            }
+        }
+        (Kind::DepartsFrom { band, reference }, p) => {
+            let edge = |r: f64| r + band * r.abs();
+            // Far below the band rather than far above it: with relative errors (see
+            // [`constructed`]) a value far above stays within 1 / (relative error) sigma of
+            // the band, while one near zero is resolved below it.
+            vec![match p {
+                Inside => reference.iter().map(|&r| r * 1e-3).collect(),
+                Outside => reference.clone(),
+                OnThreshold => reference.iter().map(|&r| edge(r)).collect(),
+            }]
+        }
+    })
+}
+
+/// `spec` with the ordinates of [`construct`] at `placement`. A band relative to a reference
+/// ([`Kind::DepartsFrom`]) is a test of a positive quantity whose error is relative to its
+/// value, so there each point keeps its relative error at its new value; elsewhere errors are
+/// kept as recorded.
+pub fn constructed(spec: &Spec, placement: Placement) -> Option<Spec> {
+    let ys = construct(spec, placement)?;
+    let mut s = spec.with_values(&ys);
+    if matches!(spec.kind, Kind::DepartsFrom { .. }) {
+        for (p, q) in s
+            .curves
+            .iter_mut()
+            .flatten()
+            .zip(spec.curves.iter().flatten())
+        {
+            if q.y.value != 0.0 && q.y.value.is_finite() {
+                p.y.stderr = q.y.stderr * (p.y.value / q.y.value).abs();
+            }
+        }
+    }
+    Some(s)
+}
+
+/// The three replays of `spec`; None where its shape has no construction.
+pub fn reach(spec: &Spec) -> Option<(Reach, Reachability)> {
+    let mut out_of_range = false;
+    let mut run = |p: Placement| -> Option<Outcome> {
+        let t = constructed(spec, p)?.replay();
+        out_of_range |= t.criterion.contains("out of range at this profile")
+            || t.criterion.contains("too coarse at this profile");
+        Some(t.outcome)
+    };
+    let r = Reach {
+        inside: run(Placement::Inside)?,
+        outside: run(Placement::Outside)?,
+        on: run(Placement::OnThreshold)?,
+    };
+    Some((r, r.reachability(out_of_range)))
+}
+
+/// What one part's recorded tests can reach.
+#[derive(Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct PartReach {
+    /// Recorded specs.
+    pub specs: usize,
+    /// Every spec can be reproduced (a part holds only when each of its tests does).
+    pub reproducible: bool,
+    /// Some spec can be refuted.
+    pub refutable: bool,
+    /// Specs inconclusive whatever the ordinates because the grid misses the feature.
+    pub out_of_range: usize,
+    /// Specs with no construction (too few points for their shape).
+    pub unconstructed: usize,
+    /// Specs whose replay on the recorded numbers differs from the recorded outcome (a
+    /// replay defect: the spec misses something the outcome depends on).
+    pub mismatched: usize,
+}
+
+impl PartReach {
+    /// Replay each of `specs` with its errors scaled by `error_factor` (1 for the profile that
+    /// recorded them; below 1 for a longer profile's runs of the same systems).
+    pub fn of(specs: &[Spec], error_factor: f64) -> PartReach {
+        let mut r = PartReach {
+            specs: specs.len(),
+            reproducible: !specs.is_empty(),
+            ..PartReach::default()
+        };
+        for s in specs {
+            if s.outcome.is_some_and(|o| s.replay().outcome != o) {
+                r.mismatched += 1;
+            }
+            match reach(&s.with_errors_scaled(error_factor)) {
+                None => {
+                    r.unconstructed += 1;
+                    r.reproducible = false;
+                }
+                Some((reach, what)) => {
+                    r.reproducible &= reach.reproducible();
+                    r.refutable |= reach.refutable();
+                    if what == Reachability::OutOfRange {
+                        r.out_of_range += 1;
+                    }
+                }
+            }
+        }
+        r
+    }
+
+    /// Whether the part can reach both verdicts.
+    pub fn decides(&self) -> bool {
+        self.reproducible && self.refutable
+    }
+
+    /// In words: what the part can reach.
+    pub fn describe(&self) -> String {
+        let mut s = match (self.reproducible, self.refutable) {
+            (true, true) => "reaches both verdicts".to_string(),
+            (true, false) => "can never be refuted".to_string(),
+            (false, true) => "can never be reproduced".to_string(),
+            (false, false) => "can reach neither verdict".to_string(),
+        };
+        if self.out_of_range > 0 {
+            s += &format!(
+                " ({} of {} tests out of range of this grid)",
+                self.out_of_range, self.specs
+            );
+        }
+        if self.unconstructed > 0 {
+            s += &format!(" ({} with too few points)", self.unconstructed);
+        }
+        s
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::analysis::curve::{self, Curve, CurvePt};
+    use crate::analysis::Estimate;
+
+    fn curve(n: usize) -> Curve {
+        let mut c = Curve::new("Q", "Kn");
+        for i in 0..n {
+            let x = 0.01 * 3f64.powi(i as i32);
+            c.push(CurvePt::new(
+                x,
+                Estimate::new(1.0, 0.01).with_dof(19.0),
+                format!("Kn = {x}"),
+            ));
+        }
+        c
+    }
+
+    /// Every kind, on a well-designed grid, reaches both verdicts, and its on-threshold replay
+    /// is inconclusive, except saturation, which by design is never refuted (it has no
+    /// location to refute at).
+    #[test]
+    fn every_kind_reaches_both_verdicts_on_a_good_grid() {
+        let c = curve(8);
+        let b = curve(8);
+        let target = 0.01 * 3f64.powi(4);
+        let tests = [
+            curve::sign("y", Estimate::new(1.0, 0.1), true, 2.0),
+            curve::beyond("y", Estimate::new(1.0, 0.1), 0.5, true, 2.0),
+            curve::matches("y", Estimate::new(1.0, 0.01), 1.0, 0.1, 2.0),
+            curve::among_top(
+                "y",
+                Estimate::new(1.0, 0.1),
+                &[
+                    ("a".into(), Estimate::new(0.5, 0.1)),
+                    ("b".into(), Estimate::new(0.2, 0.1)),
+                ],
+                1,
+                2.0,
+            ),
+            c.monotonic(Dir::Decreasing, 2.0),
+            c.non_monotonic(2.0),
+            c.rise(2.0),
+            c.extremum_near(Turn::Max, target, 2.0, 2.0),
+            c.plateau_near(target, 2.0, 2.0),
+            c.sign_change(2.0),
+            c.sign_change_near(target, 2.0, 2.0),
+            c.directed_sign_change_near(Dir::Decreasing, target, 2.0, 2.0),
+            c.signed(true, 2.0),
+            c.of_sign(false, 2.0),
+            c.co_moves(&b, 2.0),
+            c.above(&b, 2.0),
+            c.coincides(&b, 0.5, 2.0),
+            c.meets(&b, 0.1, 0.5, 2.0),
+            c.departs_from("one", |_| 1.0, 0.1, 2.0),
+        ];
+        for t in &tests {
+            let s = &t.specs[0];
+            let (r, what) = reach(s).expect("constructed");
+            assert_eq!(what, Reachability::Both, "{}: {r:?}", s.kind.name());
+            assert_eq!(r.on, Outcome::Inconclusive, "{}: {r:?}", s.kind.name());
+        }
+        let (r, what) = reach(&c.saturates(2.0).specs[0]).unwrap();
+        assert_eq!(what, Reachability::NeverRefuted, "{r:?}");
+    }
+
+    /// The harness catches a criterion that cannot decide: a band narrower than the k-sigma
+    /// interval can never be reproduced; an extremum whose target lies beyond the grid is out
+    /// of range; a grid with no point outside the window cannot place a maximum outside it
+    /// and has no step across it to refute with, only the interior.
+    #[test]
+    fn the_harness_catches_parts_that_cannot_decide() {
+        let narrow = curve::matches("y", Estimate::new(1.0, 0.1), 1.0, 0.05, 2.0);
+        assert_eq!(
+            reach(&narrow.specs[0]).unwrap().1,
+            Reachability::NeverReproduced
+        );
+        let c = curve(6);
+        let beyond = c.extremum_near(Turn::Max, 100.0, 2.0, 2.0);
+        assert_eq!(reach(&beyond.specs[0]).unwrap().1, Reachability::OutOfRange);
+        let negated = c.monotonic(Dir::Increasing, 2.0).negated("not rising");
+        let (r, what) = reach(&negated.specs[0]).unwrap();
+        assert_eq!(what, Reachability::Both);
+        assert_eq!(
+            r.inside,
+            Outcome::NotReproduced,
+            "negation kept in the replay"
+        );
+    }
+}
