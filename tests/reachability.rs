@@ -43,11 +43,11 @@ fn reached() -> Reached {
         for p in &file.parts {
             let key = (p.stage.clone(), p.claim.clone(), same_part(&p.part));
             let entry = all.entry(key).or_default();
-            entry.push((profile.to_string(), PartReach::of(&p.specs, 1.0)));
+            entry.push((profile.to_string(), PartReach::of(&p.specs, p.join, 1.0)));
             if profile == "quick" {
                 entry.push((
                     "paper's errors".to_string(),
-                    PartReach::of(&p.specs, file.factor(&p.stage)),
+                    PartReach::of(&p.specs, p.join, file.factor(&p.stage)),
                 ));
             }
         }
@@ -66,7 +66,7 @@ fn committed_specs_replay_to_their_recorded_outcomes() {
             file.parts.len()
         );
         for p in &file.parts {
-            let r = PartReach::of(&p.specs, 1.0);
+            let r = PartReach::of(&p.specs, p.join, 1.0);
             assert_eq!(r.mismatched, 0, "{profile} {} / {}", p.claim, p.part);
         }
     }
@@ -85,7 +85,10 @@ fn every_counted_part_can_reach_both_verdicts_somewhere() {
             // A part of ci's own small stand-in systems (e.g. d_w = 15 for the thesis's 75),
             // with no counterpart at quick or paper: ci's errors are not the thesis's, so it
             // is reported, not judged.
-            eprintln!("ci only, not judged: {stage} {claim} / {part}: {}", seen[0].1.describe());
+            eprintln!(
+                "ci only, not judged: {stage} {claim} / {part}: {}",
+                seen[0].1.describe()
+            );
             continue;
         }
         if seen.iter().all(|(_, r)| r.out_of_range > 0) {

@@ -266,7 +266,7 @@ fn every_recorded_spec_replays_to_its_recorded_outcome() {
         let r = pipeline::analyse(plan, done, planned, &SourceState::current()).unwrap();
         for v in &r.verdicts {
             for p in v.parts.iter().filter(|p| !p.test.specs.is_empty()) {
-                let reach = PartReach::of(&p.test.specs, 1.0);
+                let reach = PartReach::of(&p.test.specs, p.test.join, 1.0);
                 parts += 1;
                 specs += reach.specs;
                 deciding += usize::from(reach.decides());

@@ -10,7 +10,7 @@ use serde::{Deserialize, Serialize};
 
 use super::lean::Lean;
 use super::multiplicity::{holm, Significance};
-use super::spec::Spec;
+use super::spec::{Join, Spec};
 use super::{ClaimSpec, Estimate, Needs, Outcome, Part, Verdict};
 
 /// The label of a part or row refuted on its own whose refutation does not survive the
@@ -64,6 +64,9 @@ pub struct Test {
     /// part).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub specs: Vec<Spec>,
+    /// How those specs combine into its outcome.
+    #[serde(default, skip_serializing_if = "Join::is_single")]
+    pub join: Join,
 }
 
 impl Test {
@@ -80,6 +83,7 @@ impl Test {
             significance: None,
             bound_lean: None,
             specs: Vec::new(),
+            join: Join::Single,
         }
     }
 
@@ -186,10 +190,20 @@ impl Test {
             ),
         )
         .rows(rows);
+        // A point's single-estimate spec takes the point's place, so a replay (rule 3b's
+        // drift) names it.
         test.specs = points
             .iter()
-            .flat_map(|(_, _, t)| t.specs.iter().cloned())
+            .flat_map(|(at, _, t)| {
+                t.specs.iter().cloned().map(move |mut s| {
+                    for p in s.curves.iter_mut().flatten().filter(|p| p.at.is_empty()) {
+                        p.at = at.clone();
+                    }
+                    s
+                })
+            })
             .collect();
+        test.join = Join::of(Join::Every, points.iter().map(|(_, _, t)| t));
         test.needs = if outcome == Outcome::Inconclusive {
             combined.needs
         } else {

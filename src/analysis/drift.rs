@@ -8,6 +8,7 @@
 
 use super::claim::{Claim, Test};
 use super::multiplicity::{k_t, Significance};
+use super::spec::{Point, Spec};
 use super::{fmt_sig, ClaimSpec, Estimate, Needs, Outcome, Verdict};
 
 /// Whether the drift rule applies to a part.
@@ -109,14 +110,14 @@ fn outcome_at(s: &Significance, z: f64) -> Outcome {
 
 /// Rule 3b on one part, from the same part judged on its runs' first and second halves: the
 /// test's own significance says how far its estimate lies from each threshold, so moving the
-/// estimate by Delta moves z by Delta / s.e. Applied only to single-estimate tests (a sign, a
-/// threshold, a band: no rows), whose significance is linear in their estimate, and only
-/// where that reading gives the test's present outcome. A curve test's deciding number is
-/// its worst point, which can be another point in each half, and its z is the normal deviate
-/// of a t tail: moving it needs the test replayed on the moved curve (rule 11's specs).
+/// estimate by Delta moves z by Delta / s.e. That reading is used for single-estimate tests (a
+/// sign, a threshold, a band: no rows), whose significance is linear in their estimate, and
+/// only where it gives the test's present outcome. A curve test's deciding number is its
+/// worst point, which can be another point in each half, so a curve test is replayed on the
+/// moved curve instead ([`gate_curve`]).
 fn gate_part(test: Test, first: &Test, second: &Test) -> Test {
     if !test.rows.is_empty() {
-        return test;
+        return gate_curve(test, first, second);
     }
     let (Some(whole), Some(s), Some(a), Some(b)) =
         (test.value, test.significance, first.value, second.value)
@@ -136,6 +137,113 @@ fn gate_part(test: Test, first: &Test, second: &Test) -> Test {
     drift_gate(test, &h, s.k, Drift::Applies, |moved| {
         outcome_at(&s, s.z + (moved.value - whole.value) / whole.stderr)
     })
+}
+
+/// Rule 3b on a curve test, from its replayable specs ([`super::spec`]): Delta is each point's
+/// second-half minus first-half value (points matched by place). The part drifts when (a) some
+/// point's Delta is resolved beyond k corrected for the m points of all its specs (any one of
+/// them decides: Bonferroni, rule 5; t quantile of that Delta's degrees of freedom), and (b)
+/// the part replayed ([`super::spec::Join::replay`]) on the whole window's curves moved by +Delta or by
+/// -Delta at every point gives another outcome. Applied where the part's replay on its own
+/// numbers gives its present outcome (so not to a part whose refutation did not survive its
+/// claim's correction, nor to tests combined from combinations, [`super::spec::Join::Opaque`]).
+fn gate_curve(test: Test, first: &Test, second: &Test) -> Test {
+    let n = test.specs.len();
+    if n == 0 || first.specs.len() != n || second.specs.len() != n {
+        return test;
+    }
+    if test.join.replay(&test.specs) != Some(test.outcome) {
+        return test;
+    }
+    // Points are the same runs' when their places agree; an abscissa measured from the runs
+    // (our own Kn) differs between halves, so it decides only where a point has no place.
+    let same = |x: &Point, y: &Point| x.at == y.at && (!x.at.is_empty() || x.x == y.x);
+    let shape = |s: &Spec| s.curves.iter().map(Vec::len).collect::<Vec<_>>();
+    let mut points: Vec<(&Point, &Point, &Point)> = Vec::new();
+    for ((w, a), b) in test.specs.iter().zip(&first.specs).zip(&second.specs) {
+        if a.kind != w.kind || b.kind != w.kind || shape(a) != shape(w) || shape(b) != shape(w) {
+            return test;
+        }
+        let these = w.curves.iter().flatten();
+        for ((p, q), r) in these
+            .zip(a.curves.iter().flatten())
+            .zip(b.curves.iter().flatten())
+        {
+            if !(same(p, q) && same(p, r)) {
+                return test;
+            }
+            points.push((p, q, r));
+        }
+    }
+    let deltas: Vec<Estimate> = points.iter().map(|(_, q, r)| r.y.minus(q.y)).collect();
+    let m = deltas.len();
+    let k = test.specs[0].k;
+    let km = super::multiplicity::k_family(k, m);
+    let Some(i) = (0..m)
+        .filter(|&i| deltas[i].stderr > 0.0 && deltas[i].value.is_finite())
+        .max_by(|&x, &y| {
+            let z = |d: &Estimate| (d.value / d.stderr).abs();
+            z(&deltas[x]).total_cmp(&z(&deltas[y]))
+        })
+    else {
+        return test;
+    };
+    let (w, p, q) = points[i];
+    let d = deltas[i];
+    let kt = k_t(km, d.dof);
+    if d.value.abs() <= kt * d.stderr {
+        return test;
+    }
+    let moved = |sign: f64| {
+        let mut i = 0;
+        let specs: Vec<Spec> = test
+            .specs
+            .iter()
+            .map(|s| {
+                let ys: Vec<Vec<f64>> = s
+                    .curves
+                    .iter()
+                    .map(|c| {
+                        c.iter()
+                            .map(|pt| {
+                                let v = pt.y.value + sign * deltas[i].value;
+                                i += 1;
+                                v
+                            })
+                            .collect()
+                    })
+                    .collect();
+                s.with_values(&ys)
+            })
+            .collect();
+        test.join.replay(&specs)
+    };
+    if moved(1.0) == Some(test.outcome) && moved(-1.0) == Some(test.outcome) {
+        return test;
+    }
+    let place = if w.at.is_empty() {
+        fmt_sig(w.x, 3)
+    } else {
+        w.at.clone()
+    };
+    let dof = d.dof.map_or("normal quantile".to_string(), |v| {
+        format!("{} dof", fmt_sig(v, 2))
+    });
+    let why = format!(
+        "drifts inside the window: at {place}, first half {}, second half {}, difference {d} resolved beyond {} sigma (k = {} corrected for {m} points, {dof}), and moving the whole window's curve by each point's difference changes the outcome",
+        p.y,
+        q.y,
+        fmt_sig(kt, 3),
+        fmt_sig(k, 3),
+    );
+    let mut t = test;
+    t.outcome = Outcome::Inconclusive;
+    t.criterion = format!(
+        "{} Inconclusive: {why} (rule 3b, revised 2026-12-24 for curve tests).",
+        t.criterion
+    );
+    t.needs = Some(Needs::Other(format!("longer runs: {why}")));
+    t
 }
 
 /// Rule 3b over a stage's verdicts: every part of every claim not in [`EXEMPT`] is gated on
@@ -231,6 +339,43 @@ mod tests {
         assert_eq!(g.outcome, Outcome::Reproduced);
         let g = drift_gate(t, &h, 2.0, Drift::Exempt, |e| judge(e).outcome);
         assert_eq!(g.outcome, Outcome::Reproduced);
+    }
+
+    /// A curve test under rule 3b: "y rises with x" over 4 points, reproduced on the whole
+    /// window (0, 1, 2, 3 at s.e. 0.1). Halves whose last point moved by 4 (from 5 to 1,
+    /// resolved far beyond k corrected for 4 points) reverse the rise when the whole curve is
+    /// moved by that difference: inconclusive, with both halves' numbers at that point. Halves
+    /// that differ by 0.1 (not resolved) leave it reproduced.
+    #[test]
+    fn a_curve_test_whose_points_drift_is_caught_by_its_replay() {
+        use crate::analysis::trend::Dir;
+        use crate::analysis::{Curve, CurvePt};
+        let curve = |ys: [f64; 4], se: f64| {
+            let mut c = Curve::new("y", "x");
+            for (i, y) in ys.into_iter().enumerate() {
+                let x = 1.0 + i as f64;
+                c.push(CurvePt::new(
+                    x,
+                    Estimate::new(y, se).with_dof(9.0),
+                    format!("x = {x}"),
+                ));
+            }
+            c.monotonic(Dir::Increasing, 2.0)
+        };
+        let whole = curve([0.0, 1.0, 2.0, 3.0], 0.1);
+        assert_eq!(whole.outcome, Outcome::Reproduced);
+        let first = curve([0.0, 1.0, 2.0, 5.0], 0.14);
+        let second = curve([0.0, 1.0, 2.0, 1.0], 0.14);
+        let g = gate_part(whole.clone(), &first, &second);
+        assert_eq!(g.outcome, Outcome::Inconclusive, "{}", g.criterion);
+        assert!(
+            g.criterion.contains("at x = 4, first half 5.00"),
+            "{}",
+            g.criterion
+        );
+        let close = curve([0.0, 1.0, 2.0, 3.05], 0.14);
+        let g = gate_part(whole.clone(), &curve([0.0, 1.0, 2.0, 2.95], 0.14), &close);
+        assert_eq!(g, whole);
     }
 
     static SPECS: [ClaimSpec; 2] = [

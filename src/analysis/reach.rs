@@ -9,7 +9,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::spec::{Kind, Spec};
+use super::spec::{Join, Kind, Spec};
 use super::trend::{Dir, Turn};
 use super::Outcome;
 
@@ -404,12 +404,17 @@ pub struct PartReach {
 }
 
 impl PartReach {
-    /// Replay each of `specs` with its errors scaled by `error_factor` (1 for the profile that
-    /// recorded them; below 1 for a longer profile's runs of the same systems).
-    pub fn of(specs: &[Spec], error_factor: f64) -> PartReach {
+    /// Replay each of `specs`, joined into the part by `join`, with its errors scaled by
+    /// `error_factor` (1 for the profile that recorded them; below 1 for a longer profile's
+    /// runs of the same systems). The part can be reproduced when every spec can (whatever
+    /// the join); refuted when some spec can, or, for readings of an ambiguous thesis (which
+    /// refute only when they agree), when every spec can.
+    pub fn of(specs: &[Spec], join: Join, error_factor: f64) -> PartReach {
+        let all = join == Join::Readings;
         let mut r = PartReach {
             specs: specs.len(),
             reproducible: !specs.is_empty(),
+            refutable: all && !specs.is_empty(),
             ..PartReach::default()
         };
         for s in specs {
@@ -420,10 +425,15 @@ impl PartReach {
                 None => {
                     r.unconstructed += 1;
                     r.reproducible = false;
+                    r.refutable &= !all;
                 }
                 Some((reach, what)) => {
                     r.reproducible &= reach.reproducible();
-                    r.refutable |= reach.refutable();
+                    r.refutable = if all {
+                        r.refutable && reach.refutable()
+                    } else {
+                        r.refutable || reach.refutable()
+                    };
                     if what == Reachability::OutOfRange {
                         r.out_of_range += 1;
                     }

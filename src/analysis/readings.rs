@@ -45,6 +45,7 @@ pub fn judged_under(readings: Vec<(String, Test)>) -> Test {
         .iter()
         .flat_map(|(_, t)| t.specs.iter().cloned())
         .collect();
+    test.join = super::spec::Join::of(super::spec::Join::Readings, readings.iter().map(|(_, t)| t));
     test.needs = if agree {
         first.needs.clone()
     } else {

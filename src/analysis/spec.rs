@@ -12,6 +12,74 @@ use super::curve::{self, Curve, CurvePt};
 use super::trend::{Dir, Turn};
 use super::{Estimate, Outcome};
 
+/// How a part's specs combine into its outcome.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Join {
+    /// One test: the part is its one spec's outcome.
+    #[default]
+    Single,
+    /// [`Test::every`] over one spec per point: reproduced when every point is, refuted when
+    /// a point's refutation survives Bonferroni.
+    Every,
+    /// [`super::readings::judged_under`] over one spec per reading: the readings' outcome
+    /// where they agree, inconclusive where they do not.
+    Readings,
+    /// Combined from tests that were themselves combinations: not replayable as a whole.
+    Opaque,
+}
+
+impl Join {
+    /// Whether it is [`Join::Single`] (left out of serialised tests).
+    pub fn is_single(&self) -> bool {
+        *self == Join::Single
+    }
+
+    /// The join of a combination of `children`: `join` when each child is a single test
+    /// with one spec, otherwise [`Join::Opaque`].
+    pub fn of<'a>(join: Join, children: impl IntoIterator<Item = &'a Test>) -> Join {
+        if children
+            .into_iter()
+            .all(|t| t.join == Join::Single && t.specs.len() == 1)
+        {
+            join
+        } else {
+            Join::Opaque
+        }
+    }
+
+    /// The outcome of a part joined this way from `specs`, each replayed as it stands (None
+    /// for [`Join::Opaque`], or a single join without exactly one spec).
+    pub fn replay(&self, specs: &[Spec]) -> Option<Outcome> {
+        match self {
+            Join::Single => match specs {
+                [s] => Some(s.replay().outcome),
+                _ => None,
+            },
+            Join::Every => Some(
+                Test::every(
+                    "replayed",
+                    specs
+                        .iter()
+                        .map(|s| (String::new(), None, s.replay()))
+                        .collect(),
+                )
+                .outcome,
+            ),
+            Join::Readings => Some(
+                super::readings::judged_under(
+                    specs
+                        .iter()
+                        .enumerate()
+                        .map(|(i, s)| (i.to_string(), s.replay()))
+                        .collect(),
+                )
+                .outcome,
+            ),
+            Join::Opaque => None,
+        }
+    }
+}
+
 /// Which trend test a spec replays, with the parameters it was called with (other than k).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub enum Kind {

@@ -12,7 +12,7 @@ use serde::{Deserialize, Serialize};
 
 use super::{cell, StageResult};
 use crate::analysis::reach::PartReach;
-use crate::analysis::spec::Spec;
+use crate::analysis::spec::{Join, Spec};
 use crate::fsutil::write_atomic;
 use crate::pipeline::{self, AnyStage, Profile, SourceState};
 
@@ -27,6 +27,9 @@ pub struct PartSpecs {
     pub part: String,
     /// Its replayable specs.
     pub specs: Vec<Spec>,
+    /// How they combine into its outcome.
+    #[serde(default, skip_serializing_if = "Join::is_single")]
+    pub join: Join,
 }
 
 /// The spec file of a report.
@@ -59,6 +62,7 @@ impl SpecFile {
                         claim: v.claim.clone(),
                         part: p.name.clone(),
                         specs: p.test.specs.clone(),
+                        join: p.test.join,
                     });
                 }
             }
@@ -130,8 +134,8 @@ pub fn section(md: &mut String, file: &SpecFile) {
         .map(|p| {
             (
                 p,
-                PartReach::of(&p.specs, 1.0),
-                PartReach::of(&p.specs, file.factor(&p.stage)),
+                PartReach::of(&p.specs, p.join, 1.0),
+                PartReach::of(&p.specs, p.join, file.factor(&p.stage)),
             )
         })
         .collect();
