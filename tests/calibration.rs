@@ -8,13 +8,26 @@
 //!
 //! Kinds covered here: the single-estimate sign and equivalence tests (`curve::sign`,
 //! `curve::matches`) and the family tests `Curve::monotonic`, `Curve::of_sign`,
-//! `Curve::non_monotonic` and `Curve::sign_change` on flat curves of 5 points. The location
-//! tests (extremum and sign change near a location, plateau, meets, saturates) are not yet
-//! calibrated (docs/VERDICTS.md, "Not yet in the code").
+//! `Curve::non_monotonic` and `Curve::sign_change` on flat curves of 5 points; the location
+//! tests `Curve::extremum_near`, `Curve::sign_change_near` and
+//! `Curve::directed_sign_change_near` on the existence of their feature (a curve flat or zero
+//! throughout, and one whose feature vanishes at a single point: a fall or a sign of zero) and
+//! on its location (the feature on the window's edge); `Curve::plateau_near` on a straight
+//! line in ln x; `Curve::meets` with the far difference on its band's edge; `Curve::departs_from`
+//! with points on the band's edge; `curve::among_top` with a tie at the r-th place; and
+//! `Curve::saturates`, never refuted, on a curve that keeps rising by steps on its threshold.
+//!
+//! Not calibrated, each test marked `#[ignore]` with its measured rates (the bound is kept):
+//! the location of an extremum (a point of the grid, without an error) and of a sign change
+//! (interpolated, without an error) on the window's edge; `plateau_near`, whose margins
+//! between neighbouring steps leave out the point the two steps share; `meets`, whose band
+//! edge fraction x |low difference| leaves out the error of the low difference; and the false
+//! "reproduced" of `saturates`, which accepts a plateau where the later points do not differ
+//! resolvably (absence of evidence).
 
-use grainflow::analysis::curve::{matches, sign};
+use grainflow::analysis::curve::{among_top, matches, sign};
 use grainflow::analysis::multiplicity::alpha_of;
-use grainflow::analysis::trend::Dir;
+use grainflow::analysis::trend::{Dir, Turn};
 use grainflow::analysis::{Curve, CurvePt, Estimate, Outcome};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -69,10 +82,80 @@ fn bound() -> f64 {
     p + 3.0 * (p * (1.0 - p) / TRIALS as f64).sqrt()
 }
 
-fn assert_calibrated(kind: &str, (r, nr): (f64, f64)) {
+fn assert_calibrated(kind: &str, rates: (f64, f64)) {
+    assert_all_calibrated(&[(kind.to_string(), rates)]);
+}
+
+/// [`assert_calibrated`] over several configurations, each labelled: every one's rates are
+/// printed first (shown with `--nocapture`), so that a failure still reports them all.
+fn assert_all_calibrated(results: &[(String, (f64, f64))]) {
     let b = bound();
-    assert!(r <= b, "{kind}: false reproduced {r:.4} above {b:.4}");
-    assert!(nr <= b, "{kind}: false not reproduced {nr:.4} above {b:.4}");
+    for (kind, (r, nr)) in results {
+        println!("{kind}: false reproduced {r:.4}, false not reproduced {nr:.4} (bound {b:.4})");
+    }
+    for (kind, (r, nr)) in results {
+        assert!(*r <= b, "{kind}: false reproduced {r:.4} above {b:.4}");
+        assert!(
+            *nr <= b,
+            "{kind}: false not reproduced {nr:.4} above {b:.4}"
+        );
+    }
+}
+
+/// Single rates (kind, which verdict, rate) at or below the bound, for configurations where
+/// only one of the two verdicts is wrong; printed first, as in [`assert_all_calibrated`].
+fn assert_rates(results: &[(&str, &str, f64)]) {
+    let b = bound();
+    for (kind, what, rate) in results {
+        println!("{kind}: {what} {rate:.4} (bound {b:.4})");
+    }
+    for (kind, what, rate) in results {
+        assert!(*rate <= b, "{kind}: {what} {rate:.4} above {b:.4}");
+    }
+}
+
+/// The true standard error of one estimate (the mean of `BATCHES` unit-variance batches).
+fn sigma() -> f64 {
+    1.0 / (BATCHES as f64).sqrt()
+}
+
+/// The true standard error of a difference of two independent estimates.
+fn sigma_diff() -> f64 {
+    sigma() * 2f64.sqrt()
+}
+
+/// Log-spaced abscissae target x factor^j for j = -below..=above, built from the target by
+/// repeated division and multiplication so that target / factor and target x factor are the
+/// window's edges to the bit (the tests compare x with them exactly).
+fn log_grid(target: f64, factor: f64, below: usize, above: usize) -> Vec<f64> {
+    let mut xs = vec![target];
+    for _ in 0..below {
+        xs.push(xs[xs.len() - 1] / factor);
+    }
+    xs.reverse();
+    for _ in 0..above {
+        xs.push(xs[xs.len() - 1] * factor);
+    }
+    xs
+}
+
+/// A curve with a point at each of `xs` whose true value is the matching one of `means`,
+/// each an independent estimate; point i is placed `p{i}` (two such curves pair by place).
+fn curve_through(rng: &mut ChaCha8Rng, xs: &[f64], means: &[f64]) -> Curve {
+    let mut c = Curve::new("y", "x");
+    for (i, (&x, &m)) in xs.iter().zip(means).enumerate() {
+        c.push(CurvePt::new(x, estimate(rng, m), format!("p{i}")));
+    }
+    c
+}
+
+/// `n` independent estimates with true values `means`, named `o{i}`.
+fn competitors(rng: &mut ChaCha8Rng, means: &[f64]) -> Vec<(String, Estimate)> {
+    means
+        .iter()
+        .enumerate()
+        .map(|(i, &m)| (format!("o{i}"), estimate(rng, m)))
+        .collect()
 }
 
 /// "positive" with the true value 0: each side errs at the t level; a normal 2-sigma
@@ -162,4 +245,367 @@ fn the_sign_change_test_keeps_its_level_on_a_zero_curve() {
             c.sign_change(K).outcome
         }),
     );
+}
+
+/// "A maximum near x = 1 within a factor", existence of the feature:
+/// * flat (7 points x = 3^-3..3^3, window factor 9, so the window [1/9, 9] holds every
+///   interior point and any resolved maximum reproduces: the worst case for a spurious one):
+///   a spurious maximum needs a fall beyond k_m (corrected for the 5 interior points) on both
+///   sides of one point, and a spurious "missing feature" every one of the 6 steps resolved
+///   one way;
+/// * a vanishing fall (5 points x = 3^-2..3^2, window factor 3): the true curve rises by 10
+///   sigma of a difference per step up to the window's upper edge x = 3 and is flat from
+///   there to x = 9, the boundary between a maximum at the edge and none. "Not reproduced"
+///   (the missing feature) needs the flat step resolved as a rise beyond k while the others
+///   are: the nominal level itself (measured 2.4 %); "reproduced" needs it resolved as a fall
+///   beyond k_m (measured 0.8 %).
+///
+/// Every step of the refutation must hold (intersection-union), so it uses k itself. The
+/// location of a resolved maximum is another question (the next test).
+#[test]
+fn the_extremum_near_test_keeps_its_level_on_its_feature() {
+    let flat_x = log_grid(1.0, 3.0, 3, 3);
+    assert_calibrated(
+        "extremum_near, flat",
+        rates(7, |rng| {
+            let c = curve_through(rng, &flat_x, &[0.0; 7]);
+            c.extremum_near(Turn::Max, 1.0, 9.0, K).outcome
+        }),
+    );
+    let xs = log_grid(1.0, 3.0, 2, 2);
+    let rise: Vec<f64> = [0.0, 10.0, 20.0, 30.0, 30.0]
+        .iter()
+        .map(|v| v * sigma_diff())
+        .collect();
+    assert_calibrated(
+        "extremum_near, a vanishing fall at the window's edge",
+        rates(8, |rng| {
+            let c = curve_through(rng, &xs, &rise);
+            c.extremum_near(Turn::Max, 1.0, 3.0, K).outcome
+        }),
+    );
+}
+
+/// "A maximum near x = 1 within a factor 3", location of the feature: the located maximum is
+/// a grid point (the most significant one), with no error of its own, so a true peak on the
+/// window's edge is decided by which point the noise makes most significant. A symmetric tent
+/// (falls of 1.25 sigma of a difference per grid step on each side, the worst of the heights
+/// 1 to 2.5 sigma scanned; 2.5 still gives 1.7 %) on 7 points x = 3^j:
+/// * peak at the window's upper edge x = 3 (j = -2..4; inside, so "not reproduced" is wrong):
+///   measured 7.1 % false "not reproduced";
+/// * peak at the first point beyond it, x = 9 (j = -1..5; outside, so "reproduced" is wrong):
+///   measured 7.4 % false "reproduced";
+/// * peak midway between the two (8 points j = -2..5, equal values at x = 3 and 9; its true
+///   location 5.2 is outside): a toss of a coin, measured 46 % false "reproduced".
+#[test]
+#[ignore = "not calibrated: the location is a grid point without an error; a tent peaked on the window's edge (1.25 sigma per step) gives 7.1 % false not reproduced, peaked just beyond it 7.4 % false reproduced, peaked midway 46 % false reproduced (bound 2.59 %)"]
+fn the_extremum_near_test_locates_a_peak_on_the_window_edge() {
+    let tent: Vec<f64> = (0..7)
+        .map(|i| -1.25 * sigma_diff() * (i as f64 - 3.0).abs())
+        .collect();
+    let inside = log_grid(1.0, 3.0, 2, 4);
+    let (_, nr) = rates(9, |rng| {
+        let c = curve_through(rng, &inside, &tent);
+        c.extremum_near(Turn::Max, 1.0, 3.0, K).outcome
+    });
+    let outside = log_grid(1.0, 3.0, 1, 5);
+    let (r, _) = rates(10, |rng| {
+        let c = curve_through(rng, &outside, &tent);
+        c.extremum_near(Turn::Max, 1.0, 3.0, K).outcome
+    });
+    let between = log_grid(1.0, 3.0, 2, 5);
+    let split: Vec<f64> = (0..8)
+        .map(|i| -1.25 * sigma_diff() * (i as f64 - 3.5).abs())
+        .collect();
+    let (r_between, _) = rates(28, |rng| {
+        let c = curve_through(rng, &between, &split);
+        c.extremum_near(Turn::Max, 1.0, 3.0, K).outcome
+    });
+    assert_rates(&[
+        (
+            "extremum_near, peak on the edge",
+            "false not reproduced",
+            nr,
+        ),
+        ("extremum_near, peak beyond the edge", "false reproduced", r),
+        (
+            "extremum_near, peak between the edge and the next point",
+            "false reproduced",
+            r_between,
+        ),
+    ]);
+}
+
+/// "A plateau near x = 1 within a factor 3" on a true straight line in ln x (10 sigma of a
+/// difference per grid step): every step has the same slope, so the window is neither
+/// flatter than the sides (the threshold of "reproduced", which needs a side step steeper than
+/// every window step beyond k on both sides) nor steeper than either (the threshold of "not
+/// reproduced", which needs every step of one side less steep than some window step beyond
+/// k_m, corrected for the comparisons). On 5 points x = 3^-2..3^2 (2 window steps, 1 on each
+/// side): measured 0.05 % false "reproduced" and 5.2 % false "not reproduced", twice the
+/// level. Each margin |s_o| - |s_i| takes its error as the two slopes' in quadrature, but
+/// neighbouring steps share a point, whose noise enters the two slopes with opposite signs:
+/// the true error of their difference is sqrt(3/2) times that (and the margin drops its degrees
+/// of freedom). Over 60000 trials, with 1 step in the window (4 points) it is 2.0 % and
+/// 5.7 %; with 2 steps on each side (7 points), where the best side step need not be a
+/// neighbour, 0.09 % and 0.14 %.
+#[test]
+#[ignore = "not calibrated: on a straight line in ln x over 5 points, 0.05 % false reproduced but 5.2 % false not reproduced (bound 2.59 %): margins between neighbouring steps leave out their shared point's covariance"]
+fn the_plateau_test_keeps_its_level_on_a_straight_line() {
+    let xs = log_grid(1.0, 3.0, 2, 2);
+    let line: Vec<f64> = xs
+        .iter()
+        .map(|x| 10.0 * sigma_diff() * x.ln() / 3f64.ln())
+        .collect();
+    assert_calibrated(
+        "plateau_near, straight line",
+        rates(11, |rng| {
+            let c = curve_through(rng, &xs, &line);
+            c.plateau_near(1.0, 3.0, K).outcome
+        }),
+    );
+}
+
+/// "Changes sign near x = 1 within a factor 3" on 5 points x = 3^-2..3^2 (the window and the
+/// point just outside it on each side), existence of the feature:
+/// * zero everywhere: a spurious change needs one point above zero and one below, each beyond
+///   k_m (corrected for the 5 points); a spurious "missing feature" every point beyond k on
+///   one side;
+/// * touching zero: 10 sigma above zero except 0 at x = 1, the boundary between a change of
+///   sign there and none. "Not reproduced" needs that point resolved above zero beyond k, all
+///   points being needed (intersection-union: k itself), the nominal level (measured 2.3 %);
+///   "reproduced" needs it below zero beyond k_m (measured 0.5 %).
+#[test]
+fn the_sign_change_near_test_keeps_its_level_on_its_feature() {
+    let xs = log_grid(1.0, 3.0, 2, 2);
+    assert_calibrated(
+        "sign_change_near, zero",
+        rates(12, |rng| {
+            let c = curve_through(rng, &xs, &[0.0; 5]);
+            c.sign_change_near(1.0, 3.0, K).outcome
+        }),
+    );
+    let touch: Vec<f64> = [10.0, 10.0, 0.0, 10.0, 10.0]
+        .iter()
+        .map(|v| v * sigma())
+        .collect();
+    assert_calibrated(
+        "sign_change_near, touching zero",
+        rates(13, |rng| {
+            let c = curve_through(rng, &xs, &touch);
+            c.sign_change_near(1.0, 3.0, K).outcome
+        }),
+    );
+}
+
+/// "Changes sign near x = 1 within a factor 3", location of the feature: the true curve is a
+/// straight line in ln x (10 sigma per grid step, 7 points x = 3^-3..3^3) through zero at the
+/// window's upper edge x = 3, so the crossing is on the threshold from both sides, as the true
+/// value of `matches` is on its band's edge. Its crossing, interpolated in log x between the
+/// resolved points either side, has no error: it falls outside the window about half the time.
+/// Measured 49.6 % false "reproduced" and 50.4 % false "not reproduced".
+#[test]
+#[ignore = "not calibrated: the crossing is interpolated without an error; with the true crossing on the window's edge, 49.6 % false reproduced and 50.4 % false not reproduced (bound 2.59 %)"]
+fn the_sign_change_near_test_locates_a_crossing_on_the_window_edge() {
+    let xs = log_grid(1.0, 3.0, 3, 3);
+    let line: Vec<f64> = xs
+        .iter()
+        .map(|x| 10.0 * sigma() * (x.ln() - 3f64.ln()) / 3f64.ln())
+        .collect();
+    assert_calibrated(
+        "sign_change_near, crossing on the edge",
+        rates(14, |rng| {
+            let c = curve_through(rng, &xs, &line);
+            c.sign_change_near(1.0, 3.0, K).outcome
+        }),
+    );
+}
+
+/// "Changes sign from negative to positive near x = 1 within a factor 3" on 5 points
+/// x = 3^-2..3^2, existence of the feature:
+/// * zero everywhere: a spurious change needs consecutive resolved points, negative then
+///   positive, each beyond k_m (corrected for the 5 points); a spurious "missing feature"
+///   every point of the window beyond k with none changing sign that way;
+/// * touching zero from below: 10 sigma below zero except 0 at x = 1, the boundary between a
+///   change that way there and none. "Not reproduced" needs that point resolved below zero
+///   beyond k (the nominal level, measured 2.3 %); "reproduced" needs it above zero beyond
+///   k_m (measured 0.4 %).
+#[test]
+fn the_directed_sign_change_near_test_keeps_its_level_on_its_feature() {
+    let xs = log_grid(1.0, 3.0, 2, 2);
+    assert_calibrated(
+        "directed_sign_change_near, zero",
+        rates(15, |rng| {
+            let c = curve_through(rng, &xs, &[0.0; 5]);
+            c.directed_sign_change_near(Dir::Increasing, 1.0, 3.0, K)
+                .outcome
+        }),
+    );
+    let touch: Vec<f64> = [-10.0, -10.0, 0.0, -10.0, -10.0]
+        .iter()
+        .map(|v| v * sigma())
+        .collect();
+    assert_calibrated(
+        "directed_sign_change_near, touching zero from below",
+        rates(16, |rng| {
+            let c = curve_through(rng, &xs, &touch);
+            c.directed_sign_change_near(Dir::Increasing, 1.0, 3.0, K)
+                .outcome
+        }),
+    );
+}
+
+/// "Changes sign from negative to positive near x = 1 within a factor 3", location of the
+/// feature: a rising straight line in ln x (10 sigma per grid step, 7 points x = 3^-3..3^3)
+/// through zero at the window's upper edge x = 3, on the threshold from both sides. Its
+/// interpolated crossing has no error: measured 49.0 % false "reproduced" and 51.0 % false
+/// "not reproduced".
+#[test]
+#[ignore = "not calibrated: the crossing is interpolated without an error; with the true crossing on the window's edge, 49.0 % false reproduced and 51.0 % false not reproduced (bound 2.59 %)"]
+fn the_directed_sign_change_near_test_locates_a_crossing_on_the_window_edge() {
+    let xs = log_grid(1.0, 3.0, 3, 3);
+    let line: Vec<f64> = xs
+        .iter()
+        .map(|x| 10.0 * sigma() * (x.ln() - 3f64.ln()) / 3f64.ln())
+        .collect();
+    assert_calibrated(
+        "directed_sign_change_near, crossing on the edge",
+        rates(17, |rng| {
+            let c = curve_through(rng, &xs, &line);
+            c.directed_sign_change_near(Dir::Increasing, 1.0, 3.0, K)
+                .outcome
+        }),
+    );
+}
+
+/// "The curves meet at large x": two curves of 2 points paired by place, their true
+/// difference 20 sigma (of a difference) at the smallest x, so the gap is resolved, and
+/// exactly fraction x 20 sigma at the largest: on the band's edge. The equivalence test of the
+/// far difference puts its k-sigma interval inside or wholly outside the band fraction x
+/// |low difference|, but that edge is itself an estimate and its error (fraction x the low
+/// difference's) is left out of the interval, which it would widen by sqrt(1 + fraction^2)
+/// here. At the thesis's fraction 0.25 (fig2_15) measured 2.62 % false "reproduced" and
+/// 2.52 % false "not reproduced" (2.58 % and 2.56 % over 200000 trials: at the bound, not
+/// within the level); at 0.5 (used by the crate's own unit tests) 3.60 % and 3.45 %.
+#[test]
+#[ignore = "not calibrated: the band edge's own error is left out; at fraction 0.25, 2.62 % false reproduced and 2.52 % false not reproduced (2.58 % and 2.56 % over 200000 trials), at 0.5, 3.60 % and 3.45 % (bound 2.59 %)"]
+fn the_meets_test_keeps_its_level_on_the_band_edge() {
+    let xs = [0.1, 1.0];
+    let gap = 20.0 * sigma_diff();
+    let results: Vec<(String, (f64, f64))> = [(18, 0.25), (19, 0.5)]
+        .into_iter()
+        .map(|(seed, fraction)| {
+            let measured = rates(seed, |rng| {
+                let a = curve_through(rng, &xs, &[gap, fraction * gap]);
+                let b = curve_through(rng, &xs, &[0.0, 0.0]);
+                a.meets(&b, 0.5, fraction, K).outcome
+            });
+            (format!("meets, fraction {fraction}"), measured)
+        })
+        .collect();
+    assert_all_calibrated(&results);
+}
+
+/// "Departs from the reference 10 beyond a band of 0.3" (the thesis's band) on 5 points: each
+/// point counts outside when its k_m-sigma interval (k corrected for the 5 points) lies wholly
+/// outside 10 x (1 +- 0.3), inside when wholly inside, and the majority (3) decides:
+/// * every point on the band's upper edge 13: a spurious majority either way;
+/// * 2 points far outside (13 + 20 sigma) and 3 on the edge: the thesis is false at its
+///   boundary (most points not outside) and one edge point counted outside makes the false
+///   "reproduced", the worst case for it;
+/// * 2 points inside (at 10, resolved inside) and 3 on the edge: one edge point counted
+///   inside makes the false "not reproduced", its worst case.
+///
+/// Each edge point is counted outside (or inside) at the corrected level alpha / (2 x 5), so
+/// 3 of them stay within alpha / 2.
+#[test]
+fn the_departure_test_keeps_its_level_on_the_band_edge() {
+    let xs = log_grid(1.0, 3.0, 2, 2);
+    let (reference, band) = (10.0, 0.3);
+    let edge = reference * (1.0 + band);
+    let far = edge + 20.0 * sigma();
+    let results = [
+        (20, "every point on the edge", [edge; 5]),
+        (21, "2 outside, 3 on the edge", [far, far, edge, edge, edge]),
+        (
+            22,
+            "2 inside, 3 on the edge",
+            [reference, reference, edge, edge, edge],
+        ),
+    ]
+    .map(|(seed, what, means)| {
+        let measured = rates(seed, |rng| {
+            let c = curve_through(rng, &xs, &means);
+            c.departs_from("ten", |_| reference, band, K).outcome
+        });
+        (format!("departs_from, {what}"), measured)
+    });
+    assert_all_calibrated(&results);
+}
+
+/// "a is among the 2 largest of itself and 6 others", with a tied with the second largest
+/// other (true values equal), the largest other 20 sigma above:
+/// * the 4 others left far below (20 sigma): "reproduced" needs the tied one resolved below a
+///   beyond k (every other comparison must hold: no correction), the nominal level itself, the
+///   worst case for it (more ties would each have to be resolved below);
+/// * the 4 others tied with a as well: "not reproduced" needs one of the 5 tied ones resolved
+///   above a beyond k_m (corrected for the 6 others), the worst case for it (every tie adds a
+///   chance).
+#[test]
+fn the_among_top_test_keeps_its_level_on_a_tie() {
+    let far = 20.0 * sigma();
+    let results = [
+        (23, "one tie", [far, 0.0, -far, -far, -far, -far]),
+        (24, "the rest tied", [far, 0.0, 0.0, 0.0, 0.0, 0.0]),
+    ]
+    .map(|(seed, what, means)| {
+        let measured = rates(seed, |rng| {
+            let a = estimate(rng, 0.0);
+            let others = competitors(rng, &means);
+            among_top("a", a, &others, 2, K).outcome
+        });
+        (format!("among_top, {what}"), measured)
+    });
+    assert_all_calibrated(&results);
+}
+
+/// "y saturates" is never refuted (a claimed plateau without a location may lie beyond the
+/// sampled range): its false "not reproduced" is exactly 0, on a true curve that rises by 10
+/// sigma of a difference per step and then is flat over its last 3 points (5 points; there
+/// "reproduced" is right, measured 98 %) and on one that keeps rising by k sigma per step.
+#[test]
+fn the_saturation_test_is_never_refuted() {
+    let xs = log_grid(1.0, 3.0, 2, 2);
+    let rise_then_flat: Vec<f64> = [0.0, 10.0, 20.0, 20.0, 20.0]
+        .iter()
+        .map(|v| v * sigma_diff())
+        .collect();
+    let rising: Vec<f64> = (0..5).map(|i| i as f64 * K * sigma_diff()).collect();
+    for (seed, what, means) in [
+        (25, "rise then flat", rise_then_flat),
+        (26, "keeps rising", rising),
+    ] {
+        let (r, nr) = rates(seed, |rng| {
+            curve_through(rng, &xs, &means).saturates(K).outcome
+        });
+        println!("saturates, {what}: reproduced {r:.4}, not reproduced {nr:.4}");
+        assert!(nr == 0.0, "saturates, {what}: refuted in {nr:.4} of trials");
+    }
+}
+
+/// "y saturates" on a true curve that keeps rising (5 points), every step exactly k sigma of
+/// a difference: the threshold at which a later point "agrees within k" with the plateau's
+/// start. "Reproduced" needs only that the later points do not differ from it beyond k (the
+/// absence of a resolved change taken for a plateau) while an earlier one does beyond k_m:
+/// from the fourth point the one later point is within k about half the time. Measured
+/// 52.9 % false "reproduced" (smaller steps give more; steps of 4 sigma still 3.1 %).
+#[test]
+#[ignore = "not calibrated: on a curve that keeps rising by k sigma per step, 52.9 % false reproduced (bound 2.59 %); a plateau is accepted on the absence of a resolved change"]
+fn the_saturation_test_keeps_its_level_on_a_curve_that_keeps_rising() {
+    let xs = log_grid(1.0, 3.0, 2, 2);
+    let rising: Vec<f64> = (0..5).map(|i| i as f64 * K * sigma_diff()).collect();
+    let (r, _) = rates(27, |rng| {
+        curve_through(rng, &xs, &rising).saturates(K).outcome
+    });
+    assert_rates(&[("saturates, keeps rising", "false reproduced", r)]);
 }
