@@ -286,6 +286,19 @@ impl Curve {
             .collect()
     }
 
+    /// One row per point, each labelled by its own sign test (above zero when `positive`,
+    /// below otherwise) at k.
+    fn sign_rows(&self, pts: &[CurvePt], positive: bool, k: f64) -> Vec<Row> {
+        pts.iter()
+            .map(|q| Row {
+                at: self.where_(q),
+                value: q.y,
+                thesis: None,
+                outcome: q.y.sign_test(positive, k),
+            })
+            .collect()
+    }
+
     fn step_rows(&self, pts: &[CurvePt], k: f64) -> Vec<Row> {
         pts.windows(2)
             .map(|w| {

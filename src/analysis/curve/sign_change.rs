@@ -36,16 +36,7 @@ impl Curve {
                 fmt_kt(k, self.dof())
             ),
         )
-        .rows(
-            p.iter()
-                .map(|q| Row {
-                    at: self.where_(q),
-                    value: q.y,
-                    thesis: None,
-                    outcome: q.y.sign_test(true, k),
-                })
-                .collect(),
-        );
+        .rows(self.sign_rows(&p, true, k));
         if let Some(x) = x {
             test = test
                 .deciding(
@@ -109,10 +100,7 @@ impl Curve {
                 fmt_kt(k, self.dof())
             ),
         )
-        .rows(self.point_rows(w, Outcome::Inconclusive));
-        for (row, q) in test.rows.iter_mut().zip(w) {
-            row.outcome = q.y.sign_test(true, k);
-        }
+        .rows(self.sign_rows(w, true, k));
         test = match at {
             Some(x) => test
                 .deciding(
@@ -177,16 +165,7 @@ impl Curve {
             fmt_sig(target, 3),
             fmt_sig(factor, 2)
         );
-        let rows = |pts: &[CurvePt], k: f64| -> Vec<Row> {
-            pts.iter()
-                .map(|q| Row {
-                    at: self.where_(q),
-                    value: q.y,
-                    thesis: None,
-                    outcome: q.y.sign_test(true, k),
-                })
-                .collect()
-        };
+        let rows = |pts: &[CurvePt], k: f64| self.sign_rows(pts, true, k);
         let below = p.iter().any(|q| q.x < target * (1.0 - 1e-6));
         let above = p.iter().any(|q| q.x > target * (1.0 + 1e-6));
         if !(below && above) {

@@ -57,16 +57,7 @@ impl Curve {
         )
         .threshold(format!("{side} zero beyond {} sigma", fmt_kt(k, self.dof())))
         .significance(Significance::new(-toward(weakest), k, p.len()))
-        .rows(
-            p.iter()
-                .map(|q| Row {
-                    at: self.where_(q),
-                    value: q.y,
-                    thesis: None,
-                    outcome: q.y.sign_test(positive, k),
-                })
-                .collect(),
-        )
+        .rows(self.sign_rows(&p, positive, k))
         .gated(&Self::unsteady(&p))
         })
     }
@@ -105,16 +96,7 @@ impl Curve {
                 p.len()
             ),
         )
-        .rows(
-            p.iter()
-                .map(|q| Row {
-                    at: self.where_(q),
-                    value: q.y,
-                    thesis: None,
-                    outcome: q.y.sign_test(positive, k),
-                })
-                .collect(),
-        );
+        .rows(self.sign_rows(&p, positive, k));
         if let Some(w) = p.iter().min_by(|a, b| z(a).total_cmp(&z(b))) {
             test = test
                 .deciding(
