@@ -12,18 +12,18 @@
 //! tests `Curve::extremum_near`, `Curve::sign_change_near` and
 //! `Curve::directed_sign_change_near` on the existence of their feature (a curve flat or zero
 //! throughout, and one whose feature vanishes at a single point: a fall or a sign of zero) and
-//! on its location (the feature on the window's edge); `Curve::plateau_near` on a straight
-//! line in ln x; `Curve::meets` with the far difference on its band's edge; `Curve::departs_from`
-//! with points on the band's edge; `curve::among_top` with a tie at the r-th place; and
-//! `Curve::saturates`, never refuted, on a curve that keeps rising by steps on its threshold.
+//! on its location (the feature on the window's edge, and for extrema just beyond it and
+//! midway to the next point); `Curve::plateau_near` on a straight line in ln x; `Curve::meets`
+//! with the far difference on its band's edge; `Curve::departs_from` with points on the band's
+//! edge; `curve::among_top` with a tie at the r-th place; and `Curve::saturates`, never
+//! refuted, and on a curve that keeps rising by steps on its threshold.
 //!
-//! Not calibrated, each test marked `#[ignore]` with its measured rates (the bound is kept):
-//! the location of an extremum (a point of the grid, without an error) and of a sign change
-//! (interpolated, without an error) on the window's edge; `plateau_near`, whose margins
-//! between neighbouring steps leave out the point the two steps share; `meets`, whose band
-//! edge fraction x |low difference| leaves out the error of the low difference; and the false
-//! "reproduced" of `saturates`, which accepts a plateau where the later points do not differ
-//! resolvably (absence of evidence).
+//! Six of these were miscalibrated until 2026-12-24, and their tests record the rates the old
+//! criteria gave: the location of an extremum (a grid point, without an error) and of a sign
+//! change (interpolated, without an error) on the window's edge; `plateau_near`, whose margins
+//! between neighbouring steps left out the point the two steps share; `meets`, whose band edge
+//! left out its own error; and the false "reproduced" of `saturates`, which took the absence
+//! of a resolved change for a plateau.
 
 use grainflow::analysis::curve::{among_top, matches, sign};
 use grainflow::analysis::multiplicity::alpha_of;
@@ -286,19 +286,24 @@ fn the_extremum_near_test_keeps_its_level_on_its_feature() {
     );
 }
 
-/// "A maximum near x = 1 within a factor 3", location of the feature: the located maximum is
-/// a grid point (the most significant one), with no error of its own, so a true peak on the
-/// window's edge is decided by which point the noise makes most significant. A symmetric tent
-/// (falls of 1.25 sigma of a difference per grid step on each side, the worst of the heights
-/// 1 to 2.5 sigma scanned; 2.5 still gives 1.7 %) on 7 points x = 3^j:
-/// * peak at the window's upper edge x = 3 (j = -2..4; inside, so "not reproduced" is wrong):
-///   measured 7.1 % false "not reproduced";
-/// * peak at the first point beyond it, x = 9 (j = -1..5; outside, so "reproduced" is wrong):
-///   measured 7.4 % false "reproduced";
-/// * peak midway between the two (8 points j = -2..5, equal values at x = 3 and 9; its true
-///   location 5.2 is outside): a toss of a coin, measured 46 % false "reproduced".
+/// "A maximum near x = 1 within a factor 3", location of the feature. The most significant
+/// resolved maximum is located by the parabola (in ln x) through it and its neighbours, whose
+/// slope at each window edge is linear in the three ordinates: an exact t test of which side
+/// of the edge its vertex lies. On 7 or 8 points x = 3^j, each rate the worst over heights
+/// 0.5 to 4 sigma of a difference per grid step (measured 2026-12-24):
+/// * a symmetric tent peaked on the window's upper edge x = 3 (j = -2..4), falls of 1.25
+///   sigma of a difference per step: false "not reproduced" 1.1 % (2.2 % at 4 sigma);
+/// * the tent peaked at the first point beyond it, x = 9 (j = -1..5): false "reproduced"
+///   0.04 % (at most 0.13 %);
+/// * peaked midway between the two (8 points j = -2..5; its true location 5.2 is outside):
+///   false "reproduced" 0.3 % (at most 0.5 %);
+/// * a parabola in ln x peaked on the edge x = 3 (1 sigma of a difference at one step from
+///   it), where the vertex's side is the threshold both ways: 2.3 % false "reproduced" and
+///   2.25 % false "not reproduced", the nominal level.
+///
+/// Before 2026-12-24 the location was the grid point itself, without an error: 7.1 % false
+/// "not reproduced" on the edge, 7.4 % false "reproduced" just beyond it, 46 % midway.
 #[test]
-#[ignore = "not calibrated: the location is a grid point without an error; a tent peaked on the window's edge (1.25 sigma per step) gives 7.1 % false not reproduced, peaked just beyond it 7.4 % false reproduced, peaked midway 46 % false reproduced (bound 2.59 %)"]
 fn the_extremum_near_test_locates_a_peak_on_the_window_edge() {
     let tent: Vec<f64> = (0..7)
         .map(|i| -1.25 * sigma_diff() * (i as f64 - 3.0).abs())
@@ -321,6 +326,17 @@ fn the_extremum_near_test_locates_a_peak_on_the_window_edge() {
         let c = curve_through(rng, &between, &split);
         c.extremum_near(Turn::Max, 1.0, 3.0, K).outcome
     });
+    let parabola: Vec<f64> = inside
+        .iter()
+        .map(|x| {
+            let u = x.ln() / 3f64.ln() - 1.0;
+            -sigma_diff() * u * u
+        })
+        .collect();
+    let on_edge = rates(30, |rng| {
+        let c = curve_through(rng, &inside, &parabola);
+        c.extremum_near(Turn::Max, 1.0, 3.0, K).outcome
+    });
     assert_rates(&[
         (
             "extremum_near, peak on the edge",
@@ -334,6 +350,7 @@ fn the_extremum_near_test_locates_a_peak_on_the_window_edge() {
             r_between,
         ),
     ]);
+    assert_calibrated("extremum_near, a parabola peaked on the edge", on_edge);
 }
 
 /// "A plateau near x = 1 within a factor 3" on a true straight line in ln x (10 sigma of a
@@ -342,15 +359,12 @@ fn the_extremum_near_test_locates_a_peak_on_the_window_edge() {
 /// every window step beyond k on both sides) nor steeper than either (the threshold of "not
 /// reproduced", which needs every step of one side less steep than some window step beyond
 /// k_m, corrected for the comparisons). On 5 points x = 3^-2..3^2 (2 window steps, 1 on each
-/// side): measured 0.05 % false "reproduced" and 5.2 % false "not reproduced", twice the
-/// level. Each margin |s_o| - |s_i| takes its error as the two slopes' in quadrature, but
-/// neighbouring steps share a point, whose noise enters the two slopes with opposite signs:
-/// the true error of their difference is sqrt(3/2) times that (and the margin drops its degrees
-/// of freedom). Over 60000 trials, with 1 step in the window (4 points) it is 2.0 % and
-/// 5.7 %; with 2 steps on each side (7 points), where the best side step need not be a
-/// neighbour, 0.09 % and 0.14 %.
+/// side): measured 0 % false "reproduced" and 2.15 % false "not reproduced". Each margin
+/// |s_o| - |s_i| is one linear combination of the points, so neighbouring steps that share a
+/// point carry its covariance (their difference's error is sqrt(3/2) times the two slopes' in
+/// quadrature) and the margin keeps its degrees of freedom. Before 2026-12-24 it did not:
+/// 0.05 % and 5.2 %.
 #[test]
-#[ignore = "not calibrated: on a straight line in ln x over 5 points, 0.05 % false reproduced but 5.2 % false not reproduced (bound 2.59 %): margins between neighbouring steps leave out their shared point's covariance"]
 fn the_plateau_test_keeps_its_level_on_a_straight_line() {
     let xs = log_grid(1.0, 3.0, 2, 2);
     let line: Vec<f64> = xs
@@ -401,11 +415,12 @@ fn the_sign_change_near_test_keeps_its_level_on_its_feature() {
 /// "Changes sign near x = 1 within a factor 3", location of the feature: the true curve is a
 /// straight line in ln x (10 sigma per grid step, 7 points x = 3^-3..3^3) through zero at the
 /// window's upper edge x = 3, so the crossing is on the threshold from both sides, as the true
-/// value of `matches` is on its band's edge. Its crossing, interpolated in log x between the
-/// resolved points either side, has no error: it falls outside the window about half the time.
-/// Measured 49.6 % false "reproduced" and 50.4 % false "not reproduced".
+/// value of `matches` is on its band's edge. The crossing is located between the consecutive
+/// resolved points of opposite sign bounding it: reproduced only when both lie in the window,
+/// refuted only when both lie beyond one edge. Measured 0.46 % false "reproduced" and 0.40 %
+/// false "not reproduced". Before 2026-12-24 the crossing interpolated between them, without
+/// an error, decided: 49.6 % and 50.4 %.
 #[test]
-#[ignore = "not calibrated: the crossing is interpolated without an error; with the true crossing on the window's edge, 49.6 % false reproduced and 50.4 % false not reproduced (bound 2.59 %)"]
 fn the_sign_change_near_test_locates_a_crossing_on_the_window_edge() {
     let xs = log_grid(1.0, 3.0, 3, 3);
     let line: Vec<f64> = xs
@@ -457,11 +472,11 @@ fn the_directed_sign_change_near_test_keeps_its_level_on_its_feature() {
 
 /// "Changes sign from negative to positive near x = 1 within a factor 3", location of the
 /// feature: a rising straight line in ln x (10 sigma per grid step, 7 points x = 3^-3..3^3)
-/// through zero at the window's upper edge x = 3, on the threshold from both sides. Its
-/// interpolated crossing has no error: measured 49.0 % false "reproduced" and 51.0 % false
-/// "not reproduced".
+/// through zero at the window's upper edge x = 3, on the threshold from both sides. Located by
+/// the resolved points bounding it, as `sign_change_near`: measured 0.33 % false "reproduced"
+/// and 0.41 % false "not reproduced" (49.0 % and 51.0 % before 2026-12-24, from the
+/// interpolated crossing).
 #[test]
-#[ignore = "not calibrated: the crossing is interpolated without an error; with the true crossing on the window's edge, 49.0 % false reproduced and 51.0 % false not reproduced (bound 2.59 %)"]
 fn the_directed_sign_change_near_test_locates_a_crossing_on_the_window_edge() {
     let xs = log_grid(1.0, 3.0, 3, 3);
     let line: Vec<f64> = xs
@@ -480,15 +495,13 @@ fn the_directed_sign_change_near_test_locates_a_crossing_on_the_window_edge() {
 
 /// "The curves meet at large x": two curves of 2 points paired by place, their true
 /// difference 20 sigma (of a difference) at the smallest x, so the gap is resolved, and
-/// exactly fraction x 20 sigma at the largest: on the band's edge. The equivalence test of the
-/// far difference puts its k-sigma interval inside or wholly outside the band fraction x
-/// |low difference|, but that edge is itself an estimate and its error (fraction x the low
-/// difference's) is left out of the interval, which it would widen by sqrt(1 + fraction^2)
-/// here. At the thesis's fraction 0.25 (fig2_15) measured 2.62 % false "reproduced" and
-/// 2.52 % false "not reproduced" (2.58 % and 2.56 % over 200000 trials: at the bound, not
-/// within the level); at 0.5 (used by the crate's own unit tests) 3.60 % and 3.45 %.
+/// exactly fraction x 20 sigma at the largest: on the band's edge. The band edge fraction x
+/// |low difference| is itself an estimate: the test takes the margins edge -+ far difference,
+/// each with both errors (Welch dof), and needs both above zero beyond k to reproduce, one
+/// below beyond k to refute. At the thesis's fraction 0.25 (fig2_15) measured 2.23 % false
+/// "reproduced" and 2.23 % false "not reproduced"; at 0.5, 2.29 % and 2.13 %. Before
+/// 2026-12-24 the edge's error was left out: 2.62 % and 2.52 %, and 3.60 % and 3.45 %.
 #[test]
-#[ignore = "not calibrated: the band edge's own error is left out; at fraction 0.25, 2.62 % false reproduced and 2.52 % false not reproduced (2.58 % and 2.56 % over 200000 trials), at 0.5, 3.60 % and 3.45 % (bound 2.59 %)"]
 fn the_meets_test_keeps_its_level_on_the_band_edge() {
     let xs = [0.1, 1.0];
     let gap = 20.0 * sigma_diff();
@@ -595,12 +608,11 @@ fn the_saturation_test_is_never_refuted() {
 
 /// "y saturates" on a true curve that keeps rising (5 points), every step exactly k sigma of
 /// a difference: the threshold at which a later point "agrees within k" with the plateau's
-/// start. "Reproduced" needs only that the later points do not differ from it beyond k (the
-/// absence of a resolved change taken for a plateau) while an earlier one does beyond k_m:
-/// from the fourth point the one later point is within k about half the time. Measured
-/// 52.9 % false "reproduced" (smaller steps give more; steps of 4 sigma still 3.1 %).
+/// start. Agreement alone is the absence of a resolved change, so a start also needs the curve
+/// flatter from it to the last point than from the first point to it, resolved beyond k
+/// corrected for the candidate starts. Measured 1.23 % false "reproduced"; before 2026-12-24,
+/// without the flattening, 52.9 %.
 #[test]
-#[ignore = "not calibrated: on a curve that keeps rising by k sigma per step, 52.9 % false reproduced (bound 2.59 %); a plateau is accepted on the absence of a resolved change"]
 fn the_saturation_test_keeps_its_level_on_a_curve_that_keeps_rising() {
     let xs = log_grid(1.0, 3.0, 2, 2);
     let rising: Vec<f64> = (0..5).map(|i| i as f64 * K * sigma_diff()).collect();

@@ -132,6 +132,47 @@ fn ramp(xs: &[f64], target: f64, far: f64) -> Vec<f64> {
     d.iter().map(|v| far * v / span).collect()
 }
 
+/// Where a located feature near `target` (within `factor`) is placed for "far inside": a
+/// crossing between two consecutive points both in the window is bounded inside it, so the
+/// ramp crosses zero midway (in [`from_target`]) between the pair of them nearest the target;
+/// with no such pair (a grid too coarse for the window) at the target itself.
+fn inside_zero(xs: &[f64], target: f64, factor: f64) -> f64 {
+    let (lo, hi) = (target / factor, target * factor);
+    let mid = |i: usize| {
+        if xs[i] > 0.0 && xs[i + 1] > 0.0 {
+            (xs[i] * xs[i + 1]).sqrt()
+        } else {
+            0.5 * (xs[i] + xs[i + 1])
+        }
+    };
+    (0..xs.len().saturating_sub(1))
+        .filter(|&i| xs[i] >= lo && xs[i + 1] <= hi)
+        .map(mid)
+        .min_by(|a, b| {
+            from_target(*a, target)
+                .abs()
+                .total_cmp(&from_target(*b, target).abs())
+        })
+        .unwrap_or(target)
+}
+
+/// The interior point an extremum near `target` (within `factor`) is placed at for "far
+/// inside": the nearest the target whose neighbours both lie in the window (an extremum is
+/// located between the points it is resolved against), or the nearest the target when none
+/// has (a grid too coarse for the window).
+fn inside_peak(xs: &[f64], target: f64, factor: f64) -> Option<usize> {
+    let (lo, hi) = (target / factor, target * factor);
+    let n = xs.len();
+    let nearest = |pick: &dyn Fn(usize) -> bool| {
+        (1..n.saturating_sub(1)).filter(|&i| pick(i)).min_by(|&i, &j| {
+            from_target(xs[i], target)
+                .abs()
+                .total_cmp(&from_target(xs[j], target).abs())
+        })
+    };
+    nearest(&|i| xs[i - 1] >= lo && xs[i + 1] <= hi).or_else(|| nearest(&|_| true))
+}
+
 /// The ordinates of each curve of `spec` at `placement`; None where the test's shape has no
 /// construction (too few points for it).
 pub fn construct(spec: &Spec, placement: Placement) -> Option<Vec<Vec<f64>>> {
@@ -218,12 +259,15 @@ pub fn construct(spec: &Spec, placement: Placement) -> Option<Vec<Vec<f64>>> {
                 OnThreshold => flat(a, 0.0),
             }]
         }
-        (Kind::ExtremumNear { turn, target, .. }, p) => {
-            let interior = (1..n.saturating_sub(1)).min_by(|&i, &j| {
-                from_target(xs[i], *target)
-                    .abs()
-                    .total_cmp(&from_target(xs[j], *target).abs())
-            })?;
+        (
+            Kind::ExtremumNear {
+                turn,
+                target,
+                factor,
+            },
+            p,
+        ) => {
+            let interior = inside_peak(&xs, *target, *factor)?;
             let s = match turn {
                 Turn::Max => -1.0,
                 Turn::Min => 1.0,
@@ -268,13 +312,20 @@ pub fn construct(spec: &Spec, placement: Placement) -> Option<Vec<Vec<f64>>> {
             Outside => flat(a, far),
             OnThreshold => flat(a, 0.0),
         }],
-        (Kind::SignChangeNear { target, .. }, p) => vec![match p {
-            Inside => ramp(&xs, *target, far),
+        (Kind::SignChangeNear { target, factor }, p) => vec![match p {
+            Inside => ramp(&xs, inside_zero(&xs, *target, *factor), far),
             Outside => flat(a, far),
             OnThreshold => flat(a, 0.0),
         }],
-        (Kind::DirectedSignChangeNear { dir: d, target, .. }, p) => vec![match p {
-            Inside => ramp(&xs, *target, dir(*d) * far),
+        (
+            Kind::DirectedSignChangeNear {
+                dir: d,
+                target,
+                factor,
+            },
+            p,
+        ) => vec![match p {
+            Inside => ramp(&xs, inside_zero(&xs, *target, *factor), dir(*d) * far),
             Outside => flat(a, far),
             OnThreshold => flat(a, 0.0),
         }],
@@ -490,7 +541,8 @@ mod tests {
 
     /// Every kind, on a well-designed grid, reaches both verdicts, and its on-threshold replay
     /// is inconclusive, except saturation, which by design is never refuted (it has no
-    /// location to refute at).
+    /// location to refute at). A located extremum or crossing needs the points bounding it in
+    /// its window, so those windows (a factor 3.5) hold the grid's neighbours (a factor 3).
     #[test]
     fn every_kind_reaches_both_verdicts_on_a_good_grid() {
         let c = curve(8);
@@ -513,11 +565,11 @@ mod tests {
             c.monotonic(Dir::Decreasing, 2.0),
             c.non_monotonic(2.0),
             c.rise(2.0),
-            c.extremum_near(Turn::Max, target, 2.0, 2.0),
+            c.extremum_near(Turn::Max, target, 3.5, 2.0),
             c.plateau_near(target, 2.0, 2.0),
             c.sign_change(2.0),
-            c.sign_change_near(target, 2.0, 2.0),
-            c.directed_sign_change_near(Dir::Decreasing, target, 2.0, 2.0),
+            c.sign_change_near(target, 3.5, 2.0),
+            c.directed_sign_change_near(Dir::Decreasing, target, 3.5, 2.0),
             c.signed(true, 2.0),
             c.of_sign(false, 2.0),
             c.co_moves(&b, 2.0),

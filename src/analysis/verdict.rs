@@ -109,6 +109,34 @@ impl Estimate {
         Some((va + vb).powi(2) / (term(va, da) + term(vb, db)))
     }
 
+    /// The linear combination sum_i w_i e_i of independent estimates `terms` (w_i, e_i):
+    /// variance sum_i w_i^2 sigma_i^2, degrees of freedom by Welch-Satterthwaite over the
+    /// terms ((sum v_i)^2 / sum v_i^2 / d_i, v_i = w_i^2 sigma_i^2; a term without dof counts
+    /// as infinite, and none with dof gives None). A quantity read from several points that
+    /// share some (two slopes through one point) is one such combination of the points, so
+    /// its error carries their covariance.
+    pub fn combination(terms: &[(f64, Estimate)]) -> Estimate {
+        let value = terms.iter().map(|(w, e)| w * e.value).sum();
+        let vars: Vec<(f64, Option<f64>)> = terms
+            .iter()
+            .map(|(w, e)| ((w * e.stderr).powi(2), e.dof))
+            .collect();
+        let var: f64 = vars.iter().map(|v| v.0).sum();
+        let dof = if vars.iter().all(|v| v.1.is_none()) {
+            None
+        } else {
+            let denom: f64 = vars
+                .iter()
+                .map(|(v, d)| d.map_or(0.0, |d| v * v / d))
+                .sum();
+            Some(var * var / denom)
+        };
+        Estimate {
+            dof,
+            ..Estimate::new(value, var.sqrt())
+        }
+    }
+
     /// Mean and standard error of the mean of independent samples (e.g. batch means). A
     /// single sample has an infinite error; no samples give NaN.
     pub fn from_samples(samples: &[f64]) -> Self {

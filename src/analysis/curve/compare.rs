@@ -234,7 +234,7 @@ impl Curve {
             })
             .collect();
         let base = format!(
-            "{} - {} at the largest {x} within {} of its value at the smallest {x} (which must be resolved beyond {} sigma), with its {}-sigma interval; refuted when wholly outside",
+            "{} - {} at the largest {x} within {} of its value at the smallest {x} (which must be resolved beyond {} sigma), each margin to the band's edges beyond {} sigma with the edge's own error (revised 2026-12-24 after calibration: without it 3.6 % of true edges were judged wrongly each way); refuted when one margin is resolved below zero",
             self.y_name,
             other.y_name,
             fmt_sig(fraction, 2),
@@ -274,7 +274,7 @@ impl Curve {
         let outcome = if pairs.len() < 2 || gap != Outcome::Reproduced {
             Outcome::Inconclusive
         } else {
-            high.match_test(0.0, fraction * low.value.abs(), k)
+            within_band_of(*high, low.scale(fraction * low.value.signum()), k)
         };
         let mut unsteady = Self::unsteady(&self.sorted());
         unsteady.extend(Self::unsteady(&b));
@@ -368,5 +368,22 @@ impl Curve {
         .rows(rows)
         .gated(&Self::unsteady(&p))
         })
+    }
+}
+
+/// Whether `value` lies within +-`edge` (an estimate of a positive band half-width, with its
+/// own error): reproduced when both margins edge - value and edge + value are above zero
+/// beyond k (every one needed: no correction), not reproduced when one is below zero beyond
+/// k (they cannot both be), otherwise inconclusive. Each margin is a difference of
+/// independent estimates, so the edge's error widens it ([`Estimate::minus`], Welch dof).
+fn within_band_of(value: Estimate, edge: Estimate, k: f64) -> Outcome {
+    let margins = [edge.minus(value), edge.minus(value.scale(-1.0))];
+    let signs = margins.map(|m| m.sign_test(true, k));
+    if signs.iter().all(|&o| o == Outcome::Reproduced) {
+        Outcome::Reproduced
+    } else if signs.contains(&Outcome::NotReproduced) {
+        Outcome::NotReproduced
+    } else {
+        Outcome::Inconclusive
     }
 }

@@ -121,6 +121,33 @@ fn slope(a: &CurvePt, b: &CurvePt) -> Estimate {
     b.y.minus(a.y).scale(1.0 / dx)
 }
 
+/// How much steeper the span between points `a.0` and `a.1` of `p` is than the span `b`:
+/// |dy / d ln x| of `a` minus that of `b` ([`slope`]'s spans, each slope's sign its
+/// estimate's), as one linear combination of the points ([`Estimate::combination`]): where the
+/// spans share a point, its noise enters the two slopes with opposite signs and the error
+/// carries that covariance (for adjacent steps of equal sign and error, sqrt(3/2) times the
+/// two slopes' errors in quadrature), with Welch-Satterthwaite degrees of freedom.
+fn steeper(p: &[CurvePt], a: (usize, usize), b: (usize, usize)) -> Estimate {
+    let run = |(i, j): (usize, usize)| {
+        if p[i].x > 0.0 && p[j].x > 0.0 {
+            (p[j].x / p[i].x).ln()
+        } else {
+            p[j].x - p[i].x
+        }
+    };
+    let sign = |s: (usize, usize)| (p[s.1].y.value - p[s.0].y.value).signum() / run(s);
+    let (wa, wb) = (sign(a), sign(b));
+    let mut weights: Vec<(usize, f64)> = Vec::new();
+    for (i, w) in [(a.1, wa), (a.0, -wa), (b.1, -wb), (b.0, wb)] {
+        match weights.iter_mut().find(|(j, _)| *j == i) {
+            Some((_, v)) => *v += w,
+            None => weights.push((i, w)),
+        }
+    }
+    let terms: Vec<(f64, Estimate)> = weights.into_iter().map(|(i, w)| (w, p[i].y)).collect();
+    Estimate::combination(&terms)
+}
+
 fn fmt_k(k: f64) -> String {
     fmt_sig(k, 3)
 }
@@ -428,9 +455,17 @@ mod tests {
             Outcome::Inconclusive
         );
         let peak = curve(&[(0.5, 1.0, 0.01), (0.7, 2.0, 0.01), (0.9, 1.0, 0.01)]);
-        let t = peak.extremum_near(Turn::Max, 0.6, 1.5, 2.0);
+        let t = peak.extremum_near(Turn::Max, 0.6, 1.6, 2.0);
         assert_eq!(t.outcome, Outcome::Reproduced);
-        assert_eq!(t.value, Some(Estimate::new(0.7, 0.0)));
+        // Decided by the parabola's slope at the window's upper edge 0.96, which must fall
+        // (the weaker of the two edges: the vertex, 0.671, lies nearer it on ln x).
+        let v = t.value.unwrap();
+        assert!(v.value < -2.0 * v.stderr, "{v:?}");
+        assert!(
+            t.quantity.contains("upper edge") && t.quantity.contains("vertex at 0.671"),
+            "{}",
+            t.quantity
+        );
         assert_eq!(
             peak.extremum_near(Turn::Max, 5.0, 1.5, 2.0).outcome,
             Outcome::Inconclusive

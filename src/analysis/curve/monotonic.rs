@@ -225,10 +225,13 @@ impl Curve {
         }
         let p = self.sorted();
         let km = k_family(k, p.len().saturating_sub(1));
-        let start = (1..p.len().saturating_sub(1)).find(|&i| {
+        let last = p.len().saturating_sub(1);
+        let kc = k_family(k, last.saturating_sub(1));
+        let start = (1..last).find(|&i| {
             let plateau = p[i + 1..].iter().all(|q| signif(p[i].y, q.y).abs() <= k);
             let varies = p[..i].iter().any(|q| signif(p[i].y, q.y).abs() > km);
-            plateau && varies
+            let flattens = z(steeper(&p, (0, i), (i, last))) > kc;
+            plateau && varies && flattens
         });
         let mut test = Test::new(
             if start.is_some() {
@@ -237,13 +240,17 @@ impl Curve {
                 Outcome::Inconclusive
             },
             format!(
-                "{} saturates along {}: from some point on, every later point agrees with it within {} sigma and some earlier one differs beyond {} sigma (k = {} corrected for {} comparisons); never refuted without a location to test.",
+                "{} saturates along {}: from some point on, every later point agrees with it within {} sigma, some earlier one differs beyond {} sigma (k = {} corrected for {} comparisons), and the curve is flatter from it to the last point than from the first point to it, |d{y} / d ln {x}| resolved beyond {} sigma (corrected for {} candidate starts; revised 2026-12-24 after calibration: without it a curve rising by k sigma per step was taken to saturate 53 % of the time); never refuted without a location to test.",
                 self.y_name,
                 self.x_name,
                 fmt_kt(k, self.dof()),
                 fmt_kt(km, self.dof()),
                 fmt_kt(k, self.dof()),
-                p.len().saturating_sub(1)
+                p.len().saturating_sub(1),
+                fmt_kt(kc, self.dof()),
+                last.saturating_sub(1),
+                y = self.y_name,
+                x = self.x_name
             ),
         )
         .rows(self.step_rows(&p, km));

@@ -78,22 +78,20 @@ impl Curve {
         }
         let w = window(&p, target, factor);
         let km = k_family(k, w.len());
-        let plain: Vec<Pt> = w.iter().map(|q| Pt::new(q.x, q.y)).collect();
-        let (changed, at) = trend::sign_change(&plain, km);
-        let near = |x: f64| x >= target / factor && x <= target * factor;
+        let (lo, hi) = (target / factor, target * factor);
+        let found = crossings(w, km, None);
         let one_side = w.iter().all(|q| z(q.y) > k) || w.iter().all(|q| z(q.y) < -k);
-        let outcome = match (changed, at) {
-            (Outcome::Reproduced, Some(x)) if near(x) => Outcome::Reproduced,
-            (Outcome::Reproduced, _) => Outcome::NotReproduced,
-            _ if one_side => Outcome::NotReproduced,
-            _ => Outcome::Inconclusive,
+        let (outcome, chosen) = judge_crossings(w, &found, lo, hi);
+        let outcome = match outcome {
+            Outcome::Inconclusive if found.is_empty() && one_side => Outcome::NotReproduced,
+            o => o,
         };
         let mut test = Test::new(
             outcome,
             format!(
-                "{base}over the points in {}-{} and the nearest outside it on each side, one above zero and one below, each beyond {} sigma (k = {} corrected for {} points), with the crossing (log-interpolated) in the window; refuted when the crossing lies outside it, or when every one of those points is beyond {} sigma on one side (a missing feature).",
-                fmt_sig(target / factor, 3),
-                fmt_sig(target * factor, 3),
+                "{base}over the points in {}-{} and the nearest outside it on each side, consecutive resolved points of opposite sign, each beyond {} sigma (k = {} corrected for {} points), bound the crossing: reproduced when both lie in the window, refuted when every such pair lies beyond one edge of it, or when every one of those points is beyond {} sigma on one side (a missing feature). Revised 2026-12-24 after calibration: the interpolated crossing has no error, and reading it alone judged a crossing on the window's edge wrongly half the time.",
+                fmt_sig(lo, 3),
+                fmt_sig(hi, 3),
                 fmt_kt(km, self.dof()),
                 fmt_kt(k, self.dof()),
                 w.len(),
@@ -101,13 +99,8 @@ impl Curve {
             ),
         )
         .rows(self.sign_rows(w, true, k));
-        test = match at {
-            Some(x) => test
-                .deciding(
-                    format!("{} of the sign change", self.x_name),
-                    Estimate::new(x, 0.0),
-                )
-                .threshold(self.x_window(target, factor)),
+        test = match chosen {
+            Some(c) => self.crossing_deciding(test, w, c, target, factor),
             None => {
                 // The point most against the sign of the most resolved one.
                 let lead = w
@@ -210,44 +203,18 @@ impl Curve {
                 0.0
             }
         };
-        let resolved: Vec<&CurvePt> = p.iter().filter(|q| sign(q, km) != 0.0).collect();
-        let crossing = resolved
-            .windows(2)
-            .find(|w| sign(w[0], km) == -d && sign(w[1], km) == d)
-            .map(|w| {
-                let (a, b) = (w[0], w[1]);
-                let f = a.y.value / (a.y.value - b.y.value);
-                if a.x > 0.0 && b.x > 0.0 {
-                    (a.x.ln() + f * (b.x.ln() - a.x.ln())).exp()
-                } else {
-                    a.x + f * (b.x - a.x)
-                }
-            });
+        let found = crossings(&p, km, Some(d));
         let crit = format!(
-            "{base}consecutive resolved points of opposite sign, each beyond {} sigma (k = {} corrected for {} points), crossing (log-interpolated) within the factor; with none resolved, refuted when every point across the window is beyond {} sigma and none changes sign that way (a missing feature).",
+            "{base}consecutive resolved points of opposite sign that way, each beyond {} sigma (k = {} corrected for {} points), bound the crossing: reproduced when both lie within the factor, refuted when every such pair lies beyond one edge; with none resolved, refuted when every point across the window is beyond {} sigma and none changes sign that way (a missing feature). Revised 2026-12-24 after calibration: the interpolated crossing has no error, and reading it alone judged a crossing on the window's edge wrongly half the time.",
             fmt_kt(km, self.dof()),
             fmt_kt(k, self.dof()),
             p.len(),
             fmt_kt(k, self.dof())
         );
         let unsteady = Self::unsteady(&p);
-        if let Some(x) = crossing {
-            let near = x >= target / factor && x <= target * factor;
-            return Test::new(
-                if near {
-                    Outcome::Reproduced
-                } else {
-                    Outcome::NotReproduced
-                },
-                crit,
-            )
-            .deciding(
-                format!("{} of the sign change", self.x_name),
-                Estimate::new(x, 0.0),
-            )
-            .threshold(self.x_window(target, factor))
-            .rows(rows(&p, km))
-            .gated(&unsteady);
+        if let (outcome, Some(c)) = judge_crossings(&p, &found, target / factor, target * factor) {
+            let test = Test::new(outcome, crit).rows(rows(&p, km)).gated(&unsteady);
+            return self.crossing_deciding(test, &p, c, target, factor);
         }
         let lo = p.iter().rposition(|q| q.x < target / factor).unwrap_or(0);
         let hi = p
@@ -270,5 +237,92 @@ impl Curve {
         .rows(rows(window, k))
         .gated(&unsteady)
         })
+    }
+}
+
+/// A change of sign between consecutive resolved points `below` and `above` of a sorted
+/// curve, each beyond k: the curve crosses zero strictly between them, wherever the
+/// interpolation puts it.
+#[derive(Clone, Copy)]
+struct Crossing {
+    below: usize,
+    above: usize,
+    /// The crossing interpolated linearly in log x (x where not positive), for the headline.
+    x: f64,
+}
+
+/// Every [`Crossing`] of the sorted points `p` resolved beyond `k` (significances as normal
+/// deviates of t tails), only those from negative to positive (`dir` 1) or the reverse (-1)
+/// when a direction is given.
+fn crossings(p: &[CurvePt], k: f64, dir: Option<f64>) -> Vec<Crossing> {
+    let resolved: Vec<(usize, f64)> = p
+        .iter()
+        .enumerate()
+        .filter_map(|(i, q)| {
+            let s = z(q.y);
+            (s.abs() > k).then(|| (i, s.signum()))
+        })
+        .collect();
+    resolved
+        .windows(2)
+        .filter(|w| w[0].1 != w[1].1 && dir.is_none_or(|d| w[1].1 == d))
+        .map(|w| {
+            let (a, b) = (&p[w[0].0], &p[w[1].0]);
+            let f = a.y.value / (a.y.value - b.y.value);
+            let x = if a.x > 0.0 && b.x > 0.0 {
+                (a.x.ln() + f * (b.x.ln() - a.x.ln())).exp()
+            } else {
+                a.x + f * (b.x - a.x)
+            };
+            Crossing {
+                below: w[0].0,
+                above: w[1].0,
+                x,
+            }
+        })
+        .collect()
+}
+
+/// The outcome of crossings located in the window [lo, hi] and the one that decides it:
+/// reproduced when some crossing has both its bounding points in the window (that one),
+/// refuted when every crossing has both beyond one edge (the first), otherwise inconclusive
+/// (the first, if any).
+fn judge_crossings(p: &[CurvePt], found: &[Crossing], lo: f64, hi: f64) -> (Outcome, Option<Crossing>) {
+    let inside = |c: &&Crossing| p[c.below].x >= lo && p[c.above].x <= hi;
+    let outside = |c: &Crossing| p[c.below].x >= hi || p[c.above].x <= lo;
+    if let Some(c) = found.iter().find(inside) {
+        (Outcome::Reproduced, Some(*c))
+    } else if !found.is_empty() && found.iter().all(outside) {
+        (Outcome::NotReproduced, found.first().copied())
+    } else {
+        (Outcome::Inconclusive, found.first().copied())
+    }
+}
+
+impl Curve {
+    /// The headline of a located crossing `c` of the sorted points `p`: its interpolated x and
+    /// the resolved points bounding it, against the window.
+    fn crossing_deciding(&self, test: Test, p: &[CurvePt], c: Crossing, target: f64, factor: f64) -> Test {
+        let test = test
+            .deciding(
+                format!(
+                    "{x} of the sign change (log-interpolated), between {x} {} and {}",
+                    fmt_sig(p[c.below].x, 3),
+                    fmt_sig(p[c.above].x, 3),
+                    x = self.x_name
+                ),
+                Estimate::new(c.x, 0.0),
+            )
+            .threshold(format!(
+                "both points bounding it in {}",
+                self.x_window(target, factor)
+            ));
+        if test.outcome == Outcome::Inconclusive {
+            test.needs(Needs::Other(
+                "resolved points on both sides of the window's edge around the crossing: a finer grid or longer runs".into(),
+            ))
+        } else {
+            test
+        }
     }
 }
