@@ -20,6 +20,7 @@ use super::claim::{Row, Test};
 use super::curve::k_family;
 use super::lean::Lean;
 use super::multiplicity::k_t;
+use super::vortex_count::{self, VortexRule};
 use super::{fmt_sig, Estimate, Needs, Outcome};
 use crate::observe::result::{RadialBatch, RadialSums};
 use crate::scenes::Ends;
@@ -1043,8 +1044,7 @@ impl Vortices {
     pub fn count_test(&self, expected: usize) -> Test {
         let t = self.judge(
             &format!("{expected} vortices"),
-            |n| n == expected,
-            |lo, hi| lo > expected || hi < expected,
+            VortexRule::Exactly(expected),
         );
         if t.outcome != Outcome::Inconclusive {
             return t;
@@ -1058,11 +1058,7 @@ impl Vortices {
 
     /// "an even number of vortices (at least two)".
     pub fn even_test(&self) -> Test {
-        self.judge(
-            "an even number of vortices, at least two",
-            |n| n >= 2 && n % 2 == 0,
-            |lo, hi| lo == hi && (lo < 2 || lo % 2 == 1),
-        )
+        self.judge("an even number of vortices, at least two", VortexRule::Even)
     }
 
     /// "at least `n` vortices" (for "V_r(z) periodic", two; for "vortices present", two with
@@ -1071,8 +1067,7 @@ impl Vortices {
     pub fn at_least_test(&self, what: &str, n: usize) -> Test {
         self.judge(
             &format!("{what} (at least {n} resolved sign changes)"),
-            |m| m >= n,
-            |_, hi| hi < n,
+            VortexRule::AtLeast(n),
         )
     }
 
@@ -1085,15 +1080,12 @@ impl Vortices {
         }
     }
 
-    fn judge(
-        &self,
-        what: &str,
-        holds: impl Fn(usize) -> bool,
-        refuted: impl Fn(usize, usize) -> bool,
-    ) -> Test {
+    /// The test of `rule` on these vortices, with its replayable spec
+    /// ([`super::vortex_count`]).
+    fn judge(&self, what: &str, rule: VortexRule) -> Test {
         let alternating = self.alternating();
-        let settled = (self.count..=self.max_count).all(&holds);
-        let outcome = if refuted(self.count, self.max_count) || alternating == Some(false) {
+        let settled = (self.count..=self.max_count).all(|n| rule.holds(n));
+        let outcome = if rule.refuted(self.count, self.max_count) || alternating == Some(false) {
             Outcome::NotReproduced
         } else if settled && (self.count == 0 || alternating == Some(true)) {
             Outcome::Reproduced
@@ -1112,6 +1104,7 @@ impl Vortices {
                 self.range()
             )))
             .rows(self.rows())
+            .recorded(vortex_count::spec(self, rule), true)
     }
 }
 

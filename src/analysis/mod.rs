@@ -2,6 +2,7 @@
 //! profile analysis of each geometry. It sits between the simulation (engine, observe,
 //! scenes) and the thesis stages, and knows nothing of the pipeline or of plots.
 
+pub mod agreement;
 pub mod axis;
 pub mod blocking;
 pub mod centre_of_mass;
@@ -12,11 +13,13 @@ pub mod collision_times;
 pub mod curve;
 pub mod cylinder;
 pub mod drift;
+pub mod exact;
 pub mod influence;
 pub mod key;
 pub mod lean;
 pub mod mean_free_path;
 pub mod multiplicity;
+pub mod plateau;
 pub mod radial;
 pub mod reach;
 pub mod readings;
@@ -29,6 +32,7 @@ pub mod temperature;
 pub mod torque;
 pub mod trend;
 pub mod verdict;
+pub mod vortex_count;
 
 pub use crate::key;
 pub use claim::{Claim, Row, Test};

@@ -9,8 +9,10 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::exact::ExactRule;
 use super::spec::{Join, Kind, Spec};
 use super::trend::{Dir, Turn};
+use super::vortex_count::VortexRule;
 use super::Outcome;
 
 /// "Far" in standard errors: beyond any threshold a test applies (k_family stays below 10 for
@@ -332,6 +334,34 @@ pub fn construct(spec: &Spec, placement: Placement) -> Option<Vec<Vec<f64>>> {
                 OnThreshold => vec![closing(fraction * far), flat(b, 0.0)],
             }
         }
+        (Kind::Exact { rule }, p) => return one(exact_value(*rule, p, far)),
+        (Kind::SameCount, p) => {
+            let n = super::exact::Bounded::of_points(spec.curves.get(1)?).count as f64;
+            let a = match p {
+                Inside => vec![n, n],
+                Outside => vec![n + 2.0, n + 2.0],
+                OnThreshold => vec![n, n + 2.0],
+            };
+            vec![a, vec![n, n]]
+        }
+        (Kind::SeedRatio { .. }, p) => vec![seed_scatter(a, p)],
+        (Kind::Agrees { within }, p) => {
+            return one(match p {
+                Inside => 0.0,
+                Outside => far,
+                OnThreshold => within * unit(a),
+            })
+        }
+        (Kind::Plateau { limit, .. }, p) => vec![vec![
+            match p {
+                Inside => limit * 1e-3,
+                Outside => limit * 1e3,
+                OnThreshold => *limit,
+            },
+            1.0,
+        ]],
+        // Its curves change length with the count: built by [`constructed`].
+        (Kind::Vortices { .. }, _) => return None,
         (Kind::DepartsFrom { band, reference }, p) => {
             let edge = |r: f64| r + band * r.abs();
             // Far below the band rather than far above it: with relative errors (see
@@ -346,11 +376,79 @@ pub fn construct(spec: &Spec, placement: Placement) -> Option<Vec<Vec<f64>>> {
     })
 }
 
-/// `spec` with the ordinates of [`construct`] at `placement`. A band relative to a reference
+/// An exact value far inside `rule`, far outside it, or on its edge: a count of zero or
+/// `far`, the least positive count (1) on the edge; a limit divided or multiplied by
+/// [`FAR`] (moved by `far` where it is not positive), or the limit itself.
+fn exact_value(rule: ExactRule, p: Placement, far: f64) -> f64 {
+    use Placement::*;
+    match (rule, p) {
+        (ExactRule::Zero, Inside) | (ExactRule::Positive, Outside) => 0.0,
+        (ExactRule::Zero, Outside) | (ExactRule::Positive, Inside) => far,
+        (ExactRule::Zero | ExactRule::Positive, OnThreshold) => 1.0,
+        (ExactRule::AtMost(l), Inside) if l > 0.0 => l / FAR,
+        (ExactRule::AtMost(l), Outside) if l > 0.0 => l * FAR,
+        (ExactRule::AtMost(l), Inside) => l - far,
+        (ExactRule::AtMost(l), Outside) => l + far,
+        (ExactRule::AtMost(l), OnThreshold) => l,
+    }
+}
+
+/// Replica values about their mean whose seed variance S^2 equals the mean batch variance V
+/// (F = 1: inside), [`FAR`]^2 times it (outside), or none at all (F = 0, the two-sided
+/// test's lower side: it has no inconclusive edge).
+fn seed_scatter(a: &[super::spec::Point], p: Placement) -> Vec<f64> {
+    let r = a.len();
+    let ok: Vec<f64> = a
+        .iter()
+        .map(|q| q.y.stderr)
+        .filter(|e| e.is_finite() && *e > 0.0)
+        .collect();
+    let v = ok.iter().map(|e| e * e).sum::<f64>() / ok.len().max(1) as f64;
+    let finite: Vec<f64> = a
+        .iter()
+        .map(|q| q.y.value)
+        .filter(|x| x.is_finite())
+        .collect();
+    let mean = finite.iter().sum::<f64>() / finite.len().max(1) as f64;
+    let d: Vec<f64> = (0..r).map(|i| i as f64 - (r as f64 - 1.0) / 2.0).collect();
+    let s2 = d.iter().map(|x| x * x).sum::<f64>() / (r as f64 - 1.0).max(1.0);
+    let scale = match p {
+        Placement::Inside => (v / s2).sqrt(),
+        Placement::Outside => FAR * (v / s2).sqrt(),
+        Placement::OnThreshold => 0.0,
+    };
+    d.iter().map(|x| mean + scale * x).collect()
+}
+
+/// A vortex-count spec with its bounds at the count its rule asks for, resolved cells
+/// alternating (inside); at a count the rule refutes (outside); or bounded one either side of
+/// it with unresolved cells (on the threshold).
+fn vortex_counts(spec: &Spec, rule: VortexRule, p: Placement) -> Spec {
+    let t = rule.target();
+    let far = FAR * spec.curves.get(1).map_or(1.0, |c| unit(c));
+    let wrong = match rule {
+        VortexRule::Exactly(n) => n + 2,
+        VortexRule::Even => 3,
+        VortexRule::AtLeast(n) => n.saturating_sub(1),
+    };
+    match p {
+        Placement::Inside => super::vortex_count::with_count(spec, t, t, far),
+        Placement::Outside => super::vortex_count::with_count(spec, wrong, wrong, far),
+        Placement::OnThreshold => {
+            super::vortex_count::with_count(spec, t.saturating_sub(1), t + 1, 0.0)
+        }
+    }
+}
+
+/// `spec` with the ordinates of [`construct`] at `placement` (a vortex count's bounds and
+/// cells from [`vortex_counts`]). A band relative to a reference
 /// ([`Kind::DepartsFrom`]) is a test of a positive quantity whose error is relative to its
 /// value, so there each point keeps its relative error at its new value; elsewhere errors are
 /// kept as recorded.
 pub fn constructed(spec: &Spec, placement: Placement) -> Option<Spec> {
+    if let Kind::Vortices { rule, .. } = spec.kind {
+        return Some(vortex_counts(spec, rule, placement));
+    }
     let ys = construct(spec, placement)?;
     let mut s = spec.with_values(&ys);
     if matches!(spec.kind, Kind::DepartsFrom { .. }) {
@@ -534,6 +632,67 @@ mod tests {
         }
         let (r, what) = reach(&c.saturates(2.0).specs[0]).unwrap();
         assert_eq!(what, Reachability::NeverRefuted, "{r:?}");
+    }
+
+    /// Vortices bounded at `count..=max`, each cell's circulation resolved and alternating.
+    fn vortices(count: usize, max: usize, periodic: bool) -> crate::analysis::cylinder::Vortices {
+        crate::analysis::cylinder::Vortices {
+            count,
+            max_count: max,
+            crossings: (0..count).map(|i| 10.0 * (i as f64 + 0.5)).collect(),
+            cells: Vec::new(),
+            circulation: (0..count)
+                .map(|i| Estimate::new(if i % 2 == 0 { 1.0 } else { -1.0 }, 0.1))
+                .collect(),
+            k: 2.0,
+            km: 3.0,
+            periodic,
+            resolved: 20,
+            nz: 40,
+        }
+    }
+
+    /// Every kind of the tests once built by hand (exact values, bounded counts, vortex
+    /// counts, seed ratios, agreement, the E(t) plateau) reaches both verdicts on a good
+    /// input, and its replay on the recorded numbers gives the recorded outcome.
+    #[test]
+    fn every_exact_kind_reaches_both_verdicts_on_a_good_input() {
+        use crate::analysis::exact::{exact, same_count, Bounded, ExactRule};
+        use crate::analysis::seed_ratio::{judged, ReplicaValue};
+        let b = |count, max| Bounded { count, max };
+        let replicas: Vec<ReplicaValue> = [1.0, 1.2, 0.9, 1.1, 0.8, 1.05]
+            .iter()
+            .map(|&value| ReplicaValue {
+                value,
+                stderr: 0.1,
+                batches: 20,
+            })
+            .collect();
+        let v = vortices(4, 4, true);
+        let tests = [
+            exact(ExactRule::Zero, "c", "n", 0.0),
+            exact(ExactRule::Positive, "c", "n", 5.0),
+            exact(ExactRule::AtMost(1e-11), "c", "t", 3e-12),
+            same_count("c", "n".into(), b(4, 4), b(4, 4)),
+            v.count_test(4),
+            v.even_test(),
+            v.at_least_test("oscillates", 2),
+            vortices(3, 5, false).count_test(4),
+            judged(&replicas, 2.0, "Q").unwrap().1,
+            crate::analysis::agreement::agreement(
+                "x",
+                Estimate::new(1.0, 0.1),
+                Estimate::new(1.1, 0.1),
+                3.0,
+            ),
+            crate::analysis::plateau::plateau_within(true, 300.0, 1000.0, 5000.0),
+        ];
+        for t in &tests {
+            let s = &t.specs[0];
+            assert_eq!(s.replay().outcome, t.outcome, "{}: replay", s.kind.name());
+            let (r, what) = reach(s).expect("constructed");
+            assert_eq!(what, Reachability::Both, "{}: {r:?}", s.kind.name());
+        }
     }
 
     /// The harness catches a criterion that cannot decide: a band narrower than the k-sigma

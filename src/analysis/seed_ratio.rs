@@ -29,6 +29,7 @@ use serde::Serialize;
 use statrs::distribution::{ContinuousCDF, FisherSnedecor, Normal};
 
 use super::multiplicity::{alpha_of, Significance};
+use super::spec::{Kind, Point, Spec};
 use super::{Estimate, Key, Outcome, RunSet, Test};
 use crate::scenes::RunConfig;
 
@@ -155,6 +156,53 @@ impl SeedRatio {
             super::fmt_sig(hi, 2)
         ))
         .significance(Significance::new(z.max(-1e3), self.k, 1))
+    }
+}
+
+/// Rule 6's check of a family's batch errors against its seeds (R1-R7's "batch errors hold",
+/// K1-K3's "batch errors match the seed scatter"): [`seed_ratio`] of `values` and its
+/// [`SeedRatio::test`], recording the replicas (value and error as a point each, batch
+/// counts in [`Kind::SeedRatio`]) so that [`Spec::replay`] runs both again.
+pub fn judged(values: &[ReplicaValue], k: f64, what: &str) -> Result<(SeedRatio, Test)> {
+    let ratio = seed_ratio(values, k)?;
+    let spec = Spec {
+        kind: Kind::SeedRatio {
+            batches: values.iter().map(|v| v.batches).collect(),
+        },
+        k,
+        curves: vec![values
+            .iter()
+            .enumerate()
+            .map(|(i, v)| Point {
+                x: i as f64,
+                y: Estimate::new(v.value, v.stderr),
+                at: format!("replica {i}"),
+            })
+            .collect()],
+        negated: false,
+        outcome: None,
+    };
+    Ok((ratio, ratio.test(what).recorded(spec, true)))
+}
+
+/// [`judged`] again on the replicas a spec records (inconclusive, saying why, where too few
+/// of them have a finite value and error).
+pub(crate) fn replay(spec: &Spec, batches: &[usize]) -> Test {
+    let values: Vec<ReplicaValue> = spec
+        .curves
+        .first()
+        .into_iter()
+        .flatten()
+        .zip(batches)
+        .map(|(p, &batches)| ReplicaValue {
+            value: p.y.value,
+            stderr: p.y.stderr,
+            batches,
+        })
+        .collect();
+    match judged(&values, spec.k, "replayed") {
+        Ok((_, t)) => t,
+        Err(e) => Test::new(Outcome::Inconclusive, format!("replayed: {e:#}")),
     }
 }
 

@@ -9,7 +9,9 @@ use serde::{Deserialize, Serialize};
 
 use super::claim::Test;
 use super::curve::{self, Curve, CurvePt};
+use super::exact::ExactRule;
 use super::trend::{Dir, Turn};
+use super::vortex_count::VortexRule;
 use super::{Estimate, Outcome};
 
 /// How a part's specs combine into its outcome.
@@ -129,6 +131,28 @@ pub enum Kind {
     /// [`Curve::departs_from`] a reference, by more than `band` of it; `reference` holds its
     /// value at each point of the curve, in the curve's order.
     DepartsFrom { band: f64, reference: Vec<f64> },
+    /// [`super::exact::exact`]: one exact value under an exact rule (a count, one run's
+    /// extreme value).
+    Exact { rule: ExactRule },
+    /// [`super::exact::same_count`]: two counts, each recorded as its lower and upper bound.
+    SameCount,
+    /// The vortex-count tests of [`super::cylinder::Vortices`] ([`super::vortex_count`]): the
+    /// count's bounds, then each cell's circulation at its centre; `k` is the spec's.
+    Vortices {
+        rule: VortexRule,
+        periodic: bool,
+        km: f64,
+        resolved: usize,
+        nz: usize,
+    },
+    /// [`super::seed_ratio::judged`]: each replica's value and batch error, with the batch
+    /// counts its error is from.
+    SeedRatio { batches: Vec<usize> },
+    /// [`super::agreement::agreement`]: a difference within `within` standard errors of zero.
+    Agrees { within: f64 },
+    /// [`super::plateau::plateau_within`]: a transient's length and whether it reached its
+    /// plateau, against `limit` with at most `max_transient` allowed.
+    Plateau { limit: f64, max_transient: f64 },
 }
 
 impl Kind {
@@ -155,6 +179,12 @@ impl Kind {
             Kind::Coincides { .. } => "coincides",
             Kind::Meets { .. } => "meets",
             Kind::DepartsFrom { .. } => "departs_from",
+            Kind::Exact { .. } => "exact",
+            Kind::SameCount => "same_count",
+            Kind::Vortices { .. } => "vortices",
+            Kind::SeedRatio { .. } => "seed_ratio",
+            Kind::Agrees { .. } => "agrees",
+            Kind::Plateau { .. } => "plateau",
         }
     }
 }
@@ -316,6 +346,16 @@ impl Spec {
                 };
                 a.departs_from("reference", at, *band, k)
             }
+            Kind::Exact { rule } => super::exact::exact(*rule, "replayed", "y", self.only().value),
+            Kind::SameCount => super::exact::replay_same_count(self),
+            Kind::Vortices { .. } => super::vortex_count::replay(self)
+                .unwrap_or_else(|| Test::new(Outcome::Inconclusive, "replayed")),
+            Kind::SeedRatio { batches } => super::seed_ratio::replay(self, batches),
+            Kind::Agrees { within } => super::agreement::replay_agreement(self, *within),
+            Kind::Plateau {
+                limit,
+                max_transient,
+            } => super::plateau::replay(self, *limit, *max_transient),
         };
         if self.negated {
             t.negated("replayed, negated")

@@ -14,6 +14,7 @@ use super::runs::{tol_name, MmCase, MmCommon, Records};
 use super::Annulus;
 use crate::analysis::collision_times::sigma_tcol;
 use crate::analysis::curve::out_of_range;
+use crate::analysis::exact::{exact, ExactRule};
 use crate::analysis::{
     fmt_sig, key, Claim, ClaimSpec, Estimate, Keyed, Outcome, Row, RunSet, Test,
 };
@@ -205,16 +206,16 @@ impl Annulus for Tab3_1 {
                 ),
             )
         } else {
-            let holds = shortest.value <= REACH;
-            Test::new(
-                if holds { Outcome::Reproduced } else { Outcome::NotReproduced },
+            exact(
+                ExactRule::AtMost(REACH),
                 format!(
                     "The run's shortest collision interval, scaled by d_w / sqrt(T_w), at or below {} (two decades above the thesis's 1e-13, or lower), over {} pair collisions; an extreme value of one run, exact.",
                     fmt_sig(REACH, 2),
                     counters.collisions
                 ),
+                what,
+                shortest.value,
             )
-            .deciding(what, shortest)
         };
         let claim = Claim::new(&CLAIMS[0]).part(
             format!("collision times reach ~1e-13 at {}", c.label(case_c)),

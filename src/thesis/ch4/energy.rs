@@ -9,8 +9,9 @@ use super::runs::{add_new, TcCommon, DISSIPATIVE, ELASTIC, WIDE};
 use super::wall_temperature::{judged_at_both, low, sweep_runs, Sweep};
 use super::{Couette, Ident, K_SIGMA};
 use crate::analysis::curve::{matches, out_of_range};
+use crate::analysis::plateau::plateau_within;
 use crate::analysis::relaxation::{window_energy, window_mean, BLOCKS};
-use crate::analysis::{fmt_sig, Claim, ClaimSpec, Estimate, Keyed, Needs, Outcome, RunSet, Test};
+use crate::analysis::{fmt_sig, Claim, ClaimSpec, Keyed, RunSet, Test};
 use crate::pipeline::{Run, StageOutput};
 use crate::plot::{Figure, Panel, Series, Style};
 
@@ -28,26 +29,7 @@ static CLAIMS: [ClaimSpec; 1] = [ClaimSpec {
 
 fn plateau(run: &Run, max_transient: f64) -> Test {
     let t = &run.result.transient;
-    let (outcome, why) = match (t.plateau_reached, t.cpp <= FEW_HUNDRED) {
-        (true, true) => (Outcome::Reproduced, "plateau reached within"),
-        (true, false) => (Outcome::NotReproduced, "plateau reached only after"),
-        (false, _) if max_transient >= FEW_HUNDRED => (Outcome::NotReproduced, "no plateau by"),
-        (false, _) => (
-            Outcome::Inconclusive,
-            "no plateau within the transient allowed, shorter than",
-        ),
-    };
-    Test::new(
-        outcome,
-        format!("E(t) plateau test of the engine: {why} {FEW_HUNDRED} collisions per particle."),
-    )
-    .deciding(
-        "transient, collisions per particle",
-        Estimate::new(t.cpp, 0.0),
-    )
-    .needs(Needs::Other(format!(
-        "a transient of at least {FEW_HUNDRED} collisions per particle"
-    )))
+    plateau_within(t.plateau_reached, t.cpp, FEW_HUNDRED, max_transient)
 }
 
 impl Couette for Fig4_01 {

@@ -14,8 +14,9 @@ use anyhow::{Context, Result};
 use super::runs::{tol_name, Case, TcCommon, DISSIPATIVE, NARROW, WIDE};
 use super::{curve, r_tilde, Couette, Ident, K_SIGMA};
 use crate::analysis::collision_times::{normalised_distribution, sigma_tcol};
+use crate::analysis::exact::{exact, ExactRule};
 use crate::analysis::radial;
-use crate::analysis::{fmt_sig, Claim, ClaimSpec, Estimate, Keyed, Needs, Outcome, RunSet, Test};
+use crate::analysis::{fmt_sig, Claim, ClaimSpec, Keyed, Needs, Outcome, RunSet, Test};
 use crate::pipeline::{Run, StageOutput};
 use crate::plot::curves::{annulus_snapshot, profile_series};
 use crate::plot::{Figure, Panel, Series, Style};
@@ -82,21 +83,18 @@ fn stiffest(c: &TcCommon) -> Vec<Case> {
 }
 
 fn count(what: &str, n: u64, want_zero: bool) -> Test {
-    let ok = (n == 0) == want_zero;
-    Test::new(
-        if ok {
-            Outcome::Reproduced
+    exact(
+        if want_zero {
+            ExactRule::Zero
         } else {
-            Outcome::NotReproduced
+            ExactRule::Positive
         },
         format!(
             "{what}: {} overlapped particles (an exact count).",
             if want_zero { "no" } else { "some" }
         ),
-    )
-    .deciding(
         "distinct particles found overlapping",
-        Estimate::new(n as f64, 0.0),
+        n as f64,
     )
 }
 

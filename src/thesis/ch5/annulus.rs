@@ -6,7 +6,8 @@
 use super::{radial_series, vortex_panel, Case, K_SIGMA};
 use crate::analysis::curve::matches;
 use crate::analysis::cylinder::{Field, Quantity};
-use crate::analysis::{Claim, ClaimSpec, Estimate, Needs, Outcome, Test};
+use crate::analysis::exact::same_count;
+use crate::analysis::{Claim, ClaimSpec, Estimate, Needs};
 use crate::plot::Panel;
 
 /// Relative agreement asked of the full annulus's vortex strength with the quadrant's: it is
@@ -58,19 +59,11 @@ pub fn agreement(
     let mut unsteady = quadrant.unsteady();
     unsteady.extend(full.unsteady());
 
-    let exact = vq.count == vq.max_count && vf.count == vf.max_count;
-    let outcome = match (exact, vq.count == vf.count) {
-        (true, true) => Outcome::Reproduced,
-        (true, false) => Outcome::NotReproduced,
-        _ => Outcome::Inconclusive,
-    };
-    let count = Test::new(
-        outcome,
+    let count = same_count(
         "The vortex counts of the quadrant and the full annulus agree, each bounded exactly (see C5.4 for how vortices are counted).",
-    )
-    .deciding(
         format!("annulus count (quadrant {})", vq.range()),
-        Estimate::new(vf.count as f64, 0.0),
+        vf.bounds(),
+        vq.bounds(),
     )
     .needs(Needs::Other("longer runs: a count not bounded exactly".into()))
     .gated(&unsteady);

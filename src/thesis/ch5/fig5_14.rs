@@ -14,7 +14,8 @@ use super::{
 };
 use crate::analysis::curve::sign;
 use crate::analysis::cylinder::{Quantity, Vortices};
-use crate::analysis::{fmt_sig, Claim, ClaimSpec, Estimate, Keyed, Needs, Outcome, RunSet, Test};
+use crate::analysis::exact::{self, ExactRule};
+use crate::analysis::{fmt_sig, Claim, ClaimSpec, Keyed, Needs, Outcome, RunSet, Test};
 use crate::pipeline::{Run, StageOutput};
 use crate::plot::Figure;
 use crate::scenes::Ends;
@@ -47,19 +48,11 @@ cylinder_stage!(
 
 /// "the same count": both bounded exactly and equal.
 fn same_count(a: &Vortices, b: &Vortices) -> Test {
-    let exact = a.count == a.max_count && b.count == b.max_count;
-    let outcome = match (exact, a.count == b.count) {
-        (true, true) => Outcome::Reproduced,
-        (true, false) => Outcome::NotReproduced,
-        _ => Outcome::Inconclusive,
-    };
-    Test::new(
-        outcome,
+    exact::same_count(
         "The vortex counts are equal, each bounded exactly (vortices counted as in C5.3).",
-    )
-    .deciding(
         format!("count at e_n < 1 (elastic {})", b.range()),
-        Estimate::new(a.count as f64, 0.0),
+        a.bounds(),
+        b.bounds(),
     )
     .needs(Needs::Other(
         "longer runs: a count not bounded exactly".into(),
@@ -84,14 +77,11 @@ fn same_place(a: &Vortices, b: &Vortices, gap: f64) -> Test {
         .zip(&b.crossings)
         .map(|(x, y)| (x - y).abs() / gap)
         .fold(0.0, f64::max);
-    let outcome = if worst <= SHIFT {
-        Outcome::Reproduced
-    } else {
-        Outcome::NotReproduced
-    };
-    Test::new(outcome, crit).deciding(
+    exact::exact(
+        ExactRule::AtMost(SHIFT),
+        crit,
         "largest shift of a vortex centre / d_w",
-        Estimate::new(worst, 0.0),
+        worst,
     )
 }
 

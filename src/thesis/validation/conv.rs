@@ -24,7 +24,8 @@ use anyhow::{bail, Context, Result};
 use serde::{Deserialize, Serialize};
 
 use super::replicas::{describe, Metric, Shared, System};
-use crate::analysis::seed_ratio::{replica_runs, seed_ratio, ReplicaValue};
+use crate::analysis::agreement::{self, in_band};
+use crate::analysis::seed_ratio::{judged, replica_runs, ReplicaValue};
 use crate::analysis::{fmt_sig, key, round_sig, Claim, ClaimSpec, Estimate, Key, Keyed, RunSet};
 use crate::analysis::{Needs, Test};
 use crate::pipeline::prefix::{exponent, truncate};
@@ -203,31 +204,23 @@ fn exponent_test(exps: &[Estimate]) -> (Test, Option<Estimate>) {
             None,
         );
     };
-    let test = Test::new(e.match_test(-0.5, SLOPE_TOL, K_SIGMA), crit)
-        .deciding("mean exponent of the error against collisions", e)
-        .threshold(format!(
-            "-0.5 +- {SLOPE_TOL} with its {K_SIGMA}-sigma interval"
-        ));
+    let test = in_band(
+        crit,
+        "mean exponent of the error against collisions",
+        e,
+        -0.5,
+        SLOPE_TOL,
+        K_SIGMA,
+    )
+    .threshold(format!(
+        "-0.5 +- {SLOPE_TOL} with its {K_SIGMA}-sigma interval"
+    ));
     (test, Some(e))
 }
 
 /// (c) and K4: two estimates of one number agree within [`AGREE`] combined standard errors.
 fn agreement(what: &str, a: Estimate, b: Estimate) -> Test {
-    let d = a.minus(b);
-    let z = d.value.abs() / d.stderr;
-    let outcome = if !z.is_finite() {
-        Outcome::Inconclusive
-    } else if z <= AGREE {
-        Outcome::Reproduced
-    } else {
-        Outcome::NotReproduced
-    };
-    Test::new(
-        outcome,
-        format!("{what} agree within {AGREE} combined standard errors (beyond: not reproduced)."),
-    )
-    .deciding(format!("{what}: difference"), d)
-    .threshold(format!("within {AGREE} combined standard errors of 0"))
+    agreement::agreement(what, a, b, AGREE)
 }
 
 impl Stage for Conv {
@@ -334,9 +327,9 @@ impl Stage for Conv {
                 .collect();
             let own = Estimate::new(whole[0].value, whole[0].stderr);
             let (scatter, ratio) = if count >= 2 {
-                let r = seed_ratio(&whole, K_SIGMA)
+                let (r, test) = judged(&whole, K_SIGMA, c.metric.name())
                     .with_context(|| format!("conv {}: seed ratio", c.claim))?;
-                (r.test(c.metric.name()), Some((r.ratio, r.interval)))
+                (test, Some((r.ratio, r.interval)))
             } else {
                 (
                     Test::new(

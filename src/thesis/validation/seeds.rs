@@ -16,7 +16,7 @@ use serde::{Deserialize, Serialize};
 
 use super::replicas::{describe, Metric, Shared, System};
 use crate::analysis::relaxation::BLOCKS;
-use crate::analysis::seed_ratio::{replica_runs, seed_ratio, ReplicaValue, SeedRatio};
+use crate::analysis::seed_ratio::{judged, replica_runs, ReplicaValue, SeedRatio};
 use crate::analysis::{fmt_sig, key, Claim, ClaimSpec, Estimate, Key, Keyed, Needs, RunSet};
 use crate::pipeline::{estimated_cpu_seconds, ErrorSource, Profile, Run, Scene, StageOutput};
 use crate::scenes::RunConfig;
@@ -256,12 +256,9 @@ impl Stage for Seeds {
             for &m in &e.metrics {
                 let values: Vec<ReplicaValue> =
                     reps.iter().map(|r| m.of(r)).collect::<Result<_>>()?;
-                let ratio = seed_ratio(&values, K_SIGMA)
+                let (ratio, test) = judged(&values, K_SIGMA, m.name())
                     .with_context(|| format!("seeds {}: {}", e.claim, m.name()))?;
-                claim = claim.part(
-                    format!("{} batch errors hold", m.name()),
-                    ratio.test(m.name()),
-                );
+                claim = claim.part(format!("{} batch errors hold", m.name()), test);
                 metrics.push(rounded(&ratio, m));
             }
             let estimand = if steady == reps.len() {
