@@ -106,3 +106,29 @@ fn every_counted_part_can_reach_both_verdicts_somewhere() {
         defects.join("\n")
     );
 }
+
+/// Parts without a spec are listed apart from those with one, each marked when it is
+/// reported, not judged (inconclusive by design, needing no spec). Files written before the
+/// list was recorded have none.
+#[test]
+fn parts_without_a_spec_are_told_apart() {
+    for profile in ["ci", "quick"] {
+        let file = load(profile);
+        for u in &file.unspecified {
+            assert!(
+                !file
+                    .parts
+                    .iter()
+                    .any(|p| p.stage == u.stage && p.claim == u.claim && p.part == u.part),
+                "{profile} {} / {}: listed both with and without specs",
+                u.claim,
+                u.part
+            );
+        }
+        let reported = file.unspecified.iter().filter(|u| u.not_judged).count();
+        eprintln!(
+            "{profile}: {} parts without a spec, {reported} of them reported, not judged",
+            file.unspecified.len()
+        );
+    }
+}

@@ -262,9 +262,17 @@ fn every_recorded_spec_replays_to_its_recorded_outcome() {
     use grainflow::analysis::reach::PartReach;
     let (plan, done) = shared();
     let (mut specs, mut deciding, mut parts, mut mismatched) = (0, 0, 0, Vec::new());
+    let (mut reported, mut without) = (0, Vec::new());
     for planned in &plan.stages {
         let r = pipeline::analyse(plan, done, planned, &SourceState::current()).unwrap();
         for v in &r.verdicts {
+            for p in v.parts.iter().filter(|p| p.test.specs.is_empty()) {
+                if p.test.not_judged {
+                    reported += 1;
+                } else {
+                    without.push(format!("{} {} / {}", r.id, v.claim, p.name));
+                }
+            }
             for p in v.parts.iter().filter(|p| !p.test.specs.is_empty()) {
                 let reach = PartReach::of(&p.test.specs, p.test.join, 1.0);
                 parts += 1;
@@ -277,6 +285,10 @@ fn every_recorded_spec_replays_to_its_recorded_outcome() {
         }
     }
     eprintln!("ci: {parts} parts hold {specs} specs; {deciding} parts can reach both verdicts");
+    eprintln!(
+        "ci: {reported} parts reported, not judged (no spec); {} other parts without a spec: {without:#?}",
+        without.len()
+    );
     assert!(specs > 200, "only {specs} specs recorded at ci");
     assert!(
         mismatched.is_empty(),

@@ -67,6 +67,11 @@ pub struct Test {
     /// How those specs combine into its outcome.
     #[serde(default, skip_serializing_if = "Join::is_single")]
     pub join: Join,
+    /// Reported, not judged (rule 11): inconclusive by design, whatever its numbers (a
+    /// number the thesis gives no definition or run length for), so it records no spec and
+    /// the reachability section lists it apart ([`Test::not_judged`]).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub not_judged: bool,
 }
 
 impl Test {
@@ -84,7 +89,15 @@ impl Test {
             bound_lean: None,
             specs: Vec::new(),
             join: Join::Single,
+            not_judged: false,
         }
+    }
+
+    /// Mark it reported, not judged: inconclusive by design (rule 11's reachability section
+    /// lists it apart, as needing no spec).
+    pub fn not_judged(mut self) -> Test {
+        self.not_judged = true;
+        self
     }
 
     /// Record the lean of a test decided by bounds (rule 7, [`Lean::count_bound`]).
@@ -204,6 +217,7 @@ impl Test {
             })
             .collect();
         test.join = Join::of(Join::Every, points.iter().map(|(_, _, t)| t));
+        test.not_judged = m > 0 && points.iter().all(|(_, _, t)| t.not_judged);
         test.needs = if outcome == Outcome::Inconclusive {
             combined.needs
         } else {

@@ -29,7 +29,7 @@ impl VortexRule {
     pub fn holds(&self, n: usize) -> bool {
         match self {
             VortexRule::Exactly(m) => n == *m,
-            VortexRule::Even => n >= 2 && n % 2 == 0,
+            VortexRule::Even => n >= 2 && n.is_multiple_of(2),
             VortexRule::AtLeast(m) => n >= *m,
         }
     }

@@ -32,6 +32,22 @@ pub struct PartSpecs {
     pub join: Join,
 }
 
+/// A part with no spec: reported, not judged ([`crate::analysis::Test::not_judged`]), or
+/// another test built without one (a part not run at this profile, or one no replayable test
+/// decides yet).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Unspecified {
+    /// Stage id.
+    pub stage: String,
+    /// Claim id.
+    pub claim: String,
+    /// Part name.
+    pub part: String,
+    /// Reported, not judged: needs no spec.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub not_judged: bool,
+}
+
 /// The spec file of a report.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct SpecFile {
@@ -47,16 +63,29 @@ pub struct SpecFile {
     pub paper_error_factor: BTreeMap<String, f64>,
     /// Every part with at least one spec, in report order.
     pub parts: Vec<PartSpecs>,
+    /// Every part without one, in report order (absent from files written before it was
+    /// recorded).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub unspecified: Vec<Unspecified>,
 }
 
 impl SpecFile {
     /// The specs of a report's analysed stages.
     pub fn new(profile: &str, source: &SourceState, stages: &[StageResult<'_>]) -> SpecFile {
-        let mut parts = Vec::new();
+        let (mut parts, mut unspecified) = (Vec::new(), Vec::new());
         for (_, result) in stages {
             let Ok(r) = result else { continue };
             for v in &r.verdicts {
-                for p in v.parts.iter().filter(|p| !p.test.specs.is_empty()) {
+                for p in &v.parts {
+                    if p.test.specs.is_empty() {
+                        unspecified.push(Unspecified {
+                            stage: r.id.to_string(),
+                            claim: v.claim.clone(),
+                            part: p.name.clone(),
+                            not_judged: p.test.not_judged,
+                        });
+                        continue;
+                    }
                     parts.push(PartSpecs {
                         stage: r.id.to_string(),
                         claim: v.claim.clone(),
@@ -73,6 +102,7 @@ impl SpecFile {
             dirty: source.git_dirty,
             paper_error_factor: paper_error_factors(stages, profile),
             parts,
+            unspecified,
         }
     }
 
@@ -159,6 +189,7 @@ pub fn section(md: &mut String, file: &SpecFile) {
             "{diagnostics} of these parts belong to diagnostics (D...), which cannot fail by design and are not counted.\n"
         );
     }
+    unspecified(md, &file.unspecified);
     let stuck: Vec<_> = judged
         .iter()
         .filter(|j| !j.0.claim.starts_with('D') && !j.1.decides() && !j.2.decides())
@@ -183,6 +214,39 @@ pub fn section(md: &mut String, file: &SpecFile) {
             kinds.join(", "),
             h.describe(),
             q.describe()
+        );
+    }
+}
+
+/// The parts without a spec: those reported, not judged, by name ("reported, not judged: no
+/// spec", inconclusive by design), then the count of the others (not run at this profile, or
+/// no replayable test decides them yet), by name.
+fn unspecified(md: &mut String, parts: &[Unspecified]) {
+    if parts.is_empty() {
+        return;
+    }
+    let (reported, other): (Vec<&Unspecified>, Vec<&Unspecified>) =
+        parts.iter().partition(|p| p.not_judged);
+    let list = |ps: &[&Unspecified]| {
+        ps.iter()
+            .map(|p| format!("{} / {}", p.claim, cell(&p.part)))
+            .collect::<Vec<_>>()
+            .join("; ")
+    };
+    if !reported.is_empty() {
+        let _ = writeln!(
+            md,
+            "Reported, not judged: no spec ({} parts, inconclusive by design): {}.\n",
+            reported.len(),
+            list(&reported)
+        );
+    }
+    if !other.is_empty() {
+        let _ = writeln!(
+            md,
+            "Other parts without a spec ({}: not run at this profile, or decided by no replayable test yet): {}.\n",
+            other.len(),
+            list(&other)
         );
     }
 }

@@ -97,6 +97,7 @@ impl Channel for Fig2_18 {
                 .deciding(&what, x.sh.kn0)
                 .threshold(NO_LAMBDA)
                 .needs(Needs::Other(NO_LAMBDA.to_string()))
+                .not_judged()
             }
             Some(x) => out_of_range(
                 &format!("Kn_0 at e_n = {} (W/d = {})", x.s.e_n, first.width),

@@ -65,7 +65,8 @@ impl Channel for Tab21 {
                 let mut test = Test::new(Outcome::Inconclusive, "reported, not judged")
                     .deciding("Kn (Enskog) / Kn_thesis", ratio)
                     .threshold("none: the thesis does not define lambda")
-                    .needs(Needs::Other(NO_LAMBDA.to_string()));
+                    .needs(Needs::Other(NO_LAMBDA.to_string()))
+                    .not_judged();
                 if !s.plateau_reached {
                     test.criterion.push_str(" (run short of the E(t) plateau)");
                 }

@@ -242,6 +242,7 @@ impl Annulus for Tab3_1 {
                     thesis: Some(thesis),
                     outcome: Outcome::Inconclusive,
                 }])
+                .not_judged()
             };
             counts = counts
                 .part(

@@ -314,7 +314,8 @@ impl Couette for Table {
                     let mut t = Test::new(Outcome::Inconclusive, "reported, not judged")
                         .deciding("our Enskog (local) Kn / the thesis's", ratio)
                         .threshold("none: the thesis does not define lambda")
-                        .needs(Needs::Other(NO_LAMBDA.to_string()));
+                        .needs(Needs::Other(NO_LAMBDA.to_string()))
+                        .not_judged();
                     if !k.steady {
                         t.criterion.push_str(" (run not steady)");
                     }
