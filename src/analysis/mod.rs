@@ -28,6 +28,7 @@ pub mod seed_ratio;
 pub mod spec;
 pub mod spectrum;
 pub mod steadiness;
+pub mod step_agreement;
 pub mod temperature;
 pub mod torque;
 pub mod trend;

@@ -360,6 +360,15 @@ pub fn construct(spec: &Spec, placement: Placement) -> Option<Vec<Vec<f64>>> {
             },
             1.0,
         ]],
+        (Kind::SameSteps { .. }, p) => {
+            let b = spec.curves.get(1)?;
+            let far = FAR * unit(a).max(unit(b));
+            match p {
+                Inside => vec![flat(a, far), flat(b, far)],
+                Outside => vec![flat(a, far), flat(b, -far)],
+                OnThreshold => vec![flat(a, 0.0), flat(b, 0.0)],
+            }
+        }
         // Its curves change length with the count: built by [`constructed`].
         (Kind::Vortices { .. }, _) => return None,
         (Kind::DepartsFrom { band, reference }, p) => {
@@ -686,6 +695,24 @@ mod tests {
                 3.0,
             ),
             crate::analysis::plateau::plateau_within(true, 300.0, 1000.0, 5000.0),
+            crate::analysis::step_agreement::same_shape(
+                &[
+                    (
+                        "a".into(),
+                        Estimate::new(5.0, 1.0),
+                        Estimate::new(4.0, 1.0),
+                        vec![],
+                    ),
+                    (
+                        "b".into(),
+                        Estimate::new(-3.0, 1.0),
+                        Estimate::new(-6.0, 1.0),
+                        vec![],
+                    ),
+                ],
+                (100.0, 200.0),
+                2.0,
+            ),
         ];
         for t in &tests {
             let s = &t.specs[0];

@@ -153,6 +153,8 @@ pub enum Kind {
     /// [`super::plateau::plateau_within`]: a transient's length and whether it reached its
     /// plateau, against `limit` with at most `max_transient` allowed.
     Plateau { limit: f64, max_transient: f64 },
+    /// [`super::step_agreement::same_shape`]: the steps at two lengths (one curve each).
+    SameSteps { lengths: [f64; 2] },
 }
 
 impl Kind {
@@ -185,6 +187,7 @@ impl Kind {
             Kind::SeedRatio { .. } => "seed_ratio",
             Kind::Agrees { .. } => "agrees",
             Kind::Plateau { .. } => "plateau",
+            Kind::SameSteps { .. } => "same_steps",
         }
     }
 }
@@ -356,6 +359,7 @@ impl Spec {
                 limit,
                 max_transient,
             } => super::plateau::replay(self, *limit, *max_transient),
+            Kind::SameSteps { lengths } => super::step_agreement::replay(self, *lengths),
         };
         if self.negated {
             t.negated("replayed, negated")
