@@ -166,11 +166,13 @@ fn inside_peak(xs: &[f64], target: f64, factor: f64) -> Option<usize> {
     let (lo, hi) = (target / factor, target * factor);
     let n = xs.len();
     let nearest = |pick: &dyn Fn(usize) -> bool| {
-        (1..n.saturating_sub(1)).filter(|&i| pick(i)).min_by(|&i, &j| {
-            from_target(xs[i], target)
-                .abs()
-                .total_cmp(&from_target(xs[j], target).abs())
-        })
+        (1..n.saturating_sub(1))
+            .filter(|&i| pick(i))
+            .min_by(|&i, &j| {
+                from_target(xs[i], target)
+                    .abs()
+                    .total_cmp(&from_target(xs[j], target).abs())
+            })
     };
     nearest(&|i| xs[i - 1] >= lo && xs[i + 1] <= hi).or_else(|| nearest(&|_| true))
 }

@@ -125,10 +125,7 @@ impl Estimate {
         let dof = if vars.iter().all(|v| v.1.is_none()) {
             None
         } else {
-            let denom: f64 = vars
-                .iter()
-                .map(|(v, d)| d.map_or(0.0, |d| v * v / d))
-                .sum();
+            let denom: f64 = vars.iter().map(|(v, d)| d.map_or(0.0, |d| v * v / d)).sum();
             Some(var * var / denom)
         };
         Estimate {

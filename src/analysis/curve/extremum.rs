@@ -96,11 +96,11 @@ impl Curve {
             // The slope climbs towards the extremum: up at the lower edge for a maximum.
             let up = (way > 0.0) == lower;
             let threshold = format!(
-                "{} zero beyond {} sigma (and at the {} edge {})",
+                "{} zero beyond {} sigma here, {} zero at the {} edge",
                 if up { "above" } else { "below" },
                 fmt_kt(k, slope.dof),
-                if lower { "upper" } else { "lower" },
-                if up { "below" } else { "above" }
+                if up { "below" } else { "above" },
+                if lower { "upper" } else { "lower" }
             );
             let slope = slope.scale(way);
             let mut test = Test::new(outcome, crit)
@@ -341,7 +341,13 @@ impl Parabola {
     fn through(q: &[CurvePt], log: bool) -> Parabola {
         let u = [0, 1, 2].map(|i| if log { q[i].x.ln() } else { q[i].x });
         let y = [q[0].y, q[1].y, q[2].y];
-        let curvature = Estimate::combination(&Self::curvature_weights(&u).iter().copied().zip(y).collect::<Vec<_>>());
+        let curvature = Estimate::combination(
+            &Self::curvature_weights(&u)
+                .iter()
+                .copied()
+                .zip(y)
+                .collect::<Vec<_>>(),
+        );
         Parabola { u, y, curvature }
     }
 
@@ -359,7 +365,9 @@ impl Parabola {
         let d = 1.0 / (u[1] - u[0]);
         let first = [-d, d, 0.0];
         let along = 2.0 * at - u[0] - u[1];
-        let terms: Vec<(f64, Estimate)> = (0..3).map(|i| (first[i] + along * a[i], self.y[i])).collect();
+        let terms: Vec<(f64, Estimate)> = (0..3)
+            .map(|i| (first[i] + along * a[i], self.y[i]))
+            .collect();
         Estimate::combination(&terms)
     }
 

@@ -287,7 +287,12 @@ fn crossings(p: &[CurvePt], k: f64, dir: Option<f64>) -> Vec<Crossing> {
 /// reproduced when some crossing has both its bounding points in the window (that one),
 /// refuted when every crossing has both beyond one edge (the first), otherwise inconclusive
 /// (the first, if any).
-fn judge_crossings(p: &[CurvePt], found: &[Crossing], lo: f64, hi: f64) -> (Outcome, Option<Crossing>) {
+fn judge_crossings(
+    p: &[CurvePt],
+    found: &[Crossing],
+    lo: f64,
+    hi: f64,
+) -> (Outcome, Option<Crossing>) {
     let inside = |c: &&Crossing| p[c.below].x >= lo && p[c.above].x <= hi;
     let outside = |c: &Crossing| p[c.below].x >= hi || p[c.above].x <= lo;
     if let Some(c) = found.iter().find(inside) {
@@ -302,7 +307,14 @@ fn judge_crossings(p: &[CurvePt], found: &[Crossing], lo: f64, hi: f64) -> (Outc
 impl Curve {
     /// The headline of a located crossing `c` of the sorted points `p`: its interpolated x and
     /// the resolved points bounding it, against the window.
-    fn crossing_deciding(&self, test: Test, p: &[CurvePt], c: Crossing, target: f64, factor: f64) -> Test {
+    fn crossing_deciding(
+        &self,
+        test: Test,
+        p: &[CurvePt],
+        c: Crossing,
+        target: f64,
+        factor: f64,
+    ) -> Test {
         let test = test
             .deciding(
                 format!(

@@ -2,7 +2,7 @@
 //! at beta_w = -0.95, 0.95, 0 (e_n = 0.9999) and beta_w = 0 at e_n = 0.99, with both local
 //! mean-free-path definitions beside the thesis's values. The axis of every chapter-2 stage is
 //! the Enskog local lambda ([`crate::analysis::mean_free_path`]); the thesis does not define its
-//! lambda, so C2.1 is reported with each definition's ratio and judged inconclusive.
+//! lambda, so D2.1 is reported with each definition's ratio and judged inconclusive.
 
 use anyhow::Result;
 use serde::Deserialize;
@@ -32,12 +32,12 @@ fn thesis_kn(width: f64, beta_w: f64, e_n: f64) -> Option<f64> {
     ThesisAxis::table_2_1(beta_w, e_n)?.at(width)
 }
 
-/// Why C2.1 cannot be judged.
+/// Why D2.1 cannot be judged.
 const NO_LAMBDA: &str = "the thesis does not define lambda";
 
 static CLAIMS: [ClaimSpec; 1] = [ClaimSpec {
-    id: "C2.1",
-    statement: "Table 2.1: Kn (2.7) of each (W/d, N) at nu_av = 0.01, L/d = 500, for beta_w = -0.95, 0.95, 0 (e_n = 0.9999) and beta_w = 0, e_n = 0.99",
+    id: "D2.1",
+    statement: "diagnostic, not counted: Table 2.1's Kn (2.7) of each (W/d, N) at nu_av = 0.01, L/d = 500, for beta_w = -0.95, 0.95, 0 (e_n = 0.9999) and beta_w = 0, e_n = 0.99, beside ours under several lambda definitions (the thesis does not define lambda, so no part can be reproduced or refuted: rule 11; was C2.1 until 2026-12-24)",
 }];
 
 impl Channel for Tab21 {
@@ -151,7 +151,7 @@ impl Channel for Tab21 {
                  the local Enskog mean free path of hard disks 1/(2 sqrt2 n(y) d chi(nu(y))), chi = (1 - 7 nu/16)/(1 - nu)^2 (Henderson), \
                  n(y) = 4 nu(y)/(pi d^2), fixed from kinetic theory (mean speed over the Enskog collision frequency), not from Table 2.1; \
                  Kn = <lambda(y)>_y/W is the unweighted mean over bins (2.7), per batch, empty bins left out. The thesis does not define \
-                 lambda(y), so C2.1 is inconclusive with the ratios shown. Before this revision the axis was the peculiar definition \
+                 lambda(y), so D2.1 is inconclusive with the ratios shown. Before this revision the axis was the peculiar definition \
                  sqrt(pi T(y)/2) x mean free time, chosen after comparing definitions with Table 2.1 (commit a5e6600). Reported beside \
                  it: peculiar; the mean lab-frame displacement between successive pair collisions (Flight; flights binned where they \
                  end); the lab-frame rms speed (drift included) x free time (Lab); the dilute-gas 1/(2 sqrt2 n d) (Dilute). Features \

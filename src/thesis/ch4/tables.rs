@@ -12,7 +12,7 @@
 //! * `dilute`: the Boltzmann value 1 / (sqrt 2 n d) = pi d / (4 sqrt 2 nu_av);
 //! * `Enskog (uniform)`: the dilute value over the contact value g(nu_av) (Henderson).
 //!
-//! Claim C4.1 (owned by `tab4_3`, reported on all three tables): our local-Enskog Kn over the
+//! Claim D4.1 (owned by `tab4_3`, reported on all three tables): our local-Enskog Kn over the
 //! thesis's for the e_n = 0.99 and 1 rows, each other definition's ratio beside it; inconclusive,
 //! since the thesis does not define lambda (revised 2026-12-23 after review; from thesis line
 //! 165: "The average Knudsen number is defined as Kn = lambda_av/d_w", lambda_av undefined).
@@ -36,7 +36,7 @@ use crate::analysis::{
 use crate::pipeline::{Run, StageOutput};
 use crate::theory::eos::contact_g;
 
-/// Why C4.1 cannot be judged.
+/// Why D4.1 cannot be judged.
 const NO_LAMBDA: &str = "the thesis does not define lambda";
 
 /// One row of Tables 4.1-4.3 as printed: e_n, omega_i, Kn at d_w = 75 and at d_w = 10.
@@ -133,7 +133,7 @@ pub const TAB4_2: Table = Table {
     },
     nu: 1,
 };
-/// Table 4.3; owns C4.1 over all three tables.
+/// Table 4.3; owns D4.1 over all three tables.
 pub const TAB4_3: Table = Table {
     ident: Ident {
         id: "tab4_3",
@@ -144,8 +144,8 @@ pub const TAB4_3: Table = Table {
 };
 
 static CLAIMS: [ClaimSpec; 1] = [ClaimSpec {
-    id: "C4.1",
-    statement: "our Kn = lambda_av / d_w beside the thesis's (Tables 4.1-4.3), several lambda definitions side by side",
+    id: "D4.1",
+    statement: "diagnostic, not counted: our Kn = lambda_av / d_w beside the thesis's (Tables 4.1-4.3), several lambda definitions side by side (the thesis does not define lambda, so no part can be reproduced or refuted: rule 11; was C4.1 until 2026-12-24)",
 }];
 
 fn thesis(nu: usize) -> &'static [KnRow; 12] {
