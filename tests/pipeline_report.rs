@@ -177,7 +177,7 @@ fn changes_section_precedes_the_summary() {
     let mut before = now.clone();
     before.claims[0].verdict = Judgement::NotReproduced;
     let changes = diff::compare(&before, &now, "HEAD~1", 3.0);
-    let md = grainflow::report::markdown_with("ci", 1, &source, &results, Some(&changes));
+    let md = grainflow::report::markdown_with("ci", 1, &source, &results, Some(&changes), None);
     let at = |needle: &str| {
         md.find(needle)
             .unwrap_or_else(|| panic!("{needle} in {md}"))

@@ -2,16 +2,17 @@
 //! replayable specs (`verdicts/ci.specs.ron` from `make bless-verdicts`, `verdicts/quick.specs.ron`
 //! from the committed quick report) is replayed on constructed ordinates far inside what it
 //! asks, far outside it and on its threshold, at each profile's errors and at paper's (the
-//! quick errors scaled by sqrt(cost ratio) per stage). A part that can reach both verdicts
-//! nowhere is a defect of its criterion, unless its grid misses the feature's location at
-//! every profile replayed (rule 2: paper's extra grid points are not replayed) or it is a
-//! diagnostic (D..., which cannot fail by design and is not counted).
+//! quick errors scaled by sqrt(cost ratio) per stage), and on paper's own grid (the specs the
+//! stages record at paper's plan on quick's runs standing in, `paper_grid` of the quick file).
+//! A part that can reach both verdicts nowhere is a defect of its criterion, unless its grid
+//! misses the feature's location at every profile replayed (rule 2) or it is a diagnostic
+//! (D..., which cannot fail by design and is not counted).
 
 use std::collections::BTreeMap;
 use std::path::Path;
 
 use grainflow::analysis::reach::PartReach;
-use grainflow::report::reach::SpecFile;
+use grainflow::report::reach::{same_part, SpecFile};
 
 fn load(profile: &str) -> SpecFile {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("verdicts/{profile}.specs.ron"));
@@ -22,15 +23,6 @@ fn load(profile: &str) -> SpecFile {
         )
     });
     SpecFile::parse(&text).unwrap()
-}
-
-/// A part's name without a trailing parenthesis that names the profile's own system (e.g.
-/// `(thesis; here W/d = 157.08)`): the same part on every profile.
-fn same_part(name: &str) -> String {
-    match name.rfind(" (") {
-        Some(i) if name.ends_with(')') && !name[i + 2..].contains('(') => name[..i].to_string(),
-        _ => name.to_string(),
-    }
 }
 
 /// (stage, claim, part) -> what it reaches on each profile replayed.
@@ -50,6 +42,11 @@ fn reached() -> Reached {
                     PartReach::of(&p.specs, p.join, file.factor(&p.stage)),
                 ));
             }
+        }
+        for (key, r) in file.paper_grid_reach() {
+            all.entry(key)
+                .or_default()
+                .push(("paper's grid".to_string(), r));
         }
     }
     all
@@ -81,7 +78,7 @@ fn every_counted_part_can_reach_both_verdicts_somewhere() {
         if claim.starts_with('D') || seen.iter().any(|(_, r)| r.decides()) {
             continue;
         }
-        if seen.iter().all(|(p, _)| p == "ci") {
+        if seen.iter().all(|(p, _)| p == "ci" || p == "paper's grid") {
             // A part of ci's own small stand-in systems (e.g. d_w = 15 for the thesis's 75),
             // with no counterpart at quick or paper: ci's errors are not the thesis's, so it
             // is reported, not judged.

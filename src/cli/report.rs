@@ -86,8 +86,18 @@ pub fn main(args: ReportArgs) -> Result<()> {
     let changes = base
         .as_ref()
         .map(|(name, b)| crate::report::diff::compare(b, &file, name, args.k));
-    let mut md =
-        crate::report::markdown_with(profile, seed, &outcome.source, &stages, changes.as_ref());
+    let specs =
+        crate::report::reach::SpecFile::new(profile, &outcome.source, &stages).with_paper_grid(
+            crate::report::reach::paper_grid(&outcome.plan, &outcome.executed, &outcome.source),
+        );
+    let mut md = crate::report::markdown_with(
+        profile,
+        seed,
+        &outcome.source,
+        &stages,
+        changes.as_ref(),
+        Some(&specs),
+    );
     if args.extend > 0 {
         let note = format!(
             "\n\nEvery run is continued by {k} windows of its own length and batch count (`--extend {k}`): every number below is the merged run's, {} times the profile's window.\n",
@@ -101,7 +111,7 @@ pub fn main(args: ReportArgs) -> Result<()> {
     let path = args.out.join("REPORT.md");
     write_atomic(&path, md.as_bytes())?;
     let verdict_path = verdicts::write(&file, &args.out)?;
-    crate::report::reach::SpecFile::new(profile, &outcome.source, &stages).write(&args.out)?;
+    specs.write(&args.out)?;
     outcome.print_summary();
     outcome.print_cost(args.exec.quiet);
     if !args.exec.quiet {

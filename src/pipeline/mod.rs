@@ -21,6 +21,7 @@ pub mod provenance;
 mod shard;
 pub mod source_hash;
 mod stage;
+pub mod stand_in;
 
 use std::collections::BTreeMap;
 use std::path::PathBuf;

@@ -115,17 +115,19 @@ pub fn markdown(
     source: &SourceState,
     stages: &[StageResult<'_>],
 ) -> String {
-    markdown_with(profile, master_seed, source, stages, None)
+    markdown_with(profile, master_seed, source, stages, None, None)
 }
 
 /// The whole `REPORT.md`, with a "Changes" section before the summary when `changes` is
-/// given (`grainflow report --against <ref>`).
+/// given (`grainflow report --against <ref>`), and its reachability section from `specs`
+/// (with paper's grid, [`reach::paper_grid`]) where given, else from the stages' own specs.
 pub fn markdown_with(
     profile: &str,
     master_seed: u64,
     source: &SourceState,
     stages: &[StageResult<'_>],
     changes: Option<&diff::Comparison>,
+    specs: Option<&reach::SpecFile>,
 ) -> String {
     // Thesis claims (C...) are listed and counted apart from the project's own checks (V, S,
     // K): rule 8.
@@ -223,7 +225,10 @@ pub fn markdown_with(
     let flags = error_cost::Stationarity::of(stages);
     cost::pipeline_section(&mut md, profile, stages, &flags);
     error_cost::pipeline_section(&mut md, stages, &flags);
-    reach::section(&mut md, &reach::SpecFile::new(profile, source, stages));
+    match specs {
+        Some(file) => reach::section(&mut md, file),
+        None => reach::section(&mut md, &reach::SpecFile::new(profile, source, stages)),
+    }
 
     for (stage, result) in stages {
         let _ = writeln!(

@@ -14,7 +14,7 @@ use super::{cell, StageResult};
 use crate::analysis::reach::PartReach;
 use crate::analysis::spec::{Join, Spec};
 use crate::fsutil::write_atomic;
-use crate::pipeline::{self, AnyStage, Profile, SourceState};
+use crate::pipeline::{self, AnyStage, Executed, Plan, Profile, SourceState, StageReport};
 
 /// One part's recorded specs.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -67,6 +67,101 @@ pub struct SpecFile {
     /// recorded).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub unspecified: Vec<Unspecified>,
+    /// The specs the stages record on paper's own grid ([`PaperGrid::parts`]; empty at paper
+    /// itself and in files written before it was recorded), one part a line.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub paper_grid: Vec<PartSpecs>,
+    /// Stages that could not be analysed on paper's grid ([`PaperGrid::failed`]).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub paper_grid_failed: Vec<(String, String)>,
+}
+
+/// The specs every stage records when analysed at paper's plan on stand-in runs
+/// ([`pipeline::stand_in::standing_in`]: each paper run stood in for by this profile's nearest
+/// run of the stage, with paper's configuration). The abscissae the stages read from a run's
+/// configuration (the thesis's axes) are paper's; ordinates, errors and our own measured axes
+/// are the stand-ins', and the errors are scaled by the stage's paper error factor when
+/// replayed. A point whose stand-in gives no finite value at paper's system drops out.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct PaperGrid {
+    /// Every part with at least one spec, in report order.
+    pub parts: Vec<PartSpecs>,
+    /// Stages that could not be analysed on stand-in runs, with why.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub failed: Vec<(String, String)>,
+}
+
+/// A part's name without a trailing parenthesis that names the profile's own system (e.g.
+/// `(thesis; here W/d = 157.08)`): the same part on every profile.
+pub fn same_part(name: &str) -> String {
+    match name.rfind(" (") {
+        Some(i) if name.ends_with(')') && !name[i + 2..].contains('(') => name[..i].to_string(),
+        _ => name.to_string(),
+    }
+}
+
+/// The parts of one analysed stage, with specs and without.
+fn parts_of(r: &StageReport) -> (Vec<PartSpecs>, Vec<Unspecified>) {
+    let (mut parts, mut unspecified) = (Vec::new(), Vec::new());
+    for v in &r.verdicts {
+        for p in &v.parts {
+            if p.test.specs.is_empty() {
+                unspecified.push(Unspecified {
+                    stage: r.id.to_string(),
+                    claim: v.claim.clone(),
+                    part: p.name.clone(),
+                    not_judged: p.test.not_judged,
+                });
+            } else {
+                parts.push(PartSpecs {
+                    stage: r.id.to_string(),
+                    claim: v.claim.clone(),
+                    part: p.name.clone(),
+                    specs: p.test.specs.clone(),
+                    join: p.test.join,
+                });
+            }
+        }
+    }
+    (parts, unspecified)
+}
+
+/// Every stage of `here` analysed at paper's plan on runs of `done` standing in for paper's
+/// ([`PaperGrid`]); None when `here` is paper itself or paper's profile cannot be read. A
+/// stage whose analysis fails or panics on the stand-ins is listed with why, not fatal: the
+/// stand-ins' results need not fit paper's systems.
+pub fn paper_grid(here: &Plan, done: &Executed, source: &SourceState) -> Option<PaperGrid> {
+    let paper = Profile::resolve("paper").ok()?;
+    if here.profile.name == paper.name {
+        return None;
+    }
+    let mut grid = PaperGrid::default();
+    let hook = std::panic::take_hook();
+    std::panic::set_hook(Box::new(|_| {}));
+    for planned in &here.stages {
+        let stage = planned.stage;
+        let analysed = pipeline::plan(&[stage], &crate::registry::ids(), &paper, here.master_seed)
+            .and_then(|plan| {
+                let stand_in = pipeline::stand_in::standing_in(here, done, &plan);
+                std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+                    pipeline::analyse(&plan, &stand_in, &plan.stages[0], source)
+                }))
+                .unwrap_or_else(|panic| {
+                    let why = panic
+                        .downcast_ref::<String>()
+                        .cloned()
+                        .or_else(|| panic.downcast_ref::<&str>().map(|s| s.to_string()))
+                        .unwrap_or_default();
+                    Err(anyhow::anyhow!("panicked on the stand-in runs: {why}"))
+                })
+            });
+        match analysed {
+            Ok(r) => grid.parts.extend(parts_of(&r).0),
+            Err(e) => grid.failed.push((stage.id().to_string(), format!("{e:#}"))),
+        }
+    }
+    std::panic::set_hook(hook);
+    Some(grid)
 }
 
 impl SpecFile {
@@ -75,26 +170,9 @@ impl SpecFile {
         let (mut parts, mut unspecified) = (Vec::new(), Vec::new());
         for (_, result) in stages {
             let Ok(r) = result else { continue };
-            for v in &r.verdicts {
-                for p in &v.parts {
-                    if p.test.specs.is_empty() {
-                        unspecified.push(Unspecified {
-                            stage: r.id.to_string(),
-                            claim: v.claim.clone(),
-                            part: p.name.clone(),
-                            not_judged: p.test.not_judged,
-                        });
-                        continue;
-                    }
-                    parts.push(PartSpecs {
-                        stage: r.id.to_string(),
-                        claim: v.claim.clone(),
-                        part: p.name.clone(),
-                        specs: p.test.specs.clone(),
-                        join: p.test.join,
-                    });
-                }
-            }
+            let (p, u) = parts_of(r);
+            parts.extend(p);
+            unspecified.extend(u);
         }
         SpecFile {
             profile: profile.to_string(),
@@ -103,7 +181,32 @@ impl SpecFile {
             paper_error_factor: paper_error_factors(stages, profile),
             parts,
             unspecified,
+            paper_grid: Vec::new(),
+            paper_grid_failed: Vec::new(),
         }
+    }
+
+    /// The same file with the specs recorded on paper's own grid.
+    pub fn with_paper_grid(mut self, grid: Option<PaperGrid>) -> SpecFile {
+        if let Some(g) = grid {
+            self.paper_grid = g.parts;
+            self.paper_grid_failed = g.failed;
+        }
+        self
+    }
+
+    /// What each part reaches on paper's own grid, with paper's errors, by (stage, claim,
+    /// [`same_part`] name); empty without a paper grid.
+    pub fn paper_grid_reach(&self) -> BTreeMap<(String, String, String), PartReach> {
+        self.paper_grid
+            .iter()
+            .map(|p| {
+                (
+                    (p.stage.clone(), p.claim.clone(), same_part(&p.part)),
+                    PartReach::of(&p.specs, p.join, self.factor(&p.stage)),
+                )
+            })
+            .collect()
     }
 
     /// Parse a spec file's text.
@@ -178,10 +281,32 @@ pub fn section(md: &mut String, file: &SpecFile) {
     let mismatched: usize = judged.iter().map(|j| j.1.mismatched).sum();
     let _ = writeln!(
         md,
-        "Every trend test records a replayable spec (its kind, parameters, abscissae, errors and degrees of freedom; `verdicts/{}.specs.ron`). Each is replayed on constructed ordinates, far inside what it asks, far outside it and on its threshold, with this profile's errors and with paper's (scaled by sqrt(cost ratio) per stage; paper's extra grid points are not replayed). {} parts hold {specs} specs: {here} can reach both verdicts here, {paper} here or at paper's errors. Replays on the recorded numbers that differ from the recorded outcome: {mismatched}.\n",
+        "Every trend test records a replayable spec (its kind, parameters, abscissae, errors and degrees of freedom; `verdicts/{}.specs.ron`). Each is replayed on constructed ordinates, far inside what it asks, far outside it and on its threshold, with this profile's errors and with paper's (scaled by sqrt(cost ratio) per stage). {} parts hold {specs} specs: {here} can reach both verdicts here, {paper} here or at paper's errors. Replays on the recorded numbers that differ from the recorded outcome: {mismatched}.\n",
         file.profile,
         judged.len()
     );
+    let grid = file.paper_grid_reach();
+    if !file.paper_grid.is_empty() {
+        let specs: usize = file.paper_grid.iter().map(|p| p.specs.len()).sum();
+        let deciding = grid.values().filter(|r| r.decides()).count();
+        let failed = if file.paper_grid_failed.is_empty() {
+            String::new()
+        } else {
+            format!(
+                " Stages that could not be analysed on the stand-ins: {}.",
+                file.paper_grid_failed
+                    .iter()
+                    .map(|(id, why)| format!("{id} ({})", cell(why.lines().next().unwrap_or(""))))
+                    .collect::<Vec<_>>()
+                    .join("; ")
+            )
+        };
+        let _ = writeln!(
+            md,
+            "On paper's own grid: every stage analysed at paper's plan, each paper run stood in for by this profile's nearest run of the stage with paper's configuration (the thesis's axes are paper's; our own measured axes are the stand-ins', and a point the stand-in cannot measure at paper's system drops out; ordinates are constructed in the replay, errors scaled as above), {} parts hold {specs} specs and {deciding} can reach both verdicts.{failed}\n",
+            file.paper_grid.len()
+        );
+    }
     let diagnostics = judged.iter().filter(|j| j.0.claim.starts_with('D')).count();
     if diagnostics > 0 {
         let _ = writeln!(
@@ -190,25 +315,39 @@ pub fn section(md: &mut String, file: &SpecFile) {
         );
     }
     unspecified(md, &file.unspecified);
+    let on_grid = |p: &PartSpecs| grid.get(&(p.stage.clone(), p.claim.clone(), same_part(&p.part)));
     let stuck: Vec<_> = judged
         .iter()
-        .filter(|j| !j.0.claim.starts_with('D') && !j.1.decides() && !j.2.decides())
+        .filter(|j| {
+            !j.0.claim.starts_with('D')
+                && !j.1.decides()
+                && !j.2.decides()
+                && !on_grid(j.0).is_some_and(PartReach::decides)
+        })
         .collect();
     if stuck.is_empty() {
         return;
     }
     let _ = writeln!(
         md,
-        "Parts that cannot reach both verdicts at either (out of range: the grid misses the feature's location, rule 2; otherwise a criterion to revise or a diagnostic):\n"
+        "Parts that cannot reach both verdicts at any (out of range: the grid misses the feature's location, rule 2; otherwise a criterion to revise or a diagnostic):\n"
     );
-    let _ = writeln!(md, "| claim | part | tests | here | at paper's errors |");
-    let _ = writeln!(md, "|---|---|---|---|---|");
+    let _ = writeln!(
+        md,
+        "| claim | part | tests | here | at paper's errors | on paper's grid |"
+    );
+    let _ = writeln!(md, "|---|---|---|---|---|---|");
     for (p, h, q) in stuck {
         let mut kinds: Vec<&str> = p.specs.iter().map(|s| s.kind.name()).collect();
         kinds.dedup();
+        let g = match on_grid(p) {
+            _ if file.paper_grid.is_empty() => "not replayed".to_string(),
+            Some(r) => r.describe(),
+            None => "no such part".to_string(),
+        };
         let _ = writeln!(
             md,
-            "| {} | {} | {} | {} | {} |",
+            "| {} | {} | {} | {} | {} | {g} |",
             p.claim,
             cell(&p.part),
             kinds.join(", "),
