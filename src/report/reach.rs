@@ -128,39 +128,26 @@ fn parts_of(r: &StageReport) -> (Vec<PartSpecs>, Vec<Unspecified>) {
 
 /// Every stage of `here` analysed at paper's plan on runs of `done` standing in for paper's
 /// ([`PaperGrid`]); None when `here` is paper itself or paper's profile cannot be read. A
-/// stage whose analysis fails or panics on the stand-ins is listed with why, not fatal: the
-/// stand-ins' results need not fit paper's systems.
+/// stage whose analysis fails on the stand-ins is listed with why, not fatal: the stand-ins'
+/// results need not fit paper's systems.
 pub fn paper_grid(here: &Plan, done: &Executed, source: &SourceState) -> Option<PaperGrid> {
     let paper = Profile::resolve("paper").ok()?;
     if here.profile.name == paper.name {
         return None;
     }
     let mut grid = PaperGrid::default();
-    let hook = std::panic::take_hook();
-    std::panic::set_hook(Box::new(|_| {}));
     for planned in &here.stages {
         let stage = planned.stage;
         let analysed = pipeline::plan(&[stage], &crate::registry::ids(), &paper, here.master_seed)
             .and_then(|plan| {
                 let stand_in = pipeline::stand_in::standing_in(here, done, &plan);
-                std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-                    pipeline::analyse(&plan, &stand_in, &plan.stages[0], source)
-                }))
-                .unwrap_or_else(|panic| {
-                    let why = panic
-                        .downcast_ref::<String>()
-                        .cloned()
-                        .or_else(|| panic.downcast_ref::<&str>().map(|s| s.to_string()))
-                        .unwrap_or_default();
-                    Err(anyhow::anyhow!("panicked on the stand-in runs: {why}"))
-                })
+                pipeline::analyse(&plan, &stand_in, &plan.stages[0], source)
             });
         match analysed {
             Ok(r) => grid.parts.extend(parts_of(&r).0),
             Err(e) => grid.failed.push((stage.id().to_string(), format!("{e:#}"))),
         }
     }
-    std::panic::set_hook(hook);
     Some(grid)
 }
 
