@@ -244,6 +244,26 @@ impl Test {
         test
     }
 
+    /// The outcome of a test judged against a null reference: not reproduced when `test` is,
+    /// reproduced when it and the null reference `null` both are, otherwise inconclusive.
+    pub fn null_outcome(test: Outcome, null: Outcome) -> Outcome {
+        match (test, null) {
+            (Outcome::NotReproduced, _) => Outcome::NotReproduced,
+            (Outcome::Reproduced, Outcome::Reproduced) => Outcome::Reproduced,
+            _ => Outcome::Inconclusive,
+        }
+    }
+
+    /// `test` judged against the null reference `null` under `criterion`
+    /// ([`Test::null_outcome`]), keeping both tests' specs ([`Join::AgainstNull`]); rows and
+    /// deciding number are the caller's.
+    pub fn against_null(criterion: impl Into<String>, test: &Test, null: &Test) -> Test {
+        let mut t = Test::new(Test::null_outcome(test.outcome, null.outcome), criterion);
+        t.specs = test.specs.iter().chain(&null.specs).cloned().collect();
+        t.join = Join::of(Join::AgainstNull, [test, null]);
+        t
+    }
+
     /// Record the significance of the test's refutation (rule 5).
     pub fn significance(mut self, s: Significance) -> Test {
         self.significance = Some(s);

@@ -5,6 +5,7 @@
 pub mod agreement;
 pub mod axis;
 pub mod blocking;
+pub mod bracket;
 pub mod centre_of_mass;
 pub mod channel;
 pub mod claim;
@@ -15,6 +16,7 @@ pub mod cylinder;
 pub mod drift;
 pub mod exact;
 pub mod influence;
+pub mod interior_max;
 pub mod key;
 pub mod lean;
 pub mod mean_free_path;

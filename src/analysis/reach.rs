@@ -422,6 +422,35 @@ pub fn construct(spec: &Spec, placement: Placement) -> Option<Vec<Vec<f64>>> {
                 OnThreshold => vec![flat(a, 0.0), flat(b, 0.0)],
             }
         }
+        (Kind::InteriorMax, p) => {
+            if n < 3 {
+                return None;
+            }
+            let mid = (n / 2) as f64;
+            vec![match p {
+                Inside => (0..n).map(|i| -far * (i as f64 - mid).abs()).collect(),
+                Outside => steps(1.0),
+                OnThreshold => flat(a, 0.0),
+            }]
+        }
+        // The brackets disjoint upward, disjoint downward, or no bound found at all.
+        (Kind::Rises { .. }, p) => match p {
+            Inside => vec![vec![1.0, 2.0], vec![3.0, 4.0]],
+            Outside => vec![vec![3.0, 4.0], vec![1.0, 2.0]],
+            OnThreshold => vec![vec![f64::NAN; 2], vec![f64::NAN; 2]],
+        },
+        // The ratio as [`Kind::Matches`] places it about 1; the window's start kept.
+        (Kind::WindowFlat { tolerance, .. }, p) => {
+            let start = spec.curves.get(1)?.first()?.y.value;
+            vec![
+                vec![match p {
+                    Inside => 1.0,
+                    Outside => 1.0 + tolerance + far,
+                    OnThreshold => 1.0 + tolerance,
+                }],
+                vec![start],
+            ]
+        }
         // Its curves change length with the count: built by [`constructed`].
         (Kind::Vortices { .. }, _) => return None,
         (Kind::DepartsFrom { band, reference }, p) => {
@@ -533,8 +562,9 @@ pub fn reach(spec: &Spec) -> Option<(Reach, Reachability)> {
     let mut out_of_range = false;
     let mut run = |p: Placement| -> Option<Outcome> {
         let t = constructed(spec, p)?.replay();
-        out_of_range |= t.criterion.contains("out of range at this profile")
-            || t.criterion.contains("too coarse at this profile");
+        let c = t.criterion.to_lowercase();
+        out_of_range |=
+            c.contains("out of range at this profile") || c.contains("too coarse at this profile");
         Some(t.outcome)
     };
     let r = Reach {
@@ -577,7 +607,9 @@ impl PartReach {
             refutable: all && !specs.is_empty(),
             ..PartReach::default()
         };
-        for s in specs {
+        for (i, s) in specs.iter().enumerate() {
+            // Against a null reference only the first spec's refutation refutes the part.
+            let refutes = join != Join::AgainstNull || i == 0;
             if s.outcome.is_some_and(|o| s.replay().outcome != o) {
                 r.mismatched += 1;
             }
@@ -592,7 +624,7 @@ impl PartReach {
                     r.refutable = if all {
                         r.refutable && reach.refutable()
                     } else {
-                        r.refutable || reach.refutable()
+                        r.refutable || (refutes && reach.refutable())
                     };
                     if what == Reachability::OutOfRange {
                         r.out_of_range += 1;

@@ -26,6 +26,9 @@ pub enum Join {
     /// [`super::readings::judged_under`] over one spec per reading: the readings' outcome
     /// where they agree, inconclusive where they do not.
     Readings,
+    /// [`Test::against_null`] of two specs: the first must hold (its refutation refutes the
+    /// part), the second is the null reference that must hold too for the part to.
+    AgainstNull,
     /// Combined from tests that were themselves combinations: not replayable as a whole.
     Opaque,
 }
@@ -77,6 +80,10 @@ impl Join {
                 )
                 .outcome,
             ),
+            Join::AgainstNull => match specs {
+                [a, b] => Some(Test::null_outcome(a.replay().outcome, b.replay().outcome)),
+                _ => None,
+            },
             Join::Opaque => None,
         }
     }
@@ -155,6 +162,14 @@ pub enum Kind {
     Plateau { limit: f64, max_transient: f64 },
     /// [`super::step_agreement::same_shape`]: the steps at two lengths (one curve each).
     SameSteps { lengths: [f64; 2] },
+    /// [`super::interior_max::interior_max`]: an interior maximum of one curve.
+    InteriorMax,
+    /// [`super::bracket::rises`]: the brackets (lower, upper bound; NaN where missing) on a
+    /// critical value at two levels, `levels` (the first's, then the one it must rise to).
+    Rises { levels: [f64; 2] },
+    /// [`super::plateau::window_flat`]: a window's second-half over first-half ratio within
+    /// `tolerance` of 1 when the window starts (the second curve's one point) by `limit`.
+    WindowFlat { limit: f64, tolerance: f64 },
 }
 
 impl Kind {
@@ -188,6 +203,9 @@ impl Kind {
             Kind::Agrees { .. } => "agrees",
             Kind::Plateau { .. } => "plateau",
             Kind::SameSteps { .. } => "same_steps",
+            Kind::InteriorMax => "interior_max",
+            Kind::Rises { .. } => "rises",
+            Kind::WindowFlat { .. } => "window_flat",
         }
     }
 }
@@ -360,6 +378,11 @@ impl Spec {
                 max_transient,
             } => super::plateau::replay(self, *limit, *max_transient),
             Kind::SameSteps { lengths } => super::step_agreement::replay(self, *lengths),
+            Kind::InteriorMax => super::interior_max::interior_max(&a, k),
+            Kind::Rises { levels } => super::bracket::replay(self, *levels),
+            Kind::WindowFlat { limit, tolerance } => {
+                super::plateau::replay_window_flat(self, *limit, *tolerance)
+            }
         };
         if self.negated {
             t.negated("replayed, negated")

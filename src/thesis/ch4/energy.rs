@@ -8,8 +8,7 @@ use anyhow::{Context, Result};
 use super::runs::{add_new, TcCommon, DISSIPATIVE, ELASTIC, WIDE};
 use super::wall_temperature::{judged_at_both, low, sweep_runs, Sweep};
 use super::{Couette, Ident, K_SIGMA};
-use crate::analysis::curve::{matches, out_of_range};
-use crate::analysis::plateau::plateau_within;
+use crate::analysis::plateau::{plateau_within, window_flat};
 use crate::analysis::relaxation::{window_energy, window_mean, BLOCKS};
 use crate::analysis::{fmt_sig, Claim, ClaimSpec, Keyed, RunSet, Test};
 use crate::pipeline::{Run, StageOutput};
@@ -90,21 +89,14 @@ impl Couette for Fig4_01 {
                     p.outcome,
                     fmt_sig(t0, 4)
                 ));
-                let window_start = if t0 <= FEW_HUNDRED {
-                    matches(
-                        "mean E, second half / first half of the window",
-                        ratio,
-                        1.0,
-                        FLAT,
-                        K_SIGMA,
-                    )
-                } else {
-                    out_of_range(
-                        "mean E, second half / first half of the window",
-                        ratio,
-                        &format!("the window starts after {FEW_HUNDRED} collisions per particle"),
-                    )
-                };
+                let window_start = window_flat(
+                    "mean E, second half / first half of the window",
+                    ratio,
+                    t0,
+                    FEW_HUNDRED,
+                    FLAT,
+                    K_SIGMA,
+                );
                 flat.push(window_start);
                 if tw == c.t_wall {
                     panels.push(

@@ -16,7 +16,7 @@ use super::{curve, r_tilde, Couette, Ident, K_SIGMA};
 use crate::analysis::collision_times::{normalised_distribution, sigma_tcol};
 use crate::analysis::exact::{exact, ExactRule};
 use crate::analysis::radial;
-use crate::analysis::{fmt_sig, Claim, ClaimSpec, Keyed, Needs, Outcome, RunSet, Test};
+use crate::analysis::{fmt_sig, Claim, ClaimSpec, Keyed, Needs, RunSet, Test};
 use crate::pipeline::{Run, StageOutput};
 use crate::plot::curves::{annulus_snapshot, profile_series};
 use crate::plot::{Figure, Panel, Series, Style};
@@ -243,12 +243,10 @@ impl Overlap {
             "nu(r) with dr_tol = 0 and with 1e-12 differ (they do not coincide within {SAME_NU}: {}), while two seeds at dr_tol = 1e-12 coincide within it (the null reference: {}); reproduced only then, not reproduced when dr_tol = 0 coincides with 1e-12, inconclusive when the two seeds differ as much; revised 2026-12-23 after review (issue 28: no null reference)",
             differ.outcome, null.outcome
         );
-        let outcome = match (differ.outcome, null.outcome) {
-            (Outcome::Reproduced, _) => Outcome::NotReproduced,
-            (Outcome::NotReproduced, Outcome::Reproduced) => Outcome::Reproduced,
-            _ => Outcome::Inconclusive,
-        };
-        let mut changes = Test::new(outcome, criterion).rows(differ.rows.clone());
+        // "They differ" is the negation of "they coincide"; the two seeds' coincidence is its
+        // null reference.
+        let mut changes = Test::against_null(criterion, &differ.clone().negated("differ"), &null)
+            .rows(differ.rows.clone());
         if let Some(v) = differ.value {
             changes = changes.deciding(differ.quantity.clone(), v);
         }

@@ -6,10 +6,10 @@ use anyhow::Result;
 use super::{
     case, curve, cylinder_stage, map_panel, not_run, rule13, with_common, Common, NoOwn, K_SIGMA,
 };
-use crate::analysis::curve::{k_family, sign};
+use crate::analysis::curve::sign;
 use crate::analysis::cylinder::Quantity;
-use crate::analysis::trend::{self, Turn};
-use crate::analysis::{fmt_sig, Claim, ClaimSpec, Curve, Estimate, Keyed, Outcome, RunSet, Test};
+use crate::analysis::interior_max::interior_max;
+use crate::analysis::{fmt_sig, Claim, ClaimSpec, Estimate, Keyed, RunSet};
 use crate::pipeline::{Run, StageOutput};
 use crate::plot::Figure;
 use crate::scenes::Ends;
@@ -32,47 +32,6 @@ cylinder_stage!(
     &CLAIMS,
     NoOwn
 );
-
-/// "nu(r) has an interior maximum" (a radial cluster): reproduced when a maximum is resolved
-/// beyond k_m on both sides (m interior points, rule 5), not reproduced when every step is
-/// resolved beyond k one way, otherwise inconclusive.
-fn interior_max(c: &Curve, k: f64) -> Test {
-    let plain = c.plain();
-    let m = plain.len().saturating_sub(2).max(1);
-    let km = k_family(k, m);
-    let found = trend::extremum(&plain, Turn::Max, km);
-    let outcome = if found.is_some() {
-        Outcome::Reproduced
-    } else if trend::strictly_monotonic(&plain, k) {
-        Outcome::NotReproduced
-    } else {
-        Outcome::Inconclusive
-    };
-    let test = Test::new(
-        outcome,
-        format!(
-            "{} has an interior maximum resolved beyond {} sigma on both sides (k = {} corrected for {m} interior points); refuted when every step is resolved beyond {} sigma one way.",
-            c.y_name,
-            fmt_sig(km, 3),
-            fmt_sig(k, 3),
-            fmt_sig(k, 3)
-        ),
-    );
-    let test = match found {
-        Some(e) => test.deciding(
-            format!("{} of the maximum", c.x_name),
-            Estimate::new(e.x, 0.0),
-        ),
-        None => test,
-    };
-    test.gated(
-        &c.pts
-            .iter()
-            .filter_map(|p| p.unsteady.clone())
-            .take(1)
-            .collect::<Vec<_>>(),
-    )
-}
 
 impl Fig5_15 {
     fn plan(&self, c: &Common, _: &NoOwn) -> Result<RunSet> {

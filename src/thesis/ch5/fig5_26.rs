@@ -12,8 +12,9 @@ use anyhow::Result;
 use serde::Serialize;
 
 use super::{case, cylinder_stage, ends_of, with_common, Common, NoOwn, K_SIGMA};
+use crate::analysis::bracket::{rises, Bracket};
 use crate::analysis::cylinder::{Field, Quantity, Strength};
-use crate::analysis::{fmt_sig, Claim, ClaimSpec, Estimate, Keyed, Needs, Outcome, RunSet, Test};
+use crate::analysis::{fmt_sig, Claim, ClaimSpec, Estimate, Keyed, Outcome, RunSet};
 use crate::pipeline::{Run, StageOutput};
 use crate::plot::{Figure, Heatmap, Panel, Series};
 
@@ -51,75 +52,6 @@ struct Point {
     present: Outcome,
     /// The same over the first half of the averaging window.
     present_half: Outcome,
-}
-
-/// Bounds (lo, hi] on the critical omega_i at one e_n: lo the largest omega_i without vortices
-/// below every omega_i with them, hi the smallest with them; None where the grid does not
-/// bracket it.
-#[derive(Clone, Copy, Debug, Serialize)]
-struct Bracket {
-    lo: Option<f64>,
-    hi: Option<f64>,
-}
-
-fn bracket(points: &[(f64, Outcome)]) -> Bracket {
-    let hi = points
-        .iter()
-        .filter(|p| p.1 == Outcome::Reproduced)
-        .map(|p| p.0)
-        .fold(None, |m: Option<f64>, x| Some(m.map_or(x, |m| m.min(x))));
-    let lo = points
-        .iter()
-        .filter(|p| p.1 == Outcome::NotReproduced && hi.is_none_or(|h| p.0 < h))
-        .map(|p| p.0)
-        .fold(None, |m: Option<f64>, x| Some(m.map_or(x, |m| m.max(x))));
-    Bracket { lo, hi }
-}
-
-fn fmt_bracket(b: Bracket) -> String {
-    match (b.lo, b.hi) {
-        (Some(l), Some(h)) => format!("{} < omega_c <= {}", fmt_sig(l, 3), fmt_sig(h, 3)),
-        (None, Some(h)) => format!(
-            "omega_c <= {} (no lower omega_i decided vortex-free)",
-            fmt_sig(h, 3)
-        ),
-        (Some(l), None) => format!(
-            "omega_c > {} (no higher omega_i decided with vortices)",
-            fmt_sig(l, 3)
-        ),
-        (None, None) => "undecided".into(),
-    }
-}
-
-/// "omega_c(e_low) > omega_c(e_high)": reproduced when the brackets are disjoint that way,
-/// not reproduced when disjoint the other way (or the low-e_n bound lies wholly below),
-/// otherwise inconclusive.
-fn rises(high: Bracket, low: Bracket, e_high: f64, e_low: f64, point_cost: &str) -> Test {
-    let crit = format!(
-        "The critical omega_i at e_n = {e_low} lies above that at e_n = {e_high}: its lower bound at or above the other's upper bound (brackets from the grid; a point counts as with or without vortices only when decided, see the vortex count)."
-    );
-    let above = matches!((low.lo, high.hi), (Some(l), Some(h)) if l >= h);
-    let below = matches!((low.hi, high.lo), (Some(h), Some(l)) if h <= l);
-    let outcome = if above {
-        Outcome::Reproduced
-    } else if below {
-        Outcome::NotReproduced
-    } else {
-        Outcome::Inconclusive
-    };
-    let value = low.hi.or(low.lo).unwrap_or(f64::NAN);
-    Test::new(outcome, crit)
-        .deciding(
-            format!(
-                "bound on omega_c at e_n = {e_low} ({}; at e_n = {e_high}: {})",
-                fmt_bracket(low),
-                fmt_bracket(high)
-            ),
-            Estimate::new(value, 0.0),
-        )
-        .needs(Needs::Other(format!(
-            "out of range at this profile: omega_i values bracketing the onset at both e_n, runs longer where undecided ({point_cost})"
-        )))
 }
 
 impl Fig5_26 {
@@ -183,7 +115,7 @@ impl Fig5_26 {
                         .filter(|q| q.e_n == e)
                         .map(|q| (q.omega, if half { q.present_half } else { q.present }))
                         .collect();
-                    (e, bracket(&col))
+                    (e, Bracket::of(&col))
                 })
                 .collect()
         };
@@ -209,7 +141,7 @@ impl Fig5_26 {
             if h.0 != l.0 {
                 claim = claim.part(
                     format!("omega_c rises from e_n = {} to {}", h.0, l.0),
-                    rises(h.1, l.1, h.0, l.0, &point_cost).gated(&unsteady),
+                    rises(h.1, l.1, h.0, l.0, &point_cost, &unsteady),
                 );
             }
         }
@@ -219,8 +151,8 @@ impl Fig5_26 {
             .map(|((e, b), (_, bh))| {
                 format!(
                     "e_n = {e}: {} (first half of the window: {})",
-                    fmt_bracket(*b),
-                    fmt_bracket(*bh)
+                    b.describe(),
+                    bh.describe()
                 )
             })
             .collect();
