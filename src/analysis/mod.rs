@@ -7,6 +7,7 @@ pub mod axis;
 pub mod blocking;
 pub mod bracket;
 pub mod centre_of_mass;
+pub mod centres;
 pub mod channel;
 pub mod claim;
 pub mod clusters;

@@ -452,7 +452,7 @@ pub fn construct(spec: &Spec, placement: Placement) -> Option<Vec<Vec<f64>>> {
             ]
         }
         // Its curves change length with the count: built by [`constructed`].
-        (Kind::Vortices { .. }, _) => return None,
+        (Kind::Vortices { .. } | Kind::Periodic { .. } | Kind::SamePlace { .. }, _) => return None,
         (Kind::DepartsFrom { band, reference }, p) => {
             let edge = |r: f64| r + band * r.abs();
             // Far below the band rather than far above it: with relative errors (see
@@ -539,6 +539,14 @@ fn vortex_counts(spec: &Spec, rule: VortexRule, p: Placement) -> Spec {
 pub fn constructed(spec: &Spec, placement: Placement) -> Option<Spec> {
     if let Kind::Vortices { rule, .. } = spec.kind {
         return Some(vortex_counts(spec, rule, placement));
+    }
+    if matches!(spec.kind, Kind::Periodic { .. } | Kind::SamePlace { .. }) {
+        return super::centres::constructed(
+            spec,
+            placement == Placement::Inside,
+            placement == Placement::OnThreshold,
+            FAR,
+        );
     }
     let ys = construct(spec, placement)?;
     let mut s = spec.with_values(&ys);

@@ -170,6 +170,12 @@ pub enum Kind {
     /// [`super::plateau::window_flat`]: a window's second-half over first-half ratio within
     /// `tolerance` of 1 when the window starts (the second curve's one point) by `limit`.
     WindowFlat { limit: f64, tolerance: f64 },
+    /// [`super::centres::periodic`]: a count's bounds, then the vortex centres (axial bins
+    /// of `dz`).
+    Periodic { dz: f64 },
+    /// [`super::centres::same_place`]: each count's bounds and centres (the case's, then the
+    /// reference's), centres within `shift` gaps of `gap`.
+    SamePlace { gap: f64, shift: f64 },
 }
 
 impl Kind {
@@ -206,6 +212,8 @@ impl Kind {
             Kind::InteriorMax => "interior_max",
             Kind::Rises { .. } => "rises",
             Kind::WindowFlat { .. } => "window_flat",
+            Kind::Periodic { .. } => "periodic",
+            Kind::SamePlace { .. } => "same_place",
         }
     }
 }
@@ -383,6 +391,8 @@ impl Spec {
             Kind::WindowFlat { limit, tolerance } => {
                 super::plateau::replay_window_flat(self, *limit, *tolerance)
             }
+            Kind::Periodic { dz } => super::centres::replay_periodic(self, *dz),
+            Kind::SamePlace { gap, shift } => super::centres::replay_same_place(self, *gap, *shift),
         };
         if self.negated {
             t.negated("replayed, negated")

@@ -4,9 +4,10 @@
 
 use anyhow::Result;
 
+use crate::analysis::centres::periodic;
 use crate::analysis::cylinder::Quantity;
-use crate::analysis::cylinder::Vortices;
-use crate::analysis::{fmt_sig, Claim, ClaimSpec, Estimate, Keyed, Needs, Outcome, RunSet, Test};
+use crate::analysis::exact::Bounded;
+use crate::analysis::{Claim, ClaimSpec, Keyed, Needs, Outcome, RunSet, Test};
 use crate::pipeline::{Run, StageOutput};
 use crate::plot::{Figure, Panel};
 use crate::thesis::ch5::{
@@ -28,51 +29,6 @@ cylinder_stage!(
     &CLAIMS,
     NoOwn
 );
-
-/// "V_r(z) is periodic": with at least two spacings between vortex centres, each within two
-/// axial bins of their mean (a centre is located to about one bin); refuted when one is more
-/// than four bins off, or the count is bounded exactly below three centres.
-fn periodic(v: &Vortices, dz: f64) -> Test {
-    let crit = "V_r(z) periodic: at least three vortex centres, bounded exactly, their spacings each within two axial bins of the mean spacing (refuted beyond four bins).";
-    let exact = v.count == v.max_count;
-    let gaps: Vec<f64> = v.crossings.windows(2).map(|w| w[1] - w[0]).collect();
-    if gaps.len() < 2 {
-        let outcome = if exact {
-            Outcome::NotReproduced
-        } else {
-            Outcome::Inconclusive
-        };
-        return Test::new(outcome, crit)
-            .deciding("vortex centres", Estimate::new(v.count as f64, 0.0))
-            .needs(Needs::Other(format!(
-                "longer runs: count between {}",
-                v.range()
-            )));
-    }
-    let mean = gaps.iter().sum::<f64>() / gaps.len() as f64;
-    let worst = gaps.iter().map(|g| (g - mean).abs()).fold(0.0, f64::max) / dz;
-    let outcome = if !exact {
-        Outcome::Inconclusive
-    } else if worst <= 2.0 {
-        Outcome::Reproduced
-    } else if worst > 4.0 {
-        Outcome::NotReproduced
-    } else {
-        Outcome::Inconclusive
-    };
-    Test::new(outcome, crit)
-        .deciding(
-            format!(
-                "largest deviation of a spacing from the mean {} (axial bins)",
-                fmt_sig(mean, 3)
-            ),
-            Estimate::new(worst, 0.0),
-        )
-        .needs(Needs::Other(format!(
-            "longer runs: count between {}",
-            v.range()
-        )))
-}
 
 impl Fig3_13 {
     fn plan(&self, c: &Common, _: &NoOwn) -> Result<RunSet> {
@@ -104,7 +60,15 @@ impl Fig3_13 {
         let claim = Claim::new(&CLAIMS[0])
             .part(
                 "V_r(z) periodic in z",
-                periodic(&v, dz).gated(&x.unsteady()),
+                periodic(
+                    Bounded {
+                        count: v.count,
+                        max: v.max_count,
+                    },
+                    &v.crossings,
+                    dz,
+                )
+                .gated(&x.unsteady()),
             )
             .part(
                 "an even number of vortices",

@@ -12,9 +12,10 @@ use super::{
     annulus, case, cylinder_stage, not_run, rule13, vortex_panel, with_common, Case, Common, NoOwn,
     K_SIGMA,
 };
+use crate::analysis::centres;
 use crate::analysis::curve::sign;
 use crate::analysis::cylinder::{Quantity, Vortices};
-use crate::analysis::exact::{self, ExactRule};
+use crate::analysis::exact::{self, Bounded};
 use crate::analysis::{fmt_sig, Claim, ClaimSpec, Keyed, Needs, Outcome, RunSet, Test};
 use crate::pipeline::{Run, StageOutput};
 use crate::plot::Figure;
@@ -66,22 +67,16 @@ fn same_place(a: &Vortices, b: &Vortices, gap: f64) -> Test {
     let crit = format!(
         "With equal, exactly bounded counts, each vortex centre lies within {SHIFT} d_w of the elastic one (matched in order along z)."
     );
-    if !(a.count == a.max_count && b.count == b.max_count && a.count == b.count) || a.count == 0 {
-        return Test::new(Outcome::Inconclusive, crit).needs(Needs::Other(
-            "equal vortex counts, each bounded exactly".into(),
-        ));
-    }
-    let worst = a
-        .crossings
-        .iter()
-        .zip(&b.crossings)
-        .map(|(x, y)| (x - y).abs() / gap)
-        .fold(0.0, f64::max);
-    exact::exact(
-        ExactRule::AtMost(SHIFT),
+    let bounds = |v: &Vortices| Bounded {
+        count: v.count,
+        max: v.max_count,
+    };
+    centres::same_place(
         crit,
-        "largest shift of a vortex centre / d_w",
-        worst,
+        (bounds(a), &a.crossings),
+        (bounds(b), &b.crossings),
+        gap,
+        SHIFT,
     )
 }
 
