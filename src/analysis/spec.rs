@@ -479,6 +479,30 @@ mod tests {
         assert!(tests[9].specs[0].negated);
     }
 
+    /// A test against its null reference keeps both specs and replays, joined, to its
+    /// outcome in each of the three cases; only the first test's refutation refutes it, and
+    /// the part can reach both verdicts.
+    #[test]
+    fn a_test_against_a_null_reference_replays_joined() {
+        let a = curve(&[(1.0, 0.01), (1.0, 0.01), (1.0, 0.01)]);
+        let near = curve(&[(1.001, 0.01), (1.0, 0.01), (0.999, 0.01)]);
+        let far = curve(&[(2.0, 0.01), (2.0, 0.01), (2.0, 0.01)]);
+        for (other, twin, want) in [
+            (&far, &near, Outcome::Reproduced),
+            (&near, &near, Outcome::NotReproduced),
+            (&far, &far, Outcome::Inconclusive),
+        ] {
+            let differ = a.coincides(other, 0.1, 2.0).negated("differ");
+            let null = a.coincides(twin, 0.1, 2.0);
+            let t = Test::against_null("c", &differ, &null);
+            assert_eq!(t.outcome, want, "{:?} {:?}", differ.outcome, null.outcome);
+            assert_eq!(t.join, Join::AgainstNull);
+            assert_eq!(t.join.replay(&t.specs), Some(want));
+            let r = super::super::reach::PartReach::of(&t.specs, t.join, 1.0);
+            assert!(r.decides() && r.mismatched == 0, "{r:?}");
+        }
+    }
+
     /// A test gated by an unsteady run records no comparable outcome for its two-curve gate,
     /// and the steady replay inside rule 3's influence test for one curve.
     #[test]
