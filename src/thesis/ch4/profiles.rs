@@ -518,6 +518,10 @@ impl Profiles {
             // V_theta / (d_w omega_i) over the wall speed omega_i R_i.
             let per_wall = c.gaps[gap] / g.s.r_in;
             let [a, m, b] = Self::stencil(&g.s);
+            if a > b || b >= v.len() {
+                // No uncut bins to span (a run whose profile does not fit its gap): undefined.
+                return Estimate::new(f64::NAN, f64::NAN);
+            }
             Estimate::from(v[a])
                 .minus(Estimate::from(v[m]).scale(2.0))
                 .minus(Estimate::from(v[b]).scale(-1.0))
