@@ -53,6 +53,30 @@ fn lookup_all<'p>(plan: &'p Plan, cache: &Cache) -> (Executed, Vec<&'p PlannedRu
     (done, todo)
 }
 
+/// Finish what a killed execution left undone after storing a run: its checkpoints, and the
+/// final states a kept newer one makes redundant ([`compute`] removes both right after
+/// storing, so a kill between the two would otherwise leave them, and a rerun finding the
+/// run cached would never remove them).
+fn tidy_cached(plan: &Plan, cache: &Cache, done: &Executed, keep_final_states: bool) -> Result<()> {
+    for hash in done.runs.keys() {
+        let stem = cache.checkpoint_stem(hash, plan.master_seed, plan.extensions);
+        Checkpoints {
+            stem: &stem,
+            every_cpp: f64::INFINITY,
+            after: None,
+        }
+        .remove_all()?;
+        if keep_final_states
+            && cache
+                .final_state_path(hash, plan.master_seed, plan.extensions)
+                .is_file()
+        {
+            cache.remove_older_final_states(hash, plan.master_seed, plan.extensions)?;
+        }
+    }
+    Ok(())
+}
+
 /// Only the cached runs of `plan` (nothing is computed); corrupt files are reported.
 pub fn load_cached(plan: &Plan, results_dir: &Path) -> Executed {
     lookup_all(plan, &Cache::new(results_dir)).0
@@ -66,6 +90,8 @@ pub fn execute(plan: &Plan, runner: &dyn Runner, opts: &Options) -> Result<Execu
     let cache = Cache::new(&opts.results_dir);
     let (mut done, mut todo) = lookup_all(plan, &cache);
     done.tally.cached = done.runs.len();
+    let keep_final_states = opts.keep_final_states || plan.profile.keep_final_states;
+    tidy_cached(plan, &cache, &done, keep_final_states)?;
     if todo.is_empty() {
         done.wall = start.elapsed();
         return Ok(done);
@@ -81,7 +107,7 @@ pub fn execute(plan: &Plan, runner: &dyn Runner, opts: &Options) -> Result<Execu
         master_seed: plan.master_seed,
         extensions: plan.extensions,
         checkpoint_every_cpp: opts.checkpoint_every_cpp,
-        keep_final_states: opts.keep_final_states || plan.profile.keep_final_states,
+        keep_final_states,
     };
     let bars = Bars::new(opts.progress, &todo);
     let outcomes = Mutex::new(Vec::with_capacity(todo.len()));
