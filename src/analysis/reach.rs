@@ -241,7 +241,8 @@ pub fn construct(spec: &Spec, placement: Placement) -> Option<Vec<Vec<f64>>> {
             Outside => steps(-1.0),
             OnThreshold => flat(a, 0.0),
         }],
-        (Kind::NonMonotonic, p) => {
+        // A peak in the middle: an interior extremum, and an interior maximum.
+        (Kind::NonMonotonic, p) | (Kind::InteriorMax, p) => {
             if n < 3 {
                 return None;
             }
@@ -421,17 +422,6 @@ pub fn construct(spec: &Spec, placement: Placement) -> Option<Vec<Vec<f64>>> {
                 Outside => vec![flat(a, far), flat(b, -far)],
                 OnThreshold => vec![flat(a, 0.0), flat(b, 0.0)],
             }
-        }
-        (Kind::InteriorMax, p) => {
-            if n < 3 {
-                return None;
-            }
-            let mid = (n / 2) as f64;
-            vec![match p {
-                Inside => (0..n).map(|i| -far * (i as f64 - mid).abs()).collect(),
-                Outside => steps(1.0),
-                OnThreshold => flat(a, 0.0),
-            }]
         }
         // The brackets disjoint upward, disjoint downward, or no bound found at all.
         (Kind::Rises { .. }, p) => match p {
